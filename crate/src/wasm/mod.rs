@@ -1,6 +1,7 @@
 //! The wasm-bindgen facade: the only place where JavaScript types appear. Functions take
 //! and return JSON-compatible values so the TypeScript page and workers can call the
-//! same physics as the native command line.
+//! same physics as the native command line. One file per area (track, contact, glods …),
+//! each declared below.
 
 use wasm_bindgen::prelude::*;
 
