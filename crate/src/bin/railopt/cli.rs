@@ -3,6 +3,9 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_study.rs"]
+mod cmd_study;
+
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
 struct Cli {
@@ -14,6 +17,9 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// The study document: print the paper's study, list scenarios, validate a file.
+    #[command(subcommand)]
+    Study(cmd_study::StudyCommand),
 }
 
 pub fn run() -> ExitCode {
@@ -29,5 +35,6 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Study(command) => cmd_study::run(command),
     }
 }

@@ -1,0 +1,206 @@
+//! The study document (schema 1): one JSON file that holds everything a run or an
+//! optimisation needs — the vehicle of paper Tables 1–2, wheel and rail profiles, contact
+//! settings, the track of §2.2 / Table 4, run settings (§3.1, §3.2), the homologation
+//! quantities of Tables 3 and 5, the objective of eq. 15–17, the design variables of Tables 6–7
+//! and the GLODS settings (§5.2).
+//!
+//! - [`schema`]: the serde structures (unknown fields are errors);
+//! - [`validate`](validate::validate): every rule, every error with its field path;
+//! - [`default_study`], [`scenario_study`]: the paper's study and the scenarios T1–T6;
+//! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
+//! - [`Study::track_definition`]: the plain track model the `track` module builds from.
+//!
+//! Physics stays out of this module: it only checks ranges and cross-references and turns the
+//! document into plain model structs.
+
+mod default;
+pub mod schema;
+pub mod validate;
+
+pub use default::{default_study, scenario_study, SCENARIOS, SCENARIO_IRREGULARITY_SEED};
+pub use schema::*;
+pub use validate::validate;
+
+use thiserror::Error;
+
+use crate::track::{self, IrregularitySpec, Section, TrackDefinition};
+
+/// One violation, with the path of the field (`vehicle.bodies[2].mass`) and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldError {
+    pub path: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for FieldError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.path, self.message)
+        }
+    }
+}
+
+/// Errors of the study module.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// The document is not valid: every violation, in document order.
+    #[error("invalid study ({} error{}):\n{}", errors.len(), if errors.len() == 1 { "" } else { "s" },
+        errors.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n"))]
+    Invalid { errors: Vec<FieldError> },
+    /// Not one of T1–T6.
+    #[error("unknown scenario \"{name}\" (expected one of T1, T2, T3, T4, T5, T6)")]
+    UnknownScenario { name: String },
+    /// The measured irregularity file could not be read or parsed.
+    #[error("track.irregularities.file \"{file}\": {message}")]
+    MeasuredFile { file: String, message: String },
+    /// The track model refused the geometry.
+    #[error("track: {0}")]
+    Track(#[from] track::TrackError),
+}
+
+impl StudyError {
+    /// The field errors (a single entry with an empty path for the other variants).
+    pub fn field_errors(&self) -> Vec<FieldError> {
+        match self {
+            StudyError::Invalid { errors } => errors.clone(),
+            StudyError::MeasuredFile { .. } => vec![FieldError { path: "track.irregularities.file".into(), message: self.to_string() }],
+            other => vec![FieldError { path: String::new(), message: other.to_string() }],
+        }
+    }
+}
+
+/// Parses JSON into a study without the semantic checks: syntax errors give path "" with line
+/// and column, type errors and unknown fields give the path of the field.
+fn deserialize(json: &str) -> Result<Study, FieldError> {
+    let value: serde_json::Value = serde_json::from_str(json).map_err(|error| FieldError {
+        path: String::new(),
+        message: format!("not valid JSON: {error}"),
+    })?;
+    // A foreign schema is reported as such, before its fields confuse the reader.
+    match value.get("schema") {
+        Some(serde_json::Value::Number(n)) if n.as_u64() == Some(u64::from(SCHEMA_VERSION)) => {}
+        Some(other) => {
+            return Err(FieldError {
+                path: "schema".into(),
+                message: format!("unsupported schema {other} (this build reads {SCHEMA_VERSION})"),
+            })
+        }
+        None if value.is_object() => return Err(FieldError { path: "schema".into(), message: "missing field (must be 1)".into() }),
+        None => return Err(FieldError { path: String::new(), message: "a study is a JSON object".into() }),
+    }
+    serde_path_to_error::deserialize::<_, Study>(value).map_err(|error| {
+        let path = error.path().to_string();
+        FieldError { path: if path == "." { String::new() } else { path }, message: error.into_inner().to_string() }
+    })
+}
+
+/// Parses and validates a study.
+pub fn parse_study(json: &str) -> Result<Study, StudyError> {
+    let study = deserialize(json).map_err(|error| StudyError::Invalid { errors: vec![error] })?;
+    let errors = validate(&study);
+    if errors.is_empty() {
+        Ok(study)
+    } else {
+        Err(StudyError::Invalid { errors })
+    }
+}
+
+/// Every error of a study text; empty when valid. Never panics.
+pub fn check_study(json: &str) -> Vec<FieldError> {
+    match deserialize(json) {
+        Ok(study) => validate(&study),
+        Err(error) => vec![error],
+    }
+}
+
+/// Pretty JSON of a study (floats written so that they parse back to the same bits).
+pub fn to_json(study: &Study) -> String {
+    serde_json::to_string_pretty(study).unwrap_or_else(|error| format!("{{\"error\": \"{error}\"}}"))
+}
+
+impl Study {
+    /// The plain track model. `read_file` returns the text of a measured-irregularity file
+    /// named in the study (the CLI reads it relative to the study; the browser cannot).
+    pub fn track_definition(&self, read_file: &dyn Fn(&str) -> Result<String, String>) -> Result<TrackDefinition, StudyError> {
+        let mut sections = Vec::with_capacity(self.track.sections.len());
+        for section in &self.track.sections {
+            sections.push(match *section {
+                TrackSection::Tangent { length } => Section::Tangent { length },
+                TrackSection::Transition { length, end_curvature, end_cant } => Section::Transition { length, end_curvature, end_cant },
+                TrackSection::Curve { radius, length, cant, direction } => {
+                    let (curvature, cant) = validate::curve_values(radius, cant, direction);
+                    Section::Curve { length, curvature, cant }
+                }
+            });
+        }
+        let irregularities = match &self.track.irregularities {
+            Irregularities::None => IrregularitySpec::None,
+            Irregularities::Measured { file, blend_length } => {
+                let text = read_file(file).map_err(|message| StudyError::MeasuredFile { file: file.clone(), message })?;
+                let record = track::irregularity::parse_measured_csv(&text)
+                    .map_err(|error| StudyError::MeasuredFile { file: file.clone(), message: error.to_string() })?;
+                IrregularitySpec::Measured { record, blend_length: *blend_length }
+            }
+            Irregularities::Samples { s, left_lateral_mm, left_vertical_mm, right_lateral_mm, right_vertical_mm, blend_length } => {
+                let metres = |column: &Vec<f64>| column.iter().map(|v| v * 1e-3).collect();
+                IrregularitySpec::Measured {
+                    record: track::MeasuredIrregularities {
+                        s: s.clone(),
+                        left_lateral: metres(left_lateral_mm),
+                        left_vertical: metres(left_vertical_mm),
+                        right_lateral: metres(right_lateral_mm),
+                        right_vertical: metres(right_vertical_mm),
+                    },
+                    blend_length: *blend_length,
+                }
+            }
+            Irregularities::Synthetic { spectrum, seed, wavelength_min, wavelength_max, blend_length } => IrregularitySpec::Synthetic {
+                spectrum: match spectrum {
+                    Spectrum::ErriB176Low => track::Spectrum::ErriB176Low,
+                    Spectrum::ErriB176High => track::Spectrum::ErriB176High,
+                    Spectrum::Fra1 => track::Spectrum::Fra(1),
+                    Spectrum::Fra2 => track::Spectrum::Fra(2),
+                    Spectrum::Fra3 => track::Spectrum::Fra(3),
+                    Spectrum::Fra4 => track::Spectrum::Fra(4),
+                    Spectrum::Fra5 => track::Spectrum::Fra(5),
+                    Spectrum::Fra6 => track::Spectrum::Fra(6),
+                },
+                seed: *seed,
+                wavelength_min: *wavelength_min,
+                wavelength_max: *wavelength_max,
+                blend_length: *blend_length,
+            },
+        };
+        Ok(TrackDefinition {
+            sections,
+            repeats: self.track.repeats,
+            gauge: self.track.gauge,
+            rail_cant: libm::atan(1.0 / self.track.rail_cant_one_in),
+            irregularities,
+        })
+    }
+
+    /// Radius (m) and cant (rad) of the curve that fixes the speed (run.speed_reference).
+    pub fn speed_reference_curve(&self) -> Option<(f64, f64)> {
+        match self.run.speed_reference {
+            SpeedReference::CurveSection { section } => match self.track.sections.get(section) {
+                Some(TrackSection::Curve { radius, cant, .. }) => Some((*radius, *cant)),
+                _ => None,
+            },
+        }
+    }
+
+    /// The running speed for a non-compensated acceleration `nca` (eq. 6), m/s.
+    pub fn speed_for_nca(&self, nca: f64) -> Result<f64, StudyError> {
+        let (radius, cant) = self.speed_reference_curve().ok_or_else(|| StudyError::Invalid {
+            errors: vec![FieldError { path: "run.speed_reference.section".into(), message: "is not a curve section".into() }],
+        })?;
+        Ok(track::speed_from_nca(nca, radius, cant)?)
+    }
+}
+
+#[cfg(test)]
+mod tests;
