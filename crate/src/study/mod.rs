@@ -8,12 +8,14 @@
 //! - [`validate`](validate::validate): every rule, every error with its field path;
 //! - [`default_study`], [`scenario_study`]: the paper's study and the scenarios T1–T6;
 //! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
-//! - [`Study::track_definition`]: the plain track model the `track` module builds from.
+//! - [`Study::track_definition`]: the plain track model the `track` module builds from;
+//! - [`report`]: the track summary and samples of CONTRACTS.md (CLI `railopt track`, wasm).
 //!
 //! Physics stays out of this module: it only checks ranges and cross-references and turns the
 //! document into plain model structs.
 
 mod default;
+pub mod report;
 pub mod schema;
 pub mod validate;
 

@@ -10,3 +10,6 @@ use wasm_bindgen::prelude::*;
 pub fn solver_version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
+
+pub mod study;
+pub mod track;

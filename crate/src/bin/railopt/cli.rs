@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 #[path = "cmd_study.rs"]
 mod cmd_study;
+#[path = "cmd_track.rs"]
+mod cmd_track;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -20,6 +22,8 @@ enum Command {
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
+    /// Build a study's track: length, zones, speed, irregularity statistics, sampled CSV.
+    Track(cmd_track::TrackArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -36,5 +40,6 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Study(command) => cmd_study::run(command),
+        Command::Track(args) => cmd_track::run(args),
     }
 }
