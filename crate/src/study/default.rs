@@ -181,7 +181,8 @@ fn table_3_quantities() -> Vec<Quantity> {
     let low_pass = |cutoff_hz| Filter::LowPass { cutoff_hz, poles: 4 };
     let band_pass = |low_hz, high_hz| Filter::BandPass { low_hz, high_hz, poles: 4 };
     let extremes = || Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 };
-    let rows: [(&str, &str, Filter, Statistic, f64, f64, f64, QuantityGroup); 16] = [
+    type Row = (&'static str, &'static str, Filter, Statistic, f64, f64, f64, QuantityGroup);
+    let rows: [Row; 16] = [
         ("ÿ+s W1", "ay_bogie_w1", low_pass(10.0), extremes(), 3.0, 11.4, 11.4, QuantityGroup::Safety),
         ("ÿ+s W4", "ay_bogie_w4", low_pass(10.0), extremes(), 3.0, 11.4, 11.4, QuantityGroup::Safety),
         ("ÿ*s F", "ay_carbody_front", low_pass(6.0), extremes(), 3.0, 3.0, 2.6, QuantityGroup::Safety),

@@ -3,6 +3,9 @@
 //! document in one pass. Only ranges and cross-references are checked here — the physics
 //! modules decide nothing from the document.
 
+// `!(a < b)` is meant throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 use super::schema::*;
@@ -287,7 +290,7 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
         // The first section follows the last one of the previous repetition.
         let first_start = t.sections.first().and_then(section_start).unwrap_or((0.0, 0.0));
         let what = "the start of the first section, which follows it when the track repeats";
-        if t.sections.len() > 0 {
+        if !t.sections.is_empty() {
             continuity(c, &format!("track.sections[{}]", t.sections.len() - 1), first_start, state, what);
         }
     }

@@ -30,6 +30,9 @@
 //! (s in m along the whole track, deviations in mm), `#` comment lines, s strictly increasing;
 //! interpolated by a natural cubic spline, held constant beyond the last sample.
 
+// `!(a < b)` is meant throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 

@@ -11,6 +11,9 @@
 //! lies in the horizontal plane (no vertical alignment), the cant φ rotates the track plane
 //! about the centreline; rail cant β tilts each rail towards the track centre by atan(1/n).
 
+// `!(a < b)` is meant throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod fft;
 pub mod geometry;
 pub mod irregularity;
@@ -182,7 +185,7 @@ impl Track {
     /// Standard deviation (m) of each rail deviation [left lateral, left vertical, right
     /// lateral, right vertical] in the wavelength band [λmin, λmax], over the part of the track
     /// where the irregularities are fully faded in (after the first tangent and the blend).
-    /// The deviations are sampled every λmin/16, zero-padded to twice the length and filtered
+    /// The deviations are sampled every λmin/16 (coarser beyond ~200 km), zero-padded to twice the length and filtered
     /// by an ideal (brick-wall) band-pass in the frequency domain.
     pub fn irregularity_std_in_band(&self, wavelength_min: f64, wavelength_max: f64) -> [f64; 4] {
         if self.irregularities.is_none() || !(wavelength_min > 0.0 && wavelength_max > wavelength_min) {
@@ -194,8 +197,9 @@ impl Track {
         if !(end > start) {
             return [0.0; 4];
         }
-        let step = wavelength_min / 16.0;
-        let count = (libm::floor((end - start) / step) as usize + 1).min(1 << 22);
+        // λmin/16, coarsened on tracks beyond about 200 km so the transform stays ≤ 2^21 points.
+        let step = (wavelength_min / 16.0).max((end - start) / (1 << 20) as f64);
+        let count = (libm::floor((end - start) / step) as usize + 1).min(1 << 20);
         let points = (2 * count).next_power_of_two();
         let mut result = [0.0; 4];
         for (rail, value) in result.iter_mut().enumerate() {

@@ -3,6 +3,9 @@
 //! irregularities cost a constant few operations per evaluation, however many harmonics made
 //! them.
 
+// `!(a < b)` is meant throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 /// Value and first derivative at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SplineValue {

@@ -1,0 +1,64 @@
+//! The `railopt study` and `railopt track` commands end to end: exit codes (0 valid, 2 invalid)
+//! and the printed errors with field paths; the track summary JSON of the paper's study.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::Command;
+
+fn railopt(args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(args).output().unwrap();
+    (output.status.code().unwrap_or(-1), String::from_utf8_lossy(&output.stdout).into_owned(), String::from_utf8_lossy(&output.stderr).into_owned())
+}
+
+fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("railopt-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn study_default_validates_and_a_broken_one_exits_2_with_paths() {
+    let (code, default, _) = railopt(&["study", "default"]);
+    assert_eq!(code, 0);
+    let good = temp_file("good.json", &default);
+    let (code, out, err) = railopt(&["study", "validate", good.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+
+    let mut value: serde_json::Value = serde_json::from_str(&default).unwrap();
+    value["vehicle"]["bodies"][2]["mass"] = serde_json::json!(0.0);
+    value["homologation"]["alpha"] = serde_json::json!(1.5);
+    let bad = temp_file("bad.json", &value.to_string());
+    let (code, _, err) = railopt(&["study", "validate", bad.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("vehicle.bodies[2].mass: must be > 0"), "{err}");
+    assert!(err.contains("homologation.alpha: must be > 0 and < 1"), "{err}");
+
+    let (code, list, _) = railopt(&["study", "scenarios"]);
+    assert_eq!(code, 0);
+    assert_eq!(list.lines().count(), 6, "{list}");
+    let (code, _, err) = railopt(&["study", "scenarios", "T9"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+/// Paper §4.2 and Table 8: 8 × 250 m, 36.88 m/s at NCA 0.5 m/s², no irregularities.
+#[test]
+fn track_json_summary_of_the_default_study() {
+    let (_, default, _) = railopt(&["study", "default"]);
+    let path = temp_file("default.json", &default);
+    let csv = path.with_extension("csv");
+    let (code, out, err) = railopt(&["track", path.to_str().unwrap(), "--json", "--csv", csv.to_str().unwrap(), "--step", "5"]);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(summary["length_m"], 2000.0);
+    let speed = summary["speed_mps"].as_f64().unwrap();
+    assert!((speed - 36.88).abs() < 0.005, "speed {speed} vs Table 8 36.88 m/s");
+    assert_eq!(summary["irregularity_std_d1_mm"]["left_vertical"], 0.0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(rows[0].starts_with("s,x,y,heading,curvature,cant,zone"), "{}", rows[0]);
+    assert_eq!(rows.len(), 1 + 401, "header and 401 samples every 5 m");
+
+    let (code, _, err) = railopt(&["track", "/nonexistent/study.json"]);
+    assert_eq!(code, 2, "{err}");
+}
