@@ -62,3 +62,33 @@ fn track_json_summary_of_the_default_study() {
     let (code, _, err) = railopt(&["track", "/nonexistent/study.json"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// A measured irregularity file next to the study is read relative to it; a malformed one is
+/// refused with exit code 2 and its line and column.
+#[test]
+fn track_reads_a_measured_file_relative_to_the_study() {
+    let (_, default, _) = railopt(&["study", "default"]);
+    let mut value: serde_json::Value = serde_json::from_str(&default).unwrap();
+    value["track"]["repeats"] = serde_json::json!(1);
+    value["track"]["irregularities"] = serde_json::json!({"kind": "measured", "file": "measured.csv", "blend_length": 5.0});
+    let study = temp_file("measured_study.json", &value.to_string());
+    // A 10 m wavelength of 1 mm amplitude on the left rail's vertical, sampled every 0.5 m.
+    let mut csv = String::from("# synthetic record\ns,left_lateral,left_vertical,right_lateral,right_vertical\n");
+    for i in 0..=520 {
+        let s = 0.5 * i as f64;
+        csv.push_str(&format!("{s},0,{},0,0\n", (2.0 * std::f64::consts::PI * s / 10.0).sin()));
+    }
+    temp_file("measured.csv", &csv);
+    let (code, out, err) = railopt(&["track", study.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let std = summary["irregularity_std_d1_mm"]["left_vertical"].as_f64().unwrap();
+    // A sine of amplitude 1 mm has standard deviation 1/√2 mm; its 10 m wavelength is in D1.
+    assert!((std - 0.5f64.sqrt()).abs() < 0.02, "D1 std {std} mm vs 0.7071 mm");
+    assert_eq!(summary["irregularity_std_d1_mm"]["right_vertical"], 0.0);
+
+    temp_file("measured.csv", "s,left_lateral,left_vertical,right_lateral,right_vertical\n0,0,0,0,0\n1,0,zero,0,0\n");
+    let (code, _, err) = railopt(&["track", study.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("line 3, column \"left_vertical\": not a number"), "{err}");
+}

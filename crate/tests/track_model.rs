@@ -275,3 +275,17 @@ fn summary_reports_speed_zones_and_d1_statistics() {
     println!("left vertical D1 std {found} mm, ensemble {expected} mm");
     assert!((found / expected - 1.0).abs() < 0.10, "left vertical D1 std {found} mm vs ensemble {expected} mm");
 }
+
+/// Beyond the ends the centreline continues with the end's curvature and cant: position,
+/// heading, curvature and cant are continuous at s = 0 and s = length.
+#[test]
+fn geometry_continues_smoothly_beyond_the_ends() {
+    let track = Track::build(&t1_definition(1)).unwrap();
+    for s in [0.0, track.length()] {
+        let (a, b) = (track.at(s - 1e-7), track.at(s + 1e-7));
+        assert!((a.x - b.x).abs() < 1e-6 && (a.y - b.y).abs() < 1e-6, "position at {s}: {a:?} vs {b:?}");
+        assert!((a.heading - b.heading).abs() < 1e-12 && a.curvature == b.curvature && a.cant == b.cant, "at {s}: {a:?} vs {b:?}");
+    }
+    let before = track.at(-10.0);
+    assert!((before.x + 10.0).abs() < 1e-12 && before.y == 0.0, "10 m before the start: {before:?}");
+}

@@ -11,6 +11,40 @@
 //! - [`Study::track_definition`]: the plain track model the `track` module builds from;
 //! - [`report`]: the track summary and samples of CONTRACTS.md (CLI `railopt track`, wasm).
 //!
+//! Layout (schema 1; every object denies unknown keys; SI units unless a key ends in `_mm`,
+//! `_hz` or `_percent`):
+//! ```text
+//! { "schema": 1, "name", "description"?,
+//!   "vehicle": { "bodies": [{name, role: carbody|bogie_frame|wheelset, bogie? (wheelsets),
+//!                            mass, inertia: [ξξ,ηη,ζζ], centre_of_mass: [x,y,z]}],
+//!                "spring_dampers": [{name, group: ps_long|ps_lat|ps_vert|ss_long|ss_lat|ss_vert,
+//!                            body_i, body_j, k, c, free_length, point_i: [ξ,η,ζ], point_j}],
+//!                "measurement_points": [{name, body, point: [ξ,η,ζ]}] },
+//!   "wheel_rail": { wheel_profile: {kind: s1002 | points, points_mm?},
+//!                   rail_profile: {kind: 54e1 | 60e1 | points, points_mm?},
+//!                   nominal_rolling_radius, flange_back_spacing },
+//!   "contact": { friction_coefficient, youngs_modulus, poisson_ratio, restitution_coefficient,
+//!                creep_model: polach | kalker_linear },
+//!   "track": { sections: [{kind: tangent, length} | {kind: transition, length, end_curvature,
+//!                end_cant} | {kind: curve, radius, length, cant, direction: left|right}],
+//!              repeats, gauge, rail_cant_one_in,
+//!              irregularities: {kind: none} | {kind: measured, file, blend_length}
+//!                | {kind: samples, s, left_lateral_mm, left_vertical_mm, right_lateral_mm,
+//!                   right_vertical_mm, blend_length}
+//!                | {kind: synthetic, spectrum: erri_b176_low|erri_b176_high|fra_1..fra_6, seed,
+//!                   wavelength_min, wavelength_max, blend_length} },
+//!   "run": { nca, output_rate_hz, speed_reference: {kind: curve_section, section} },
+//!   "homologation": { quantities: [{i, name, channel, filter: {kind: low_pass, cutoff_hz, poles}
+//!                       | {kind: band_pass, low_hz, high_hz, poles}, statistic:
+//!                       {kind: max_abs_percentiles, low_percent, high_percent} | {kind: rms}
+//!                       | {kind: percentile, percent}, k, limit_tangent, limit_curve,
+//!                       group: safety|ride}], alpha, beta, exclude_settling_tangent,
+//!                     exclude_transitions },
+//!   "objective": { mu, v_max_nca, weights: {kind: reference_design} | {kind: fixed, tangent, curve} },
+//!   "design_variables": [{kind: suspension|nca, group?, property?: k|c, lower?, upper?, chi?}],
+//!   "optimiser": { budget, seed, search: 2n_centres|random|latin_hypercube|halton|sobol, workers } }
+//! ```
+//!
 //! Physics stays out of this module: it only checks ranges and cross-references and turns the
 //! document into plain model structs.
 

@@ -239,7 +239,7 @@ impl Centreline {
             curvature_rate: 0.0,
             cant0: cant,
             cant_rate: 0.0,
-            zone: if tail_zone == Zone::Transition { Zone::Transition } else { tail_zone },
+            zone: tail_zone,
             knot_spacing: 0.0,
             knots: Vec::new(),
         };
@@ -263,11 +263,18 @@ impl Centreline {
             // Backwards extension: constant curvature and cant of the start.
             return match self.segments.first() {
                 Some(first) => {
-                    let mut head = first.clone();
-                    head.curvature_rate = 0.0;
-                    head.cant_rate = 0.0;
-                    head.knots.clear();
-                    head.point(s)
+                    let (dx, dy) = arc_offset(first.heading0, first.curvature0, s);
+                    TrackPoint {
+                        s,
+                        x: first.x0 + dx,
+                        y: first.y0 + dy,
+                        heading: first.heading0 + first.curvature0 * s,
+                        curvature: first.curvature0,
+                        curvature_rate: 0.0,
+                        cant: first.cant0,
+                        cant_rate: 0.0,
+                        zone: first.zone,
+                    }
                 }
                 None => self.tail.point(s),
             };

@@ -381,14 +381,11 @@ impl RailIrregularities {
             Some(period) => s - period * libm::floor(s / period),
             None => s,
         };
-        let v: Vec<(f64, f64)> = self
-            .rails
-            .iter()
-            .map(|rail| {
-                let value = rail.at(x);
-                (weight * value.value, weight * value.slope + weight_slope * value.value)
-            })
-            .collect();
+        let mut v = [(0.0, 0.0); 4];
+        for (slot, rail) in v.iter_mut().zip(&self.rails) {
+            let value = rail.at(x);
+            *slot = (weight * value.value, weight * value.slope + weight_slope * value.value);
+        }
         RailDeviations {
             left_lateral: v[0].0,
             left_vertical: v[1].0,
