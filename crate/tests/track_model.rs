@@ -289,3 +289,30 @@ fn geometry_continues_smoothly_beyond_the_ends() {
     let before = track.at(-10.0);
     assert!((before.x + 10.0).abs() < 1e-12 && before.y == 0.0, "10 m before the start: {before:?}");
 }
+
+/// Paper Figure 4: in the curve of T1 (left, 5° cant) the track frame is orthonormal and
+/// right-handed, and the right (outer) rail, 0.75 m from the centreline, lies 1.5 m · sin 5°
+/// = 0.1307 m above the left one.
+#[test]
+fn track_frame_carries_the_cant() {
+    let track = Track::build(&t1_definition(1)).unwrap();
+    let frame = track.frame(125.0);
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    for (a, b, expected) in [
+        (frame.tangent, frame.tangent, 1.0),
+        (frame.lateral, frame.lateral, 1.0),
+        (frame.normal, frame.normal, 1.0),
+        (frame.tangent, frame.lateral, 0.0),
+        (frame.tangent, frame.normal, 0.0),
+        (frame.lateral, frame.normal, 0.0),
+    ] {
+        assert!((dot(a, b) - expected).abs() < 1e-15, "{a:?}·{b:?} = {} vs {expected}", dot(a, b));
+    }
+    let t = frame.tangent;
+    let l = frame.lateral;
+    let cross = [t[1] * l[2] - t[2] * l[1], t[2] * l[0] - t[0] * l[2], t[0] * l[1] - t[1] * l[0]];
+    assert!((dot(cross, frame.normal) - 1.0).abs() < 1e-15, "not right-handed");
+    let (left, right) = (track.point_in_track_frame(125.0, 0.75, 0.0), track.point_in_track_frame(125.0, -0.75, 0.0));
+    let rise = right[2] - left[2];
+    assert!((rise - 1.5 * CANT_5_DEG.sin()).abs() < 1e-12, "right rail {rise} m above the left vs 1.5 sin 5° = {}", 1.5 * CANT_5_DEG.sin());
+}

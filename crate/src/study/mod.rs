@@ -49,6 +49,7 @@
 //! document into plain model structs.
 
 mod default;
+pub mod design;
 pub mod report;
 pub mod schema;
 pub mod validate;

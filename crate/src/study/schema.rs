@@ -193,7 +193,7 @@ pub enum RailProfile {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CreepModel {
-    /// Polach 1999/2000 with spin (the paper's, reference [29]).
+    /// Polach 1999/2000 with spin (the paper's, reference \[29\]).
     Polach,
     /// Kalker's linear theory (small creepages only).
     KalkerLinear,

@@ -70,6 +70,18 @@ pub struct Track {
     irregularities: RailIrregularities,
 }
 
+/// Orthonormal, right-handed frame of the track at one s: `tangent` along the centreline in the
+/// direction of increasing s, `lateral` in the canted track plane towards the left rail,
+/// `normal` perpendicular to the track plane, upwards (tangent × lateral = normal). Positive
+/// cant φ tilts the plane so the right rail is higher: lateral = cos φ n_h − sin φ e_z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackFrame {
+    pub origin: [f64; 3],
+    pub tangent: [f64; 3],
+    pub lateral: [f64; 3],
+    pub normal: [f64; 3],
+}
+
 /// The D1 wavelength band of EN 13848 (3–25 m).
 pub const D1_BAND: (f64, f64) = (3.0, 25.0);
 
@@ -129,6 +141,33 @@ impl Track {
     /// Nominal geometry at s.
     pub fn at(&self, s: f64) -> TrackPoint {
         self.centreline.at(s)
+    }
+
+    /// The track frame at s (see [`TrackFrame`]), cant included, irregularities not.
+    pub fn frame(&self, s: f64) -> TrackFrame {
+        let point = self.at(s);
+        let (sin_heading, cos_heading) = (libm::sin(point.heading), libm::cos(point.heading));
+        let (sin_cant, cos_cant) = (libm::sin(point.cant), libm::cos(point.cant));
+        // Horizontal left normal n_h = (−sin θ, cos θ, 0); the cant turns (n_h, z) about the
+        // tangent so that positive cant raises the right rail.
+        TrackFrame {
+            origin: [point.x, point.y, 0.0],
+            tangent: [cos_heading, sin_heading, 0.0],
+            lateral: [-sin_heading * cos_cant, cos_heading * cos_cant, -sin_cant],
+            normal: [-sin_heading * sin_cant, cos_heading * sin_cant, cos_cant],
+        }
+    }
+
+    /// Global position of the point `lateral` m to the left of the centreline and `height` m
+    /// above the canted track plane at s (e.g. a rail's nominal reference point, to which the
+    /// caller adds [`Track::irregularities_at`] along `lateral` and `normal`).
+    pub fn point_in_track_frame(&self, s: f64, lateral: f64, height: f64) -> [f64; 3] {
+        let frame = self.frame(s);
+        let mut p = frame.origin;
+        for axis in 0..3 {
+            p[axis] += lateral * frame.lateral[axis] + height * frame.normal[axis];
+        }
+        p
     }
 
     /// Rail deviations at s (zero on the first tangent).
