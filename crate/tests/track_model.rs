@@ -250,6 +250,9 @@ fn measured_samples_are_interpolated_and_checked_for_coverage() {
         right_vertical_mm: vec![0.0, 0.0],
         blend_length: 0.0,
     };
+    let errors = study::validate(&study);
+    assert!(errors.iter().any(|e| e.path == "track.irregularities.s[0]" && e.message.contains("after the end of the first tangent")), "{errors:?}");
+    assert!(errors.iter().any(|e| e.path == "track.irregularities.s[1]" && e.message.contains("before the end of the track")), "{errors:?}");
     let error = report::build_track(&study, &|_| Err("no files".into())).unwrap_err();
     assert!(error.to_string().contains("covers s = 100"), "{error}");
 }

@@ -329,6 +329,19 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
                 }
             }
             c.non_negative("track.irregularities.blend_length", *blend_length);
+            // The record must cover the track from the end of the first tangent to the end.
+            let settle_end = match t.sections.first() {
+                Some(TrackSection::Tangent { length }) => *length,
+                _ => 0.0,
+            };
+            if let (Some(first), Some(last)) = (s.first(), s.last()) {
+                if first.is_finite() && *first > settle_end {
+                    c.push("track.irregularities.s[0]", format!("the record starts at {first} m, after the end of the first tangent ({settle_end} m)"));
+                }
+                if last.is_finite() && total.is_finite() && *last < total {
+                    c.push(format!("track.irregularities.s[{}]", s.len() - 1), format!("the record ends at {last} m, before the end of the track ({total} m)"));
+                }
+            }
         }
         Irregularities::Synthetic { seed, wavelength_min, wavelength_max, blend_length, .. } => {
             if *seed > MAX_SAFE_INTEGER {

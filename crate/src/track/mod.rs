@@ -164,8 +164,8 @@ impl Track {
     pub fn point_in_track_frame(&self, s: f64, lateral: f64, height: f64) -> [f64; 3] {
         let frame = self.frame(s);
         let mut p = frame.origin;
-        for axis in 0..3 {
-            p[axis] += lateral * frame.lateral[axis] + height * frame.normal[axis];
+        for ((coordinate, l), n) in p.iter_mut().zip(frame.lateral).zip(frame.normal) {
+            *coordinate += lateral * l + height * n;
         }
         p
     }
