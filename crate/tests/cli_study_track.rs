@@ -6,7 +6,11 @@ use std::process::Command;
 
 fn railopt(args: &[&str]) -> (i32, String, String) {
     let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(args).output().unwrap();
-    (output.status.code().unwrap_or(-1), String::from_utf8_lossy(&output.stdout).into_owned(), String::from_utf8_lossy(&output.stderr).into_owned())
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
 }
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
@@ -47,7 +51,15 @@ fn track_json_summary_of_the_default_study() {
     let (_, default, _) = railopt(&["study", "default"]);
     let path = temp_file("default.json", &default);
     let csv = path.with_extension("csv");
-    let (code, out, err) = railopt(&["track", path.to_str().unwrap(), "--json", "--csv", csv.to_str().unwrap(), "--step", "5"]);
+    let (code, out, err) = railopt(&[
+        "track",
+        path.to_str().unwrap(),
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--step",
+        "5",
+    ]);
     assert_eq!(code, 0, "{err}");
     let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(summary["length_m"], 2000.0);
@@ -70,13 +82,17 @@ fn track_reads_a_measured_file_relative_to_the_study() {
     let (_, default, _) = railopt(&["study", "default"]);
     let mut value: serde_json::Value = serde_json::from_str(&default).unwrap();
     value["track"]["repeats"] = serde_json::json!(1);
-    value["track"]["irregularities"] = serde_json::json!({"kind": "measured", "file": "measured.csv", "blend_length": 5.0});
+    value["track"]["irregularities"] =
+        serde_json::json!({"kind": "measured", "file": "measured.csv", "blend_length": 5.0});
     let study = temp_file("measured_study.json", &value.to_string());
     // A 10 m wavelength of 1 mm amplitude on the left rail's vertical, sampled every 0.5 m.
     let mut csv = String::from("# synthetic record\ns,left_lateral,left_vertical,right_lateral,right_vertical\n");
     for i in 0..=520 {
         let s = 0.5 * i as f64;
-        csv.push_str(&format!("{s},0,{},0,0\n", (2.0 * std::f64::consts::PI * s / 10.0).sin()));
+        csv.push_str(&format!(
+            "{s},0,{},0,0\n",
+            (2.0 * std::f64::consts::PI * s / 10.0).sin()
+        ));
     }
     temp_file("measured.csv", &csv);
     let (code, out, err) = railopt(&["track", study.to_str().unwrap(), "--json"]);
@@ -87,7 +103,10 @@ fn track_reads_a_measured_file_relative_to_the_study() {
     assert!((std - 0.5f64.sqrt()).abs() < 0.02, "D1 std {std} mm vs 0.7071 mm");
     assert_eq!(summary["irregularity_std_d1_mm"]["right_vertical"], 0.0);
 
-    temp_file("measured.csv", "s,left_lateral,left_vertical,right_lateral,right_vertical\n0,0,0,0,0\n1,0,zero,0,0\n");
+    temp_file(
+        "measured.csv",
+        "s,left_lateral,left_vertical,right_lateral,right_vertical\n0,0,0,0,0\n1,0,zero,0,0\n",
+    );
     let (code, _, err) = railopt(&["track", study.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("line 3, column \"left_vertical\": not a number"), "{err}");

@@ -32,8 +32,26 @@ fn point() -> impl Strategy<Value = [f64; 3]> {
 }
 
 fn body() -> impl Strategy<Value = Body> {
-    (name(), prop_oneof![Just(BodyRole::Carbody), Just(BodyRole::BogieFrame), Just(BodyRole::Wheelset)], prop::option::of(name()), number(), point(), point())
-        .prop_map(|(name, role, bogie, mass, inertia, centre_of_mass)| Body { name, role, bogie, mass, inertia, centre_of_mass })
+    (
+        name(),
+        prop_oneof![
+            Just(BodyRole::Carbody),
+            Just(BodyRole::BogieFrame),
+            Just(BodyRole::Wheelset)
+        ],
+        prop::option::of(name()),
+        number(),
+        point(),
+        point(),
+    )
+        .prop_map(|(name, role, bogie, mass, inertia, centre_of_mass)| Body {
+            name,
+            role,
+            bogie,
+            mass,
+            inertia,
+            centre_of_mass,
+        })
 }
 
 fn group() -> impl Strategy<Value = SuspensionGroup> {
@@ -41,20 +59,53 @@ fn group() -> impl Strategy<Value = SuspensionGroup> {
 }
 
 fn spring_damper() -> impl Strategy<Value = SpringDamper> {
-    (name(), group(), name(), name(), number(), number(), number(), point(), point()).prop_map(
-        |(name, group, body_i, body_j, k, c, free_length, point_i, point_j)| SpringDamper { name, group, body_i, body_j, k, c, free_length, point_i, point_j },
+    (
+        name(),
+        group(),
+        name(),
+        name(),
+        number(),
+        number(),
+        number(),
+        point(),
+        point(),
     )
+        .prop_map(
+            |(name, group, body_i, body_j, k, c, free_length, point_i, point_j)| SpringDamper {
+                name,
+                group,
+                body_i,
+                body_j,
+                k,
+                c,
+                free_length,
+                point_i,
+                point_j,
+            },
+        )
 }
 
 fn section() -> impl Strategy<Value = TrackSection> {
     prop_oneof![
         number().prop_map(|length| TrackSection::Tangent { length }),
-        (number(), -0.01..0.01f64, -0.2..0.2f64).prop_map(|(length, end_curvature, end_cant)| TrackSection::Transition { length, end_curvature, end_cant }),
-        (number(), number(), -0.2..0.2f64, any::<bool>()).prop_map(|(radius, length, cant, left)| TrackSection::Curve {
-            radius,
-            length,
-            cant,
-            direction: if left { CurveDirection::Left } else { CurveDirection::Right },
+        (number(), -0.01..0.01f64, -0.2..0.2f64).prop_map(|(length, end_curvature, end_cant)| {
+            TrackSection::Transition {
+                length,
+                end_curvature,
+                end_cant,
+            }
+        }),
+        (number(), number(), -0.2..0.2f64, any::<bool>()).prop_map(|(radius, length, cant, left)| {
+            TrackSection::Curve {
+                radius,
+                length,
+                cant,
+                direction: if left {
+                    CurveDirection::Left
+                } else {
+                    CurveDirection::Right
+                },
+            }
         }),
     ]
 }
@@ -73,19 +124,32 @@ fn irregularities() -> impl Strategy<Value = Irregularities> {
     prop_oneof![
         Just(Irregularities::None),
         (name(), number()).prop_map(|(file, blend_length)| Irregularities::Measured { file, blend_length }),
-        (prop::collection::vec(number(), 0..5), prop::collection::vec(number(), 0..5), number()).prop_map(|(s, v, blend_length)| {
-            Irregularities::Samples {
-                s,
-                left_lateral_mm: v.clone(),
-                left_vertical_mm: v.clone(),
-                right_lateral_mm: v.clone(),
-                right_vertical_mm: v,
-                blend_length,
+        (
+            prop::collection::vec(number(), 0..5),
+            prop::collection::vec(number(), 0..5),
+            number()
+        )
+            .prop_map(|(s, v, blend_length)| {
+                Irregularities::Samples {
+                    s,
+                    left_lateral_mm: v.clone(),
+                    left_vertical_mm: v.clone(),
+                    right_lateral_mm: v.clone(),
+                    right_vertical_mm: v,
+                    blend_length,
+                }
+            }),
+        (spectrum, any::<u64>(), number(), number(), number()).prop_map(
+            |(spectrum, seed, wavelength_min, wavelength_max, blend_length)| {
+                Irregularities::Synthetic {
+                    spectrum,
+                    seed,
+                    wavelength_min,
+                    wavelength_max,
+                    blend_length,
+                }
             }
-        }),
-        (spectrum, any::<u64>(), number(), number(), number()).prop_map(|(spectrum, seed, wavelength_min, wavelength_max, blend_length)| {
-            Irregularities::Synthetic { spectrum, seed, wavelength_min, wavelength_max, blend_length }
-        }),
+        ),
     ]
 }
 
@@ -99,7 +163,11 @@ fn design_variable() -> impl Strategy<Value = DesignVariable> {
         prop::option::of(number()),
     )
         .prop_map(|(nca, group, property, lower, upper, chi)| DesignVariable {
-            kind: if nca { DesignVariableKind::Nca } else { DesignVariableKind::Suspension },
+            kind: if nca {
+                DesignVariableKind::Nca
+            } else {
+                DesignVariableKind::Suspension
+            },
             group,
             property,
             lower,

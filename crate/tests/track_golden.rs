@@ -12,7 +12,14 @@ const GOLDEN: &str = include_str!("golden/track_t4_samples.txt");
 
 fn golden_lines(samples: &report::TrackSamplesReport) -> Vec<String> {
     let bits = |name: &str, values: &[f64]| {
-        format!("{name}:{}", values.iter().map(|v| format!("{:016x}", v.to_bits())).collect::<Vec<_>>().join(","))
+        format!(
+            "{name}:{}",
+            values
+                .iter()
+                .map(|v| format!("{:016x}", v.to_bits()))
+                .collect::<Vec<_>>()
+                .join(",")
+        )
     };
     vec![
         bits("s_m", &samples.s_m),
@@ -44,7 +51,12 @@ fn track_samples_match_the_golden_bits() {
     let json = if updating {
         golden_study_json()
     } else {
-        GOLDEN.lines().next().and_then(|line| line.strip_prefix("study:")).unwrap().replace("\\n", "\n")
+        GOLDEN
+            .lines()
+            .next()
+            .and_then(|line| line.strip_prefix("study:"))
+            .unwrap()
+            .replace("\\n", "\n")
     };
     let track = report::build_track(&study::parse_study(&json).unwrap(), &|_| Err("no files".into())).unwrap();
     let samples = report::track_samples(&track, 1.0).unwrap();
@@ -52,17 +64,28 @@ fn track_samples_match_the_golden_bits() {
     lines.extend(golden_lines(&samples));
     let text = lines.join("\n") + "\n";
     if updating {
-        std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/track_t4_samples.txt"), &text).unwrap();
+        std::fs::write(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/track_t4_samples.txt"),
+            &text,
+        )
+        .unwrap();
         return;
     }
-    assert!(samples.left_vertical_mm.iter().any(|v| v.abs() > 0.1), "the golden scenario must carry irregularities");
+    assert!(
+        samples.left_vertical_mm.iter().any(|v| v.abs() > 0.1),
+        "the golden scenario must carry irregularities"
+    );
     for (expected, found) in GOLDEN.lines().zip(text.lines()) {
         let (name, expected_values) = expected.split_once(':').unwrap();
         let (_, found_values) = found.split_once(':').unwrap();
         for (index, (e, f)) in expected_values.split(',').zip(found_values.split(',')).enumerate() {
             assert_eq!(e, f, "{name}[{index}]: golden {e}, native {f}");
         }
-        assert_eq!(expected_values.split(',').count(), found_values.split(',').count(), "{name}: length");
+        assert_eq!(
+            expected_values.split(',').count(),
+            found_values.split(',').count(),
+            "{name}: length"
+        );
     }
     assert_eq!(GOLDEN.lines().count(), text.lines().count(), "number of golden lines");
 }

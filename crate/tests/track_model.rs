@@ -1,13 +1,14 @@
 //! Track model tests (paper §2.2, §3.2 eq. 5–6, §4.1 Table 4, Table 8; reference §6, §8).
 #![cfg(not(target_arch = "wasm32"))]
 
-use rand_chacha::ChaCha8Rng;
-use rand_core::SeedableRng;
 use railopt::study::{self, report};
 use railopt::track::irregularity::{self, parse_measured_csv, Component};
 use railopt::track::{
-    non_compensated_acceleration, speed_from_nca, IrregularitySpec, Section, Spectrum, Track, TrackDefinition, TrackError, Zone,
+    non_compensated_acceleration, speed_from_nca, IrregularitySpec, Section, Spectrum, Track, TrackDefinition,
+    TrackError, Zone,
 };
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
 
 const CANT_5_DEG: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
@@ -24,16 +25,25 @@ fn t1_definition(repeats: u32) -> TrackDefinition {
 fn speed_from_nca_reproduces_table_8() {
     for (nca, published) in [(0.0, 29.30), (0.5, 36.88), (0.625, 38.54)] {
         let speed = speed_from_nca(nca, 1000.0, CANT_5_DEG).unwrap();
-        assert!((speed - published).abs() < 0.005, "NCA {nca}: {speed:.4} m/s vs Table 8 {published} m/s");
+        assert!(
+            (speed - published).abs() < 0.005,
+            "NCA {nca}: {speed:.4} m/s vs Table 8 {published} m/s"
+        );
         let back = non_compensated_acceleration(speed, 1000.0, CANT_5_DEG);
         assert!((back - nca).abs() < 1e-12, "eq. 5 of eq. 6: {back} vs {nca}");
     }
     // Reference §8 balance speeds for 5° cant.
     for (radius, published) in [(500.0, 20.7), (200.0, 13.1)] {
         let speed = speed_from_nca(0.0, radius, CANT_5_DEG).unwrap();
-        assert!((speed - published).abs() < 0.05, "R {radius}: {speed:.3} vs {published} m/s");
+        assert!(
+            (speed - published).abs() < 0.05,
+            "R {radius}: {speed:.3} vs {published} m/s"
+        );
     }
-    assert!(matches!(speed_from_nca(-1.0, 1000.0, CANT_5_DEG), Err(TrackError::Parameter { field: "nca", .. })));
+    assert!(matches!(
+        speed_from_nca(-1.0, 1000.0, CANT_5_DEG),
+        Err(TrackError::Parameter { field: "nca", .. })
+    ));
 }
 
 /// Paper §2.2, Figure 3: curvature and cant are continuous everywhere and linear in s in the
@@ -44,18 +54,44 @@ fn curvature_and_cant_are_continuous_and_linear_in_transitions() {
     let eps = 1e-9;
     for boundary in [50.0, 75.0, 175.0, 200.0, 250.0, 300.0, 325.0, 425.0, 450.0] {
         let (before, after) = (track.at(boundary - eps), track.at(boundary + eps));
-        assert!((before.curvature - after.curvature).abs() < 1e-12, "curvature jumps at {boundary}: {} vs {}", before.curvature, after.curvature);
-        assert!((before.cant - after.cant).abs() < 1e-10, "cant jumps at {boundary}: {} vs {}", before.cant, after.cant);
-        assert!((before.heading - after.heading).abs() < 1e-10, "heading jumps at {boundary}");
-        assert!((before.x - after.x).abs() < 1e-8 && (before.y - after.y).abs() < 1e-8, "position jumps at {boundary}");
+        assert!(
+            (before.curvature - after.curvature).abs() < 1e-12,
+            "curvature jumps at {boundary}: {} vs {}",
+            before.curvature,
+            after.curvature
+        );
+        assert!(
+            (before.cant - after.cant).abs() < 1e-10,
+            "cant jumps at {boundary}: {} vs {}",
+            before.cant,
+            after.cant
+        );
+        assert!(
+            (before.heading - after.heading).abs() < 1e-10,
+            "heading jumps at {boundary}"
+        );
+        assert!(
+            (before.x - after.x).abs() < 1e-8 && (before.y - after.y).abs() < 1e-8,
+            "position jumps at {boundary}"
+        );
     }
     for (start, k0, k1, c0, c1) in [(50.0, 0.0, 1e-3, 0.0, CANT_5_DEG), (175.0, 1e-3, 0.0, CANT_5_DEG, 0.0)] {
         for i in 0..=100 {
             let u = 25.0 * i as f64 / 100.0;
             let point = track.at(start + u);
             let (k, c) = (k0 + (k1 - k0) * u / 25.0, c0 + (c1 - c0) * u / 25.0);
-            assert!((point.curvature - k).abs() < 1e-15, "s {}: curvature {} vs linear {k}", start + u, point.curvature);
-            assert!((point.cant - c).abs() < 1e-15, "s {}: cant {} vs linear {c}", start + u, point.cant);
+            assert!(
+                (point.curvature - k).abs() < 1e-15,
+                "s {}: curvature {} vs linear {k}",
+                start + u,
+                point.curvature
+            );
+            assert!(
+                (point.cant - c).abs() < 1e-15,
+                "s {}: cant {} vs linear {c}",
+                start + u,
+                point.cant
+            );
             if i < 100 {
                 assert_eq!(point.curvature_rate, (k1 - k0) / 25.0, "s {}", start + u);
             }
@@ -79,8 +115,14 @@ fn heading_after_one_t1_section_is_the_integral_of_curvature() {
         integral += 0.5 * h * (track.at(h * i as f64).curvature + track.at(h * (i + 1) as f64).curvature);
     }
     let heading = track.at(250.0).heading;
-    assert!((heading - integral).abs() < 1e-12, "heading {heading} vs ∫κ ds {integral}");
-    assert!((heading - 0.125).abs() < 1e-14, "heading {heading} vs closed form 0.125 rad");
+    assert!(
+        (heading - integral).abs() < 1e-12,
+        "heading {heading} vs ∫κ ds {integral}"
+    );
+    assert!(
+        (heading - 0.125).abs() < 1e-14,
+        "heading {heading} vs closed form 0.125 rad"
+    );
 }
 
 /// The position on a circular curve is the circle's closed form, x = R sin(s/R),
@@ -90,7 +132,11 @@ fn position_on_a_full_curve_is_the_circle() {
     let radius = 200.0;
     let circumference = 2.0 * std::f64::consts::PI * radius;
     let definition = TrackDefinition {
-        sections: vec![Section::Curve { length: circumference, curvature: 1.0 / radius, cant: CANT_5_DEG }],
+        sections: vec![Section::Curve {
+            length: circumference,
+            curvature: 1.0 / radius,
+            cant: CANT_5_DEG,
+        }],
         repeats: 1,
         gauge: 1.435,
         rail_cant: libm::atan(1.0 / 40.0),
@@ -101,10 +147,20 @@ fn position_on_a_full_curve_is_the_circle() {
         let s = circumference * i as f64 / 64.0;
         let point = track.at(s);
         let (x, y) = (radius * (s / radius).sin(), radius * (1.0 - (s / radius).cos()));
-        assert!((point.x - x).abs() < 1e-9 && (point.y - y).abs() < 1e-9, "s {s}: ({}, {}) vs circle ({x}, {y})", point.x, point.y);
+        assert!(
+            (point.x - x).abs() < 1e-9 && (point.y - y).abs() < 1e-9,
+            "s {s}: ({}, {}) vs circle ({x}, {y})",
+            point.x,
+            point.y
+        );
     }
     let end = track.at(circumference);
-    assert!(end.x.abs() < 1e-9 && end.y.abs() < 1e-9, "after a full circle: ({}, {})", end.x, end.y);
+    assert!(
+        end.x.abs() < 1e-9 && end.y.abs() < 1e-9,
+        "after a full circle: ({}, {})",
+        end.x,
+        end.y
+    );
 }
 
 /// The clothoid positions (Gauss–Legendre from knots) against an independent composite Simpson
@@ -119,12 +175,21 @@ fn clothoid_position_matches_independent_integration() {
     let (mut x, mut y) = (0.0, 0.0);
     for i in 0..n {
         let theta = |s: f64| track.at(s).heading;
-        let (a, m, b) = (theta(h * i as f64), theta(h * (i as f64 + 0.5)), theta(h * (i + 1) as f64));
+        let (a, m, b) = (
+            theta(h * i as f64),
+            theta(h * (i as f64 + 0.5)),
+            theta(h * (i + 1) as f64),
+        );
         x += h / 6.0 * (a.cos() + 4.0 * m.cos() + b.cos());
         y += h / 6.0 * (a.sin() + 4.0 * m.sin() + b.sin());
     }
     let end = track.at(250.0);
-    assert!((end.x - x).abs() < 1e-8 && (end.y - y).abs() < 1e-8, "end ({}, {}) vs Simpson ({x}, {y})", end.x, end.y);
+    assert!(
+        (end.x - x).abs() < 1e-8 && (end.y - y).abs() < 1e-8,
+        "end ({}, {}) vs Simpson ({x}, {y})",
+        end.x,
+        end.y
+    );
 }
 
 /// Reference §6: over one synthesis period the mean square of each component equals the PSD's
@@ -133,11 +198,30 @@ fn clothoid_position_matches_independent_integration() {
 fn psd_synthesis_reproduces_the_band_variance() {
     let (wavelength_min, wavelength_max) = (3.0, 25.0);
     let (period, points) = irregularity::grid_size_for(2000.0, wavelength_min, wavelength_max).unwrap();
-    for spectrum in [Spectrum::ErriB176Low, Spectrum::ErriB176High, Spectrum::Fra(1), Spectrum::Fra(4), Spectrum::Fra(6)] {
+    for spectrum in [
+        Spectrum::ErriB176Low,
+        Spectrum::ErriB176High,
+        Spectrum::Fra(1),
+        Spectrum::Fra(4),
+        Spectrum::Fra(6),
+    ] {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        for component in [Component::VerticalProfile, Component::Alignment, Component::CrossLevel, Component::Gauge] {
+        for component in [
+            Component::VerticalProfile,
+            Component::Alignment,
+            Component::CrossLevel,
+            Component::Gauge,
+        ] {
             let expected = spectrum.band_variance(component, wavelength_min, wavelength_max);
-            let grid = irregularity::synthesise_component(spectrum, component, &mut rng, wavelength_min, wavelength_max, period, points);
+            let grid = irregularity::synthesise_component(
+                spectrum,
+                component,
+                &mut rng,
+                wavelength_min,
+                wavelength_max,
+                period,
+                points,
+            );
             let variance = grid.iter().map(|v| v * v).sum::<f64>() / grid.len() as f64;
             if expected == 0.0 {
                 assert_eq!(variance, 0.0, "{spectrum:?} {component:?}");
@@ -145,7 +229,10 @@ fn psd_synthesis_reproduces_the_band_variance() {
             }
             let ratio = variance / expected;
             println!("{spectrum:?} {component:?}: synthesised/PSD band variance = {ratio:.6}");
-            assert!((ratio - 1.0).abs() < 0.05, "{spectrum:?} {component:?}: synthesised {variance:e} vs ∫S dΩ {expected:e} (ratio {ratio})");
+            assert!(
+                (ratio - 1.0).abs() < 0.05,
+                "{spectrum:?} {component:?}: synthesised {variance:e} vs ∫S dΩ {expected:e} (ratio {ratio})"
+            );
         }
     }
 }
@@ -165,7 +252,11 @@ fn synthetic(seed: u64) -> TrackDefinition {
 /// Same seed, same irregularities bit for bit; another seed, other irregularities.
 #[test]
 fn synthesis_is_identical_for_the_same_seed() {
-    let (a, b, c) = (Track::build(&synthetic(5)).unwrap(), Track::build(&synthetic(5)).unwrap(), Track::build(&synthetic(6)).unwrap());
+    let (a, b, c) = (
+        Track::build(&synthetic(5)).unwrap(),
+        Track::build(&synthetic(5)).unwrap(),
+        Track::build(&synthetic(6)).unwrap(),
+    );
     let mut differs = false;
     for i in 0..5000 {
         let s = 0.1 * i as f64;
@@ -181,15 +272,27 @@ fn no_irregularities_on_the_first_tangent_and_a_smooth_fade_in() {
     let track = Track::build(&synthetic(11)).unwrap();
     for i in 0..=500 {
         let s = 0.1 * i as f64;
-        assert_eq!(track.irregularities_at(s).values(), [0.0; 4], "s {s} is on the first tangent");
+        assert_eq!(
+            track.irregularities_at(s).values(),
+            [0.0; 4],
+            "s {s} is on the first tangent"
+        );
     }
     // Finite-difference slope agrees with the analytic one through the blend and beyond.
     for i in 1..400 {
         let s = 50.0 + 0.1 * i as f64;
         let h = 1e-5;
-        let (minus, here, plus) = (track.irregularities_at(s - h), track.irregularities_at(s), track.irregularities_at(s + h));
+        let (minus, here, plus) = (
+            track.irregularities_at(s - h),
+            track.irregularities_at(s),
+            track.irregularities_at(s + h),
+        );
         let numeric = (plus.left_vertical - minus.left_vertical) / (2.0 * h);
-        assert!((numeric - here.left_vertical_slope).abs() < 1e-6, "s {s}: slope {} vs finite difference {numeric}", here.left_vertical_slope);
+        assert!(
+            (numeric - here.left_vertical_slope).abs() < 1e-6,
+            "s {s}: slope {} vs finite difference {numeric}",
+            here.left_vertical_slope
+        );
     }
     assert!(track.irregularities_at(100.0).left_vertical != 0.0);
 }
@@ -207,7 +310,11 @@ fn malformed_csv_names_line_and_column() {
     ];
     for (text, line, column) in cases {
         match parse_measured_csv(text) {
-            Err(TrackError::Csv { line: l, column: c, message }) => {
+            Err(TrackError::Csv {
+                line: l,
+                column: c,
+                message,
+            }) => {
                 assert_eq!((l, c.as_str()), (line, column), "{text:?}: {message}");
             }
             other => panic!("{text:?} gave {other:?}"),
@@ -217,7 +324,10 @@ fn malformed_csv_names_line_and_column() {
     assert_eq!(good.s, vec![0.0, 10.0]);
     assert_eq!(good.right_vertical, vec![0.004, -0.004], "mm are converted to m");
     let error = parse_measured_csv(&format!("{header}0,0,0,0,0\n1,0,x,0,0\n")).unwrap_err();
-    assert_eq!(error.to_string(), "line 3, column \"left_vertical\": not a number: \"x\"");
+    assert_eq!(
+        error.to_string(),
+        "line 3, column \"left_vertical\": not a number: \"x\""
+    );
 }
 
 /// A measured record through the study: samples embedded, interpolated, and a record that does
@@ -240,7 +350,11 @@ fn measured_samples_are_interpolated_and_checked_for_coverage() {
     let track = report::build_track(&study, &|_| Err("no files".into())).unwrap();
     for (x, v) in s.iter().zip(&wave).skip(6).take(19) {
         let value = track.irregularities_at(*x).left_vertical;
-        assert!((value - v * 1e-3).abs() < 1e-15, "s {x}: {value} vs sample {} m", v * 1e-3);
+        assert!(
+            (value - v * 1e-3).abs() < 1e-15,
+            "s {x}: {value} vs sample {} m",
+            v * 1e-3
+        );
     }
     study.track.irregularities = study::Irregularities::Samples {
         s: vec![100.0, 200.0],
@@ -251,8 +365,18 @@ fn measured_samples_are_interpolated_and_checked_for_coverage() {
         blend_length: 0.0,
     };
     let errors = study::validate(&study);
-    assert!(errors.iter().any(|e| e.path == "track.irregularities.s[0]" && e.message.contains("after the end of the first tangent")), "{errors:?}");
-    assert!(errors.iter().any(|e| e.path == "track.irregularities.s[1]" && e.message.contains("before the end of the track")), "{errors:?}");
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.path == "track.irregularities.s[0]" && e.message.contains("after the end of the first tangent")),
+        "{errors:?}"
+    );
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.path == "track.irregularities.s[1]" && e.message.contains("before the end of the track")),
+        "{errors:?}"
+    );
     let error = report::build_track(&study, &|_| Err("no files".into())).unwrap_err();
     assert!(error.to_string().contains("covers s = 100"), "{error}");
 }
@@ -268,7 +392,10 @@ fn summary_reports_speed_zones_and_d1_statistics() {
     let summary = report::track_summary(&study, &track).unwrap();
     assert_eq!(summary.length_m, 2000.0);
     assert!((summary.speed_mps - 36.88).abs() < 0.005, "speed {}", summary.speed_mps);
-    assert_eq!(summary.zones.first().map(|z| (z.zone, z.end_m)), Some(("tangent", 50.0)));
+    assert_eq!(
+        summary.zones.first().map(|z| (z.zone, z.end_m)),
+        Some(("tangent", 50.0))
+    );
     assert_eq!(summary.zones.len(), 33);
     let spectrum = Spectrum::ErriB176High;
     let vertical = spectrum.band_variance(Component::VerticalProfile, 3.0, 25.0);
@@ -276,7 +403,10 @@ fn summary_reports_speed_zones_and_d1_statistics() {
     let expected = (vertical + cross).sqrt() * 1e3;
     let found = summary.irregularity_std_d1_mm.left_vertical;
     println!("left vertical D1 std {found} mm, ensemble {expected} mm");
-    assert!((found / expected - 1.0).abs() < 0.10, "left vertical D1 std {found} mm vs ensemble {expected} mm");
+    assert!(
+        (found / expected - 1.0).abs() < 0.10,
+        "left vertical D1 std {found} mm vs ensemble {expected} mm"
+    );
 }
 
 /// Beyond the ends the centreline continues with the end's curvature and cant: position,
@@ -286,11 +416,20 @@ fn geometry_continues_smoothly_beyond_the_ends() {
     let track = Track::build(&t1_definition(1)).unwrap();
     for s in [0.0, track.length()] {
         let (a, b) = (track.at(s - 1e-7), track.at(s + 1e-7));
-        assert!((a.x - b.x).abs() < 1e-6 && (a.y - b.y).abs() < 1e-6, "position at {s}: {a:?} vs {b:?}");
-        assert!((a.heading - b.heading).abs() < 1e-12 && a.curvature == b.curvature && a.cant == b.cant, "at {s}: {a:?} vs {b:?}");
+        assert!(
+            (a.x - b.x).abs() < 1e-6 && (a.y - b.y).abs() < 1e-6,
+            "position at {s}: {a:?} vs {b:?}"
+        );
+        assert!(
+            (a.heading - b.heading).abs() < 1e-12 && a.curvature == b.curvature && a.cant == b.cant,
+            "at {s}: {a:?} vs {b:?}"
+        );
     }
     let before = track.at(-10.0);
-    assert!((before.x + 10.0).abs() < 1e-12 && before.y == 0.0, "10 m before the start: {before:?}");
+    assert!(
+        (before.x + 10.0).abs() < 1e-12 && before.y == 0.0,
+        "10 m before the start: {before:?}"
+    );
 }
 
 /// Paper Figure 4: in the curve of T1 (left, 5° cant) the track frame is orthonormal and
@@ -309,13 +448,28 @@ fn track_frame_carries_the_cant() {
         (frame.tangent, frame.normal, 0.0),
         (frame.lateral, frame.normal, 0.0),
     ] {
-        assert!((dot(a, b) - expected).abs() < 1e-15, "{a:?}·{b:?} = {} vs {expected}", dot(a, b));
+        assert!(
+            (dot(a, b) - expected).abs() < 1e-15,
+            "{a:?}·{b:?} = {} vs {expected}",
+            dot(a, b)
+        );
     }
     let t = frame.tangent;
     let l = frame.lateral;
-    let cross = [t[1] * l[2] - t[2] * l[1], t[2] * l[0] - t[0] * l[2], t[0] * l[1] - t[1] * l[0]];
+    let cross = [
+        t[1] * l[2] - t[2] * l[1],
+        t[2] * l[0] - t[0] * l[2],
+        t[0] * l[1] - t[1] * l[0],
+    ];
     assert!((dot(cross, frame.normal) - 1.0).abs() < 1e-15, "not right-handed");
-    let (left, right) = (track.point_in_track_frame(125.0, 0.75, 0.0), track.point_in_track_frame(125.0, -0.75, 0.0));
+    let (left, right) = (
+        track.point_in_track_frame(125.0, 0.75, 0.0),
+        track.point_in_track_frame(125.0, -0.75, 0.0),
+    );
     let rise = right[2] - left[2];
-    assert!((rise - 1.5 * CANT_5_DEG.sin()).abs() < 1e-12, "right rail {rise} m above the left vs 1.5 sin 5° = {}", 1.5 * CANT_5_DEG.sin());
+    assert!(
+        (rise - 1.5 * CANT_5_DEG.sin()).abs() < 1e-12,
+        "right rail {rise} m above the left vs 1.5 sin 5° = {}",
+        1.5 * CANT_5_DEG.sin()
+    );
 }

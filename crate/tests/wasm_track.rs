@@ -37,10 +37,21 @@ fn golden_field(name: &str) -> Vec<String> {
 
 fn compare(name: &str, values: &[f64]) {
     let expected = golden_field(name);
-    assert_eq!(expected.len(), values.len(), "{name}: golden has {} samples, wasm {}", expected.len(), values.len());
+    assert_eq!(
+        expected.len(),
+        values.len(),
+        "{name}: golden has {} samples, wasm {}",
+        expected.len(),
+        values.len()
+    );
     for (index, (e, v)) in expected.iter().zip(values).enumerate() {
         let found = format!("{:016x}", v.to_bits());
-        assert_eq!(e, &found, "{name}[{index}]: native {e} ({}), wasm {found} ({v})", f64::from_bits(u64::from_str_radix(e, 16).unwrap()));
+        assert_eq!(
+            e,
+            &found,
+            "{name}[{index}]: native {e} ({}), wasm {found} ({v})",
+            f64::from_bits(u64::from_str_radix(e, 16).unwrap())
+        );
     }
 }
 
@@ -60,7 +71,10 @@ fn wasm_track_samples_equal_native_bit_for_bit() {
     compare("left_vertical_mm", &samples.left_vertical_mm);
     compare("right_lateral_mm", &samples.right_lateral_mm);
     compare("right_vertical_mm", &samples.right_vertical_mm);
-    assert!(samples.left_vertical_mm.iter().any(|v| v.abs() > 0.1), "the golden scenario must carry irregularities");
+    assert!(
+        samples.left_vertical_mm.iter().any(|v| v.abs() > 0.1),
+        "the golden scenario must carry irregularities"
+    );
 }
 
 #[wasm_bindgen_test]

@@ -49,7 +49,10 @@ pub const SCENARIO_IRREGULARITY_SEED: u64 = 14363;
 
 /// The scenario names and one-line descriptions (paper Table 4).
 pub const SCENARIOS: [(&str, &str); 6] = [
-    ("T1", "R = 1000 m, cant 5°, no irregularities (the paper's optimisation track, §4.2)"),
+    (
+        "T1",
+        "R = 1000 m, cant 5°, no irregularities (the paper's optimisation track, §4.2)",
+    ),
     ("T2", "R = 500 m, cant 5°, no irregularities"),
     ("T3", "R = 200 m, cant 5°, no irregularities"),
     ("T4", "R = 1000 m, cant 5°, synthetic ERRI B176 high irregularities"),
@@ -60,6 +63,7 @@ pub const SCENARIOS: [(&str, &str); 6] = [
 const CANT_5_DEG: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 /// Bodies of Table 1: (name, role, bogie, mass, inertia, centre of mass).
+#[rustfmt::skip]
 fn table_1_bodies() -> Vec<Body> {
     let body = |name: &str, role, bogie: Option<&str>, mass, inertia, com| Body {
         name: name.to_string(),
@@ -92,6 +96,7 @@ struct Table2Row {
     point_j: [f64; 3],
 }
 
+#[rustfmt::skip]
 fn table_2_primary() -> [Table2Row; 3] {
     use SuspensionGroup::*;
     [
@@ -101,6 +106,7 @@ fn table_2_primary() -> [Table2Row; 3] {
     ]
 }
 
+#[rustfmt::skip]
 fn table_2_secondary() -> [Table2Row; 3] {
     use SuspensionGroup::*;
     [
@@ -112,7 +118,10 @@ fn table_2_secondary() -> [Table2Row; 3] {
 }
 
 fn x_of(bodies: &[Body], name: &str) -> f64 {
-    bodies.iter().find(|b| b.name == name).map_or(0.0, |b| b.centre_of_mass[0])
+    bodies
+        .iter()
+        .find(|b| b.name == name)
+        .map_or(0.0, |b| b.centre_of_mass[0])
 }
 
 /// Every element of the primary and secondary suspension (module docs).
@@ -121,7 +130,12 @@ fn suspension(bodies: &[Body]) -> Vec<SpringDamper> {
     let sides = [("left", 1.0), ("right", -1.0)];
     // Primary: Table 2 is for W1 in the front bogie; the offset of W1 from its bogie is 1.0 m.
     let table_offset_primary = x_of(bodies, "w1") - x_of(bodies, "front_bogie");
-    for (wheelset, bogie) in [("w1", "front_bogie"), ("w2", "front_bogie"), ("w3", "rear_bogie"), ("w4", "rear_bogie")] {
+    for (wheelset, bogie) in [
+        ("w1", "front_bogie"),
+        ("w2", "front_bogie"),
+        ("w3", "rear_bogie"),
+        ("w4", "rear_bogie"),
+    ] {
         let shift = x_of(bodies, wheelset) - x_of(bodies, bogie) - table_offset_primary;
         for row in table_2_primary() {
             for (side, sign) in sides {
@@ -169,14 +183,35 @@ fn measurement_points(bodies: &[Body]) -> Vec<MeasurementPoint> {
         point: [xi, 0.0, zeta],
     };
     vec![
-        point("bogie_w1", "front_bogie", x_of(bodies, "w1") - x_of(bodies, "front_bogie"), 0.0),
-        point("bogie_w4", "rear_bogie", x_of(bodies, "w4") - x_of(bodies, "rear_bogie"), 0.0),
-        point("carbody_front", "carbody", x_of(bodies, "front_bogie") - x_of(bodies, "carbody"), -0.40),
-        point("carbody_rear", "carbody", x_of(bodies, "rear_bogie") - x_of(bodies, "carbody"), -0.40),
+        point(
+            "bogie_w1",
+            "front_bogie",
+            x_of(bodies, "w1") - x_of(bodies, "front_bogie"),
+            0.0,
+        ),
+        point(
+            "bogie_w4",
+            "rear_bogie",
+            x_of(bodies, "w4") - x_of(bodies, "rear_bogie"),
+            0.0,
+        ),
+        point(
+            "carbody_front",
+            "carbody",
+            x_of(bodies, "front_bogie") - x_of(bodies, "carbody"),
+            -0.40,
+        ),
+        point(
+            "carbody_rear",
+            "carbody",
+            x_of(bodies, "rear_bogie") - x_of(bodies, "carbody"),
+            -0.40,
+        ),
     ]
 }
 
 /// The 16 quantities of Table 3 / Table 5 (CONTRACTS.md).
+#[rustfmt::skip]
 fn table_3_quantities() -> Vec<Quantity> {
     let low_pass = |cutoff_hz| Filter::LowPass { cutoff_hz, poles: 4 };
     let band_pass = |low_hz, high_hz| Filter::BandPass { low_hz, high_hz, poles: 4 };
@@ -217,9 +252,11 @@ fn table_3_quantities() -> Vec<Quantity> {
 }
 
 /// Table 5 weights w_i,1 (tangent) and w_i,2 (curve) of the original design.
+#[rustfmt::skip]
 const TABLE_5_WEIGHTS_TANGENT: [f64; 16] = [
     0.104, 0.079, 0.378, 0.415, 0.011, 0.013, 0.098, 0.093, 0.005, 0.006, 0.329, 0.329, 0.010, 0.013, 0.059, 0.057,
 ];
+#[rustfmt::skip]
 const TABLE_5_WEIGHTS_CURVE: [f64; 16] = [
     0.093, 0.086, 0.393, 0.417, 0.005, 0.006, 0.048, 0.049, 0.005, 0.005, 0.166, 0.168, 0.009, 0.010, 0.267, 0.273,
 ];
@@ -228,9 +265,22 @@ const TABLE_5_WEIGHTS_CURVE: [f64; 16] = [
 fn track_section(radius: f64) -> Vec<TrackSection> {
     vec![
         TrackSection::Tangent { length: 50.0 },
-        TrackSection::Transition { length: 25.0, end_curvature: 1.0 / radius, end_cant: CANT_5_DEG },
-        TrackSection::Curve { radius, length: 100.0, cant: CANT_5_DEG, direction: CurveDirection::Left },
-        TrackSection::Transition { length: 25.0, end_curvature: 0.0, end_cant: 0.0 },
+        TrackSection::Transition {
+            length: 25.0,
+            end_curvature: 1.0 / radius,
+            end_cant: CANT_5_DEG,
+        },
+        TrackSection::Curve {
+            radius,
+            length: 100.0,
+            cant: CANT_5_DEG,
+            direction: CurveDirection::Left,
+        },
+        TrackSection::Transition {
+            length: 25.0,
+            end_curvature: 0.0,
+            end_cant: 0.0,
+        },
         TrackSection::Tangent { length: 50.0 },
     ]
 }
@@ -256,7 +306,11 @@ pub fn default_study() -> Study {
         description: "Light rail vehicle of Tables 1-2 on track T1 (R = 1000 m, cant 5 deg) repeated 8 times; \
                       design variables of Table 7."
             .to_string(),
-        vehicle: Vehicle { bodies, spring_dampers, measurement_points },
+        vehicle: Vehicle {
+            bodies,
+            spring_dampers,
+            measurement_points,
+        },
         wheel_rail: WheelRail {
             wheel_profile: WheelProfile::S1002,
             rail_profile: RailProfile::Uic54E1,
@@ -277,7 +331,11 @@ pub fn default_study() -> Study {
             rail_cant_one_in: 40.0,
             irregularities: Irregularities::None,
         },
-        run: Run { nca: 0.5, output_rate_hz: 200.0, speed_reference: SpeedReference::CurveSection { section: 2 } },
+        run: Run {
+            nca: 0.5,
+            output_rate_hz: 200.0,
+            speed_reference: SpeedReference::CurveSection { section: 2 },
+        },
         homologation: Homologation {
             quantities: table_3_quantities(),
             alpha: 0.7,
@@ -288,7 +346,10 @@ pub fn default_study() -> Study {
         objective: Objective {
             mu: 0.5,
             v_max_nca: 1.0,
-            weights: Weights::Fixed { tangent: TABLE_5_WEIGHTS_TANGENT.to_vec(), curve: TABLE_5_WEIGHTS_CURVE.to_vec() },
+            weights: Weights::Fixed {
+                tangent: TABLE_5_WEIGHTS_TANGENT.to_vec(),
+                curve: TABLE_5_WEIGHTS_CURVE.to_vec(),
+            },
         },
         design_variables: vec![
             suspension_k(SuspensionGroup::PsLong),
@@ -303,7 +364,12 @@ pub fn default_study() -> Study {
                 chi: None,
             },
         ],
-        optimiser: Optimiser { budget: 431, seed: 1, search: SearchStrategy::TwoNCentres, workers: 0 },
+        optimiser: Optimiser {
+            budget: 431,
+            seed: 1,
+            search: SearchStrategy::TwoNCentres,
+            workers: 0,
+        },
     }
 }
 
@@ -324,7 +390,9 @@ pub fn scenario_study(name: &str) -> Result<Study, StudyError> {
     study.description = SCENARIOS
         .iter()
         .find(|(n, _)| *n == key)
-        .map_or(String::new(), |(_, d)| format!("Scenario {key} of Table 4: {d}; track section repeated 8 times."));
+        .map_or(String::new(), |(_, d)| {
+            format!("Scenario {key} of Table 4: {d}; track section repeated 8 times.")
+        });
     study.track.sections = track_section(radius);
     if irregular {
         study.track.irregularities = Irregularities::Synthetic {

@@ -11,8 +11,12 @@ impl DesignVariable {
     pub fn label(&self) -> String {
         match (self.kind, self.group, self.property) {
             (DesignVariableKind::Nca, _, _) => "nca".to_string(),
-            (DesignVariableKind::Suspension, Some(group), Some(SuspensionProperty::K)) => format!("k_{}", group.as_str()),
-            (DesignVariableKind::Suspension, Some(group), Some(SuspensionProperty::C)) => format!("c_{}", group.as_str()),
+            (DesignVariableKind::Suspension, Some(group), Some(SuspensionProperty::K)) => {
+                format!("k_{}", group.as_str())
+            }
+            (DesignVariableKind::Suspension, Some(group), Some(SuspensionProperty::C)) => {
+                format!("c_{}", group.as_str())
+            }
             (DesignVariableKind::Suspension, _, _) => "suspension".to_string(),
         }
     }
@@ -24,10 +28,16 @@ impl DesignVariable {
             DesignVariableKind::Nca => Some(study.run.nca),
             DesignVariableKind::Suspension => {
                 let (group, property) = (self.group?, self.property?);
-                let mut values = study.vehicle.spring_dampers.iter().filter(|e| e.group == group).map(|e| match property {
-                    SuspensionProperty::K => e.k,
-                    SuspensionProperty::C => e.c,
-                });
+                let mut values =
+                    study
+                        .vehicle
+                        .spring_dampers
+                        .iter()
+                        .filter(|e| e.group == group)
+                        .map(|e| match property {
+                            SuspensionProperty::K => e.k,
+                            SuspensionProperty::C => e.c,
+                        });
                 let first = values.next()?;
                 values.all(|v| v == first).then_some(first)
             }
@@ -52,7 +62,10 @@ impl Study {
             .enumerate()
             .map(|(index, dv)| {
                 dv.bounds(self).ok_or_else(|| StudyError::Invalid {
-                    errors: vec![FieldError { path: format!("design_variables[{index}]"), message: "bounds do not resolve".into() }],
+                    errors: vec![FieldError {
+                        path: format!("design_variables[{index}]"),
+                        message: "bounds do not resolve".into(),
+                    }],
                 })
             })
             .collect()
@@ -66,7 +79,11 @@ impl Study {
             return Err(StudyError::Invalid {
                 errors: vec![FieldError {
                     path: "design_variables".into(),
-                    message: format!("the design point has {} values for {} design variables", x.len(), bounds.len()),
+                    message: format!(
+                        "the design point has {} values for {} design variables",
+                        x.len(),
+                        bounds.len()
+                    ),
                 }],
             });
         }
@@ -75,7 +92,10 @@ impl Study {
             if !(value.is_finite() && *value >= *lower && *value <= *upper) {
                 errors.push(FieldError {
                     path: format!("design_variables[{index}]"),
-                    message: format!("{} = {value} is outside [{lower}, {upper}]", self.design_variables[index].label()),
+                    message: format!(
+                        "{} = {value} is outside [{lower}, {upper}]",
+                        self.design_variables[index].label()
+                    ),
                 });
             }
         }
@@ -134,7 +154,15 @@ mod tests {
                 SuspensionGroup::PsLong => 1.893e6,
                 SuspensionGroup::PsLat => 0.325e6,
                 SuspensionGroup::SsLat => 1.163e6,
-                _ => study.vehicle.spring_dampers.iter().find(|e| e.name == element.name).unwrap().k,
+                _ => {
+                    study
+                        .vehicle
+                        .spring_dampers
+                        .iter()
+                        .find(|e| e.name == element.name)
+                        .unwrap()
+                        .k
+                }
             };
             assert_eq!(element.k, expected, "{}", element.name);
         }
@@ -142,7 +170,12 @@ mod tests {
         let speed = optimum.speed_for_nca(optimum.run.nca).unwrap();
         assert!((speed - 38.54).abs() < 0.005, "speed {speed} vs 38.54 m/s");
         let error = study.with_design_point(&[2.0e6, 1e6, 1e6, 0.5]).unwrap_err();
-        assert!(error.to_string().contains("design_variables[0]: k_ps_long = 2000000 is outside [100000, 1900000]"), "{error}");
+        assert!(
+            error
+                .to_string()
+                .contains("design_variables[0]: k_ps_long = 2000000 is outside [100000, 1900000]"),
+            "{error}"
+        );
     }
 
     /// Table 6 with χ = 0.1 around v0 = 1e6 N/m gives Table 7's 0.1e6 … 1.9e6 (CONTRACTS.md).
@@ -158,7 +191,18 @@ mod tests {
             chi: Some(0.1),
         };
         let (lower, upper) = dv.bounds(&study).unwrap();
-        assert!((lower - 0.1e6).abs() < 1e-6 && (upper - 1.9e6).abs() < 1e-6, "{lower} {upper}");
-        assert_eq!(study.vehicle.wheelsets().iter().map(|b| b.name.as_str()).collect::<Vec<_>>(), ["w1", "w2", "w3", "w4"]);
+        assert!(
+            (lower - 0.1e6).abs() < 1e-6 && (upper - 1.9e6).abs() < 1e-6,
+            "{lower} {upper}"
+        );
+        assert_eq!(
+            study
+                .vehicle
+                .wheelsets()
+                .iter()
+                .map(|b| b.name.as_str())
+                .collect::<Vec<_>>(),
+            ["w1", "w2", "w3", "w4"]
+        );
     }
 }

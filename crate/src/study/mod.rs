@@ -103,8 +103,14 @@ impl StudyError {
     pub fn field_errors(&self) -> Vec<FieldError> {
         match self {
             StudyError::Invalid { errors } => errors.clone(),
-            StudyError::MeasuredFile { .. } => vec![FieldError { path: "track.irregularities.file".into(), message: self.to_string() }],
-            other => vec![FieldError { path: String::new(), message: other.to_string() }],
+            StudyError::MeasuredFile { .. } => vec![FieldError {
+                path: "track.irregularities.file".into(),
+                message: self.to_string(),
+            }],
+            other => vec![FieldError {
+                path: String::new(),
+                message: other.to_string(),
+            }],
         }
     }
 }
@@ -125,12 +131,25 @@ fn deserialize(json: &str) -> Result<Study, FieldError> {
                 message: format!("unsupported schema {other} (this build reads {SCHEMA_VERSION})"),
             })
         }
-        None if value.is_object() => return Err(FieldError { path: "schema".into(), message: "missing field (must be 1)".into() }),
-        None => return Err(FieldError { path: String::new(), message: "a study is a JSON object".into() }),
+        None if value.is_object() => {
+            return Err(FieldError {
+                path: "schema".into(),
+                message: "missing field (must be 1)".into(),
+            })
+        }
+        None => {
+            return Err(FieldError {
+                path: String::new(),
+                message: "a study is a JSON object".into(),
+            })
+        }
     }
     serde_path_to_error::deserialize::<_, Study>(value).map_err(|error| {
         let path = error.path().to_string();
-        FieldError { path: if path == "." { String::new() } else { path }, message: error.into_inner().to_string() }
+        FieldError {
+            path: if path == "." { String::new() } else { path },
+            message: error.into_inner().to_string(),
+        }
     })
 }
 
@@ -161,27 +180,63 @@ pub fn to_json(study: &Study) -> String {
 impl Study {
     /// The plain track model. `read_file` returns the text of a measured-irregularity file
     /// named in the study (the CLI reads it relative to the study; the browser cannot).
-    pub fn track_definition(&self, read_file: &dyn Fn(&str) -> Result<String, String>) -> Result<TrackDefinition, StudyError> {
+    pub fn track_definition(
+        &self,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<TrackDefinition, StudyError> {
         let mut sections = Vec::with_capacity(self.track.sections.len());
         for section in &self.track.sections {
             sections.push(match *section {
                 TrackSection::Tangent { length } => Section::Tangent { length },
-                TrackSection::Transition { length, end_curvature, end_cant } => Section::Transition { length, end_curvature, end_cant },
-                TrackSection::Curve { radius, length, cant, direction } => {
+                TrackSection::Transition {
+                    length,
+                    end_curvature,
+                    end_cant,
+                } => Section::Transition {
+                    length,
+                    end_curvature,
+                    end_cant,
+                },
+                TrackSection::Curve {
+                    radius,
+                    length,
+                    cant,
+                    direction,
+                } => {
                     let (curvature, cant) = validate::curve_values(radius, cant, direction);
-                    Section::Curve { length, curvature, cant }
+                    Section::Curve {
+                        length,
+                        curvature,
+                        cant,
+                    }
                 }
             });
         }
         let irregularities = match &self.track.irregularities {
             Irregularities::None => IrregularitySpec::None,
             Irregularities::Measured { file, blend_length } => {
-                let text = read_file(file).map_err(|message| StudyError::MeasuredFile { file: file.clone(), message })?;
-                let record = track::irregularity::parse_measured_csv(&text)
-                    .map_err(|error| StudyError::MeasuredFile { file: file.clone(), message: error.to_string() })?;
-                IrregularitySpec::Measured { record, blend_length: *blend_length }
+                let text = read_file(file).map_err(|message| StudyError::MeasuredFile {
+                    file: file.clone(),
+                    message,
+                })?;
+                let record =
+                    track::irregularity::parse_measured_csv(&text).map_err(|error| StudyError::MeasuredFile {
+                        file: file.clone(),
+                        message: error.to_string(),
+                    })?;
+                IrregularitySpec::Measured {
+                    record,
+                    blend_length: *blend_length,
+                }
             }
-            Irregularities::Samples { s, left_lateral_mm, left_vertical_mm, right_lateral_mm, right_vertical_mm, blend_length } => {
+            Irregularities::Samples {
+                s,
+                left_lateral_mm,
+                left_vertical_mm,
+                right_lateral_mm,
+                right_vertical_mm,
+                blend_length,
+            } => {
                 let metres = |column: &Vec<f64>| column.iter().map(|v| v * 1e-3).collect();
                 IrregularitySpec::Measured {
                     record: track::MeasuredIrregularities {
@@ -194,7 +249,13 @@ impl Study {
                     blend_length: *blend_length,
                 }
             }
-            Irregularities::Synthetic { spectrum, seed, wavelength_min, wavelength_max, blend_length } => IrregularitySpec::Synthetic {
+            Irregularities::Synthetic {
+                spectrum,
+                seed,
+                wavelength_min,
+                wavelength_max,
+                blend_length,
+            } => IrregularitySpec::Synthetic {
                 spectrum: match spectrum {
                     Spectrum::ErriB176Low => track::Spectrum::ErriB176Low,
                     Spectrum::ErriB176High => track::Spectrum::ErriB176High,
@@ -233,7 +294,10 @@ impl Study {
     /// The running speed for a non-compensated acceleration `nca` (eq. 6), m/s.
     pub fn speed_for_nca(&self, nca: f64) -> Result<f64, StudyError> {
         let (radius, cant) = self.speed_reference_curve().ok_or_else(|| StudyError::Invalid {
-            errors: vec![FieldError { path: "run.speed_reference.section".into(), message: "is not a curve section".into() }],
+            errors: vec![FieldError {
+                path: "run.speed_reference.section".into(),
+                message: "is not a curve section".into(),
+            }],
         })?;
         Ok(track::speed_from_nca(nca, radius, cant)?)
     }

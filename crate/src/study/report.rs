@@ -64,7 +64,15 @@ pub fn track_summary(study: &Study, track: &Track) -> Result<TrackSummary, Study
         length_m: track.length(),
         speed_mps: speed,
         nca_mps2: study.run.nca,
-        zones: track.zones().into_iter().map(|z| ZoneReport { zone: z.zone.as_str(), start_m: z.start, end_m: z.end }).collect(),
+        zones: track
+            .zones()
+            .into_iter()
+            .map(|z| ZoneReport {
+                zone: z.zone.as_str(),
+                start_m: z.start,
+                end_m: z.end,
+            })
+            .collect(),
         irregularity_std_d1_mm: RailStdReport {
             left_lateral: std[0] * 1e3,
             left_vertical: std[1] * 1e3,

@@ -250,9 +250,18 @@ pub enum TrackSection {
     Tangent { length: f64 },
     /// Clothoid: curvature and cant vary linearly with distance from the end values of the
     /// previous section to `end_curvature` (1/m, signed) and `end_cant` (rad).
-    Transition { length: f64, end_curvature: f64, end_cant: f64 },
+    Transition {
+        length: f64,
+        end_curvature: f64,
+        end_cant: f64,
+    },
     /// Circular curve of constant radius (m) and cant (rad, magnitude ≥ 0 raises the outer rail).
-    Curve { radius: f64, length: f64, cant: f64, direction: CurveDirection },
+    Curve {
+        radius: f64,
+        length: f64,
+        cant: f64,
+        direction: CurveDirection,
+    },
 }
 
 /// Power spectral densities for synthesised irregularities (reference §6).

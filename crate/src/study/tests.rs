@@ -30,9 +30,23 @@ fn default_study_is_valid() {
 fn default_vehicle_has_every_element_the_symmetry_implies() {
     let study = default_study();
     assert_eq!(study.vehicle.bodies.len(), 7);
-    let primary = study.vehicle.spring_dampers.iter().filter(|e| e.name.starts_with("ps_")).count();
-    let secondary = study.vehicle.spring_dampers.iter().filter(|e| e.name.starts_with("ss_")).count();
-    assert_eq!((primary, secondary), (24, 12), "primary {primary}, secondary {secondary}");
+    let primary = study
+        .vehicle
+        .spring_dampers
+        .iter()
+        .filter(|e| e.name.starts_with("ps_"))
+        .count();
+    let secondary = study
+        .vehicle
+        .spring_dampers
+        .iter()
+        .filter(|e| e.name.starts_with("ss_"))
+        .count();
+    assert_eq!(
+        (primary, secondary),
+        (24, 12),
+        "primary {primary}, secondary {secondary}"
+    );
     for group in SuspensionGroup::ALL {
         let count = study.vehicle.spring_dampers.iter().filter(|e| e.group == group).count();
         let expected = if group.as_str().starts_with("ps") { 8 } else { 4 };
@@ -40,12 +54,35 @@ fn default_vehicle_has_every_element_the_symmetry_implies() {
     }
     // Mirror symmetry about the XZ plane through the bodies' centres of mass: left and right
     // elements have opposite η and otherwise equal data.
-    for left in study.vehicle.spring_dampers.iter().filter(|e| e.name.ends_with("_left")) {
+    for left in study
+        .vehicle
+        .spring_dampers
+        .iter()
+        .filter(|e| e.name.ends_with("_left"))
+    {
         let right_name = left.name.replace("_left", "_right");
-        let right = study.vehicle.spring_dampers.iter().find(|e| e.name == right_name).unwrap();
-        assert_eq!(right.point_i, [left.point_i[0], -left.point_i[1], left.point_i[2]], "{}", left.name);
-        assert_eq!(right.point_j, [left.point_j[0], -left.point_j[1], left.point_j[2]], "{}", left.name);
-        assert_eq!((right.k, right.c, right.free_length), (left.k, left.c, left.free_length));
+        let right = study
+            .vehicle
+            .spring_dampers
+            .iter()
+            .find(|e| e.name == right_name)
+            .unwrap();
+        assert_eq!(
+            right.point_i,
+            [left.point_i[0], -left.point_i[1], left.point_i[2]],
+            "{}",
+            left.name
+        );
+        assert_eq!(
+            right.point_j,
+            [left.point_j[0], -left.point_j[1], left.point_j[2]],
+            "{}",
+            left.name
+        );
+        assert_eq!(
+            (right.k, right.c, right.free_length),
+            (left.k, left.c, left.free_length)
+        );
     }
 }
 
@@ -64,7 +101,11 @@ fn nominal_lengths_match_free_lengths_and_preloads() {
             SuspensionGroup::PsLong | SuspensionGroup::PsLat => -0.0000625,
             SuspensionGroup::SsLong | SuspensionGroup::SsLat => 0.0,
         };
-        assert!((compression - expected).abs() < 1e-6, "{}: compression {compression} m, expected {expected} m", element.name);
+        assert!(
+            (compression - expected).abs() < 1e-6,
+            "{}: compression {compression} m, expected {expected} m",
+            element.name
+        );
     }
 }
 
@@ -87,10 +128,16 @@ fn vertical_preloads_carry_the_weights() {
     let carbody = body(&study, "carbody").mass * g;
     let bogies = 2.0 * body(&study, "front_bogie").mass * g;
     let secondary = preload(SuspensionGroup::SsVert);
-    assert!((secondary / carbody - 1.0).abs() < 0.002, "secondary preload {secondary} N vs carbody weight {carbody} N");
+    assert!(
+        (secondary / carbody - 1.0).abs() < 0.002,
+        "secondary preload {secondary} N vs carbody weight {carbody} N"
+    );
     let primary = preload(SuspensionGroup::PsVert);
     let carried = carbody + bogies;
-    assert!((primary / carried - 1.0).abs() < 0.09, "primary preload {primary} N vs {carried} N");
+    assert!(
+        (primary / carried - 1.0).abs() < 0.09,
+        "primary preload {primary} N vs {carried} N"
+    );
 }
 
 /// Table 7 and §4.3, §5.1.
@@ -98,7 +145,10 @@ fn vertical_preloads_carry_the_weights() {
 fn default_design_variables_and_weights_are_the_papers() {
     let study = default_study();
     assert_eq!(study.design_variables.len(), 4);
-    assert_eq!((study.homologation.alpha, study.homologation.beta, study.objective.mu), (0.7, 0.3, 0.5));
+    assert_eq!(
+        (study.homologation.alpha, study.homologation.beta, study.objective.mu),
+        (0.7, 0.3, 0.5)
+    );
     assert_eq!(study.homologation.quantities.len(), 16);
     assert_eq!(study.track.repeats, 8);
     let speed = study.speed_for_nca(study.run.nca).unwrap();
@@ -151,7 +201,10 @@ fn every_error_is_collected_with_its_path() {
         ("homologation.quantities[3].channel", "unknown channel \"ay_roof\""),
         ("optimiser.seed", "2^53"),
     ] {
-        assert!(has(&errors, path, fragment), "missing {path}: {fragment} in {errors:#?}");
+        assert!(
+            has(&errors, path, fragment),
+            "missing {path}: {fragment} in {errors:#?}"
+        );
     }
     assert_eq!(errors[0].to_string(), "vehicle.bodies[2].mass: must be > 0 (got -1)");
 }
@@ -189,12 +242,25 @@ fn track_continuity_is_checked() {
 #[test]
 fn design_variable_forms_are_checked() {
     let errors = errors_of(|v| {
-        v["design_variables"][0] = serde_json::json!({"kind": "suspension", "group": "ps_long", "property": "k", "chi": 0.1});
+        v["design_variables"][0] =
+            serde_json::json!({"kind": "suspension", "group": "ps_long", "property": "k", "chi": 0.1});
         v["design_variables"][1] = serde_json::json!({"kind": "suspension", "group": "ps_lat", "lower": 1.0});
         v["design_variables"][3]["upper"] = serde_json::json!(-1.0);
     });
-    assert!(!errors.iter().any(|e| e.path.starts_with("design_variables[0]")), "{errors:#?}");
-    assert!(has(&errors, "design_variables[1].property", "needs a property"), "{errors:#?}");
-    assert!(has(&errors, "design_variables[1]", "either both lower and upper"), "{errors:#?}");
-    assert!(has(&errors, "design_variables[3].upper", "must be above lower"), "{errors:#?}");
+    assert!(
+        !errors.iter().any(|e| e.path.starts_with("design_variables[0]")),
+        "{errors:#?}"
+    );
+    assert!(
+        has(&errors, "design_variables[1].property", "needs a property"),
+        "{errors:#?}"
+    );
+    assert!(
+        has(&errors, "design_variables[1]", "either both lower and upper"),
+        "{errors:#?}"
+    );
+    assert!(
+        has(&errors, "design_variables[3].upper", "must be above lower"),
+        "{errors:#?}"
+    );
 }

@@ -25,7 +25,10 @@ struct Collector {
 
 impl Collector {
     fn push(&mut self, path: impl Into<String>, message: impl Into<String>) {
-        self.errors.push(FieldError { path: path.into(), message: message.into() });
+        self.errors.push(FieldError {
+            path: path.into(),
+            message: message.into(),
+        });
     }
 
     /// value must be finite and > 0.
@@ -68,7 +71,13 @@ impl Collector {
 pub fn validate(study: &Study) -> Vec<FieldError> {
     let mut c = Collector { errors: Vec::new() };
     if study.schema != SCHEMA_VERSION {
-        c.push("schema", format!("unsupported schema {} (this build reads {SCHEMA_VERSION})", study.schema));
+        c.push(
+            "schema",
+            format!(
+                "unsupported schema {} (this build reads {SCHEMA_VERSION})",
+                study.schema
+            ),
+        );
     }
     if study.name.trim().is_empty() {
         c.push("name", "must not be empty");
@@ -78,9 +87,21 @@ pub fn validate(study: &Study) -> Vec<FieldError> {
     contact(&mut c, &study.contact);
     track(&mut c, &study.track);
     run(&mut c, &study.run, &study.track);
-    homologation(&mut c, &study.homologation, &study.vehicle, wheelset_count, study.run.output_rate_hz);
+    homologation(
+        &mut c,
+        &study.homologation,
+        &study.vehicle,
+        wheelset_count,
+        study.run.output_rate_hz,
+    );
     objective(&mut c, &study.objective, study.homologation.quantities.len());
-    design_variables(&mut c, &study.design_variables, &study.vehicle, &study.track, &study.run);
+    design_variables(
+        &mut c,
+        &study.design_variables,
+        &study.vehicle,
+        &study.track,
+        &study.run,
+    );
     optimiser(&mut c, &study.optimiser);
     c.errors
 }
@@ -138,7 +159,10 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
         }
     }
     if !v.bodies.is_empty() && carbodies != 1 {
-        c.push("vehicle.bodies", format!("must have exactly one carbody (found {carbodies})"));
+        c.push(
+            "vehicle.bodies",
+            format!("must have exactly one carbody (found {carbodies})"),
+        );
     }
     if !v.bodies.is_empty() && wheelsets == 0 {
         c.push("vehicle.bodies", "must have at least one wheelset");
@@ -180,7 +204,14 @@ fn profile_points(c: &mut Collector, path: &str, points: &[[f64; 2]]) {
     for (index, p) in points.iter().enumerate() {
         point(c, &format!("{path}[{index}]"), p);
         if index > 0 && !(p[0] > points[index - 1][0]) {
-            c.push(format!("{path}[{index}][0]"), format!("lateral coordinates must increase ({} after {})", p[0], points[index - 1][0]));
+            c.push(
+                format!("{path}[{index}][0]"),
+                format!(
+                    "lateral coordinates must increase ({} after {})",
+                    p[0],
+                    points[index - 1][0]
+                ),
+            );
         }
     }
 }
@@ -206,7 +237,10 @@ fn contact(c: &mut Collector, k: &Contact) {
     c.within("contact.friction_coefficient", k.friction_coefficient, 1e-6, 1.0);
     c.positive("contact.youngs_modulus", k.youngs_modulus);
     if !(k.poisson_ratio.is_finite() && (0.0..0.5).contains(&k.poisson_ratio)) {
-        c.push("contact.poisson_ratio", format!("must be ≥ 0 and < 0.5 (got {})", k.poisson_ratio));
+        c.push(
+            "contact.poisson_ratio",
+            format!("must be ≥ 0 and < 0.5 (got {})", k.poisson_ratio),
+        );
     }
     c.within("contact.restitution_coefficient", k.restitution_coefficient, 0.0, 1.0);
 }
@@ -215,8 +249,17 @@ fn contact(c: &mut Collector, k: &Contact) {
 pub(crate) fn section_end(section: &TrackSection) -> (f64, f64) {
     match section {
         TrackSection::Tangent { .. } => (0.0, 0.0),
-        TrackSection::Transition { end_curvature, end_cant, .. } => (*end_curvature, *end_cant),
-        TrackSection::Curve { radius, cant, direction, .. } => curve_values(*radius, *cant, *direction),
+        TrackSection::Transition {
+            end_curvature,
+            end_cant,
+            ..
+        } => (*end_curvature, *end_cant),
+        TrackSection::Curve {
+            radius,
+            cant,
+            direction,
+            ..
+        } => curve_values(*radius, *cant, *direction),
     }
 }
 
@@ -235,7 +278,12 @@ fn section_start(section: &TrackSection) -> Option<(f64, f64)> {
     match section {
         TrackSection::Tangent { .. } => Some((0.0, 0.0)),
         TrackSection::Transition { .. } => None,
-        TrackSection::Curve { radius, cant, direction, .. } => Some(curve_values(*radius, *cant, *direction)),
+        TrackSection::Curve {
+            radius,
+            cant,
+            direction,
+            ..
+        } => Some(curve_values(*radius, *cant, *direction)),
     }
 }
 
@@ -243,11 +291,20 @@ fn continuity(c: &mut Collector, path: &str, expected: (f64, f64), found: (f64, 
     if (expected.0 - found.0).abs() > CONTINUITY_TOLERANCE {
         c.push(
             path,
-            format!("curvature {} 1/m does not continue {what} ({} 1/m); join them with a transition", found.0, expected.0),
+            format!(
+                "curvature {} 1/m does not continue {what} ({} 1/m); join them with a transition",
+                found.0, expected.0
+            ),
         );
     }
     if (expected.1 - found.1).abs() > CONTINUITY_TOLERANCE {
-        c.push(path, format!("cant {} rad does not continue {what} ({} rad); join them with a transition", found.1, expected.1));
+        c.push(
+            path,
+            format!(
+                "cant {} rad does not continue {what} ({} rad); join them with a transition",
+                found.1, expected.1
+            ),
+        );
     }
 }
 
@@ -262,19 +319,30 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
         let path = format!("track.sections[{index}]");
         match section {
             TrackSection::Tangent { length: l } => c.positive(&format!("{path}.length"), *l),
-            TrackSection::Transition { length: l, end_curvature, end_cant } => {
+            TrackSection::Transition {
+                length: l,
+                end_curvature,
+                end_cant,
+            } => {
                 c.positive(&format!("{path}.length"), *l);
                 c.within(&format!("{path}.end_curvature"), *end_curvature, -0.1, 0.1);
                 c.within(&format!("{path}.end_cant"), *end_cant, -MAX_CANT_RAD, MAX_CANT_RAD);
             }
-            TrackSection::Curve { radius, length: l, cant, .. } => {
+            TrackSection::Curve {
+                radius,
+                length: l,
+                cant,
+                ..
+            } => {
                 c.positive(&format!("{path}.length"), *l);
                 c.within(&format!("{path}.radius"), *radius, 10.0, 1e6);
                 c.within(&format!("{path}.cant"), *cant, 0.0, MAX_CANT_RAD);
             }
         }
         let l = match section {
-            TrackSection::Tangent { length } | TrackSection::Transition { length, .. } | TrackSection::Curve { length, .. } => *length,
+            TrackSection::Tangent { length }
+            | TrackSection::Transition { length, .. }
+            | TrackSection::Curve { length, .. } => *length,
         };
         length += l;
         if index > 0 {
@@ -285,13 +353,22 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
         state = section_end(section);
     }
     if t.repeats < 1 || t.repeats > 1000 {
-        c.push("track.repeats", format!("must be between 1 and 1000 (got {})", t.repeats));
+        c.push(
+            "track.repeats",
+            format!("must be between 1 and 1000 (got {})", t.repeats),
+        );
     } else if t.repeats > 1 {
         // The first section follows the last one of the previous repetition.
         let first_start = t.sections.first().and_then(section_start).unwrap_or((0.0, 0.0));
         let what = "the start of the first section, which follows it when the track repeats";
         if !t.sections.is_empty() {
-            continuity(c, &format!("track.sections[{}]", t.sections.len() - 1), first_start, state, what);
+            continuity(
+                c,
+                &format!("track.sections[{}]", t.sections.len() - 1),
+                first_start,
+                state,
+                what,
+            );
         }
     }
     let total = length * f64::from(t.repeats);
@@ -305,14 +382,27 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
             }
             c.non_negative("track.irregularities.blend_length", *blend_length);
         }
-        Irregularities::Samples { s, left_lateral_mm, left_vertical_mm, right_lateral_mm, right_vertical_mm, blend_length } => {
+        Irregularities::Samples {
+            s,
+            left_lateral_mm,
+            left_vertical_mm,
+            right_lateral_mm,
+            right_vertical_mm,
+            blend_length,
+        } => {
             if s.len() < 2 {
-                c.push("track.irregularities.s", format!("needs at least 2 samples (got {})", s.len()));
+                c.push(
+                    "track.irregularities.s",
+                    format!("needs at least 2 samples (got {})", s.len()),
+                );
             }
             for (index, value) in s.iter().enumerate() {
                 c.finite(&format!("track.irregularities.s[{index}]"), *value);
                 if index > 0 && !(*value > s[index - 1]) {
-                    c.push(format!("track.irregularities.s[{index}]"), format!("must increase ({value} after {})", s[index - 1]));
+                    c.push(
+                        format!("track.irregularities.s[{index}]"),
+                        format!("must increase ({value} after {})", s[index - 1]),
+                    );
                 }
             }
             for (name, column) in [
@@ -322,10 +412,18 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
                 ("right_vertical_mm", right_vertical_mm),
             ] {
                 if column.len() != s.len() {
-                    c.push(format!("track.irregularities.{name}"), format!("has {} values for {} positions s", column.len(), s.len()));
+                    c.push(
+                        format!("track.irregularities.{name}"),
+                        format!("has {} values for {} positions s", column.len(), s.len()),
+                    );
                 }
                 for (index, value) in column.iter().enumerate() {
-                    c.within(&format!("track.irregularities.{name}[{index}]"), *value, -1000.0, 1000.0);
+                    c.within(
+                        &format!("track.irregularities.{name}[{index}]"),
+                        *value,
+                        -1000.0,
+                        1000.0,
+                    );
                 }
             }
             c.non_negative("track.irregularities.blend_length", *blend_length);
@@ -336,21 +434,39 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
             };
             if let (Some(first), Some(last)) = (s.first(), s.last()) {
                 if first.is_finite() && *first > settle_end {
-                    c.push("track.irregularities.s[0]", format!("the record starts at {first} m, after the end of the first tangent ({settle_end} m)"));
+                    c.push(
+                        "track.irregularities.s[0]",
+                        format!("the record starts at {first} m, after the end of the first tangent ({settle_end} m)"),
+                    );
                 }
                 if last.is_finite() && total.is_finite() && *last < total {
-                    c.push(format!("track.irregularities.s[{}]", s.len() - 1), format!("the record ends at {last} m, before the end of the track ({total} m)"));
+                    c.push(
+                        format!("track.irregularities.s[{}]", s.len() - 1),
+                        format!("the record ends at {last} m, before the end of the track ({total} m)"),
+                    );
                 }
             }
         }
-        Irregularities::Synthetic { seed, wavelength_min, wavelength_max, blend_length, .. } => {
+        Irregularities::Synthetic {
+            seed,
+            wavelength_min,
+            wavelength_max,
+            blend_length,
+            ..
+        } => {
             if *seed > MAX_SAFE_INTEGER {
-                c.push("track.irregularities.seed", format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {seed})"));
+                c.push(
+                    "track.irregularities.seed",
+                    format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {seed})"),
+                );
             }
             c.within("track.irregularities.wavelength_min", *wavelength_min, 0.1, 1000.0);
             c.within("track.irregularities.wavelength_max", *wavelength_max, 0.1, 1000.0);
             if wavelength_min.is_finite() && wavelength_max.is_finite() && !(wavelength_max > wavelength_min) {
-                c.push("track.irregularities.wavelength_max", format!("must be greater than wavelength_min ({wavelength_max} ≤ {wavelength_min})"));
+                c.push(
+                    "track.irregularities.wavelength_max",
+                    format!("must be greater than wavelength_min ({wavelength_max} ≤ {wavelength_min})"),
+                );
             } else if total.is_finite() && total > 0.0 && *wavelength_min >= 0.1 {
                 if let Err(points) = grid_size_for(total, *wavelength_min, *wavelength_max) {
                     c.push(
@@ -373,13 +489,26 @@ fn run(c: &mut Collector, r: &Run, t: &TrackSpec) {
             Some(TrackSection::Curve { radius, cant, .. }) => {
                 let g = crate::track::GRAVITY;
                 if radius.is_finite() && cant.is_finite() && r.nca.is_finite() && r.nca + g * libm::sin(*cant) < 0.0 {
-                    c.push("run.nca", format!("{} m/s² is below −g·sin(cant) = {}: no speed gives it", r.nca, -g * libm::sin(*cant)));
+                    c.push(
+                        "run.nca",
+                        format!(
+                            "{} m/s² is below −g·sin(cant) = {}: no speed gives it",
+                            r.nca,
+                            -g * libm::sin(*cant)
+                        ),
+                    );
                 }
             }
-            Some(_) => c.push("run.speed_reference.section", format!("track.sections[{section}] is not a curve")),
+            Some(_) => c.push(
+                "run.speed_reference.section",
+                format!("track.sections[{section}] is not a curve"),
+            ),
             None => c.push(
                 "run.speed_reference.section",
-                format!("no track.sections[{section}] (the track has {} sections)", t.sections.len()),
+                format!(
+                    "no track.sections[{section}] (the track has {} sections)",
+                    t.sections.len()
+                ),
             ),
         },
     }
@@ -411,12 +540,18 @@ fn filter(c: &mut Collector, path: &str, f: &Filter, output_rate_hz: f64) {
         if !(value.is_finite() && value > 0.0) {
             c.push(p, format!("must be > 0 (got {value})"));
         } else if output_rate_hz.is_finite() && value >= nyquist {
-            c.push(p, format!("{value} Hz is not below the Nyquist frequency {nyquist} Hz of run.output_rate_hz"));
+            c.push(
+                p,
+                format!("{value} Hz is not below the Nyquist frequency {nyquist} Hz of run.output_rate_hz"),
+            );
         }
     };
     let poles = |c: &mut Collector, value: u32| {
         if !(1..=8).contains(&value) {
-            c.push(format!("{path}.poles"), format!("must be between 1 and 8 (got {value})"));
+            c.push(
+                format!("{path}.poles"),
+                format!("must be between 1 and 8 (got {value})"),
+            );
         }
     };
     match f {
@@ -424,11 +559,18 @@ fn filter(c: &mut Collector, path: &str, f: &Filter, output_rate_hz: f64) {
             frequency(c, "cutoff_hz", *cutoff_hz);
             poles(c, *p);
         }
-        Filter::BandPass { low_hz, high_hz, poles: p } => {
+        Filter::BandPass {
+            low_hz,
+            high_hz,
+            poles: p,
+        } => {
             frequency(c, "low_hz", *low_hz);
             frequency(c, "high_hz", *high_hz);
             if low_hz.is_finite() && high_hz.is_finite() && !(low_hz < high_hz) {
-                c.push(format!("{path}.high_hz"), format!("must be above low_hz ({high_hz} ≤ {low_hz})"));
+                c.push(
+                    format!("{path}.high_hz"),
+                    format!("must be above low_hz ({high_hz} ≤ {low_hz})"),
+                );
             }
             poles(c, *p);
         }
@@ -443,7 +585,14 @@ fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count
     for (index, q) in h.quantities.iter().enumerate() {
         let path = format!("homologation.quantities[{index}]");
         if q.i as usize != index + 1 {
-            c.push(format!("{path}.i"), format!("must be {} (quantities are numbered 1, 2, … in order; got {})", index + 1, q.i));
+            c.push(
+                format!("{path}.i"),
+                format!(
+                    "must be {} (quantities are numbered 1, 2, … in order; got {})",
+                    index + 1,
+                    q.i
+                ),
+            );
         }
         if q.name.trim().is_empty() {
             c.push(format!("{path}.name"), "must not be empty");
@@ -451,16 +600,26 @@ fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count
         if !channels.contains(&q.channel) {
             c.push(
                 format!("{path}.channel"),
-                format!("unknown channel \"{}\" (the vehicle records: {})", q.channel, channels.iter().cloned().collect::<Vec<_>>().join(", ")),
+                format!(
+                    "unknown channel \"{}\" (the vehicle records: {})",
+                    q.channel,
+                    channels.iter().cloned().collect::<Vec<_>>().join(", ")
+                ),
             );
         }
         filter(c, &format!("{path}.filter"), &q.filter, output_rate_hz);
         match q.statistic {
-            Statistic::MaxAbsPercentiles { low_percent, high_percent } => {
+            Statistic::MaxAbsPercentiles {
+                low_percent,
+                high_percent,
+            } => {
                 c.within(&format!("{path}.statistic.low_percent"), low_percent, 0.0, 100.0);
                 c.within(&format!("{path}.statistic.high_percent"), high_percent, 0.0, 100.0);
                 if low_percent.is_finite() && high_percent.is_finite() && !(low_percent < high_percent) {
-                    c.push(format!("{path}.statistic.high_percent"), format!("must be above low_percent ({high_percent} ≤ {low_percent})"));
+                    c.push(
+                        format!("{path}.statistic.high_percent"),
+                        format!("must be above low_percent ({high_percent} ≤ {low_percent})"),
+                    );
                 }
             }
             Statistic::Rms => {}
@@ -472,7 +631,10 @@ fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count
     }
     for (field, value) in [("alpha", h.alpha), ("beta", h.beta)] {
         if !(value.is_finite() && value > 0.0 && value < 1.0) {
-            c.push(format!("homologation.{field}"), format!("must be > 0 and < 1 (paper eq. 7–9; got {value})"));
+            c.push(
+                format!("homologation.{field}"),
+                format!("must be > 0 and < 1 (paper eq. 7–9; got {value})"),
+            );
         }
     }
 }
@@ -484,7 +646,13 @@ fn objective(c: &mut Collector, o: &Objective, quantity_count: usize) {
         for (field, weights) in [("tangent", tangent), ("curve", curve)] {
             let path = format!("objective.weights.{field}");
             if weights.len() != quantity_count {
-                c.push(&path, format!("has {} weights for {quantity_count} homologation quantities", weights.len()));
+                c.push(
+                    &path,
+                    format!(
+                        "has {} weights for {quantity_count} homologation quantities",
+                        weights.len()
+                    ),
+                );
             }
             for (index, w) in weights.iter().enumerate() {
                 c.within(&format!("{path}[{index}]"), *w, 0.0, 1.0);
@@ -502,40 +670,50 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
         let path = format!("design_variables[{index}]");
         let mut original: Option<f64> = None;
         match dv.kind {
-            DesignVariableKind::Suspension => {
-                match (dv.group, dv.property) {
-                    (Some(group), Some(property)) => {
-                        if !seen.insert(format!("{}.{:?}", group.as_str(), property)) {
-                            c.push(&path, format!("{} {:?} is already a design variable", group.as_str(), property));
-                        }
-                        let values: Vec<f64> = v
-                            .spring_dampers
-                            .iter()
-                            .filter(|e| e.group == group)
-                            .map(|e| match property {
-                                SuspensionProperty::K => e.k,
-                                SuspensionProperty::C => e.c,
-                            })
-                            .collect();
-                        match values.first() {
-                            None => c.push(format!("{path}.group"), format!("no spring-damper of group \"{}\"", group.as_str())),
-                            Some(first) => {
-                                if values.iter().all(|x| x == first) {
-                                    original = Some(*first);
-                                }
+            DesignVariableKind::Suspension => match (dv.group, dv.property) {
+                (Some(group), Some(property)) => {
+                    if !seen.insert(format!("{}.{:?}", group.as_str(), property)) {
+                        c.push(
+                            &path,
+                            format!("{} {:?} is already a design variable", group.as_str(), property),
+                        );
+                    }
+                    let values: Vec<f64> = v
+                        .spring_dampers
+                        .iter()
+                        .filter(|e| e.group == group)
+                        .map(|e| match property {
+                            SuspensionProperty::K => e.k,
+                            SuspensionProperty::C => e.c,
+                        })
+                        .collect();
+                    match values.first() {
+                        None => c.push(
+                            format!("{path}.group"),
+                            format!("no spring-damper of group \"{}\"", group.as_str()),
+                        ),
+                        Some(first) => {
+                            if values.iter().all(|x| x == first) {
+                                original = Some(*first);
                             }
                         }
                     }
-                    (group, property) => {
-                        if group.is_none() {
-                            c.push(format!("{path}.group"), "a suspension variable needs a group (ps_long … ss_vert)");
-                        }
-                        if property.is_none() {
-                            c.push(format!("{path}.property"), "a suspension variable needs a property (k or c)");
-                        }
+                }
+                (group, property) => {
+                    if group.is_none() {
+                        c.push(
+                            format!("{path}.group"),
+                            "a suspension variable needs a group (ps_long … ss_vert)",
+                        );
+                    }
+                    if property.is_none() {
+                        c.push(
+                            format!("{path}.property"),
+                            "a suspension variable needs a property (k or c)",
+                        );
                     }
                 }
-            }
+            },
             DesignVariableKind::Nca => {
                 if !seen.insert("nca".to_string()) {
                     c.push(&path, "nca is already a design variable");
@@ -556,7 +734,10 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
                 c.finite(&format!("{path}.lower"), lower);
                 c.finite(&format!("{path}.upper"), upper);
                 if lower.is_finite() && upper.is_finite() && !(lower < upper) {
-                    c.push(format!("{path}.upper"), format!("must be above lower ({upper} ≤ {lower})"));
+                    c.push(
+                        format!("{path}.upper"),
+                        format!("must be above lower ({upper} ≤ {lower})"),
+                    );
                 }
                 match dv.kind {
                     DesignVariableKind::Suspension => c.non_negative(&format!("{path}.lower"), lower),
@@ -567,7 +748,10 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
                         if let Some(TrackSection::Curve { cant, .. }) = t.sections.get(section) {
                             let minimum = -crate::track::GRAVITY * libm::sin(*cant);
                             if lower.is_finite() && cant.is_finite() && lower < minimum {
-                                c.push(format!("{path}.lower"), format!("{lower} m/s² is below −g·sin(cant) = {minimum}: no speed gives it"));
+                                c.push(
+                                    format!("{path}.lower"),
+                                    format!("{lower} m/s² is below −g·sin(cant) = {minimum}: no speed gives it"),
+                                );
                             }
                         }
                     }
@@ -595,12 +779,21 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
 
 fn optimiser(c: &mut Collector, o: &Optimiser) {
     if o.budget < 1 || o.budget > 1_000_000 {
-        c.push("optimiser.budget", format!("must be between 1 and 1000000 evaluations (got {})", o.budget));
+        c.push(
+            "optimiser.budget",
+            format!("must be between 1 and 1000000 evaluations (got {})", o.budget),
+        );
     }
     if o.seed > MAX_SAFE_INTEGER {
-        c.push("optimiser.seed", format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {})", o.seed));
+        c.push(
+            "optimiser.seed",
+            format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {})", o.seed),
+        );
     }
     if o.workers > 256 {
-        c.push("optimiser.workers", format!("must be at most 256 (got {}; 0 means one per core)", o.workers));
+        c.push(
+            "optimiser.workers",
+            format!("must be at most 256 (got {}; 0 means one per core)", o.workers),
+        );
     }
 }

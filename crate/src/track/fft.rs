@@ -24,8 +24,9 @@ pub fn transform(re: &mut [f64], im: &mut [f64], inverse: bool) {
         let half = size / 2;
         let angle = sign * 2.0 * std::f64::consts::PI / size as f64;
         // Twiddles computed directly (not by recurrence) for accuracy.
-        let twiddles: Vec<(f64, f64)> =
-            (0..half).map(|k| (libm::cos(angle * k as f64), libm::sin(angle * k as f64))).collect();
+        let twiddles: Vec<(f64, f64)> = (0..half)
+            .map(|k| (libm::cos(angle * k as f64), libm::sin(angle * k as f64)))
+            .collect();
         let mut start = 0;
         while start < n {
             for (k, &(wr, wi)) in twiddles.iter().enumerate() {
@@ -53,12 +54,19 @@ mod tests {
     fn cosine_lands_in_its_bin() {
         let n = 64;
         let k0 = 5;
-        let mut re: Vec<f64> = (0..n).map(|i| libm::cos(2.0 * std::f64::consts::PI * (k0 * i) as f64 / n as f64)).collect();
+        let mut re: Vec<f64> = (0..n)
+            .map(|i| libm::cos(2.0 * std::f64::consts::PI * (k0 * i) as f64 / n as f64))
+            .collect();
         let mut im = vec![0.0; n];
         transform(&mut re, &mut im, false);
         for k in 0..n {
             let expected = if k == k0 || k == n - k0 { n as f64 / 2.0 } else { 0.0 };
-            assert!((re[k] - expected).abs() < 1e-9 && im[k].abs() < 1e-9, "bin {k}: {} {} vs {expected}", re[k], im[k]);
+            assert!(
+                (re[k] - expected).abs() < 1e-9 && im[k].abs() < 1e-9,
+                "bin {k}: {} {} vs {expected}",
+                re[k],
+                im[k]
+            );
         }
         transform(&mut re, &mut im, true);
         for (i, value) in re.iter().enumerate() {

@@ -19,10 +19,20 @@ use super::Zone;
 /// in rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Section {
-    Tangent { length: f64 },
+    Tangent {
+        length: f64,
+    },
     /// From the previous section's end values linearly to `end_curvature`, `end_cant`.
-    Transition { length: f64, end_curvature: f64, end_cant: f64 },
-    Curve { length: f64, curvature: f64, cant: f64 },
+    Transition {
+        length: f64,
+        end_curvature: f64,
+        end_cant: f64,
+    },
+    Curve {
+        length: f64,
+        curvature: f64,
+        cant: f64,
+    },
 }
 
 impl Section {
@@ -105,7 +115,11 @@ impl Segment {
             let (dx, dy) = arc_offset(self.heading0, self.curvature0, u);
             return (self.x0 + dx, self.y0 + dy);
         }
-        let index = if self.knot_spacing > 0.0 { libm::floor(u / self.knot_spacing) } else { 0.0 };
+        let index = if self.knot_spacing > 0.0 {
+            libm::floor(u / self.knot_spacing)
+        } else {
+            0.0
+        };
         let last = self.knots.len().saturating_sub(1);
         let index = if index < 0.0 { 0 } else { (index as usize).min(last) };
         let (kx, ky) = self.knots.get(index).copied().unwrap_or((self.x0, self.y0));
@@ -181,14 +195,23 @@ impl Centreline {
                 let length = section.length().max(0.0);
                 let (curvature0, cant0, curvature1, cant1, zone) = match *section {
                     Section::Tangent { .. } => (0.0, 0.0, 0.0, 0.0, Zone::Tangent),
-                    Section::Transition { end_curvature, end_cant, .. } => {
+                    Section::Transition {
+                        end_curvature,
+                        end_cant,
+                        ..
+                    } => {
                         let (k0, c0) = if first { (0.0, 0.0) } else { (curvature, cant) };
                         (k0, c0, end_curvature, end_cant, Zone::Transition)
                     }
-                    Section::Curve { curvature: k, cant: c, .. } => (k, c, k, c, Zone::Curve),
+                    Section::Curve {
+                        curvature: k, cant: c, ..
+                    } => (k, c, k, c, Zone::Curve),
                 };
-                let (curvature_rate, cant_rate) =
-                    if length > 0.0 { ((curvature1 - curvature0) / length, (cant1 - cant0) / length) } else { (0.0, 0.0) };
+                let (curvature_rate, cant_rate) = if length > 0.0 {
+                    ((curvature1 - curvature0) / length, (cant1 - cant0) / length)
+                } else {
+                    (0.0, 0.0)
+                };
                 let mut segment = Segment {
                     start_s: s,
                     length,
@@ -243,7 +266,11 @@ impl Centreline {
             knot_spacing: 0.0,
             knots: Vec::new(),
         };
-        Centreline { segments, length: s, tail }
+        Centreline {
+            segments,
+            length: s,
+            tail,
+        }
     }
 
     /// Total length, m.
@@ -279,7 +306,10 @@ impl Centreline {
                 None => self.tail.point(s),
             };
         }
-        let index = self.segments.partition_point(|segment| segment.start_s <= s).saturating_sub(1);
+        let index = self
+            .segments
+            .partition_point(|segment| segment.start_s <= s)
+            .saturating_sub(1);
         match self.segments.get(index) {
             Some(segment) => segment.point(s),
             None => self.tail.point(s),
@@ -293,7 +323,11 @@ impl Centreline {
             let end = segment.start_s + segment.length;
             match spans.last_mut() {
                 Some(last) if last.zone == segment.zone => last.end = end,
-                _ => spans.push(ZoneSpan { zone: segment.zone, start: segment.start_s, end }),
+                _ => spans.push(ZoneSpan {
+                    zone: segment.zone,
+                    start: segment.start_s,
+                    end,
+                }),
             }
         }
         spans

@@ -117,7 +117,10 @@ impl Spectrum {
 
     /// ∫ S dΩ over the band by adaptive-free composite Simpson (20 000 panels), unit².
     pub fn band_variance(self, component: Component, wavelength_min: f64, wavelength_max: f64) -> f64 {
-        let (a, b) = (2.0 * std::f64::consts::PI / wavelength_max, 2.0 * std::f64::consts::PI / wavelength_min);
+        let (a, b) = (
+            2.0 * std::f64::consts::PI / wavelength_max,
+            2.0 * std::f64::consts::PI / wavelength_min,
+        );
         let panels = 20_000;
         let h = (b - a) / panels as f64;
         let mut sum = self.density(component, a) + self.density(component, b);
@@ -136,7 +139,11 @@ pub fn grid_size_for(length: f64, wavelength_min: f64, wavelength_max: f64) -> R
     let period = length.max(harmonic_period);
     let wanted = libm::ceil(period / (wavelength_min / POINTS_PER_SHORTEST_WAVELENGTH));
     if !(wanted.is_finite() && wanted <= MAX_GRID_POINTS as f64) {
-        return Err(if wanted.is_finite() && wanted < usize::MAX as f64 { wanted as usize } else { usize::MAX });
+        return Err(if wanted.is_finite() && wanted < usize::MAX as f64 {
+            wanted as usize
+        } else {
+            usize::MAX
+        });
     }
     Ok((period, (wanted as usize).max(2).next_power_of_two()))
 }
@@ -157,7 +164,12 @@ pub struct RailDeviations {
 impl RailDeviations {
     /// The four deviations in the order left lateral, left vertical, right lateral, right vertical.
     pub fn values(&self) -> [f64; 4] {
-        [self.left_lateral, self.left_vertical, self.right_lateral, self.right_vertical]
+        [
+            self.left_lateral,
+            self.left_vertical,
+            self.right_lateral,
+            self.right_vertical,
+        ]
     }
 }
 
@@ -175,8 +187,17 @@ pub struct MeasuredIrregularities {
 #[derive(Debug, Clone, PartialEq)]
 pub enum IrregularitySpec {
     None,
-    Measured { record: MeasuredIrregularities, blend_length: f64 },
-    Synthetic { spectrum: Spectrum, seed: u64, wavelength_min: f64, wavelength_max: f64, blend_length: f64 },
+    Measured {
+        record: MeasuredIrregularities,
+        blend_length: f64,
+    },
+    Synthetic {
+        spectrum: Spectrum,
+        seed: u64,
+        wavelength_min: f64,
+        wavelength_max: f64,
+        blend_length: f64,
+    },
 }
 
 /// The CSV header of a measured record.
@@ -219,7 +240,11 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
                 message: format!("not a number: \"{cell}\""),
             })?;
             if !value.is_finite() {
-                return Err(TrackError::Csv { line, column: name.to_string(), message: format!("not finite: \"{cell}\"") });
+                return Err(TrackError::Csv {
+                    line,
+                    column: name.to_string(),
+                    message: format!("not finite: \"{cell}\""),
+                });
             }
             if column > 0 && value.abs() > 1000.0 {
                 return Err(TrackError::Csv {
@@ -243,7 +268,11 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
         }
     }
     if !header_seen {
-        return Err(TrackError::Csv { line: 1, column: String::new(), message: "empty file: no header".to_string() });
+        return Err(TrackError::Csv {
+            line: 1,
+            column: String::new(),
+            message: "empty file: no header".to_string(),
+        });
     }
     if columns[0].len() < 2 {
         return Err(TrackError::Csv {
@@ -253,7 +282,13 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
         });
     }
     let [s, left_lateral, left_vertical, right_lateral, right_vertical] = columns;
-    Ok(MeasuredIrregularities { s, left_lateral, left_vertical, right_lateral, right_vertical })
+    Ok(MeasuredIrregularities {
+        s,
+        left_lateral,
+        left_vertical,
+        right_lateral,
+        right_vertical,
+    })
 }
 
 /// Smooth fade-in (module docs): 0 before `start`, 1 after `start + length`.
@@ -293,7 +328,14 @@ pub struct RailIrregularities {
 impl RailIrregularities {
     /// No irregularities.
     pub fn none() -> RailIrregularities {
-        RailIrregularities { rails: Vec::new(), period: None, blend: Blend { start: 0.0, length: 0.0 } }
+        RailIrregularities {
+            rails: Vec::new(),
+            period: None,
+            blend: Blend {
+                start: 0.0,
+                length: 0.0,
+            },
+        }
     }
 
     /// Builds the evaluator for a track of `length` m whose first tangent ends at `settle_end`.
@@ -309,11 +351,15 @@ impl RailIrregularities {
                     ("right_vertical", &record.right_vertical),
                 ] {
                     if column.len() != n {
-                        return Err(TrackError::Record { message: format!("{name} has {} values for {n} positions", column.len()) });
+                        return Err(TrackError::Record {
+                            message: format!("{name} has {} values for {n} positions", column.len()),
+                        });
                     }
                 }
                 if n < 2 || record.s.windows(2).any(|w| !(w[1] > w[0])) {
-                    return Err(TrackError::Record { message: "positions s must be at least 2 and strictly increasing".to_string() });
+                    return Err(TrackError::Record {
+                        message: "positions s must be at least 2 and strictly increasing".to_string(),
+                    });
                 }
                 let first = record.s[0];
                 let last = record.s[n - 1];
@@ -324,22 +370,48 @@ impl RailIrregularities {
                         ),
                     });
                 }
-                let rails = [&record.left_lateral, &record.left_vertical, &record.right_lateral, &record.right_vertical]
-                    .iter()
-                    .map(|column| CubicSpline::new(record.s.clone(), column.to_vec()))
-                    .collect();
-                Ok(RailIrregularities { rails, period: None, blend: Blend { start: settle_end, length: *blend_length } })
+                let rails = [
+                    &record.left_lateral,
+                    &record.left_vertical,
+                    &record.right_lateral,
+                    &record.right_vertical,
+                ]
+                .iter()
+                .map(|column| CubicSpline::new(record.s.clone(), column.to_vec()))
+                .collect();
+                Ok(RailIrregularities {
+                    rails,
+                    period: None,
+                    blend: Blend {
+                        start: settle_end,
+                        length: *blend_length,
+                    },
+                })
             }
-            IrregularitySpec::Synthetic { spectrum, seed, wavelength_min, wavelength_max, blend_length } => {
-                if !(wavelength_min.is_finite() && *wavelength_min > 0.0 && wavelength_max > wavelength_min && wavelength_max.is_finite()) {
+            IrregularitySpec::Synthetic {
+                spectrum,
+                seed,
+                wavelength_min,
+                wavelength_max,
+                blend_length,
+            } => {
+                if !(wavelength_min.is_finite()
+                    && *wavelength_min > 0.0
+                    && wavelength_max > wavelength_min
+                    && wavelength_max.is_finite())
+                {
                     return Err(TrackError::Parameter {
                         field: "wavelength_min",
                         value: *wavelength_min,
                         reason: "needs 0 < wavelength_min < wavelength_max",
                     });
                 }
-                let (period, points) = grid_size_for(length, *wavelength_min, *wavelength_max)
-                    .map_err(|points| TrackError::GridTooLarge { points, limit: MAX_GRID_POINTS })?;
+                let (period, points) = grid_size_for(length, *wavelength_min, *wavelength_max).map_err(|points| {
+                    TrackError::GridTooLarge {
+                        points,
+                        limit: MAX_GRID_POINTS,
+                    }
+                })?;
                 let grids = synthesise(*spectrum, *seed, *wavelength_min, *wavelength_max, period, points);
                 let step = period / points as f64;
                 const WRAP: usize = 3;
@@ -353,7 +425,14 @@ impl RailIrregularities {
                         CubicSpline::uniform(-(WRAP as f64) * step, step, values)
                     })
                     .collect();
-                Ok(RailIrregularities { rails, period: Some(period), blend: Blend { start: settle_end, length: *blend_length } })
+                Ok(RailIrregularities {
+                    rails,
+                    period: Some(period),
+                    blend: Blend {
+                        start: settle_end,
+                        length: *blend_length,
+                    },
+                })
             }
         }
     }
@@ -433,7 +512,14 @@ pub fn synthesise_component(
 }
 
 /// The four rail deviations on the grid: [left lateral, left vertical, right lateral, right vertical].
-fn synthesise(spectrum: Spectrum, seed: u64, wavelength_min: f64, wavelength_max: f64, period: f64, points: usize) -> [Vec<f64>; 4] {
+fn synthesise(
+    spectrum: Spectrum,
+    seed: u64,
+    wavelength_min: f64,
+    wavelength_max: f64,
+    period: f64,
+    points: usize,
+) -> [Vec<f64>; 4] {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut component = |c| synthesise_component(spectrum, c, &mut rng, wavelength_min, wavelength_max, period, points);
     let vertical = component(Component::VerticalProfile);

@@ -34,10 +34,18 @@ use thiserror::Error;
 pub enum TrackError {
     /// A number outside its physical range.
     #[error("{field}: {value} {reason}")]
-    Parameter { field: &'static str, value: f64, reason: &'static str },
+    Parameter {
+        field: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// A malformed measured-irregularity CSV.
     #[error("line {line}{}: {message}", if column.is_empty() { String::new() } else { format!(", column \"{column}\"") })]
-    Csv { line: usize, column: String, message: String },
+    Csv {
+        line: usize,
+        column: String,
+        message: String,
+    },
     /// A measured record that does not fit the track.
     #[error("measured irregularities: {message}")]
     Record { message: String },
@@ -105,24 +113,44 @@ pub struct TrackSamples {
 impl Track {
     pub fn build(definition: &TrackDefinition) -> Result<Track, TrackError> {
         if !(definition.gauge.is_finite() && definition.gauge > 0.0) {
-            return Err(TrackError::Parameter { field: "gauge", value: definition.gauge, reason: "must be > 0" });
+            return Err(TrackError::Parameter {
+                field: "gauge",
+                value: definition.gauge,
+                reason: "must be > 0",
+            });
         }
         if !definition.rail_cant.is_finite() {
-            return Err(TrackError::Parameter { field: "rail_cant", value: definition.rail_cant, reason: "must be finite" });
+            return Err(TrackError::Parameter {
+                field: "rail_cant",
+                value: definition.rail_cant,
+                reason: "must be finite",
+            });
         }
         for section in &definition.sections {
             let length = section.length();
             if !(length.is_finite() && length > 0.0) {
-                return Err(TrackError::Parameter { field: "length", value: length, reason: "must be > 0" });
+                return Err(TrackError::Parameter {
+                    field: "length",
+                    value: length,
+                    reason: "must be > 0",
+                });
             }
         }
         let centreline = Centreline::new(&definition.sections, definition.repeats);
         if !(centreline.length() > 0.0) {
             return Err(TrackError::Empty);
         }
-        let irregularities =
-            RailIrregularities::build(&definition.irregularities, centreline.length(), centreline.settling_tangent_end())?;
-        Ok(Track { centreline, gauge: definition.gauge, rail_cant: definition.rail_cant, irregularities })
+        let irregularities = RailIrregularities::build(
+            &definition.irregularities,
+            centreline.length(),
+            centreline.settling_tangent_end(),
+        )?;
+        Ok(Track {
+            centreline,
+            gauge: definition.gauge,
+            rail_cant: definition.rail_cant,
+            irregularities,
+        })
     }
 
     pub fn length(&self) -> f64 {
@@ -192,11 +220,19 @@ impl Track {
     pub fn samples(&self, step: f64) -> Result<TrackSamples, TrackError> {
         let length = self.length();
         if !(step.is_finite() && step > 0.0) {
-            return Err(TrackError::Parameter { field: "step", value: step, reason: "must be > 0" });
+            return Err(TrackError::Parameter {
+                field: "step",
+                value: step,
+                reason: "must be > 0",
+            });
         }
         let count = libm::floor(length / step) as usize + 1;
         if count > 10_000_000 {
-            return Err(TrackError::Parameter { field: "step", value: step, reason: "gives more than 10 million samples" });
+            return Err(TrackError::Parameter {
+                field: "step",
+                value: step,
+                reason: "gives more than 10 million samples",
+            });
         }
         let mut samples = TrackSamples::default();
         let mut positions: Vec<f64> = (0..count).map(|i| step * i as f64).collect();

@@ -16,14 +16,26 @@ pub fn non_compensated_acceleration(speed: f64, radius: f64, cant: f64) -> f64 {
 /// non-compensated acceleration `nca` (m/s²).
 pub fn speed_from_nca(nca: f64, radius: f64, cant: f64) -> Result<f64, TrackError> {
     if !(radius.is_finite() && radius > 0.0) {
-        return Err(TrackError::Parameter { field: "radius", value: radius, reason: "must be > 0" });
+        return Err(TrackError::Parameter {
+            field: "radius",
+            value: radius,
+            reason: "must be > 0",
+        });
     }
     if !(cant.is_finite() && cant.abs() < 0.5 * std::f64::consts::PI) {
-        return Err(TrackError::Parameter { field: "cant", value: cant, reason: "must be within ±π/2" });
+        return Err(TrackError::Parameter {
+            field: "cant",
+            value: cant,
+            reason: "must be within ±π/2",
+        });
     }
     let squared = radius * (nca + GRAVITY * libm::sin(cant)) / libm::cos(cant);
     if !(squared.is_finite() && squared >= 0.0) {
-        return Err(TrackError::Parameter { field: "nca", value: nca, reason: "is below −g·sin(cant): no speed gives it" });
+        return Err(TrackError::Parameter {
+            field: "nca",
+            value: nca,
+            reason: "is below −g·sin(cant): no speed gives it",
+        });
     }
     Ok(squared.sqrt())
 }

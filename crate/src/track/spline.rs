@@ -53,7 +53,12 @@ impl CubicSpline {
                 curvatures[i] = (rhs[i] - upper[i] * next) / diagonal[i];
             }
         }
-        CubicSpline { knots, values, curvatures, uniform: None }
+        CubicSpline {
+            knots,
+            values,
+            curvatures,
+            uniform: None,
+        }
     }
 
     /// Interpolates samples spaced `step` apart from `start`.
@@ -71,10 +76,16 @@ impl CubicSpline {
             return SplineValue { value: 0.0, slope: 0.0 };
         }
         if n == 1 || !(x > self.knots[0]) {
-            return SplineValue { value: self.values[0], slope: 0.0 };
+            return SplineValue {
+                value: self.values[0],
+                slope: 0.0,
+            };
         }
         if x >= self.knots[n - 1] {
-            return SplineValue { value: self.values[n - 1], slope: 0.0 };
+            return SplineValue {
+                value: self.values[n - 1],
+                slope: 0.0,
+            };
         }
         let i = match self.uniform {
             Some((start, step)) => (libm::floor((x - start) / step).max(0.0) as usize).min(n - 2),

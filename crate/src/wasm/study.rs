@@ -15,7 +15,9 @@ pub fn default_study() -> String {
 /// Scenario `T1` … `T6` of Table 4 as pretty JSON.
 #[wasm_bindgen]
 pub fn scenario_study(name: &str) -> Result<String, JsError> {
-    study::scenario_study(name).map(|s| study::to_json(&s)).map_err(|e| JsError::new(&e.to_string()))
+    study::scenario_study(name)
+        .map(|s| study::to_json(&s))
+        .map_err(|e| JsError::new(&e.to_string()))
 }
 
 #[derive(Serialize)]
@@ -28,7 +30,12 @@ struct ValidationEntry {
 /// throws: malformed JSON gives one entry with path "" and the line and column.
 #[wasm_bindgen]
 pub fn validate_study(json: &str) -> JsValue {
-    let entries: Vec<ValidationEntry> =
-        study::check_study(json).into_iter().map(|e| ValidationEntry { path: e.path, message: e.message }).collect();
+    let entries: Vec<ValidationEntry> = study::check_study(json)
+        .into_iter()
+        .map(|e| ValidationEntry {
+            path: e.path,
+            message: e.message,
+        })
+        .collect();
     serde_wasm_bindgen::to_value(&entries).unwrap_or_else(|_| js_sys::Array::new().into())
 }

@@ -58,7 +58,12 @@ pub fn run(command: StudyCommand) -> ExitCode {
                 println!("{}: valid", file.display());
                 ExitCode::SUCCESS
             } else {
-                eprintln!("{}: {} error{}", file.display(), errors.len(), if errors.len() == 1 { "" } else { "s" });
+                eprintln!(
+                    "{}: {} error{}",
+                    file.display(),
+                    errors.len(),
+                    if errors.len() == 1 { "" } else { "s" }
+                );
                 for error in &errors {
                     eprintln!("  {error}");
                 }

@@ -50,7 +50,12 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
         println!("{json}");
     } else {
         println!("track of study \"{}\": {:.3} m", study.name, summary.length_m);
-        println!("speed {:.3} m/s ({:.1} km/h) for NCA {} m/s²", summary.speed_mps, summary.speed_mps * 3.6, summary.nca_mps2);
+        println!(
+            "speed {:.3} m/s ({:.1} km/h) for NCA {} m/s²",
+            summary.speed_mps,
+            summary.speed_mps * 3.6,
+            summary.nca_mps2
+        );
         for zone in &summary.zones {
             println!("  {:<10} {:>10.3} .. {:>10.3} m", zone.zone, zone.start_m, zone.end_m);
         }
@@ -70,7 +75,10 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
 fn write_csv(path: &Path, name: &str, samples: &report::TrackSamplesReport) -> std::io::Result<()> {
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(out, "# study: {name}")?;
-    writeln!(out, "s,x,y,heading,curvature,cant,zone,left_lateral_mm,left_vertical_mm,right_lateral_mm,right_vertical_mm")?;
+    writeln!(
+        out,
+        "s,x,y,heading,curvature,cant,zone,left_lateral_mm,left_vertical_mm,right_lateral_mm,right_vertical_mm"
+    )?;
     for i in 0..samples.s_m.len() {
         writeln!(
             out,
