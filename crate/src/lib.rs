@@ -10,6 +10,9 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod homologation;
+pub mod objective;
+pub mod recording;
 pub mod track;
 
 #[cfg(target_arch = "wasm32")]

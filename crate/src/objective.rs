@@ -1,0 +1,338 @@
+//! The Dynamic Performance index and the objective of the optimisation (paper §4.3 and §5.1,
+//! eq. 7–11 and 15–18).
+//!
+//! - Weights (eq. 11): from a reference design's CV table, w_ij = (CV_ij/CVlim_ij) /
+//!   Σ_k (CV_kj/CVlim_kj), the sum over the quantity's group (running safety i = 1..6 or ride
+//!   i = 7..16, taken from each quantity's [`Group`]) in the same zone j; each group sums to 1.
+//!   (The paper prints the sum's term as CV_kj/CV_kj, a typo for CV_kj/CVlim_kj: only the
+//!   latter reproduces Table 5's weights.)
+//! - Weighted sums (eq. 10): WS^t_rs = Σ_{i∈safety} w_i1 CV_i1, WS^c_rs with j = 2, and the same
+//!   for ride; the CVs enter in their own units, as the paper writes them.
+//! - WS_rs = β WS^t_rs + (1−β) WS^c_rs, WS_rc likewise (eq. 8, 9); DP = α WS_rs + (1−α) WS_rc
+//!   (eq. 7).
+//! - Penalty P = (Σ_ij max(0, CV_ij/CVlim_ij − 1))² (eq. 16) and its weight
+//!   C = V_max / V(NCA) (eq. 17), V_max the speed at NCA = 1 m/s² on the reference curve. The
+//!   speed as a function of NCA (paper eq. 6) is an input, so this module does not depend on
+//!   the track model.
+//! - f = μ DP − (1−μ) NCA + P·C (eq. 15); a derailed run has f = DP = P = +∞ (eq. 18).
+//!
+//! Infinite values are written to JSON as the strings "inf" / "-inf" / "nan" (JSON has no
+//! such numbers) and read back from them.
+
+use crate::homologation::{CvTable, Group, ZONES};
+use crate::track::Zone;
+
+/// α, β, μ of eq. (7)–(9), (15), and the NCA at which the maximum speed of eq. (17) is taken.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ObjectiveSettings {
+    /// Weight of running safety against ride in DP (eq. 7); paper 0.7.
+    pub alpha: f64,
+    /// Weight of tangent against curve in WS_rs and WS_rc (eq. 8, 9); paper 0.3.
+    pub beta: f64,
+    /// Weight of DP against NCA in f (eq. 15); paper 0.5.
+    pub mu: f64,
+    /// NCA of V_max in eq. (17), m/s²; paper 1.0.
+    pub nca_of_max_speed_mps2: f64,
+}
+
+impl ObjectiveSettings {
+    /// The paper's α = 0.7, β = 0.3, μ = 0.5, V_max at NCA = 1 m/s² (§4.3, §5.1).
+    pub fn paper() -> ObjectiveSettings {
+        ObjectiveSettings { alpha: 0.7, beta: 0.3, mu: 0.5, nca_of_max_speed_mps2: 1.0 }
+    }
+
+    /// Checks every field; the error names it.
+    pub fn validate(&self) -> Result<(), ObjectiveError> {
+        for (field, value) in [("alpha", self.alpha), ("beta", self.beta), ("mu", self.mu)] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(ObjectiveError::BadSetting { field, value, message: "must be within [0, 1]" });
+            }
+        }
+        if !self.nca_of_max_speed_mps2.is_finite() {
+            return Err(ObjectiveError::BadSetting { field: "nca_of_max_speed_mps2", value: self.nca_of_max_speed_mps2, message: "must be finite" });
+        }
+        Ok(())
+    }
+}
+
+/// What makes a score impossible.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ObjectiveError {
+    #[error("{field} = {value}: {message}")]
+    BadSetting { field: &'static str, value: f64, message: &'static str },
+    #[error("reference CV table: the {group:?} group on {zone} track has CV/limit sum {sum}, so its weights are undefined (eq. 11 needs a sum > 0)")]
+    DegenerateReference { group: Group, zone: &'static str, sum: f64 },
+    #[error("reference CV table: CV_{i},{j} = {value} is not a finite number >= 0")]
+    BadReferenceValue { i: usize, j: usize, value: f64 },
+    #[error("the CV table has {table} quantities but the weights have {weights}")]
+    SizeMismatch { table: usize, weights: usize },
+    #[error("speed {speed} m/s at NCA {nca} m/s²: must be finite and > 0")]
+    BadSpeed { nca: f64, speed: f64 },
+    #[error("NCA {nca} m/s²: must be finite")]
+    BadNca { nca: f64 },
+}
+
+/// w_ij of eq. (11): `values[i−1] = [w_i1, w_i2]`, and each quantity's group.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Weights {
+    pub values: Vec<[f64; 2]>,
+    pub groups: Vec<Group>,
+}
+
+impl Weights {
+    /// w_ij (i = 1..n, j = 1, 2).
+    pub fn get(&self, i: usize, j: usize) -> Option<f64> {
+        self.values.get(i.checked_sub(1)?)?.get(j.checked_sub(1)?).copied()
+    }
+}
+
+/// Weights of eq. (11) from a reference design's CV table.
+pub fn weights_from_reference(reference: &CvTable) -> Result<Weights, ObjectiveError> {
+    let mut values = vec![[0.0; 2]; reference.rows.len()];
+    let groups: Vec<Group> = reference.rows.iter().map(|row| row.quantity.group).collect();
+    for (j, zone) in ZONES.iter().enumerate() {
+        for row in &reference.rows {
+            let cell = if *zone == Zone::Curve { &row.curve } else { &row.tangent };
+            if !(cell.ratio.is_finite() && cell.ratio >= 0.0) {
+                return Err(ObjectiveError::BadReferenceValue { i: row.i, j: j + 1, value: cell.value });
+            }
+        }
+        for group in [Group::Safety, Group::Ride] {
+            let members = || reference.rows.iter().enumerate().filter(move |(_, row)| row.quantity.group == group);
+            let ratio = |index: usize| reference.rows.get(index).map(|row| if *zone == Zone::Curve { row.curve.ratio } else { row.tangent.ratio }).unwrap_or(0.0);
+            let sum: f64 = members().map(|(index, _)| ratio(index)).sum();
+            if members().next().is_none() {
+                continue;
+            }
+            if !(sum > 0.0 && sum.is_finite()) {
+                return Err(ObjectiveError::DegenerateReference { group, zone: zone.as_str(), sum });
+            }
+            for (index, _) in members() {
+                if let Some(slot) = values.get_mut(index).and_then(|w| w.get_mut(j)) {
+                    *slot = ratio(index) / sum;
+                }
+            }
+        }
+    }
+    Ok(Weights { values, groups })
+}
+
+/// The four weighted sums of eq. (10).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WeightedSums {
+    /// WS^t_rs.
+    pub safety_tangent: f64,
+    /// WS^c_rs.
+    pub safety_curve: f64,
+    /// WS^t_rc.
+    pub ride_tangent: f64,
+    /// WS^c_rc.
+    pub ride_curve: f64,
+}
+
+/// DP and its parts (eq. 7–10).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PerformanceIndex {
+    pub sums: WeightedSums,
+    /// WS_rs (eq. 8).
+    pub safety: f64,
+    /// WS_rc (eq. 9).
+    pub ride: f64,
+    /// DP (eq. 7).
+    pub dp: f64,
+}
+
+/// Eq. (10).
+pub fn weighted_sums(table: &CvTable, weights: &Weights) -> Result<WeightedSums, ObjectiveError> {
+    if table.rows.len() != weights.values.len() {
+        return Err(ObjectiveError::SizeMismatch { table: table.rows.len(), weights: weights.values.len() });
+    }
+    let mut sums = WeightedSums { safety_tangent: 0.0, safety_curve: 0.0, ride_tangent: 0.0, ride_curve: 0.0 };
+    for (row, [w_tangent, w_curve]) in table.rows.iter().zip(&weights.values) {
+        let (tangent, curve) = (w_tangent * row.tangent.value, w_curve * row.curve.value);
+        match row.quantity.group {
+            Group::Safety => {
+                sums.safety_tangent += tangent;
+                sums.safety_curve += curve;
+            }
+            Group::Ride => {
+                sums.ride_tangent += tangent;
+                sums.ride_curve += curve;
+            }
+        }
+    }
+    Ok(sums)
+}
+
+/// DP of eq. (7)–(10).
+pub fn dynamic_performance(table: &CvTable, weights: &Weights, settings: &ObjectiveSettings) -> Result<PerformanceIndex, ObjectiveError> {
+    settings.validate()?;
+    let sums = weighted_sums(table, weights)?;
+    let safety = settings.beta * sums.safety_tangent + (1.0 - settings.beta) * sums.safety_curve;
+    let ride = settings.beta * sums.ride_tangent + (1.0 - settings.beta) * sums.ride_curve;
+    let dp = settings.alpha * safety + (1.0 - settings.alpha) * ride;
+    Ok(PerformanceIndex { sums, safety, ride, dp })
+}
+
+/// P of eq. (16): the squared sum of the relative exceedances of the limits.
+pub fn penalty(table: &CvTable) -> f64 {
+    let excess: f64 = table.rows.iter().flat_map(|row| [row.tangent.ratio, row.curve.ratio]).map(|ratio| (ratio - 1.0).max(0.0)).sum();
+    excess * excess
+}
+
+/// C of eq. (17): V_max / V(NCA).
+pub fn penalty_weight(max_speed: f64, speed: f64) -> f64 {
+    max_speed / speed
+}
+
+/// Computing cost of one run (filled by the simulation; wall time by the caller, who owns
+/// the clock).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunCost {
+    /// Accepted integrator steps.
+    pub steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Simulated time, s.
+    pub simulated_time_s: f64,
+    /// Wall-clock time, s, when the caller measured it.
+    pub wall_time_s: Option<f64>,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunOutcome {
+    /// Ran to the end; its CV table.
+    Completed(CvTable),
+    /// Derailed (eq. 18): a wheel lost contact, the simulation could not continue, ...
+    Derailed { reason: String },
+}
+
+/// Everything known about one design point (CONTRACTS / ARCHITECTURE "Evaluation").
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Evaluation {
+    /// Design variables.
+    pub x: Vec<f64>,
+    /// Objective f (eq. 15), +∞ when derailed.
+    #[serde(with = "extended_f64")]
+    pub f: f64,
+    /// Dynamic Performance index (eq. 7), +∞ when derailed.
+    #[serde(with = "extended_f64")]
+    pub dp: f64,
+    /// Non-compensated acceleration of the run, m/s².
+    pub nca: f64,
+    /// Operating speed V(NCA), m/s.
+    pub speed: f64,
+    /// Penalty P (eq. 16), +∞ when derailed.
+    #[serde(with = "extended_f64")]
+    pub penalty: f64,
+    /// C = V_max / V(NCA) (eq. 17).
+    pub penalty_weight: f64,
+    /// Weighted sums, WS_rs, WS_rc and DP; absent when derailed.
+    pub performance: Option<PerformanceIndex>,
+    /// The run's CV table; absent when derailed.
+    pub cv_table: Option<CvTable>,
+    pub derailed: bool,
+    pub derailment_reason: Option<String>,
+    pub cost: RunCost,
+}
+
+/// Scores one run: eq. (15)–(18). `speed_of_nca` is V(NCA) on the reference curve (paper eq. 6).
+pub fn score(
+    x: Vec<f64>,
+    outcome: RunOutcome,
+    nca: f64,
+    speed_of_nca: &dyn Fn(f64) -> f64,
+    weights: &Weights,
+    settings: &ObjectiveSettings,
+    cost: RunCost,
+) -> Result<Evaluation, ObjectiveError> {
+    settings.validate()?;
+    if !nca.is_finite() {
+        return Err(ObjectiveError::BadNca { nca });
+    }
+    let speed = speed_of_nca(nca);
+    let max_nca = settings.nca_of_max_speed_mps2;
+    let max_speed = speed_of_nca(max_nca);
+    for (at, v) in [(nca, speed), (max_nca, max_speed)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(ObjectiveError::BadSpeed { nca: at, speed: v });
+        }
+    }
+    let c = penalty_weight(max_speed, speed);
+    match outcome {
+        RunOutcome::Derailed { reason } => Ok(Evaluation {
+            x,
+            f: f64::INFINITY,
+            dp: f64::INFINITY,
+            nca,
+            speed,
+            penalty: f64::INFINITY,
+            penalty_weight: c,
+            performance: None,
+            cv_table: None,
+            derailed: true,
+            derailment_reason: Some(reason),
+            cost,
+        }),
+        RunOutcome::Completed(table) => {
+            let performance = dynamic_performance(&table, weights, settings)?;
+            let p = penalty(&table);
+            let f = settings.mu * performance.dp - (1.0 - settings.mu) * nca + p * c;
+            Ok(Evaluation {
+                x,
+                f,
+                dp: performance.dp,
+                nca,
+                speed,
+                penalty: p,
+                penalty_weight: c,
+                performance: Some(performance),
+                cv_table: Some(table),
+                derailed: false,
+                derailment_reason: None,
+                cost,
+            })
+        }
+    }
+}
+
+/// serde for f64 that may be ±∞ or NaN: finite values as JSON numbers, the others as the
+/// strings "inf", "-inf", "nan".
+pub mod extended_f64 {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+        if value.is_finite() {
+            serializer.serialize_f64(*value)
+        } else if value.is_nan() {
+            serializer.serialize_str("nan")
+        } else if *value > 0.0 {
+            serializer.serialize_str("inf")
+        } else {
+            serializer.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Repr {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+        match Repr::deserialize(deserializer)? {
+            Repr::Number(value) => Ok(value),
+            Repr::Text(text) => match text.as_str() {
+                "inf" | "+inf" | "infinity" => Ok(f64::INFINITY),
+                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                other => Err(serde::de::Error::custom(format!("expected a number, \"inf\", \"-inf\" or \"nan\", got \"{other}\""))),
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,186 @@
+//! Checks of eq. (7)–(18) against the paper's Table 5 and Table 8 and against hand calculations.
+
+use super::*;
+use crate::homologation::{CvTable, Settings, PAPER_TABLE5_CV, PAPER_TABLE5_WEIGHTS};
+
+/// Paper eq. (6): V(NCA) = sqrt(R (NCA + g sin φ) / cos φ), R = 1000 m, φ = 5°, g = 9.81 m/s².
+fn paper_speed(nca: f64) -> f64 {
+    let (radius, cant, g) = (1000.0, 5.0f64.to_radians(), 9.81);
+    (radius * (nca + g * libm::sin(cant)) / libm::cos(cant)).sqrt()
+}
+
+fn table5() -> CvTable {
+    CvTable::from_values(&Settings::paper_table3(), &PAPER_TABLE5_CV).unwrap()
+}
+
+// The speed law used below reproduces Table 8's speeds (29.30, 36.88, 38.54 m/s).
+#[test]
+fn speed_law_matches_table8() {
+    for (nca, speed) in [(0.0, 29.30), (0.5, 36.88), (0.625, 38.54)] {
+        assert!((paper_speed(nca) - speed).abs() < 0.005, "V({nca}) = {}, Table 8 {speed}", paper_speed(nca));
+    }
+}
+
+// Paper Table 5: the weights w_ij follow from the CVs and limits of the same table by eq. (11).
+// 30 of the 32 printed weights agree to 3 decimals. Two do not:
+//   w_8,2 computed 0.049516 (rounds to 0.050), printed 0.049;
+//   w_14,1 computed 0.012451 (rounds to 0.012), printed 0.013.
+// Both are consistent with the paper having computed the weights from unrounded CVs: with
+// every CV anywhere within ±0.0005 of its printed value (the rounding of the table), the
+// reachable interval of each of these weights contains the printed value (checked below).
+#[test]
+fn table5_weights_reproduced() {
+    let weights = weights_from_reference(&table5()).unwrap();
+    let known_rounding_differences = [(8, 2), (14, 1)];
+    let mut mismatches = Vec::new();
+    for i in 1..=16 {
+        for j in 1..=2 {
+            let computed = weights.get(i, j).unwrap();
+            let printed = PAPER_TABLE5_WEIGHTS[i - 1][j - 1];
+            let rounded = (computed * 1000.0).round() / 1000.0;
+            if (rounded - printed).abs() > 1e-9 {
+                mismatches.push((i, j));
+                println!("w_{i},{j}: computed {computed:.6}, printed {printed}");
+            }
+        }
+    }
+    assert_eq!(mismatches, known_rounding_differences, "weights differing from Table 5 at the third decimal");
+
+    // Each group sums to 1 in each zone (paper §4.3).
+    for j in 1..=2 {
+        let safety: f64 = (1..=6).map(|i| weights.get(i, j).unwrap()).sum();
+        let ride: f64 = (7..=16).map(|i| weights.get(i, j).unwrap()).sum();
+        assert!((safety - 1.0).abs() < 1e-12 && (ride - 1.0).abs() < 1e-12, "j = {j}: safety sum {safety}, ride sum {ride}");
+    }
+
+    // The two differences are within what the table's rounding allows.
+    let settings = Settings::paper_table3();
+    for (i, j) in known_rounding_differences {
+        let group: Vec<usize> = if i <= 6 { (1..=6).collect() } else { (7..=16).collect() };
+        let ratio = |k: usize, shift: f64| (PAPER_TABLE5_CV[k - 1][j - 1] + shift) / if j == 1 { settings.quantities[k - 1].limit_tangent } else { settings.quantities[k - 1].limit_curve };
+        let extreme = |own: f64, others: f64| {
+            let sum: f64 = group.iter().map(|&k| ratio(k, if k == i { own } else { others })).sum();
+            ratio(i, own) / sum
+        };
+        let (low, high) = (extreme(-0.0005, 0.0005), extreme(0.0005, -0.0005));
+        let printed = PAPER_TABLE5_WEIGHTS[i - 1][j - 1];
+        assert!(low <= printed + 0.0005 && printed - 0.0005 <= high, "w_{i},{j}: reachable [{low:.6}, {high:.6}], printed {printed}");
+        println!("w_{i},{j}: reachable from rounded CVs [{low:.6}, {high:.6}], printed {printed}");
+    }
+}
+
+// Table 5 with its own weights and the paper's α = 0.7, β = 0.3, μ = 0.5:
+// WS^t_rs = 0.766285, WS^c_rs = 2.079042, WS^t_rc = 0.356968, WS^c_rc = 0.858223,
+// WS_rs = 1.685214, WS_rc = 0.707846, DP = 1.392004 (hand calculation with the eq. 11 weights),
+// all CVs below their limits → P = 0. At NCA = 0.5 m/s²: f = 0.5·1.392004 − 0.5·0.5 = 0.446002,
+// which is Table 8's "Initial" f = 0.446: Table 5's CVs are those of the original suspension
+// run at NCA 0.5 (the Initial point), not at the Original point's NCA 0.
+// At NCA 0 the same CVs give f = 0.696002, far from Table 8's "Original" 104.202, which would
+// need P·C = 103.506, i.e. P = 70.27 with C = V(1)/V(0) = 43.1519/29.2961 = 1.47295 — a sum of
+// limit exceedances of 8.38 that Table 5 (every ratio < 1) cannot give.
+#[test]
+fn table5_dp_and_table8_f() {
+    let table = table5();
+    let weights = weights_from_reference(&table).unwrap();
+    let settings = ObjectiveSettings::paper();
+    let index = dynamic_performance(&table, &weights, &settings).unwrap();
+    let expected = [(index.sums.safety_tangent, 0.766285), (index.sums.safety_curve, 2.079042), (index.sums.ride_tangent, 0.356968), (index.sums.ride_curve, 0.858223), (index.safety, 1.685214), (index.ride, 0.707846), (index.dp, 1.392004)];
+    for (got, want) in expected {
+        assert!((got - want).abs() < 5e-7, "got {got}, hand calculation {want}");
+    }
+    assert_eq!(penalty(&table), 0.0);
+    let initial = score(vec![0.5, 0.5, 0.5, 0.5], RunOutcome::Completed(table.clone()), 0.5, &paper_speed, &weights, &settings, RunCost::default()).unwrap();
+    assert!((initial.f - 0.446).abs() < 0.0005, "f at NCA 0.5 {}, Table 8 Initial 0.446", initial.f);
+    let original = score(vec![0.5, 0.5, 0.5, 0.0], RunOutcome::Completed(table), 0.0, &paper_speed, &weights, &settings, RunCost::default()).unwrap();
+    assert!((original.f - 0.696002).abs() < 5e-7, "f at NCA 0 {}", original.f);
+    assert!((original.penalty_weight - 1.472954).abs() < 5e-6, "C at NCA 0 {}", original.penalty_weight);
+    let needed_penalty = (104.202 - 0.5 * index.dp) / original.penalty_weight;
+    println!("Table 8 Original f = 104.202 needs P = {needed_penalty:.3}; Table 5 at NCA 0 gives f = {:.6}", original.f);
+    assert!((needed_penalty - 70.271).abs() < 0.001, "{needed_penalty}");
+}
+
+// Hand-made case. Reference: every CV at half its limit → equal weights, 1/6 in the safety
+// group and 1/10 in the ride group (eq. 11). Evaluated: every CV at half its limit except
+// CV_3,2 = 1.2·2.6 = 3.12 and CV_11,1 = 1.1·0.5 = 0.55.
+//   WS^t_rs = (5.7 + 5.7 + 1.5 + 1.5 + 2.5 + 2.5)/6 = 19.4/6 = 3.233333
+//   WS^c_rs = (5.7 + 5.7 + 3.12 + 1.3 + 2.5 + 2.5)/6 = 20.82/6 = 3.47
+//   WS^t_rc = (4·1.25 + 0.55 + 0.25 + 0.5 + 0.5 + 0.75 + 0.75)/10 = 0.83
+//   WS^c_rc = (4·1.25 + 0.25 + 0.25 + 0.5 + 0.5 + 0.75 + 0.75)/10 = 0.8
+//   WS_rs = 0.3·3.233333 + 0.7·3.47 = 3.399;  WS_rc = 0.3·0.83 + 0.7·0.8 = 0.809
+//   DP = 0.7·3.399 + 0.3·0.809 = 2.6220
+//   P = (0.2 + 0.1)² = 0.09 (eq. 16)
+//   C = V(1)/V(0.5) = 43.151867/36.880533 = 1.170044 (eq. 17, eq. 6)
+//   f = 0.5·2.6220 − 0.5·0.5 + 0.09·1.170044 = 1.311 − 0.25 + 0.105304 = 1.166304 (eq. 15)
+#[test]
+fn objective_by_hand() {
+    let settings = Settings::paper_table3();
+    let halves: Vec<[f64; 2]> = settings.quantities.iter().map(|q| [0.5 * q.limit_tangent, 0.5 * q.limit_curve]).collect();
+    let reference = CvTable::from_values(&settings, &halves).unwrap();
+    let weights = weights_from_reference(&reference).unwrap();
+    for i in 1..=16 {
+        let expected = if i <= 6 { 1.0 / 6.0 } else { 0.1 };
+        assert!((weights.get(i, 1).unwrap() - expected).abs() < 1e-15 && (weights.get(i, 2).unwrap() - expected).abs() < 1e-15);
+    }
+    let mut values = halves.clone();
+    values[2][1] = 3.12;
+    values[10][0] = 0.55;
+    let table = CvTable::from_values(&settings, &values).unwrap();
+    let evaluation = score(vec![1.0, 2.0, 3.0, 0.5], RunOutcome::Completed(table), 0.5, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost { steps: 10, rhs_evaluations: 40, simulated_time_s: 1.5, wall_time_s: None }).unwrap();
+    let performance = evaluation.performance.unwrap();
+    let checks = [
+        ("WS^t_rs", performance.sums.safety_tangent, 19.4 / 6.0),
+        ("WS^c_rs", performance.sums.safety_curve, 3.47),
+        ("WS^t_rc", performance.sums.ride_tangent, 0.83),
+        ("WS^c_rc", performance.sums.ride_curve, 0.8),
+        ("WS_rs", performance.safety, 3.399),
+        ("WS_rc", performance.ride, 0.809),
+        ("DP", evaluation.dp, 2.6220),
+        ("P", evaluation.penalty, 0.09),
+        ("C", evaluation.penalty_weight, 1.170044),
+        ("f", evaluation.f, 1.166304),
+    ];
+    for (name, got, hand) in checks {
+        assert!((got - hand).abs() < 2e-6, "{name}: computed {got}, hand {hand}");
+    }
+    assert_eq!(evaluation.x, vec![1.0, 2.0, 3.0, 0.5]);
+    assert!((evaluation.speed - 36.880533).abs() < 1e-6 && !evaluation.derailed);
+    assert_eq!(evaluation.cost.rhs_evaluations, 40);
+}
+
+// Eq. (18): a derailed run has f = DP = P = +∞; it survives JSON as "inf".
+#[test]
+fn derailed_run_is_infinite() {
+    let weights = weights_from_reference(&table5()).unwrap();
+    let evaluation = score(vec![0.1, 0.9, 0.5, 1.0], RunOutcome::Derailed { reason: "wheel 3 left: normal force 0 at s = 412.5 m".into() }, 1.0, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost::default()).unwrap();
+    assert!(evaluation.f == f64::INFINITY && evaluation.dp == f64::INFINITY && evaluation.penalty == f64::INFINITY, "{evaluation:?}");
+    assert!(evaluation.derailed && evaluation.cv_table.is_none());
+    assert!((evaluation.penalty_weight - 1.0).abs() < 1e-15, "C at NCA 1 = {}", evaluation.penalty_weight);
+    let json = serde_json::to_string(&evaluation).unwrap();
+    assert!(json.contains("\"f\":\"inf\""), "{json}");
+    let back: Evaluation = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, evaluation);
+}
+
+#[test]
+fn evaluation_json_round_trips() {
+    let table = table5();
+    let weights = weights_from_reference(&table).unwrap();
+    let evaluation = score(vec![0.5; 4], RunOutcome::Completed(table), 0.5, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost { steps: 1, rhs_evaluations: 4, simulated_time_s: 0.1, wall_time_s: Some(2.5) }).unwrap();
+    let back: Evaluation = serde_json::from_str(&serde_json::to_string(&evaluation).unwrap()).unwrap();
+    assert_eq!(back, evaluation);
+}
+
+#[test]
+fn bad_inputs_are_refused() {
+    let table = table5();
+    let weights = weights_from_reference(&table).unwrap();
+    let mut settings = ObjectiveSettings::paper();
+    settings.alpha = 1.5;
+    assert_eq!(dynamic_performance(&table, &weights, &settings).unwrap_err().to_string(), "alpha = 1.5: must be within [0, 1]");
+    let zero = CvTable::from_values(&Settings::paper_table3(), &[[0.0, 1.0]; 16]).unwrap();
+    assert!(matches!(weights_from_reference(&zero), Err(ObjectiveError::DegenerateReference { group: Group::Safety, zone: "tangent", .. })));
+    let short = Weights { values: vec![[0.5, 0.5]; 3], groups: vec![Group::Safety; 3] };
+    assert_eq!(weighted_sums(&table, &short), Err(ObjectiveError::SizeMismatch { table: 16, weights: 3 }));
+    let nowhere = |_: f64| f64::NAN;
+    assert!(matches!(score(vec![], RunOutcome::Completed(table), 0.5, &nowhere, &weights, &ObjectiveSettings::paper(), RunCost::default()), Err(ObjectiveError::BadSpeed { .. })));
+}
