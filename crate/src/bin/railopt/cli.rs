@@ -14,6 +14,8 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
+    Cv(crate::cmd_cv::CvArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -29,5 +31,6 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Cv(args) => crate::cmd_cv::run(&args),
     }
 }

@@ -1,0 +1,158 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `railopt cv` on channel files generated here (issue 5: "railopt cv on the CSV ... gives the
+//! same CV table as the in-memory evaluation"; malformed files refused with a clear error).
+
+use railopt::homologation::{evaluate, CvTable, Settings};
+use railopt::recording::{Channel, Recording};
+use railopt::track::Zone;
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+use std::f64::consts::PI;
+use std::path::PathBuf;
+use std::process::Command;
+
+/// A recording shaped like the paper's test track (Figure 13): settling tangent 50 m, then
+/// 3 × [transition 25 m, curve 100 m, transition 25 m, tangent 100 m] at 36.88 m/s, 200 Hz.
+/// Channels: seeded Gaussian noise (σ 0.2 m/s² lateral, 0.1 m/s² vertical) plus, on the
+/// carbody, the quasi-static lateral acceleration 0.5 m/s² in curves, ramped in transitions.
+fn synthetic_run() -> Recording {
+    let rate = 200.0;
+    let speed = 36.88;
+    let mut layout = vec![(Zone::Tangent, 50.0)];
+    for _ in 0..3 {
+        layout.extend([(Zone::Transition, 25.0), (Zone::Curve, 100.0), (Zone::Transition, 25.0), (Zone::Tangent, 100.0)]);
+    }
+    let length: f64 = layout.iter().map(|l| l.1).sum();
+    let n = (length / speed * rate) as usize;
+    let t: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
+    let s: Vec<f64> = t.iter().map(|t| speed * t).collect();
+    let zone_and_level = |distance: f64| {
+        let mut start = 0.0;
+        for (index, &(zone, len)) in layout.iter().enumerate() {
+            if distance < start + len || index == layout.len() - 1 {
+                let level = match zone {
+                    Zone::Curve => 0.5,
+                    Zone::Tangent => 0.0,
+                    Zone::Transition => {
+                        let into_curve = layout.get(index + 1).map(|l| l.0) == Some(Zone::Curve);
+                        let fraction = (distance - start) / len;
+                        0.5 * if into_curve { fraction } else { 1.0 - fraction }
+                    }
+                };
+                return (zone, level);
+            }
+            start += len;
+        }
+        (Zone::Tangent, 0.0)
+    };
+    let zone: Vec<Zone> = s.iter().map(|&d| zone_and_level(d).0).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(518);
+    let mut gaussian = move |sigma: f64| {
+        let u1 = ((rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+        let u2 = ((rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+        sigma * (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * PI * u2)
+    };
+    let mut channel = |name: &str, sigma: f64, quasi_static: bool| Channel {
+        name: name.to_string(),
+        values: s.iter().map(|&d| gaussian(sigma) + if quasi_static { zone_and_level(d).1 } else { 0.0 }).collect(),
+    };
+    let channels = vec![
+        channel("ay_bogie_w1", 0.4, false),
+        channel("ay_bogie_w4", 0.4, false),
+        channel("ay_carbody_front", 0.2, true),
+        channel("ay_carbody_rear", 0.2, true),
+        channel("az_carbody_front", 0.1, false),
+        channel("az_carbody_rear", 0.1, false),
+        channel("Q_w1_left", 1000.0, false),
+    ];
+    let mut recording = Recording::new(rate, s, t, zone, channels).unwrap();
+    recording.comments.push("synthetic run for tests/cv_command.rs".into());
+    recording
+}
+
+struct TempFile(PathBuf);
+
+impl TempFile {
+    fn new(name: &str, contents: &str) -> TempFile {
+        let path = std::env::temp_dir().join(format!("railopt-cv-test-{}-{name}", std::process::id()));
+        std::fs::write(&path, contents).unwrap();
+        TempFile(path)
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+fn railopt(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_railopt")).args(args).output().unwrap()
+}
+
+#[test]
+fn cv_json_equals_the_in_memory_evaluation() {
+    let recording = synthetic_run();
+    let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
+    let file = TempFile::new("run.csv", &recording.to_csv_string());
+    let output = railopt(&["cv", file.0.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let table: CvTable = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(table, expected, "CV table from the file differs from the in-memory one");
+    // 3 tangent and 3 curve sections; quasi-static 0.5 m/s² in curves → CV_15,2 ≈ 0.5
+    assert_eq!(table.sections.len(), 6);
+    let qst = table.value(15, 2).unwrap();
+    assert!((qst - 0.5).abs() < 0.02, "CV_15,2 {qst}, expected about 0.5");
+}
+
+#[test]
+fn cv_text_is_the_table5_layout() {
+    let recording = synthetic_run();
+    let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
+    let file = TempFile::new("text.csv", &recording.to_csv_string());
+    let output = railopt(&["cv", file.0.to_str().unwrap()]);
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    let rows: Vec<&str> = stdout.lines().filter(|l| l.trim_start().split_whitespace().next().is_some_and(|w| w.parse::<usize>().is_ok())).collect();
+    assert_eq!(rows.len(), 16, "{stdout}");
+    let first = format!("{:.3}", expected.value(1, 1).unwrap());
+    assert!(rows[0].contains(&first), "row 1 {:?} lacks CV_1,1 = {first}", rows[0]);
+    assert!(stdout.contains("sections: 3 tangent (j=1), 3 curve (j=2)"), "{stdout}");
+}
+
+#[test]
+fn malformed_files_exit_2_with_the_line_and_column() {
+    let recording = synthetic_run();
+    let csv = recording.to_csv_string();
+    // corrupt one value of the 10th sample (comment lines: 2, header: 1 → file line 13)
+    let mut lines: Vec<String> = csv.lines().map(str::to_string).collect();
+    let fields: Vec<&str> = lines[12].split(',').collect();
+    let mut corrupted: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
+    corrupted[4] = "1.2.3".into();
+    lines[12] = corrupted.join(",");
+    let bad = TempFile::new("bad.csv", &(lines.join("\n") + "\n"));
+    let output = railopt(&["cv", bad.0.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("line 13, column \"ay_bogie_w4\": not a number: \"1.2.3\""), "stderr: {stderr}");
+
+    // a required channel missing from the header
+    let mut reduced = recording.clone();
+    reduced.channels.retain(|c| c.name != "az_carbody_rear");
+    let missing = TempFile::new("missing.csv", &reduced.to_csv_string());
+    let output = railopt(&["cv", missing.0.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("line 3 (header): missing column \"az_carbody_rear\""), "stderr: {stderr}");
+
+    // too short for one section: only the settling tangent
+    let short = "s,t,zone,ay_bogie_w1,ay_bogie_w4,ay_carbody_front,ay_carbody_rear,az_carbody_front,az_carbody_rear\n0,0,tangent,0,0,0,0,0,0\n0.18,0.005,tangent,0,0,0,0,0,0\n";
+    let short = TempFile::new("short.csv", short);
+    let output = railopt(&["cv", short.0.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("too short for one section"), "stderr: {stderr}");
+
+    let output = railopt(&["cv", "/nonexistent/channels.csv"]);
+    assert_eq!(output.status.code(), Some(2));
+}
