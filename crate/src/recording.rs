@@ -72,6 +72,8 @@ pub enum RecordingError {
     TooShort { samples: usize },
     #[error("line {line}, column \"t\": time step {step} s is not uniform: expected {expected} s (rate {rate_hz} Hz) within a relative {tolerance}")]
     NonUniformTime { line: usize, step: f64, expected: f64, rate_hz: f64, tolerance: f64 },
+    #[error("column \"t\": time goes from {first} s to {last} s; it must increase to establish the sample rate")]
+    TimeDoesNotAdvance { first: f64, last: f64 },
     #[error("line {line}, column \"s\": distance {s} m is below the previous sample's {previous} m (s must not decrease)")]
     DecreasingDistance { line: usize, s: f64, previous: f64 },
     #[error("sample rate {found_hz} Hz: expected {expected_hz} Hz")]
@@ -328,7 +330,7 @@ impl Recording {
             }
         };
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(RecordingError::NonUniformTime { line: sample_lines.get(1).copied().unwrap_or(0), step: t[1] - t[0], expected: f64::NAN, rate_hz, tolerance: options.rate_tolerance });
+            return Err(RecordingError::TimeDoesNotAdvance { first: t[0], last: t[n - 1] });
         }
         check_uniform_time(&t, rate_hz, options.rate_tolerance, Some(&sample_lines))?;
         if let Some(expected_hz) = options.expected_rate_hz {
@@ -399,6 +401,7 @@ mod tests {
             ("s,t,zone,ay\n0,0,tangent,0.1\n0.1,0.005,tangent,0.2\n0.1,0.005,tangent,0.2\n0.2,0.01,tangent,0.2\n", RecordingError::NonUniformTime { line: 3, step: 0.005, expected: 0.01 / 3.0, rate_hz: 300.0, tolerance: DEFAULT_RATE_TOLERANCE }),
             ("s,t,zone,ay\n0.2,0,tangent,0.1\n0.1,0.005,tangent,0.2\n", RecordingError::DecreasingDistance { line: 3, s: 0.1, previous: 0.2 }),
             ("# sample_rate_hz=fast\ns,t,zone,ay\n", RecordingError::BadRateComment { line: 1, text: "fast".into() }),
+            ("s,t,zone,ay\n0,1,tangent,0.1\n0.1,1,tangent,0.2\n", RecordingError::TimeDoesNotAdvance { first: 1.0, last: 1.0 }),
         ];
         for (text, expected) in cases {
             match read(text) {

@@ -315,6 +315,38 @@ impl CvTable {
         self.rows.get(i.checked_sub(1)?)?.cell(j).map(|c| c.value)
     }
 
+    /// The table the same run would give had the track ended after `count` sections of each
+    /// zone: every CV recomputed from the first `count` section values (paper §4.2, CVs
+    /// against the number of repeated sections, Figures 14–17). A zone with fewer sections
+    /// keeps all of them; a table without section values (published figures) is unchanged.
+    pub fn over_first_sections(&self, count: usize, spread: Spread) -> CvTable {
+        let recompute = |cell: &CvCell, k: f64| {
+            if cell.section_values.is_empty() {
+                return cell.clone();
+            }
+            let kept: Vec<f64> = cell.section_values.iter().copied().take(count.max(1)).collect();
+            let value = characteristic_value(&kept, k, spread).unwrap_or(f64::NAN);
+            CvCell::new(value, cell.limit, kept)
+        };
+        let rows = self
+            .rows
+            .iter()
+            .map(|row| CvRow { i: row.i, quantity: row.quantity.clone(), tangent: recompute(&row.tangent, row.quantity.k), curve: recompute(&row.curve, row.quantity.k) })
+            .collect();
+        let mut seen = [0usize; 2];
+        let sections = self
+            .sections
+            .iter()
+            .filter(|span| {
+                let slot = usize::from(span.zone == Zone::Curve);
+                seen[slot] += 1;
+                seen[slot] <= count.max(1)
+            })
+            .cloned()
+            .collect();
+        CvTable { rows, sections }
+    }
+
     /// True when every CV is within its limit.
     pub fn all_pass(&self) -> bool {
         self.rows.iter().all(|row| row.tangent.pass && row.curve.pass)

@@ -212,3 +212,19 @@ fn table_text_has_the_table5_layout() {
     assert!(lines[16].starts_with("16  ÿ*qst R") && lines[16].contains("1.358"), "{}", lines[16]);
     assert_eq!(CvTable::from_values(&Settings::paper_table3(), &PAPER_TABLE5_CV[..3]), Err(HomologationError::ValueCount { expected: 16, found: 3 }));
 }
+
+// Paper §4.2: the CV over the first n sections. Curve medians 0.9, 1.1, 1.3 with K = 2.2:
+// n = 1 → 0.9 (std 0); n = 2 → 1.0 + 2.2·0.141421 = 1.311127; n = 3 → the full table, 1.54.
+#[test]
+fn cv_over_the_first_sections() {
+    let mut settings = Settings::paper_table3();
+    settings.quantities[14].k = 2.2;
+    let table = evaluate(&synthetic(), &settings).unwrap();
+    for (count, expected) in [(1, 0.9), (2, 1.0 + 2.2 * 0.02f64.sqrt()), (3, 1.54), (10, 1.54)] {
+        let partial = table.over_first_sections(count, Spread::Sample);
+        let value = partial.value(15, 2).unwrap();
+        assert!((value - expected).abs() < 1e-9, "{count} sections: CV_15,2 {value}, expected {expected}");
+        assert_eq!(partial.sections.len(), 2 * count.min(3));
+    }
+    assert_eq!(table.over_first_sections(3, Spread::Sample), table);
+}
