@@ -113,7 +113,7 @@ fn cv_text_is_the_table5_layout() {
     let output = railopt(&["cv", file.0.to_str().unwrap()]);
     assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
     let stdout = String::from_utf8(output.stdout).unwrap();
-    let rows: Vec<&str> = stdout.lines().filter(|l| l.trim_start().split_whitespace().next().is_some_and(|w| w.parse::<usize>().is_ok())).collect();
+    let rows: Vec<&str> = stdout.lines().filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<usize>().is_ok())).collect();
     assert_eq!(rows.len(), 16, "{stdout}");
     let first = format!("{:.3}", expected.value(1, 1).unwrap());
     assert!(rows[0].contains(&first), "row 1 {:?} lacks CV_1,1 = {first}", rows[0]);

@@ -153,7 +153,7 @@ impl Butterworth {
         if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
             return Err(FilterError::BadSampleRate { sample_rate_hz });
         }
-        if poles_per_edge < 2 || poles_per_edge % 2 != 0 {
+        if poles_per_edge < 2 || !poles_per_edge.is_multiple_of(2) {
             return Err(FilterError::BadOrder { poles: poles_per_edge });
         }
         let sections = match band {

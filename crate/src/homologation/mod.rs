@@ -151,7 +151,7 @@ impl Settings {
         if self.quantities.is_empty() {
             return bad("quantities".into(), "must list at least one quantity");
         }
-        if self.filter_poles < 2 || self.filter_poles % 2 != 0 {
+        if self.filter_poles < 2 || !self.filter_poles.is_multiple_of(2) {
             return bad("filter_poles".into(), "must be an even number >= 2");
         }
         if !(self.min_sample_rate_hz.is_finite() && self.min_sample_rate_hz > 0.0) {
