@@ -13,6 +13,7 @@
 pub mod homologation;
 pub mod objective;
 pub mod recording;
+pub mod study;
 pub mod track;
 
 #[cfg(target_arch = "wasm32")]

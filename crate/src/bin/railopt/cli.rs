@@ -3,6 +3,13 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_cv.rs"]
+mod cmd_cv;
+#[path = "cmd_study.rs"]
+mod cmd_study;
+#[path = "cmd_track.rs"]
+mod cmd_track;
+
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
 struct Cli {
@@ -15,7 +22,12 @@ enum Command {
     /// Print the solver version.
     Version,
     /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
-    Cv(crate::cmd_cv::CvArgs),
+    Cv(cmd_cv::CvArgs),
+    /// The study document: print the paper's study, list scenarios, validate a file.
+    #[command(subcommand)]
+    Study(cmd_study::StudyCommand),
+    /// Build a study's track: length, zones, speed, irregularity statistics, sampled CSV.
+    Track(cmd_track::TrackArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -31,6 +43,8 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
-        Command::Cv(args) => crate::cmd_cv::run(&args),
+        Command::Cv(args) => cmd_cv::run(&args),
+        Command::Study(command) => cmd_study::run(command),
+        Command::Track(args) => cmd_track::run(args),
     }
 }
