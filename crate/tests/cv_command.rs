@@ -4,6 +4,7 @@
 
 use railopt::homologation::{evaluate, CvTable, Settings};
 use railopt::recording::{Channel, Recording};
+use railopt::study::{self, report};
 use railopt::track::Zone;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -155,4 +156,56 @@ fn malformed_files_exit_2_with_the_line_and_column() {
 
     let output = railopt(&["cv", "/nonexistent/channels.csv"]);
     assert_eq!(output.status.code(), Some(2));
+}
+
+// With --study, a file without a zone column takes its zones from the study's track
+// (T1 × 8 of the paper's default study, §4.2): the CV table equals the in-memory evaluation
+// of the same channels labelled with the track's zones.
+#[test]
+fn cv_with_study_takes_zones_from_the_track() {
+    let default = study::default_study();
+    let track = report::build_track(&default, &|name: &str| Err(format!("no file {name}"))).unwrap();
+    let rate = 200.0;
+    let speed = default.speed_for_nca(default.run.nca).unwrap();
+    let n = (track.length() / speed * rate) as usize;
+    let t: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
+    let s: Vec<f64> = t.iter().map(|t| speed * t).collect();
+    let zone: Vec<Zone> = s.iter().map(|&d| track.at(d).zone).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(14363);
+    let channels = ["ay_bogie_w1", "ay_bogie_w4", "ay_carbody_front", "ay_carbody_rear", "az_carbody_front", "az_carbody_rear"]
+        .iter()
+        .map(|name| Channel {
+            name: name.to_string(),
+            values: s.iter().map(|&d| 0.3 * track.at(d).curvature * 1000.0 + ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.4).collect(),
+        })
+        .collect();
+    let recording = Recording::new(rate, s, t, zone, channels).unwrap();
+    let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
+    assert_eq!(expected.sections.iter().filter(|x| x.zone == Zone::Curve).count(), 8);
+
+    // the same file without its zone column
+    let without_zone: String = recording
+        .to_csv_string()
+        .lines()
+        .map(|line| {
+            if line.starts_with('#') {
+                return format!("{line}\n");
+            }
+            let fields: Vec<&str> = line.split(',').collect();
+            let kept: Vec<&str> = fields.iter().enumerate().filter(|(i, _)| *i != 2).map(|(_, f)| *f).collect();
+            format!("{}\n", kept.join(","))
+        })
+        .collect();
+    assert!(without_zone.lines().any(|l| l.starts_with("s,t,ay_bogie_w1")));
+    let channels_file = TempFile::new("nozone.csv", &without_zone);
+    let study_file = TempFile::new("study.json", &study::to_json(&default));
+    let output = railopt(&["cv", channels_file.0.to_str().unwrap(), "--study", study_file.0.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let table: CvTable = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(table, expected);
+
+    // without --study the zone column is required
+    let output = railopt(&["cv", channels_file.0.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("missing column \"zone\""));
 }

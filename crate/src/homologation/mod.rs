@@ -49,6 +49,8 @@ pub struct Quantity {
     /// Recording channel it is computed from (CONTRACTS.md names).
     pub channel: String,
     pub filter: FilterBand,
+    /// Poles of each Butterworth edge (4 in EN 14363).
+    pub filter_poles: u32,
     pub statistic: Statistic,
     /// K of CV = mean + K·std.
     pub k: f64,
@@ -71,8 +73,6 @@ impl Quantity {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Settings {
     pub quantities: Vec<Quantity>,
-    /// Poles of each Butterworth edge (4 in EN 14363).
-    pub filter_poles: u32,
     /// Leave out the first run of the recording when it is tangent (the settling tangent).
     pub exclude_first_tangent: bool,
     /// Count transitions with the curve they adjoin instead of leaving them out.
@@ -98,6 +98,7 @@ impl Settings {
             name: name.to_string(),
             channel: channel.to_string(),
             filter,
+            filter_poles: 4,
             statistic,
             k,
             limit_tangent,
@@ -125,7 +126,6 @@ impl Settings {
         ];
         Settings {
             quantities,
-            filter_poles: 4,
             exclude_first_tangent: true,
             transitions_in_curve_sections: false,
             spread: Spread::Sample,
@@ -151,9 +151,6 @@ impl Settings {
         if self.quantities.is_empty() {
             return bad("quantities".into(), "must list at least one quantity");
         }
-        if self.filter_poles < 2 || !self.filter_poles.is_multiple_of(2) {
-            return bad("filter_poles".into(), "must be an even number >= 2");
-        }
         if !(self.min_sample_rate_hz.is_finite() && self.min_sample_rate_hz > 0.0) {
             return bad("min_sample_rate_hz".into(), "must be finite and > 0");
         }
@@ -167,6 +164,9 @@ impl Settings {
             }
             if quantity.channel.trim().is_empty() {
                 return bad(field("channel"), "must not be empty");
+            }
+            if quantity.filter_poles < 2 || !quantity.filter_poles.is_multiple_of(2) {
+                return bad(field("filter_poles"), "must be an even number >= 2");
             }
             if !(quantity.k.is_finite() && quantity.k >= 0.0) {
                 return bad(field("k"), "must be finite and >= 0");
@@ -422,20 +422,20 @@ pub fn evaluate(recording: &Recording, settings: &Settings) -> Result<CvTable, H
     }
 
     // Filter each (channel, band) once; several quantities share them.
-    let mut filtered: Vec<(String, FilterBand, Vec<f64>)> = Vec::new();
+    let mut filtered: Vec<(String, FilterBand, u32, Vec<f64>)> = Vec::new();
     let mut rows = Vec::with_capacity(settings.quantities.len());
     for (index, quantity) in settings.quantities.iter().enumerate() {
         let i = index + 1;
-        let position = match filtered.iter().position(|(channel, band, _)| *channel == quantity.channel && *band == quantity.filter) {
+        let position = match filtered.iter().position(|(channel, band, poles, _)| *channel == quantity.channel && *band == quantity.filter && *poles == quantity.filter_poles) {
             Some(position) => position,
             None => {
                 let samples = recording.channel(&quantity.channel).ok_or_else(|| HomologationError::MissingChannel { i, name: quantity.name.clone(), channel: quantity.channel.clone() })?;
-                let filter = Butterworth::design(quantity.filter, settings.filter_poles, rate_hz).map_err(|source| HomologationError::Filter { i, name: quantity.name.clone(), source })?;
-                filtered.push((quantity.channel.clone(), quantity.filter, filter.apply(samples)));
+                let filter = Butterworth::design(quantity.filter, quantity.filter_poles, rate_hz).map_err(|source| HomologationError::Filter { i, name: quantity.name.clone(), source })?;
+                filtered.push((quantity.channel.clone(), quantity.filter, quantity.filter_poles, filter.apply(samples)));
                 filtered.len() - 1
             }
         };
-        let signal: &[f64] = filtered.get(position).map(|(_, _, values)| values.as_slice()).unwrap_or(&[]);
+        let signal: &[f64] = filtered.get(position).map(|(_, _, _, values)| values.as_slice()).unwrap_or(&[]);
         let cell = |zone: Zone| {
             let section_values: Vec<f64> = sections
                 .iter()
