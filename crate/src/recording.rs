@@ -141,44 +141,52 @@ fn check_uniform_time(t: &[f64], rate_hz: f64, tolerance: f64, lines: Option<&[u
 impl Recording {
     /// Builds a recording, checking lengths, finite values, uniform time and non-decreasing s.
     pub fn new(sample_rate_hz: f64, s: Vec<f64>, t: Vec<f64>, zone: Vec<Zone>, channels: Vec<Channel>) -> Result<Recording, RecordingError> {
-        if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-            return Err(RecordingError::BadRate { rate_hz: sample_rate_hz });
+        let recording = Recording { sample_rate_hz, s, t, zone, channels, comments: Vec::new() };
+        recording.validate()?;
+        Ok(recording)
+    }
+
+    /// Checks a recording however it was made (the fields are public and it deserialises
+    /// from JSON): rate, equal lengths, finite values, uniform time, non-decreasing s, channel
+    /// names. Sample k is reported as line k + 1.
+    pub fn validate(&self) -> Result<(), RecordingError> {
+        let rate_hz = self.sample_rate_hz;
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(RecordingError::BadRate { rate_hz });
         }
-        let n = t.len();
+        let n = self.t.len();
         if n < 2 {
             return Err(RecordingError::TooShort { samples: n });
         }
-        for (column, len) in [("s", s.len()), ("zone", zone.len())] {
+        for (column, len) in [("s", self.s.len()), ("zone", self.zone.len())] {
             if len != n {
                 return Err(RecordingError::LengthMismatch { column: column.to_string(), found: len, expected: n });
             }
         }
-        for channel in &channels {
+        for (position, channel) in self.channels.iter().enumerate() {
             if !valid_channel_name(&channel.name) {
                 return Err(RecordingError::BadChannelName { name: channel.name.clone() });
             }
             if channel.values.len() != n {
                 return Err(RecordingError::LengthMismatch { column: channel.name.clone(), found: channel.values.len(), expected: n });
             }
-        }
-        for (position, channel) in channels.iter().enumerate() {
-            if channels[..position].iter().any(|other| other.name == channel.name) {
+            if self.channels[..position].iter().any(|other| other.name == channel.name) {
                 return Err(RecordingError::DuplicateChannel { name: channel.name.clone() });
             }
         }
-        let columns = [("s", &s), ("t", &t)].into_iter().chain(channels.iter().map(|c| (c.name.as_str(), &c.values)));
+        let columns = [("s", &self.s), ("t", &self.t)].into_iter().chain(self.channels.iter().map(|c| (c.name.as_str(), &c.values)));
         for (column, values) in columns {
             if let Some((index, value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(RecordingError::NonFiniteSample { index, column: column.to_string(), value: *value });
             }
         }
-        check_uniform_time(&t, sample_rate_hz, DEFAULT_RATE_TOLERANCE, None)?;
+        check_uniform_time(&self.t, rate_hz, DEFAULT_RATE_TOLERANCE, None)?;
         for k in 1..n {
-            if s[k] < s[k - 1] {
-                return Err(RecordingError::DecreasingDistance { line: k + 1, s: s[k], previous: s[k - 1] });
+            if self.s[k] < self.s[k - 1] {
+                return Err(RecordingError::DecreasingDistance { line: k + 1, s: self.s[k], previous: self.s[k - 1] });
             }
         }
-        Ok(Recording { sample_rate_hz, s, t, zone, channels, comments: Vec::new() })
+        Ok(())
     }
 
     /// Number of samples.

@@ -209,6 +209,8 @@ impl Settings {
 /// Why a recording cannot be post-processed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HomologationError {
+    #[error("recording: {0}")]
+    Recording(#[from] crate::recording::RecordingError),
     #[error("{field}: {message}")]
     BadSetting { field: String, message: String },
     #[error("recording rate {rate_hz} Hz is below the minimum {min_hz} Hz accepted by the standards")]
@@ -397,6 +399,7 @@ impl CvTable {
 /// Post-processes a recording into the CV table (paper §3.1, Table 3, Table 5).
 pub fn evaluate(recording: &Recording, settings: &Settings) -> Result<CvTable, HomologationError> {
     settings.validate()?;
+    recording.validate()?;
     let rate_hz = recording.sample_rate_hz;
     if !(rate_hz >= settings.min_sample_rate_hz) {
         return Err(HomologationError::RateTooLow { rate_hz, min_hz: settings.min_sample_rate_hz });

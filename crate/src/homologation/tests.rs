@@ -171,9 +171,17 @@ fn unusable_recordings_are_refused() {
     }
 
     // 100 Hz: below the standards' 200 Hz
-    let mut slow = full.clone();
-    slow.sample_rate_hz = 100.0;
+    let slow_t: Vec<f64> = (0..full.len()).map(|k| k as f64 / 100.0).collect();
+    let slow = Recording::new(100.0, full.s.clone(), slow_t, full.zone.clone(), full.channels.clone()).unwrap();
     assert_eq!(evaluate(&slow, &settings), Err(HomologationError::RateTooLow { rate_hz: 100.0, min_hz: 200.0 }));
+
+    // a recording assembled by hand (public fields, or JSON) is checked too
+    let mut ragged = full.clone();
+    ragged.channels[2].values.pop();
+    assert_eq!(
+        evaluate(&ragged, &settings).unwrap_err().to_string(),
+        format!("recording: column \"ay_carbody_front\": {} samples, expected {} (as many as t)", full.len() - 1, full.len())
+    );
 
     let mut bad = settings.clone();
     bad.quantities[3].limit_curve = 0.0;
