@@ -13,6 +13,9 @@
 //! Rust's shortest round-trip form, so write → read reproduces every value bit for bit.
 //! Reading validates everything and names the line and column of the first fault.
 
+// `!(a < b)` is meant: it also rejects NaN, which `a >= b` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::track::Zone;
 use std::fmt::Write as _;
 

@@ -18,6 +18,9 @@
 //!   `min_section_duration_s` (1 s by default, below which the 0.15 % / 99.85 % values are
 //!   just the extreme samples) is refused rather than silently dropped.
 
+// `!(a < b)` is meant: it also rejects NaN, which `a >= b` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod filter;
 pub mod sections;
 pub mod statistics;
