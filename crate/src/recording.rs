@@ -483,3 +483,37 @@ mod tests {
         assert!(matches!(Recording::new(100.0, s, t, zone, vec![]), Err(RecordingError::NonUniformTime { .. })));
     }
 }
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod round_trip_properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn any_finite() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO,
+            -20.0f64..20.0,
+        ]
+    }
+
+    proptest! {
+        // CONTRACTS.md CSV: any finite values, any zones, any rate survive write → read bit for bit.
+        #[test]
+        fn any_recording_round_trips(
+            rate in prop_oneof![Just(200.0), Just(500.0), 50.0f64..2000.0],
+            steps in proptest::collection::vec(0.0f64..5.0, 2..40),
+            zones in proptest::collection::vec(0u8..3, 40),
+            values in proptest::collection::vec(any_finite(), 3 * 40),
+            channel_count in 1usize..4,
+        ) {
+            let n = steps.len();
+            let t: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
+            let s: Vec<f64> = steps.iter().scan(0.0, |acc, step| { *acc += step; Some(*acc) }).collect();
+            let zone: Vec<Zone> = zones[..n].iter().map(|z| [Zone::Tangent, Zone::Transition, Zone::Curve][*z as usize]).collect();
+            let channels: Vec<Channel> = (0..channel_count).map(|c| Channel { name: format!("ch_{c}"), values: values[c * 40..c * 40 + n].to_vec() }).collect();
+            let recording = Recording::new(rate, s, t, zone, channels).unwrap();
+            let back = Recording::from_csv_str(&recording.to_csv_string(), &ReadOptions::default()).unwrap();
+            prop_assert_eq!(back, recording);
+        }
+    }
+}
