@@ -45,10 +45,10 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum FilterBand {
-    /// Low-pass [0, corner_hz].
-    LowPass { corner_hz: f64 },
-    /// High-pass [corner_hz, ∞).
-    HighPass { corner_hz: f64 },
+    /// Low-pass [0, cutoff_hz].
+    LowPass { cutoff_hz: f64 },
+    /// High-pass [cutoff_hz, ∞).
+    HighPass { cutoff_hz: f64 },
     /// Band-pass [low_hz, high_hz]: high-pass at `low_hz` cascaded with low-pass at `high_hz`.
     BandPass { low_hz: f64, high_hz: f64 },
 }
@@ -57,8 +57,8 @@ impl FilterBand {
     /// Short human-readable description, e.g. "low-pass 10 Hz", "band-pass 0.4-4 Hz".
     pub fn describe(&self) -> String {
         match *self {
-            FilterBand::LowPass { corner_hz } => format!("low-pass {corner_hz} Hz"),
-            FilterBand::HighPass { corner_hz } => format!("high-pass {corner_hz} Hz"),
+            FilterBand::LowPass { cutoff_hz } => format!("low-pass {cutoff_hz} Hz"),
+            FilterBand::HighPass { cutoff_hz } => format!("high-pass {cutoff_hz} Hz"),
             FilterBand::BandPass { low_hz, high_hz } => format!("band-pass {low_hz}-{high_hz} Hz"),
         }
     }
@@ -69,8 +69,8 @@ impl FilterBand {
 pub enum FilterError {
     #[error("sample rate {sample_rate_hz} Hz: must be finite and > 0")]
     BadSampleRate { sample_rate_hz: f64 },
-    #[error("corner frequency {corner_hz} Hz: must be > 0 and below the Nyquist frequency {nyquist_hz} Hz")]
-    BadCorner { corner_hz: f64, nyquist_hz: f64 },
+    #[error("corner frequency {cutoff_hz} Hz: must be > 0 and below the Nyquist frequency {nyquist_hz} Hz")]
+    BadCorner { cutoff_hz: f64, nyquist_hz: f64 },
     #[error("band-pass {low_hz}-{high_hz} Hz: the lower corner must be below the upper corner")]
     InvertedBand { low_hz: f64, high_hz: f64 },
     #[error("filter order {poles}: must be an even number of poles >= 2")]
@@ -120,17 +120,17 @@ fn prototype_quality_factors(poles: u32) -> Vec<f64> {
         .collect()
 }
 
-fn check_corner(corner_hz: f64, sample_rate_hz: f64) -> Result<(), FilterError> {
+fn check_corner(cutoff_hz: f64, sample_rate_hz: f64) -> Result<(), FilterError> {
     let nyquist_hz = sample_rate_hz / 2.0;
-    if !(corner_hz.is_finite() && corner_hz > 0.0 && corner_hz < nyquist_hz) {
-        return Err(FilterError::BadCorner { corner_hz, nyquist_hz });
+    if !(cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz) {
+        return Err(FilterError::BadCorner { cutoff_hz, nyquist_hz });
     }
     Ok(())
 }
 
 /// Bilinear-transformed sections of one edge (low-pass or high-pass), corner pre-warped.
-fn edge_sections(corner_hz: f64, sample_rate_hz: f64, poles: u32, high_pass: bool) -> Vec<SecondOrderSection> {
-    let k = libm::tan(PI * corner_hz / sample_rate_hz);
+fn edge_sections(cutoff_hz: f64, sample_rate_hz: f64, poles: u32, high_pass: bool) -> Vec<SecondOrderSection> {
+    let k = libm::tan(PI * cutoff_hz / sample_rate_hz);
     prototype_quality_factors(poles)
         .into_iter()
         .map(|q| {
@@ -157,13 +157,13 @@ impl Butterworth {
             return Err(FilterError::BadOrder { poles: poles_per_edge });
         }
         let sections = match band {
-            FilterBand::LowPass { corner_hz } => {
-                check_corner(corner_hz, sample_rate_hz)?;
-                edge_sections(corner_hz, sample_rate_hz, poles_per_edge, false)
+            FilterBand::LowPass { cutoff_hz } => {
+                check_corner(cutoff_hz, sample_rate_hz)?;
+                edge_sections(cutoff_hz, sample_rate_hz, poles_per_edge, false)
             }
-            FilterBand::HighPass { corner_hz } => {
-                check_corner(corner_hz, sample_rate_hz)?;
-                edge_sections(corner_hz, sample_rate_hz, poles_per_edge, true)
+            FilterBand::HighPass { cutoff_hz } => {
+                check_corner(cutoff_hz, sample_rate_hz)?;
+                edge_sections(cutoff_hz, sample_rate_hz, poles_per_edge, true)
             }
             FilterBand::BandPass { low_hz, high_hz } => {
                 check_corner(low_hz, sample_rate_hz)?;
@@ -192,8 +192,8 @@ impl Butterworth {
         let low = |corner: f64| 1.0 / (1.0 + libm::pow(frequency_hz / corner, two_n)).sqrt();
         let high = |corner: f64| 1.0 / (1.0 + libm::pow(corner / frequency_hz, two_n)).sqrt();
         match self.band {
-            FilterBand::LowPass { corner_hz } => low(corner_hz),
-            FilterBand::HighPass { corner_hz } => high(corner_hz),
+            FilterBand::LowPass { cutoff_hz } => low(cutoff_hz),
+            FilterBand::HighPass { cutoff_hz } => high(cutoff_hz),
             FilterBand::BandPass { low_hz, high_hz } => high(low_hz) * low(high_hz),
         }
     }
@@ -230,9 +230,9 @@ mod tests {
     /// The Table 3 filters at the paper's 200 Hz (paper §3.1).
     fn table3_filters() -> Vec<Butterworth> {
         [
-            FilterBand::LowPass { corner_hz: 10.0 },
-            FilterBand::LowPass { corner_hz: 6.0 },
-            FilterBand::LowPass { corner_hz: 20.0 },
+            FilterBand::LowPass { cutoff_hz: 10.0 },
+            FilterBand::LowPass { cutoff_hz: 6.0 },
+            FilterBand::LowPass { cutoff_hz: 20.0 },
             FilterBand::BandPass { low_hz: 0.4, high_hz: 4.0 },
             FilterBand::BandPass { low_hz: 0.4, high_hz: 10.0 },
         ]
@@ -243,8 +243,8 @@ mod tests {
 
     fn pass_band(filter: &Butterworth) -> (f64, f64) {
         match filter.band {
-            FilterBand::LowPass { corner_hz } => (0.01, corner_hz),
-            FilterBand::HighPass { corner_hz } => (corner_hz, filter.sample_rate_hz / 4.0),
+            FilterBand::LowPass { cutoff_hz } => (0.01, cutoff_hz),
+            FilterBand::HighPass { cutoff_hz } => (cutoff_hz, filter.sample_rate_hz / 4.0),
             FilterBand::BandPass { low_hz, high_hz } => (low_hz, high_hz),
         }
     }
@@ -264,7 +264,7 @@ mod tests {
                 worst = worst.max(error);
             }
             let corners: Vec<f64> = match filter.band {
-                FilterBand::LowPass { corner_hz } | FilterBand::HighPass { corner_hz } => vec![corner_hz],
+                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => vec![cutoff_hz],
                 FilterBand::BandPass { low_hz, high_hz } => vec![low_hz, high_hz],
             };
             for corner in corners {
@@ -279,7 +279,7 @@ mod tests {
     // the bilinear transform only adds attenuation towards Nyquist.
     #[test]
     fn stop_band_attenuation_at_least_analog() {
-        let low_pass = Butterworth::design(FilterBand::LowPass { corner_hz: 10.0 }, 4, 200.0).unwrap();
+        let low_pass = Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 200.0).unwrap();
         for f in [20.0, 40.0, 80.0] {
             let digital = db(low_pass.magnitude(f));
             let analog = db(low_pass.analog_magnitude(f));
@@ -354,7 +354,7 @@ mod tests {
     #[test]
     fn constant_input_starts_in_steady_state() {
         let input = vec![9.81; 500];
-        let low_pass = Butterworth::design(FilterBand::LowPass { corner_hz: 6.0 }, 4, 200.0).unwrap();
+        let low_pass = Butterworth::design(FilterBand::LowPass { cutoff_hz: 6.0 }, 4, 200.0).unwrap();
         for (k, y) in low_pass.apply(&input).iter().enumerate() {
             assert!((y - 9.81).abs() < 1e-9, "sample {k}: {y}, expected 9.81");
         }
@@ -367,14 +367,14 @@ mod tests {
     #[test]
     fn impossible_designs_are_refused() {
         assert_eq!(
-            Butterworth::design(FilterBand::LowPass { corner_hz: 120.0 }, 4, 200.0),
-            Err(FilterError::BadCorner { corner_hz: 120.0, nyquist_hz: 100.0 })
+            Butterworth::design(FilterBand::LowPass { cutoff_hz: 120.0 }, 4, 200.0),
+            Err(FilterError::BadCorner { cutoff_hz: 120.0, nyquist_hz: 100.0 })
         );
         assert_eq!(
             Butterworth::design(FilterBand::BandPass { low_hz: 4.0, high_hz: 0.4 }, 4, 200.0),
             Err(FilterError::InvertedBand { low_hz: 4.0, high_hz: 0.4 })
         );
-        assert_eq!(Butterworth::design(FilterBand::LowPass { corner_hz: 10.0 }, 3, 200.0), Err(FilterError::BadOrder { poles: 3 }));
-        assert_eq!(Butterworth::design(FilterBand::LowPass { corner_hz: 10.0 }, 4, 0.0), Err(FilterError::BadSampleRate { sample_rate_hz: 0.0 }));
+        assert_eq!(Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 3, 200.0), Err(FilterError::BadOrder { poles: 3 }));
+        assert_eq!(Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 0.0), Err(FilterError::BadSampleRate { sample_rate_hz: 0.0 }));
     }
 }

@@ -89,13 +89,13 @@ pub struct Settings {
 }
 
 fn peak() -> Statistic {
-    Statistic::PeakPercentiles { lower_percent: 0.15, upper_percent: 99.85 }
+    Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }
 }
 
 impl Settings {
     /// Paper Table 3 (filters, statistics, K) and Table 5 (limits), numbered as Table 5.
     pub fn paper_table3() -> Settings {
-        let low = |corner_hz: f64| FilterBand::LowPass { corner_hz };
+        let low = |cutoff_hz: f64| FilterBand::LowPass { cutoff_hz };
         let band = |low_hz: f64, high_hz: f64| FilterBand::BandPass { low_hz, high_hz };
         let q = |name: &str, channel: &str, filter: FilterBand, statistic: Statistic, k: f64, limit_tangent: f64, limit_curve: f64, group: Group| Quantity {
             name: name.to_string(),
@@ -181,7 +181,7 @@ impl Settings {
                 return bad(field("limit_curve"), "must be finite and > 0");
             }
             let corners: Vec<(&str, f64)> = match quantity.filter {
-                FilterBand::LowPass { corner_hz } | FilterBand::HighPass { corner_hz } => vec![("filter.corner_hz", corner_hz)],
+                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => vec![("filter.cutoff_hz", cutoff_hz)],
                 FilterBand::BandPass { low_hz, high_hz } => {
                     if !(low_hz < high_hz) {
                         return bad(field("filter"), "low_hz must be below high_hz");
@@ -195,7 +195,7 @@ impl Settings {
                 }
             }
             let percents: Vec<(&str, f64)> = match quantity.statistic {
-                Statistic::PeakPercentiles { lower_percent, upper_percent } => vec![("statistic.lower_percent", lower_percent), ("statistic.upper_percent", upper_percent)],
+                Statistic::MaxAbsPercentiles { low_percent, high_percent } => vec![("statistic.low_percent", low_percent), ("statistic.high_percent", high_percent)],
                 Statistic::Percentile { percent } => vec![("statistic.percent", percent)],
                 Statistic::Rms => vec![],
             };

@@ -32,7 +32,7 @@ pub enum Spread {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Statistic {
     /// max(|P_lower|, |P_upper|), percentages of the cumulative distribution (0.15, 99.85).
-    PeakPercentiles { lower_percent: f64, upper_percent: f64 },
+    MaxAbsPercentiles { low_percent: f64, high_percent: f64 },
     /// Root mean square sqrt(Σx²/n) of the filtered signal (mean not removed: band-passed
     /// signals have none).
     Rms,
@@ -45,7 +45,7 @@ impl Statistic {
     /// Short human-readable description.
     pub fn describe(&self) -> String {
         match *self {
-            Statistic::PeakPercentiles { lower_percent, upper_percent } => format!("max(|P{lower_percent}|, |P{upper_percent}|)"),
+            Statistic::MaxAbsPercentiles { low_percent, high_percent } => format!("max(|P{low_percent}|, |P{high_percent}|)"),
             Statistic::Rms => "rms".to_string(),
             Statistic::Percentile { percent } => format!("|P{percent}|"),
         }
@@ -54,10 +54,10 @@ impl Statistic {
     /// The statistic of one section's samples; `None` for an empty section.
     pub fn of_section(&self, samples: &[f64]) -> Option<f64> {
         match *self {
-            Statistic::PeakPercentiles { lower_percent, upper_percent } => {
+            Statistic::MaxAbsPercentiles { low_percent, high_percent } => {
                 let sorted = sorted(samples);
-                let lower = percentile_of_sorted(&sorted, lower_percent)?;
-                let upper = percentile_of_sorted(&sorted, upper_percent)?;
+                let lower = percentile_of_sorted(&sorted, low_percent)?;
+                let upper = percentile_of_sorted(&sorted, high_percent)?;
                 Some(lower.abs().max(upper.abs()))
             }
             Statistic::Rms => rms(samples),
@@ -140,7 +140,7 @@ mod tests {
         }
         assert_eq!(percentile(&[], 50.0), None);
         assert_eq!(percentile(&samples, 101.0), None);
-        let peak = Statistic::PeakPercentiles { lower_percent: 0.15, upper_percent: 99.85 }.of_section(&[-7.0, 1.0, 2.0, 3.0, 4.0]).unwrap();
+        let peak = Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }.of_section(&[-7.0, 1.0, 2.0, 3.0, 4.0]).unwrap();
         // lower value −7 + 0.006·8 = −6.952 has the larger magnitude
         assert!((peak - 6.952).abs() < 1e-12, "peak {peak}, expected 6.952");
     }
@@ -184,7 +184,7 @@ mod tests {
         let samples = gaussian(400_000, sigma, 14363);
         let rms_value = rms(&samples).unwrap();
         assert!((rms_value / sigma - 1.0).abs() < 0.005, "rms {rms_value}, expected {sigma}");
-        let peak = Statistic::PeakPercentiles { lower_percent: 0.15, upper_percent: 99.85 }.of_section(&samples).unwrap();
+        let peak = Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }.of_section(&samples).unwrap();
         assert!((peak / sigma - 2.96774).abs() < 0.06, "peak percentile {} σ, expected 2.96774 σ", peak / sigma);
         let median = percentile(&samples, 50.0).unwrap();
         assert!(median.abs() < 0.01 * sigma, "median {median}, expected 0");

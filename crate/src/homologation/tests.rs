@@ -72,7 +72,7 @@ fn sections_of_the_synthetic_track() {
 fn sine_peak_through_the_chain() {
     let settings = Settings::paper_table3();
     let table = evaluate(&synthetic(), &settings).unwrap();
-    let filter = Butterworth::design(FilterBand::LowPass { corner_hz: 10.0 }, 4, RATE).unwrap();
+    let filter = Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, RATE).unwrap();
     let expected = 1.5 * filter.magnitude(2.0) * libm::sin(PI * (0.9985 - 0.5));
     for j in 1..=2 {
         let c = cell(&table, 1, j);
@@ -187,7 +187,7 @@ fn unusable_recordings_are_refused() {
     bad.quantities[3].limit_curve = 0.0;
     assert_eq!(evaluate(&full, &bad).unwrap_err().to_string(), "quantities[3].limit_curve: must be finite and > 0");
     let mut bad = settings.clone();
-    bad.quantities[0].filter = FilterBand::LowPass { corner_hz: 150.0 };
+    bad.quantities[0].filter = FilterBand::LowPass { cutoff_hz: 150.0 };
     assert!(matches!(evaluate(&full, &bad), Err(HomologationError::Filter { i: 1, .. })));
 }
 

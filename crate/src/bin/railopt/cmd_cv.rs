@@ -52,11 +52,11 @@ pub fn settings_from_study(section: &study::Homologation) -> Result<Settings, St
             return Err(format!("homologation.quantities[{index}].i: is {}, expected {} (quantities are numbered in order from 1)", quantity.i, index + 1));
         }
         let (filter, filter_poles) = match quantity.filter {
-            study::Filter::LowPass { cutoff_hz, poles } => (FilterBand::LowPass { corner_hz: cutoff_hz }, poles),
+            study::Filter::LowPass { cutoff_hz, poles } => (FilterBand::LowPass { cutoff_hz }, poles),
             study::Filter::BandPass { low_hz, high_hz, poles } => (FilterBand::BandPass { low_hz, high_hz }, poles),
         };
         let statistic = match quantity.statistic {
-            study::Statistic::MaxAbsPercentiles { low_percent, high_percent } => Statistic::PeakPercentiles { lower_percent: low_percent, upper_percent: high_percent },
+            study::Statistic::MaxAbsPercentiles { low_percent, high_percent } => Statistic::MaxAbsPercentiles { low_percent, high_percent },
             study::Statistic::Rms => Statistic::Rms,
             study::Statistic::Percentile { percent } => Statistic::Percentile { percent },
         };
