@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_cv.rs"]
+mod cmd_cv;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_track.rs"]
@@ -19,6 +21,8 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
+    Cv(cmd_cv::CvArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -39,6 +43,7 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Cv(args) => cmd_cv::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
     }
