@@ -10,8 +10,10 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod dynamics;
 pub mod integrate;
 pub mod track;
+pub mod vehicle;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -1,0 +1,126 @@
+//! Body motion relative to a moving reference frame, for the wheel–rail contact, which works
+//! in the local track frame (origin on the track centreline at the wheelset's distance s,
+//! moving along the track at the forward speed, axes along / across / normal to the track).
+//!
+//! For a frame with origin o, rotation A_f (columns: frame axes in global coordinates),
+//! origin velocity v_o and angular velocity ω_f (global), a body with centre r, rotation A,
+//! velocity v and body angular velocity ω' has (classical relative kinematics):
+//! - position d = A_fᵀ (r − o) and its rate in frame axes ḋ = A_fᵀ (v − v_o) − ω̃_f d, with
+//!   ω̃_f = A_fᵀ ω_f;
+//! - relative rotation A_rel = A_fᵀ A = Rz(ψ) Rx(φ) Ry(β): yaw ψ, roll φ, pitch β (the spin
+//!   angle of a wheelset);
+//! - relative angular velocity in frame axes ω_rel = A_fᵀ (A ω' − ω_f) = ψ̇ e_z + φ̇ Rz e_x
+//!   + β̇ Rz Rx e_y, solved for the angle rates.
+//!
+//! Forces computed in the frame go back with [`ReferenceFrame::vector_to_global`] and are applied
+//! at a global point with [`super::BodyLoad::add_force_at_point`].
+
+use super::state::BodyState;
+use nalgebra::{Matrix3, Vector3};
+
+/// A moving reference frame (e.g. the track frame at a wheelset).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceFrame {
+    /// Origin, global coordinates, m.
+    pub origin: Vector3<f64>,
+    /// Frame → global rotation; columns are the frame's axes in global coordinates.
+    pub rotation: Matrix3<f64>,
+    /// Velocity of the origin, global axes, m/s.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity of the frame, global axes, rad/s.
+    pub angular_velocity: Vector3<f64>,
+}
+
+/// A body's pose and velocities relative to a [`ReferenceFrame`], in frame axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeMotion {
+    /// Centre of mass relative to the origin (longitudinal, lateral, vertical), m.
+    pub position: Vector3<f64>,
+    /// Rate of `position` as seen in the frame, m/s.
+    pub velocity: Vector3<f64>,
+    /// Body → frame rotation A_fᵀ A.
+    pub rotation: Matrix3<f64>,
+    /// Angular velocity of the body relative to the frame, frame axes, rad/s.
+    pub angular_velocity: Vector3<f64>,
+    /// ψ, rad.
+    pub yaw: f64,
+    /// φ, rad.
+    pub roll: f64,
+    /// β (wheelset spin angle), rad.
+    pub pitch: f64,
+    /// ψ̇, rad/s.
+    pub yaw_rate: f64,
+    /// φ̇, rad/s.
+    pub roll_rate: f64,
+    /// β̇ (wheelset spin relative to the frame), rad/s.
+    pub pitch_rate: f64,
+}
+
+impl ReferenceFrame {
+    /// The inertial frame itself.
+    pub fn global() -> Self {
+        Self {
+            origin: Vector3::zeros(),
+            rotation: Matrix3::identity(),
+            velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+
+    /// A frame-axes vector in global axes.
+    #[inline]
+    pub fn vector_to_global(&self, local: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * local
+    }
+
+    /// A global vector in frame axes.
+    #[inline]
+    pub fn vector_to_local(&self, global: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation.transpose() * global
+    }
+
+    /// A point given in frame coordinates, in global coordinates.
+    #[inline]
+    pub fn point_to_global(&self, local: &Vector3<f64>) -> Vector3<f64> {
+        self.origin + self.rotation * local
+    }
+
+    /// A global point in frame coordinates.
+    #[inline]
+    pub fn point_to_local(&self, global: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation.transpose() * (global - self.origin)
+    }
+
+    /// The body's motion relative to this frame (module docs for the formulas).
+    pub fn relative_motion(&self, body: &BodyState) -> RelativeMotion {
+        let to_local = self.rotation.transpose();
+        let position = to_local * (body.position - self.origin);
+        let frame_rate = to_local * self.angular_velocity;
+        let velocity = to_local * (body.velocity - self.velocity) - frame_rate.cross(&position);
+        let rotation = to_local * body.rotation;
+        let angular_velocity = to_local * (body.angular_velocity_global() - self.angular_velocity);
+        let (yaw, roll, pitch) = yaw_roll_pitch(&rotation);
+        let (yaw_rate, roll_rate, pitch_rate) = yaw_roll_pitch_rates(yaw, roll, &angular_velocity);
+        RelativeMotion { position, velocity, rotation, angular_velocity, yaw, roll, pitch, yaw_rate, roll_rate, pitch_rate }
+    }
+}
+
+/// Decomposes A = Rz(ψ) Rx(φ) Ry(β) into (ψ, φ, β); φ ∈ [−π/2, π/2].
+pub fn yaw_roll_pitch(rotation: &Matrix3<f64>) -> (f64, f64, f64) {
+    let roll = libm::asin(rotation[(2, 1)].clamp(-1.0, 1.0));
+    let pitch = libm::atan2(-rotation[(2, 0)], rotation[(2, 2)]);
+    let yaw = libm::atan2(-rotation[(0, 1)], rotation[(1, 1)]);
+    (yaw, roll, pitch)
+}
+
+/// Angle rates (ψ̇, φ̇, β̇) from the relative angular velocity in frame axes (module docs);
+/// singular only at φ = ±π/2.
+pub fn yaw_roll_pitch_rates(yaw: f64, roll: f64, angular_velocity: &Vector3<f64>) -> (f64, f64, f64) {
+    let (sin_yaw, cos_yaw) = (libm::sin(yaw), libm::cos(yaw));
+    let (sin_roll, cos_roll) = (libm::sin(roll), libm::cos(roll));
+    let w = angular_velocity;
+    let roll_rate = cos_yaw * w.x + sin_yaw * w.y;
+    let pitch_rate = (-sin_yaw * w.x + cos_yaw * w.y) / cos_roll;
+    let yaw_rate = w.z - pitch_rate * sin_roll;
+    (yaw_rate, roll_rate, pitch_rate)
+}

@@ -1,0 +1,203 @@
+//! The paper's vehicle (Tables 1 and 2) and model validation.
+
+use super::paper::{body, paper_vehicle, PaperVehicleParameters};
+use super::*;
+use crate::dynamics::{solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings, ExternalForces, MultibodySystem, NoExternalForces};
+use std::convert::Infallible;
+
+fn vehicle() -> VehicleModel {
+    paper_vehicle(&PaperVehicleParameters::default())
+}
+
+fn relative_error(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn paper_vehicle_has_the_tables_bodies_and_elements() {
+    // §2.1: 7 bodies (Table 1), 24 primary and 12 secondary elements (Table 2 × symmetry).
+    let model = vehicle();
+    model.validate().unwrap();
+    assert_eq!(model.bodies.len(), 7);
+    assert!((model.total_mass() - 30000.0).abs() < 1e-9, "total mass {}", model.total_mass());
+    assert_eq!(model.spring_dampers.len(), 36);
+    for (group, count) in [("ps_long", 8), ("ps_lat", 8), ("ps_vert", 8), ("ss_long", 4), ("ss_lat", 4), ("ss_vert", 4)] {
+        let found = model.spring_dampers.iter().filter(|e| e.group == group).count();
+        assert_eq!(found, count, "group {group}");
+    }
+    assert_eq!(model.wheelsets, vec![body::WHEELSET_1, body::WHEELSET_2, body::WHEELSET_3, body::WHEELSET_4]);
+}
+
+#[test]
+fn paper_vehicle_elements_have_table_2_lengths_in_the_nominal_configuration() {
+    // Longitudinal and lateral elements sit at their free length 0.200 m (primary ones
+    // within the 5 mm height offset of P_i: √(0.2² + 0.005²) = 0.2000625 m); the vertical
+    // ones are compressed: primary 0.364 − 0.295 = 0.069 m, secondary 0.745 − 0.5 = 0.245 m
+    // (wheel-rail-data.md §8: 0.245 m × 200 kN/m ≈ a quarter of the carbody weight).
+    let model = vehicle();
+    for element in &model.spring_dampers {
+        let length = (model.initial_point(element.body_j, &element.point_j) - model.initial_point(element.body_i, &element.point_i)).norm();
+        let expected = match element.group.as_str() {
+            "ps_long" | "ps_lat" => (0.2f64.powi(2) + 0.005f64.powi(2)).sqrt(),
+            "ss_long" | "ss_lat" => 0.2,
+            "ps_vert" => 0.295,
+            "ss_vert" => 0.5,
+            other => panic!("unexpected group {other}"),
+        };
+        assert!((length - expected).abs() < 1e-12, "{}: length {length} m, expected {expected} m", element.name);
+    }
+    let carbody_weight = 20000.0 * STANDARD_GRAVITY;
+    let secondary_preload = 4.0 * 200e3 * 0.245;
+    // 196.0 kN of preload against 196.2 kN of weight: the carbody must settle by the
+    // remaining 200 N / 800 kN/m = 0.25 mm (checked in the equilibrium test below).
+    let settlement = (carbody_weight - secondary_preload) / (4.0 * 200e3);
+    assert!((settlement - 0.00025).abs() < 1e-12, "secondary preload {secondary_preload} N vs carbody weight {carbody_weight} N: settlement {settlement} m");
+}
+
+#[test]
+fn secondary_suspension_alone_holds_the_carbody_at_table_2_deflections() {
+    // Test fixture: bogie frames and wheelsets held in their nominal place, carbody free in
+    // all six degrees of freedom. Statics: the four secondary vertical springs carry the
+    // carbody weight, each compressed by m g / (4 k) = 196.2 kN / 800 kN/m = 0.24525 m from
+    // L0 = 0.745 m, so the carbody settles 0.25 mm below its Table 1 position.
+    let model = vehicle();
+    let mut system = MultibodySystem::new(model, NoExternalForces).unwrap();
+    let mut state = system.initial_state();
+    let mut selection = DofSelection::all_free(7);
+    for b in [body::FRONT_BOGIE, body::REAR_BOGIE, body::WHEELSET_1, body::WHEELSET_2, body::WHEELSET_3, body::WHEELSET_4] {
+        selection.fix_body(b);
+    }
+    let weight = 20000.0 * STANDARD_GRAVITY;
+    solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(30000.0 * STANDARD_GRAVITY)).unwrap();
+    system.compute_loads(0.0, &state).unwrap();
+    let expected_deflection = weight / (4.0 * 200e3);
+    let mut vertical_force_on_carbody = 0.0;
+    for (element, element_state) in system.model().spring_dampers.iter().zip(system.element_states()) {
+        if element.body_i != Anchor::Body(body::CARBODY) {
+            continue;
+        }
+        let carbody = BodyState::read(&state, body::CARBODY);
+        let Anchor::Body(j) = element.body_j else { panic!("secondary elements join two bodies") };
+        let p_i = carbody.point_position(&element.point_i);
+        let p_j = BodyState::read(&state, j).point_position(&element.point_j);
+        let direction = (p_j - p_i) / element_state.length;
+        vertical_force_on_carbody += element_state.tension * direction.z;
+        if element.group == "ss_vert" {
+            let deflection = element.free_length - element_state.length;
+            assert!(relative_error(deflection, expected_deflection) < 1e-6, "{}: deflection {deflection} m, m g/(4k) = {expected_deflection} m", element.name);
+        }
+    }
+    assert!(relative_error(vertical_force_on_carbody, weight) < 1e-9, "secondary forces {vertical_force_on_carbody} N vs carbody weight {weight} N");
+    let settle = BodyState::read(&state, body::CARBODY).position.z - 1.5;
+    assert!((settle + 0.00025).abs() < 1e-6, "carbody settles {settle} m, expected −0.25 mm");
+}
+
+/// Test fixture standing in for the rails: each wheel's contact point (wheelset frame
+/// (0, ±0.75, −0.45), a 0.45 m wheel on rails 1.5 m apart) is held by stiff linear springs
+/// to its nominal place. Records the vertical wheel loads.
+struct RailStandIn {
+    wheelsets: Vec<usize>,
+    nominal: Vec<[Vector3<f64>; 2]>,
+    wheel_loads: Vec<[f64; 2]>,
+}
+
+const WHEEL_POINTS: [Vector3<f64>; 2] = [Vector3::new(0.0, 0.75, -0.45), Vector3::new(0.0, -0.75, -0.45)];
+
+impl RailStandIn {
+    fn new(model: &VehicleModel) -> Self {
+        let nominal = model
+            .wheelsets
+            .iter()
+            .map(|&w| [0, 1].map(|side| model.initial_point(Anchor::Body(w), &WHEEL_POINTS[side])))
+            .collect();
+        Self { wheelsets: model.wheelsets.clone(), nominal, wheel_loads: vec![[0.0; 2]; model.wheelsets.len()] }
+    }
+}
+
+impl ExternalForces for RailStandIn {
+    type Error = Infallible;
+    fn add_loads(&mut self, _t: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), Infallible> {
+        let stiffness = Vector3::new(1e8, 1e8, 1e9);
+        for (index, &w) in self.wheelsets.iter().enumerate() {
+            for side in 0..2 {
+                let point = bodies[w].point_position(&WHEEL_POINTS[side]);
+                let force = -(point - self.nominal[index][side]).component_mul(&stiffness);
+                self.wheel_loads[index][side] = force.z;
+                loads[w].add_force_at_point(&bodies[w], &force, &point);
+            }
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn paper_vehicle_on_a_rail_stand_in_carries_its_weight_on_the_wheels() {
+    // Whole-vehicle static equilibrium with a stand-in for the rails (test fixture, not the
+    // contact model): the wheel loads sum to 30 000 kg × g = 294.3 kN (wheel-rail-data.md §8)
+    // and, the vehicle being symmetric, each wheel carries an eighth. The primary vertical
+    // springs carry carbody and bogie frames, 26 000 kg × g / 8 = 31.88 kN each, i.e. a
+    // compression of 0.06377 m from L0 = 0.364 m (Table 2); the nearly horizontal primary
+    // elements add less than 0.1 % to the vertical load path.
+    let model = vehicle();
+    let stand_in = RailStandIn::new(&model);
+    let mut system = MultibodySystem::new(model, stand_in).unwrap();
+    let mut state = system.initial_state();
+    let mut selection = DofSelection::all_free(7);
+    for w in [body::WHEELSET_1, body::WHEELSET_2, body::WHEELSET_3, body::WHEELSET_4] {
+        selection.fix(w, 4); // spin angle: no stiffness at rest
+    }
+    let weight = 30000.0 * STANDARD_GRAVITY;
+    let report = solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    system.compute_loads(0.0, &state).unwrap();
+    let loads = &system.external().wheel_loads;
+    let total: f64 = loads.iter().flatten().sum();
+    assert!(relative_error(total, weight) < 1e-9, "wheel loads {total} N vs weight {weight} N ({report:?})");
+    for (index, pair) in loads.iter().enumerate() {
+        for load in pair {
+            assert!(relative_error(*load, weight / 8.0) < 1e-6, "wheelset {index}: load {load} N, share {} N", weight / 8.0);
+        }
+    }
+    let primary_load = 26000.0 * STANDARD_GRAVITY / 8.0;
+    for (element, element_state) in system.model().spring_dampers.iter().zip(system.element_states()) {
+        if element.group == "ps_vert" {
+            let deflection = element.free_length - element_state.length;
+            assert!(relative_error(deflection, primary_load / 500e3) < 1e-3, "{}: deflection {deflection} m vs {} m", element.name, primary_load / 500e3);
+        }
+    }
+}
+
+#[test]
+fn impossible_models_are_refused_with_the_field_named() {
+    let mut model = vehicle();
+    model.bodies[2].mass = 0.0;
+    let error = model.validate().unwrap_err();
+    assert_eq!(error.to_string(), "bodies[2].mass: must be > 0 (got 0)");
+
+    let mut model = vehicle();
+    model.spring_dampers[5].body_j = Anchor::Body(9);
+    let error = model.validate().unwrap_err();
+    assert_eq!(error.to_string(), "spring_dampers[5].body_j: body 9 does not exist (the model has 7 bodies)");
+
+    let mut model = vehicle();
+    model.bodies[1].inertia[(1, 1)] = -5.0;
+    let error = model.validate().unwrap_err();
+    assert!(error.to_string().starts_with("bodies[1].inertia:"), "{error}");
+
+    let mut model = vehicle();
+    model.spring_dampers[0].stiffness = -1.0;
+    assert_eq!(model.validate().unwrap_err().to_string(), "spring_dampers[0].stiffness: must be >= 0 (got -1)");
+
+    let mut model = vehicle();
+    model.spring_dampers[3].body_j = model.spring_dampers[3].body_i;
+    assert!(model.validate().unwrap_err().to_string().starts_with("spring_dampers[3].body_j: both ends"));
+
+    let mut model = vehicle();
+    model.measurement_points[0].body = 7;
+    assert!(model.validate().unwrap_err().to_string().starts_with("measurement_points[0].body: body 7"));
+
+    // The system refuses the same model before any evaluation.
+    let mut model = vehicle();
+    model.bodies[0].mass = f64::NAN;
+    let error = MultibodySystem::new(model, NoExternalForces).unwrap_err();
+    assert!(error.to_string().starts_with("bodies[0].mass: not finite"), "{error}");
+}
