@@ -237,7 +237,7 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
         .iter()
         .map(|&(_, dof)| if dof < 3 { settings.force_tolerance } else { settings.moment_tolerance })
         .collect();
-    let merit = |r: &DVector<f64>| 0.5 * r.iter().zip(&scale).map(|(v, s)| (v / s).powi(2)).sum::<f64>();
+    let merit = |r: &DVector<f64>| 0.5 * r.iter().zip(&scale).map(|(v, s)| (v / s) * (v / s)).sum::<f64>();
 
     residual(system, time, state, &unknowns, &mut work, &mut r).map_err(EquilibriumError::RightHandSide)?;
     let mut iteration = 0;

@@ -22,7 +22,7 @@ pub mod system;
 
 pub use equilibrium::{solve_static_equilibrium, DofSelection, EquilibriumError, EquilibriumReport, EquilibriumSettings};
 pub use frame::{ReferenceFrame, RelativeMotion};
-pub use state::{BodyState, BODY_STATE_LEN};
+pub use state::{BodyState, StateTolerances, BODY_STATE_LEN};
 pub use system::{BodyLoad, ElementState, ExternalForces, MultibodySystem, NoExternalForces};
 
 #[cfg(test)]

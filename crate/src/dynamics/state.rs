@@ -140,3 +140,58 @@ pub fn quaternion_from_yaw_roll_pitch(yaw: f64, roll: f64, pitch: f64) -> UnitQu
     let about = |axis: Vector3<f64>, angle: f64| quaternion_from_rotation_vector(&(axis * angle));
     about(Vector3::z(), yaw) * about(Vector3::x(), roll) * about(Vector3::y(), pitch)
 }
+
+/// Absolute tolerances per kind of state component (and one relative tolerance) for the
+/// error control of a flat multibody state; [`StateTolerances::tolerances`] lays them out
+/// like the state. The relative tolerance applies to velocities and angular velocities only:
+/// positions grow to the track length (2000 m), where a relative tolerance would allow
+/// millimetres of error, and Euler parameters are of order one, so both are controlled
+/// absolutely. The defaults are a starting point for a convergence study, not its result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateTolerances {
+    pub relative: f64,
+    /// m.
+    pub position: f64,
+    /// Euler parameters (dimensionless, ≈ half an angle in rad).
+    pub orientation: f64,
+    /// m/s.
+    pub velocity: f64,
+    /// rad/s.
+    pub angular_velocity: f64,
+}
+
+impl Default for StateTolerances {
+    fn default() -> Self {
+        Self { relative: 1e-6, position: 1e-7, orientation: 1e-7, velocity: 1e-5, angular_velocity: 1e-4 }
+    }
+}
+
+impl StateTolerances {
+    /// Per-component tolerances for `bodies` bodies.
+    pub fn tolerances(&self, bodies: usize) -> crate::integrate::Tolerances {
+        let mut absolute = Vec::with_capacity(bodies * BODY_STATE_LEN);
+        for _ in 0..bodies {
+            absolute.extend_from_slice(&[self.position; 3]);
+            absolute.extend_from_slice(&[self.orientation; 4]);
+            absolute.extend_from_slice(&[self.velocity; 3]);
+            absolute.extend_from_slice(&[self.angular_velocity; 3]);
+        }
+        let mut relative = Vec::with_capacity(bodies * BODY_STATE_LEN);
+        for _ in 0..bodies {
+            relative.extend_from_slice(&[0.0; 7]);
+            relative.extend_from_slice(&[self.relative; 6]);
+        }
+        crate::integrate::Tolerances::per_component(relative, absolute)
+    }
+
+    /// All tolerances multiplied by `factor` (halving for the convergence check).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            relative: self.relative * factor,
+            position: self.position * factor,
+            orientation: self.orientation * factor,
+            velocity: self.velocity * factor,
+            angular_velocity: self.angular_velocity * factor,
+        }
+    }
+}

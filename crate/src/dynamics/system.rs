@@ -322,7 +322,8 @@ impl<E: ExternalForces> MultibodySystem<E> {
             .iter()
             .map(|e| {
                 let length = (point(e.body_j, &e.point_j) - point(e.body_i, &e.point_i)).norm();
-                0.5 * e.stiffness * (length - e.free_length).powi(2)
+                let elongation = length - e.free_length;
+                0.5 * e.stiffness * elongation * elongation
             })
             .sum();
         gravity + springs

@@ -279,8 +279,10 @@ impl Dopri5 {
         let mut dny = 0.0;
         for i in 0..self.dimension {
             let sk = tol.absolute[i] + tol.relative[i] * self.y[i].abs();
-            dnf += (self.k1[i] / sk).powi(2);
-            dny += (self.y[i] / sk).powi(2);
+            let scaled = self.k1[i] / sk;
+            dnf += scaled * scaled;
+            let scaled = self.y[i] / sk;
+            dny += scaled * scaled;
         }
         let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
         h = h.min(self.settings.max_step).min(self.end_time - self.time);
@@ -295,7 +297,8 @@ impl Dopri5 {
         let mut der2 = 0.0;
         for i in 0..self.dimension {
             let sk = tol.absolute[i] + tol.relative[i] * self.y[i].abs();
-            der2 += ((self.k2[i] - self.k1[i]) / sk).powi(2);
+            let scaled = (self.k2[i] - self.k1[i]) / sk;
+            der2 += scaled * scaled;
         }
         let der2 = der2.sqrt() / h;
         let der12 = der2.abs().max(dnf.sqrt());
@@ -368,7 +371,8 @@ impl Dopri5 {
             let error = h
                 * (E1 * self.k1[i] + E3 * self.k3[i] + E4 * self.k4[i] + E5 * self.k5[i] + E6 * self.k6[i] + E7 * self.k7[i]);
             let scale = tol.absolute[i] + tol.relative[i] * self.y[i].abs().max(self.y_new[i].abs());
-            sum += (error / scale).powi(2);
+            let scaled = error / scale;
+            sum += scaled * scaled;
         }
         let error_norm = (sum / n as f64).sqrt();
 

@@ -16,6 +16,9 @@
 //! (an accelerometer needs the accelerations, i.e. the derivative). Nothing is allocated after
 //! construction. Errors carry the time and the values that caused them (step-size collapse,
 //! non-finite state, a failing right-hand side).
+//!
+//! Determinism: the methods use only arithmetic, `sqrt` and `libm::pow`, so a native and a
+//! wasm32 build take the same steps and give the same numbers.
 
 mod dopri5;
 mod rk4;

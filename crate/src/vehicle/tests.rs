@@ -92,16 +92,17 @@ fn secondary_suspension_alone_holds_the_carbody_at_table_2_deflections() {
     assert!((settle + 0.00025).abs() < 1e-6, "carbody settles {settle} m, expected −0.25 mm");
 }
 
-/// Test fixture standing in for the rails: each wheel's contact point (wheelset frame
-/// (0, ±0.75, −0.45), a 0.45 m wheel on rails 1.5 m apart) is held by stiff linear springs
-/// to its nominal place. Records the vertical wheel loads.
+/// Test fixture standing in for the rails: each axle end (wheelset frame (0, ±0.75, 0), over
+/// the rails 1.5 m apart) is held by stiff linear springs to its nominal place, like a roller
+/// rig's bearing support; acting on the axle line it exerts no moment about the spin axis,
+/// which no force determines at rest. Records the vertical wheel loads.
 struct RailStandIn {
     wheelsets: Vec<usize>,
     nominal: Vec<[Vector3<f64>; 2]>,
     wheel_loads: Vec<[f64; 2]>,
 }
 
-const WHEEL_POINTS: [Vector3<f64>; 2] = [Vector3::new(0.0, 0.75, -0.45), Vector3::new(0.0, -0.75, -0.45)];
+const WHEEL_POINTS: [Vector3<f64>; 2] = [Vector3::new(0.0, 0.75, 0.0), Vector3::new(0.0, -0.75, 0.0)];
 
 impl RailStandIn {
     fn new(model: &VehicleModel) -> Self {
@@ -200,4 +201,70 @@ fn impossible_models_are_refused_with_the_field_named() {
     model.bodies[0].mass = f64::NAN;
     let error = MultibodySystem::new(model, NoExternalForces).unwrap_err();
     assert!(error.to_string().starts_with("bodies[0].mass: not finite"), "{error}");
+}
+
+/// Integrates the vehicle on the rail stand-in for 1 s from `state` with the default state
+/// tolerances times `scale`; returns (largest displacement of any centre of mass, largest
+/// lateral reading, largest vertical reading minus g, stats).
+fn release(system: &mut MultibodySystem<RailStandIn>, state: &[f64], scale: f64) -> (f64, f64, f64, crate::integrate::Stats) {
+    use crate::dynamics::StateTolerances;
+    use crate::integrate::{Dopri5, Dopri5Settings, Integrator, OdeSystem, OutputGrid, Progress};
+    use std::ops::ControlFlow;
+    let settings = Dopri5Settings::new(StateTolerances::default().scaled(scale).tolerances(7));
+    let mut integrator = Dopri5::new(&*system, 0.0, state, 1.0, settings, Some(OutputGrid::with_frequency(0.0, 200.0))).unwrap();
+    let mut derivative = vec![0.0; state.len()];
+    let (mut drift, mut lateral, mut vertical): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut samples = 0;
+    loop {
+        let mut sink = |system: &mut MultibodySystem<RailStandIn>, t: f64, y: &[f64]| {
+            samples += 1;
+            for i in (0..y.len()).filter(|i| i % crate::dynamics::BODY_STATE_LEN < 3) {
+                drift = drift.max((y[i] - state[i]).abs());
+            }
+            system.derivative(t, y, &mut derivative).unwrap();
+            for point in 0..4 {
+                let reading = system.accelerometer(y, &derivative, point).unwrap();
+                lateral = lateral.max(reading.y.abs());
+                vertical = vertical.max((reading.z - STANDARD_GRAVITY).abs());
+            }
+            ControlFlow::Continue(())
+        };
+        if let Progress::Finished { .. } = integrator.advance(system, 1000, &mut sink).unwrap() {
+            break;
+        }
+    }
+    assert_eq!(samples, 201, "200 Hz over 1 s");
+    (drift, lateral, vertical, integrator.stats())
+}
+
+#[test]
+fn paper_vehicle_released_at_equilibrium_stays_at_rest() {
+    // Consistency of the static solve with the dynamics: released from the equilibrium, the
+    // vehicle on the rail stand-in (test fixture) does not move, so no start-up transient
+    // pollutes a recording; the accelerometers read +g vertically and 0 laterally (the
+    // recording removes the 1 g). What remains is integration error, proportional to the
+    // tolerance (Hairer et al. §II.4): the stiff wheelset-on-rail mode (1e9 N/m under 1000 kg,
+    // 225 Hz) limits the explicit step by stability, so the error control meets the tolerance
+    // at about the same number of steps whatever the tolerance.
+    let model = vehicle();
+    let stand_in = RailStandIn::new(&model);
+    let mut system = MultibodySystem::new(model, stand_in).unwrap();
+    let mut state = system.initial_state();
+    let mut selection = DofSelection::all_free(7);
+    for w in [body::WHEELSET_1, body::WHEELSET_2, body::WHEELSET_3, body::WHEELSET_4] {
+        selection.fix(w, 4);
+    }
+    let weight = 30000.0 * STANDARD_GRAVITY;
+    solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    let (drift_default, _, vertical_default, stats_default) = release(&mut system, &state, 1.0);
+    let (drift_tight, lateral_tight, vertical_tight, stats_tight) = release(&mut system, &state, 1e-3);
+    let ratio = drift_default / drift_tight;
+    assert!((100.0..=10_000.0).contains(&ratio), "drift {drift_default:e} m at the default tolerance, {drift_tight:e} m at 1e-3 of it");
+    assert!(drift_tight < 1e-9, "largest displacement from equilibrium {drift_tight:e} m");
+    assert!(lateral_tight < 1e-9, "largest lateral reading {lateral_tight:e} m/s² (the vehicle is symmetric)");
+    assert!(vertical_tight < 1e-4, "largest vertical reading minus g {vertical_tight:e} m/s² (default tolerance: {vertical_default:e})");
+    assert!(
+        stats_tight.rhs_evaluations < 2 * stats_default.rhs_evaluations,
+        "stability-limited: {stats_default:?} vs {stats_tight:?}"
+    );
 }

@@ -14,6 +14,8 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Time the multibody right-hand side of the paper's vehicle (no contact).
+    BenchDynamics(crate::cmd_bench_dynamics::Args),
 }
 
 pub fn run() -> ExitCode {
@@ -25,6 +27,7 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::BenchDynamics(args) => crate::cmd_bench_dynamics::run(&args),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
