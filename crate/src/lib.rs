@@ -12,6 +12,7 @@
 
 pub mod dynamics;
 pub mod integrate;
+pub mod study;
 pub mod track;
 pub mod vehicle;
 

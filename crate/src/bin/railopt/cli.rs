@@ -3,6 +3,11 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_study.rs"]
+mod cmd_study;
+#[path = "cmd_bench_dynamics.rs"]
+mod cmd_bench_dynamics;
+
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
 struct Cli {
@@ -15,7 +20,10 @@ enum Command {
     /// Print the solver version.
     Version,
     /// Time the multibody right-hand side of the paper's vehicle (no contact).
-    BenchDynamics(crate::cmd_bench_dynamics::Args),
+    BenchDynamics(cmd_bench_dynamics::Args),
+    /// The study document: print the paper's study, list scenarios, validate a file.
+    #[command(subcommand)]
+    Study(cmd_study::StudyCommand),
 }
 
 pub fn run() -> ExitCode {
@@ -27,10 +35,11 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
-        Command::BenchDynamics(args) => crate::cmd_bench_dynamics::run(&args),
+        Command::BenchDynamics(args) => cmd_bench_dynamics::run(&args),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Study(command) => cmd_study::run(command),
     }
 }
