@@ -9,10 +9,12 @@
 //! Any number of bodies, elements and wheelsets is allowed; [`VehicleModel::validate`]
 //! refuses an impossible model with an error that names the field.
 //!
-//! [`paper`] builds the paper's vehicle (7 bodies, 24 primary and 12 secondary
-//! spring-dampers) from the tables with the XZ symmetry.
+//! The paper's vehicle is data: the default study carries it (`study::default_study`) and
+//! [`from_study::vehicle_from_study`] turns a study's vehicle section into this model.
 
-pub mod paper;
+pub mod from_study;
+
+pub use from_study::vehicle_from_study;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -127,8 +129,30 @@ pub enum VehicleError {
     ZeroLength { field: String, length: f64 },
     #[error("{field}: body {body} is listed as a wheelset twice")]
     DuplicateWheelset { field: String, body: usize },
-    #[error("bodies: the model has no body")]
-    NoBodies,
+    #[error("{field}: no body named \"{name}\"")]
+    UnknownBodyName { field: String, name: String },
+    #[error("{field}: the model has no body")]
+    NoBodies { field: String },
+}
+
+impl VehicleError {
+    /// The same error with `prefix.` in front of the field path (e.g. `vehicle`).
+    pub fn prefixed(self, prefix: &str) -> Self {
+        use VehicleError::*;
+        let p = |field: String| format!("{prefix}.{field}");
+        match self {
+            NotPositive { field, value } => NotPositive { field: p(field), value },
+            Negative { field, value } => Negative { field: p(field), value },
+            NotFinite { field, value } => NotFinite { field: p(field), value },
+            MissingBody { field, body, body_count } => MissingBody { field: p(field), body, body_count },
+            Inertia { field, reason } => Inertia { field: p(field), reason },
+            SameAnchor { field, what } => SameAnchor { field: p(field), what },
+            ZeroLength { field, length } => ZeroLength { field: p(field), length },
+            DuplicateWheelset { field, body } => DuplicateWheelset { field: p(field), body },
+            UnknownBodyName { field, name } => UnknownBodyName { field, name },
+            NoBodies { field } => NoBodies { field: p(field) },
+        }
+    }
 }
 
 impl VehicleModel {
@@ -147,7 +171,7 @@ impl VehicleModel {
     /// distinct ends that are not initially coincident.
     pub fn validate(&self) -> Result<(), VehicleError> {
         if self.bodies.is_empty() {
-            return Err(VehicleError::NoBodies);
+            return Err(VehicleError::NoBodies { field: "bodies".to_string() });
         }
         finite("gravity", self.gravity)?;
         non_negative("gravity", self.gravity)?;

@@ -1,12 +1,34 @@
-//! The paper's vehicle (Tables 1 and 2) and model validation.
+//! The paper's vehicle (Tables 1 and 2) from the default study, and model validation.
 
-use super::paper::{body, paper_vehicle, PaperVehicleParameters};
 use super::*;
+use crate::study::default_study;
 use crate::dynamics::{solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings, ExternalForces, MultibodySystem, NoExternalForces};
 use std::convert::Infallible;
 
+/// The vehicle of the paper's default study.
 fn vehicle() -> VehicleModel {
-    paper_vehicle(&PaperVehicleParameters::default())
+    vehicle_from_study(&default_study().vehicle).unwrap()
+}
+
+/// Body indices of the default study's vehicle.
+mod body {
+    pub const CARBODY: usize = 0;
+    pub const FRONT_BOGIE: usize = 1;
+    pub const WHEELSET_1: usize = 2;
+    pub const WHEELSET_2: usize = 3;
+    pub const REAR_BOGIE: usize = 4;
+    pub const WHEELSET_3: usize = 5;
+    pub const WHEELSET_4: usize = 6;
+}
+
+#[test]
+fn default_study_body_order_is_table_1() {
+    let model = vehicle();
+    for (index, name) in ["carbody", "front_bogie", "w1", "w2", "rear_bogie", "w3", "w4"].iter().enumerate() {
+        assert_eq!(model.body_index(name), Some(index), "body {name}");
+    }
+    let names: Vec<&str> = model.measurement_points.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["bogie_w1", "bogie_w4", "carbody_front", "carbody_rear"]);
 }
 
 fn relative_error(a: f64, b: f64) -> f64 {
@@ -56,6 +78,7 @@ fn paper_vehicle_elements_have_table_2_lengths_in_the_nominal_configuration() {
 
 #[test]
 fn secondary_suspension_alone_holds_the_carbody_at_table_2_deflections() {
+    // The vehicle assembled from the default study, no contact.
     // Test fixture: bogie frames and wheelsets held in their nominal place, carbody free in
     // all six degrees of freedom. Statics: the four secondary vertical springs carry the
     // carbody weight, each compressed by m g / (4 k) = 196.2 kN / 800 kN/m = 0.24525 m from
@@ -195,6 +218,16 @@ fn impossible_models_are_refused_with_the_field_named() {
     let mut model = vehicle();
     model.measurement_points[0].body = 7;
     assert!(model.validate().unwrap_err().to_string().starts_with("measurement_points[0].body: body 7"));
+
+    // From the document: unknown names and bad values carry the document path.
+    let mut study = default_study();
+    study.vehicle.spring_dampers[3].body_i = "w9".into();
+    let error = vehicle_from_study(&study.vehicle).unwrap_err();
+    assert_eq!(error.to_string(), "vehicle.spring_dampers[3].body_i: no body named \"w9\"");
+    let mut study = default_study();
+    study.vehicle.bodies[2].mass = 0.0;
+    let error = vehicle_from_study(&study.vehicle).unwrap_err();
+    assert_eq!(error.to_string(), "vehicle.bodies[2].mass: must be > 0 (got 0)");
 
     // The system refuses the same model before any evaluation.
     let mut model = vehicle();

@@ -1,11 +1,12 @@
 //! `railopt bench-dynamics`: times one right-hand side of the multibody equations (gravity,
 //! Table 2's 36 spring-dampers, Newton–Euler for Table 1's 7 bodies; no wheel–rail contact)
-//! for the paper's vehicle. Build with `--release`; prints the median over several runs.
+//! for the paper's vehicle of the default study. Build with `--release`; prints the median over several runs.
 
 use railopt::dynamics::state::quaternion_from_rotation_vector;
 use railopt::dynamics::{BodyState, MultibodySystem, NoExternalForces};
 use railopt::integrate::OdeSystem;
-use railopt::vehicle::paper::{paper_vehicle, PaperVehicleParameters};
+use railopt::study::default_study;
+use railopt::vehicle::vehicle_from_study;
 use std::hint::black_box;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -25,7 +26,13 @@ pub fn run(args: &Args) -> ExitCode {
         eprintln!("--evaluations and --runs must be > 0");
         return ExitCode::from(2);
     }
-    let mut model = paper_vehicle(&PaperVehicleParameters::default());
+    let mut model = match vehicle_from_study(&default_study().vehicle) {
+        Ok(model) => model,
+        Err(error) => {
+            eprintln!("{error}");
+            return ExitCode::from(1);
+        }
+    };
     // Running at the curve speed of NCA 0.5 (36.88 m/s, paper Table 8) with spinning
     // wheelsets and small rotations, so no term of the equations is trivially zero.
     let speed = 36.88;
