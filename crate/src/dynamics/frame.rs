@@ -15,7 +15,9 @@
 //! Forces computed in the frame go back with [`ReferenceFrame::vector_to_global`] and are applied
 //! at a global point with [`super::BodyLoad::add_force_at_point`].
 
-use super::state::BodyState;
+use super::state::{quaternion_from_rotation_vector, rotation_matrix, BodyState};
+use super::system::BodyLoad;
+use crate::track::TrackPoint;
 use nalgebra::{Matrix3, Vector3};
 
 /// A moving reference frame (e.g. the track frame at a wheelset).
@@ -65,6 +67,32 @@ impl ReferenceFrame {
             velocity: Vector3::zeros(),
             angular_velocity: Vector3::zeros(),
         }
+    }
+
+    /// The track frame at a centreline point for a vehicle running along the track at
+    /// `speed`: origin on the centreline in the rail-top plane (z = 0); x along the track
+    /// (heading θ), y to the left in the canted track plane, z normal to it. With the track
+    /// module's convention (cant φ > 0 raises the right rail) the rotation is
+    /// A = Rz(θ) Rx(−φ); the origin moves at V t, and the frame turns at
+    /// ω = V κ e_z − V φ' Rz(θ) e_x (κ = dθ/ds, φ' = dφ/ds).
+    pub fn on_track(point: &TrackPoint, speed: f64) -> Self {
+        let heading = quaternion_from_rotation_vector(&Vector3::new(0.0, 0.0, point.heading));
+        let cant = quaternion_from_rotation_vector(&Vector3::new(-point.cant, 0.0, 0.0));
+        let rotation = rotation_matrix(&(heading * cant));
+        let tangent = Vector3::new(libm::cos(point.heading), libm::sin(point.heading), 0.0);
+        Self {
+            origin: Vector3::new(point.x, point.y, 0.0),
+            rotation,
+            velocity: tangent * speed,
+            angular_velocity: Vector3::new(0.0, 0.0, speed * point.curvature) - tangent * (speed * point.cant_rate),
+        }
+    }
+
+    /// A force and a moment (about the body's centre of mass) given in frame axes, as a
+    /// global [`BodyLoad`] (e.g. the contact's wheelset resultant).
+    #[inline]
+    pub fn load_to_global(&self, force: &Vector3<f64>, moment: &Vector3<f64>) -> BodyLoad {
+        BodyLoad { force: self.rotation * force, moment: self.rotation * moment }
     }
 
     /// A frame-axes vector in global axes.

@@ -482,3 +482,45 @@ fn rk4_and_dopri5_agree_on_the_spring_pendulum() {
     let difference = (0..BODY_STATE_LEN).map(|i| (adaptive.state()[i] - fixed.state()[i]).abs()).fold(0.0, f64::max);
     assert!(difference < 1e-8, "largest state difference {difference:e}");
 }
+
+#[test]
+fn track_frame_moves_with_the_track_through_a_canted_transition() {
+    // A body carried along by the track frame (fixed offset in it, at speed V along s) has no
+    // relative motion; its global velocity from central differences of its global position
+    // along s must equal what the frame's kinematics predict, which checks the signs of the
+    // frame's angular velocity (curvature and cant rate) against the track module.
+    use crate::track::{Centreline, Section};
+    let centreline = Centreline::new(
+        &[
+            Section::Tangent { length: 50.0 },
+            Section::Transition { length: 100.0, end_curvature: 1.0 / 500.0, end_cant: 5.0_f64.to_radians() },
+            Section::Curve { length: 100.0, curvature: 1.0 / 500.0, cant: 5.0_f64.to_radians() },
+        ],
+        1,
+    );
+    let speed = 30.0;
+    let offset = Vector3::new(0.0, 0.2, 0.45);
+    let s = 100.0;
+    let dt = 1e-4;
+    let frame = ReferenceFrame::on_track(&centreline.at(s), speed);
+    let ahead = ReferenceFrame::on_track(&centreline.at(s + speed * dt), speed);
+    let behind = ReferenceFrame::on_track(&centreline.at(s - speed * dt), speed);
+    let velocity = (ahead.point_to_global(&offset) - behind.point_to_global(&offset)) / (2.0 * dt);
+    // Orientation carried with the frame: angular velocity from the rotation rate.
+    let rotation_rate = (ahead.rotation - behind.rotation) / (2.0 * dt);
+    let omega_skew = rotation_rate * frame.rotation.transpose();
+    let omega = Vector3::new(omega_skew[(2, 1)], omega_skew[(0, 2)], omega_skew[(1, 0)]);
+    assert!((omega - frame.angular_velocity).norm() < 1e-7, "frame angular velocity {:?} vs finite differences {:?}", frame.angular_velocity, omega);
+    let orientation = UnitQuaternion::from_matrix(&frame.rotation);
+    let body = BodyState::new(frame.point_to_global(&offset), orientation, velocity, orientation.inverse() * omega);
+    let motion = frame.relative_motion(&body);
+    assert!(motion.velocity.norm() < 1e-6, "relative velocity {:?}", motion.velocity);
+    assert!(motion.angular_velocity.norm() < 1e-7, "relative angular velocity {:?}", motion.angular_velocity);
+    assert!((motion.position - offset).norm() < 1e-12 && motion.roll.abs() < 1e-12 && motion.yaw.abs() < 1e-12);
+    // Positive cant raises the right rail: the frame's y axis (to the left) points downward.
+    let cant = centreline.at(s).cant;
+    assert!(cant > 0.0 && (frame.rotation[(2, 1)] + libm::sin(cant)).abs() < 1e-12, "cant {cant}, y-axis z component {}", frame.rotation[(2, 1)]);
+    // Loads given in the frame come back to global axes.
+    let load = frame.load_to_global(&Vector3::new(0.0, 0.0, 1.0), &Vector3::zeros());
+    assert!((load.force - frame.rotation.column(2)).norm() < 1e-15);
+}
