@@ -112,6 +112,7 @@ pub struct MultibodySystem<E> {
     loads: Vec<BodyLoad>,
     external_loads: Vec<BodyLoad>,
     element_states: Vec<ElementState>,
+    quaternion_stabilisation: f64,
 }
 
 impl<E: ExternalForces> MultibodySystem<E> {
@@ -155,9 +156,16 @@ impl<E: ExternalForces> MultibodySystem<E> {
             loads: vec![BodyLoad::default(); n],
             external_loads: vec![BodyLoad::default(); n],
             element_states: vec![ElementState::default(); model.spring_dampers.len()],
+            quaternion_stabilisation: QUATERNION_STABILISATION,
             model,
             external,
         })
+    }
+
+    /// Sets the rate λ (1/s, ≥ 0) of the Euler-parameter norm stabilisation; 0 switches it
+    /// off. Default [`QUATERNION_STABILISATION`].
+    pub fn set_quaternion_stabilisation(&mut self, rate: f64) {
+        self.quaternion_stabilisation = if rate.is_finite() && rate > 0.0 { rate } else { 0.0 };
     }
 
     pub fn model(&self) -> &VehicleModel {
@@ -359,7 +367,7 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
             // Euler-parameter kinematics on the stored (unnormalised) p, with stabilisation.
             let (e0, e1, e2, e3) = (s[ORIENTATION], s[ORIENTATION + 1], s[ORIENTATION + 2], s[ORIENTATION + 3]);
             let w = &body.angular_velocity;
-            let drift = QUATERNION_STABILISATION * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
+            let drift = self.quaternion_stabilisation * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
             d[ORIENTATION] = 0.5 * (-e1 * w.x - e2 * w.y - e3 * w.z) + drift * e0;
             d[ORIENTATION + 1] = 0.5 * (e0 * w.x + e2 * w.z - e3 * w.y) + drift * e1;
             d[ORIENTATION + 2] = 0.5 * (e0 * w.y + e3 * w.x - e1 * w.z) + drift * e2;

@@ -524,3 +524,32 @@ fn track_frame_moves_with_the_track_through_a_canted_transition() {
     let load = frame.load_to_global(&Vector3::new(0.0, 0.0, 1.0), &Vector3::zeros());
     assert!((load.force - frame.rotation.column(2)).norm() < 1e-15);
 }
+
+#[test]
+fn quaternion_stabilisation_holds_the_norm_over_a_whole_run() {
+    // RK4 with a 5 ms step on an 80 rad/s spin for 54 s (the length of the 2000 m run): the
+    // method's amplification factor on the rotation, |R(iθ)| ≈ 1 − θ⁶/144 with θ = ωh/2 = 0.2
+    // (Hairer et al. §IV.2), shrinks |p| by ≈ 4.4e-7 per step: a drift that grows linearly,
+    // 0.48 % over the run. The stabilisation term λ(1 − |p|²)p (λ = 10 1/s, time constant
+    // 1/(2λ) = 0.05 s) stops the growth: the norm error settles at a constant offset, set by
+    // the method's error per step. The kinematics uses p/|p| either way.
+    let norm_error = |lambda: f64, end: f64| {
+        let mut system = MultibodySystem::new(wheelset_model(80.0), NoExternalForces).unwrap();
+        system.set_quaternion_stabilisation(lambda);
+        let state = system.initial_state();
+        let mut integrator = Rk4::new(&system, 0.0, &state, end, 0.005, None).unwrap();
+        while !matches!(integrator.advance(&mut system, 100_000, &mut crate::integrate::NoOutput).unwrap(), Progress::Finished { .. }) {}
+        let p = &integrator.state()[3..7];
+        ((p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]).sqrt() - 1.0).abs()
+    };
+    let free_half = norm_error(0.0, 27.0);
+    let free = norm_error(0.0, 54.0);
+    let predicted = 10_800.0 * libm::pow(0.2, 6.0) / 144.0;
+    assert!(relative_error(free, predicted) < 0.05, "unstabilised norm error {free:e}, predicted {predicted:e}");
+    assert!(relative_error(free / free_half, 2.0) < 0.01, "unstabilised drift grows linearly: {free_half:e} at 27 s, {free:e} at 54 s");
+    let lambda = super::system::QUATERNION_STABILISATION;
+    let stabilised_half = norm_error(lambda, 27.0);
+    let stabilised = norm_error(lambda, 54.0);
+    assert!(stabilised < free / 100.0, "stabilised norm error {stabilised:e} vs unstabilised {free:e}");
+    assert!(relative_error(stabilised, stabilised_half) < 0.05, "stabilised error must not grow: {stabilised_half:e} at 27 s, {stabilised:e} at 54 s");
+}
