@@ -8,12 +8,49 @@
 //! - [`validate`](validate::validate): every rule, every error with its field path;
 //! - [`default_study`], [`scenario_study`]: the paper's study and the scenarios T1–T6;
 //! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
-//! - [`Study::track_definition`]: the plain track model the `track` module builds from.
+//! - [`Study::track_definition`]: the plain track model the `track` module builds from;
+//! - [`report`]: the track summary and samples of CONTRACTS.md (CLI `railopt track`, wasm).
+//!
+//! Layout (schema 1; every object denies unknown keys; SI units unless a key ends in `_mm`,
+//! `_hz` or `_percent`):
+//! ```text
+//! { "schema": 1, "name", "description"?,
+//!   "vehicle": { "bodies": [{name, role: carbody|bogie_frame|wheelset, bogie? (wheelsets),
+//!                            mass, inertia: [ξξ,ηη,ζζ], centre_of_mass: [x,y,z]}],
+//!                "spring_dampers": [{name, group: ps_long|ps_lat|ps_vert|ss_long|ss_lat|ss_vert,
+//!                            body_i, body_j, k, c, free_length, point_i: [ξ,η,ζ], point_j}],
+//!                "measurement_points": [{name, body, point: [ξ,η,ζ]}] },
+//!   "wheel_rail": { wheel_profile: {kind: s1002 | points, points_mm?},
+//!                   rail_profile: {kind: 54e1 | 60e1 | points, points_mm?},
+//!                   nominal_rolling_radius, flange_back_spacing },
+//!   "contact": { friction_coefficient, youngs_modulus, poisson_ratio, restitution_coefficient,
+//!                creep_model: polach | kalker_linear },
+//!   "track": { sections: [{kind: tangent, length} | {kind: transition, length, end_curvature,
+//!                end_cant} | {kind: curve, radius, length, cant, direction: left|right}],
+//!              repeats, gauge, rail_cant_one_in,
+//!              irregularities: {kind: none} | {kind: measured, file, blend_length}
+//!                | {kind: samples, s, left_lateral_mm, left_vertical_mm, right_lateral_mm,
+//!                   right_vertical_mm, blend_length}
+//!                | {kind: synthetic, spectrum: erri_b176_low|erri_b176_high|fra_1..fra_6, seed,
+//!                   wavelength_min, wavelength_max, blend_length} },
+//!   "run": { nca, output_rate_hz, speed_reference: {kind: curve_section, section} },
+//!   "homologation": { quantities: [{i, name, channel, filter: {kind: low_pass, cutoff_hz, poles}
+//!                       | {kind: band_pass, low_hz, high_hz, poles}, statistic:
+//!                       {kind: max_abs_percentiles, low_percent, high_percent} | {kind: rms}
+//!                       | {kind: percentile, percent}, k, limit_tangent, limit_curve,
+//!                       group: safety|ride}], alpha, beta, exclude_settling_tangent,
+//!                     exclude_transitions },
+//!   "objective": { mu, v_max_nca, weights: {kind: reference_design} | {kind: fixed, tangent, curve} },
+//!   "design_variables": [{kind: suspension|nca, group?, property?: k|c, lower?, upper?, chi?}],
+//!   "optimiser": { budget, seed, search: 2n_centres|random|latin_hypercube|halton|sobol, workers } }
+//! ```
 //!
 //! Physics stays out of this module: it only checks ranges and cross-references and turns the
 //! document into plain model structs.
 
 mod default;
+pub mod design;
+pub mod report;
 pub mod schema;
 pub mod validate;
 
@@ -66,8 +103,14 @@ impl StudyError {
     pub fn field_errors(&self) -> Vec<FieldError> {
         match self {
             StudyError::Invalid { errors } => errors.clone(),
-            StudyError::MeasuredFile { .. } => vec![FieldError { path: "track.irregularities.file".into(), message: self.to_string() }],
-            other => vec![FieldError { path: String::new(), message: other.to_string() }],
+            StudyError::MeasuredFile { .. } => vec![FieldError {
+                path: "track.irregularities.file".into(),
+                message: self.to_string(),
+            }],
+            other => vec![FieldError {
+                path: String::new(),
+                message: other.to_string(),
+            }],
         }
     }
 }
@@ -88,12 +131,25 @@ fn deserialize(json: &str) -> Result<Study, FieldError> {
                 message: format!("unsupported schema {other} (this build reads {SCHEMA_VERSION})"),
             })
         }
-        None if value.is_object() => return Err(FieldError { path: "schema".into(), message: "missing field (must be 1)".into() }),
-        None => return Err(FieldError { path: String::new(), message: "a study is a JSON object".into() }),
+        None if value.is_object() => {
+            return Err(FieldError {
+                path: "schema".into(),
+                message: "missing field (must be 1)".into(),
+            })
+        }
+        None => {
+            return Err(FieldError {
+                path: String::new(),
+                message: "a study is a JSON object".into(),
+            })
+        }
     }
     serde_path_to_error::deserialize::<_, Study>(value).map_err(|error| {
         let path = error.path().to_string();
-        FieldError { path: if path == "." { String::new() } else { path }, message: error.into_inner().to_string() }
+        FieldError {
+            path: if path == "." { String::new() } else { path },
+            message: error.into_inner().to_string(),
+        }
     })
 }
 
@@ -124,27 +180,63 @@ pub fn to_json(study: &Study) -> String {
 impl Study {
     /// The plain track model. `read_file` returns the text of a measured-irregularity file
     /// named in the study (the CLI reads it relative to the study; the browser cannot).
-    pub fn track_definition(&self, read_file: &dyn Fn(&str) -> Result<String, String>) -> Result<TrackDefinition, StudyError> {
+    pub fn track_definition(
+        &self,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<TrackDefinition, StudyError> {
         let mut sections = Vec::with_capacity(self.track.sections.len());
         for section in &self.track.sections {
             sections.push(match *section {
                 TrackSection::Tangent { length } => Section::Tangent { length },
-                TrackSection::Transition { length, end_curvature, end_cant } => Section::Transition { length, end_curvature, end_cant },
-                TrackSection::Curve { radius, length, cant, direction } => {
+                TrackSection::Transition {
+                    length,
+                    end_curvature,
+                    end_cant,
+                } => Section::Transition {
+                    length,
+                    end_curvature,
+                    end_cant,
+                },
+                TrackSection::Curve {
+                    radius,
+                    length,
+                    cant,
+                    direction,
+                } => {
                     let (curvature, cant) = validate::curve_values(radius, cant, direction);
-                    Section::Curve { length, curvature, cant }
+                    Section::Curve {
+                        length,
+                        curvature,
+                        cant,
+                    }
                 }
             });
         }
         let irregularities = match &self.track.irregularities {
             Irregularities::None => IrregularitySpec::None,
             Irregularities::Measured { file, blend_length } => {
-                let text = read_file(file).map_err(|message| StudyError::MeasuredFile { file: file.clone(), message })?;
-                let record = track::irregularity::parse_measured_csv(&text)
-                    .map_err(|error| StudyError::MeasuredFile { file: file.clone(), message: error.to_string() })?;
-                IrregularitySpec::Measured { record, blend_length: *blend_length }
+                let text = read_file(file).map_err(|message| StudyError::MeasuredFile {
+                    file: file.clone(),
+                    message,
+                })?;
+                let record =
+                    track::irregularity::parse_measured_csv(&text).map_err(|error| StudyError::MeasuredFile {
+                        file: file.clone(),
+                        message: error.to_string(),
+                    })?;
+                IrregularitySpec::Measured {
+                    record,
+                    blend_length: *blend_length,
+                }
             }
-            Irregularities::Samples { s, left_lateral_mm, left_vertical_mm, right_lateral_mm, right_vertical_mm, blend_length } => {
+            Irregularities::Samples {
+                s,
+                left_lateral_mm,
+                left_vertical_mm,
+                right_lateral_mm,
+                right_vertical_mm,
+                blend_length,
+            } => {
                 let metres = |column: &Vec<f64>| column.iter().map(|v| v * 1e-3).collect();
                 IrregularitySpec::Measured {
                     record: track::MeasuredIrregularities {
@@ -157,7 +249,13 @@ impl Study {
                     blend_length: *blend_length,
                 }
             }
-            Irregularities::Synthetic { spectrum, seed, wavelength_min, wavelength_max, blend_length } => IrregularitySpec::Synthetic {
+            Irregularities::Synthetic {
+                spectrum,
+                seed,
+                wavelength_min,
+                wavelength_max,
+                blend_length,
+            } => IrregularitySpec::Synthetic {
                 spectrum: match spectrum {
                     Spectrum::ErriB176Low => track::Spectrum::ErriB176Low,
                     Spectrum::ErriB176High => track::Spectrum::ErriB176High,
@@ -196,7 +294,10 @@ impl Study {
     /// The running speed for a non-compensated acceleration `nca` (eq. 6), m/s.
     pub fn speed_for_nca(&self, nca: f64) -> Result<f64, StudyError> {
         let (radius, cant) = self.speed_reference_curve().ok_or_else(|| StudyError::Invalid {
-            errors: vec![FieldError { path: "run.speed_reference.section".into(), message: "is not a curve section".into() }],
+            errors: vec![FieldError {
+                path: "run.speed_reference.section".into(),
+                message: "is not a curve section".into(),
+            }],
         })?;
         Ok(track::speed_from_nca(nca, radius, cant)?)
     }
