@@ -553,3 +553,24 @@ fn quaternion_stabilisation_holds_the_norm_over_a_whole_run() {
     assert!(stabilised < free / 100.0, "stabilised norm error {stabilised:e} vs unstabilised {free:e}");
     assert!(relative_error(stabilised, stabilised_half) < 0.05, "stabilised error must not grow: {stabilised_half:e} at 27 s, {stabilised:e} at 54 s");
 }
+
+#[test]
+fn track_frame_agrees_with_the_track_module() {
+    // One convention for the track frame across modules: the axes of
+    // ReferenceFrame::on_track are the track module's tangent, lateral and normal, in the
+    // transition and in the canted curve of the paper's scenario T1.
+    let study = crate::study::scenario_study("T1").unwrap();
+    let definition = study.track_definition(&|name: &str| Err(format!("no file {name}"))).unwrap();
+    let track = crate::track::Track::build(&definition).unwrap();
+    for s in [10.0, 120.0, 180.0, 260.0, 400.0] {
+        let frame = ReferenceFrame::on_track(&track.at(s), 36.88);
+        let reference = track.frame(s);
+        for (column, axis) in [reference.tangent, reference.lateral, reference.normal].iter().enumerate() {
+            let expected = Vector3::new(axis[0], axis[1], axis[2]);
+            let difference = (frame.rotation.column(column) - expected).norm();
+            assert!(difference < 1e-12, "s = {s} m, axis {column}: {:?} vs track {:?}", frame.rotation.column(column), expected);
+        }
+        let origin = Vector3::new(reference.origin[0], reference.origin[1], reference.origin[2]);
+        assert!((frame.origin - origin).norm() < 1e-9, "s = {s} m: origin {:?} vs {:?}", frame.origin, origin);
+    }
+}
