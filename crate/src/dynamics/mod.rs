@@ -9,6 +9,7 @@
 //!   (paper §3.1, Figure 8), energies and momenta for checks, the [`ExternalForces`] trait.
 //! - [`frame`]: a body's motion relative to a moving frame (the track frame of the contact).
 //! - [`equilibrium`]: static equilibrium by Newton's method.
+//! - [`wheelset`]: the adapter that applies a track-frame contact model to the wheelsets.
 //!
 //! The wheelset spin is carried by the same quaternion as every other rotation: at 80 rad/s
 //! the Euler-parameter kinematics is linear in p with bounded coefficients, the integrator
@@ -19,11 +20,13 @@ pub mod equilibrium;
 pub mod frame;
 pub mod state;
 pub mod system;
+pub mod wheelset;
 
 pub use equilibrium::{solve_static_equilibrium, DofSelection, EquilibriumError, EquilibriumReport, EquilibriumSettings};
 pub use frame::{ReferenceFrame, RelativeMotion};
 pub use state::{BodyState, StateTolerances, BODY_STATE_LEN};
 pub use system::{BodyLoad, ElementState, ExternalForces, MultibodySystem, NoExternalForces};
+pub use wheelset::{TrackFrames, WheelsetContactModel, WheelsetForces};
 
 #[cfg(test)]
 mod tests;

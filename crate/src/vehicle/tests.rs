@@ -301,3 +301,97 @@ fn paper_vehicle_released_at_equilibrium_stays_at_rest() {
         "stability-limited: {stats_default:?} vs {stats_tight:?}"
     );
 }
+
+/// Test fixture for the canted-track check: every wheelset's frame is the track frame of a
+/// tangent with cant φ at the wheelset's nominal x (right rail raised).
+struct CantedTangent {
+    cant: f64,
+    x: Vec<f64>,
+}
+impl crate::dynamics::TrackFrames for CantedTangent {
+    fn frame_for(&mut self, wheelset: usize, _body: &BodyState) -> crate::dynamics::ReferenceFrame {
+        let point = crate::track::TrackPoint {
+            s: self.x[wheelset],
+            x: self.x[wheelset],
+            y: 0.0,
+            heading: 0.0,
+            curvature: 0.0,
+            curvature_rate: 0.0,
+            cant: self.cant,
+            cant_rate: 0.0,
+            zone: crate::track::Zone::Tangent,
+        };
+        crate::dynamics::ReferenceFrame::on_track(&point, 0.0)
+    }
+}
+
+/// Test fixture standing in for the contact model: linear springs in track-frame axes hold
+/// each wheelset at its nominal place (0, 0.002, 0.45) in the frame, and its roll and yaw at
+/// zero; records the track-frame forces.
+struct FrameSprings {
+    forces: Vec<Vector3<f64>>,
+}
+impl crate::dynamics::WheelsetContactModel for FrameSprings {
+    type Error = Infallible;
+    fn wheelset_load(
+        &mut self,
+        _time: f64,
+        wheelset: usize,
+        _frame: &crate::dynamics::ReferenceFrame,
+        motion: &crate::dynamics::RelativeMotion,
+        _body: &BodyState,
+    ) -> Result<(Vector3<f64>, Vector3<f64>), Infallible> {
+        let nominal = Vector3::new(0.0, 0.002, 0.45);
+        let force = -(motion.position - nominal).component_mul(&Vector3::new(1e8, 1e8, 2e9));
+        let moment = Vector3::new(-1e8 * motion.roll, 0.0, -1e8 * motion.yaw);
+        self.forces[wheelset] = force;
+        Ok((force, moment))
+    }
+}
+
+#[test]
+fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() {
+    // Statics on a plane tilted by the cant φ = 5° (paper Table 4; right rail raised): the
+    // rails carry W cos φ normal to the track plane and W sin φ along it (towards the high
+    // side), W = 294.3 kN; an accelerometer on the carbody at rest reads g rotated into its
+    // axes, whose lateral part points to the high rail, and the carbody leans further to the
+    // low side than the track (its suspension yields to the in-plane weight component). Track-frame contact model and frames: test fixtures,
+    // through the production adapter WheelsetForces.
+    use crate::dynamics::state::quaternion_from_rotation_vector;
+    use crate::dynamics::WheelsetForces;
+    let cant = 5.0_f64.to_radians();
+    let mut model = vehicle();
+    let tilt = quaternion_from_rotation_vector(&Vector3::new(-cant, 0.0, 0.0));
+    for body in model.bodies.iter_mut() {
+        body.position = tilt * body.position;
+        body.orientation = tilt * body.orientation;
+    }
+    let x = model.wheelsets.iter().map(|&w| model.bodies[w].position.x).collect();
+    let forces = WheelsetForces {
+        wheelset_bodies: model.wheelsets.clone(),
+        frames: CantedTangent { cant, x },
+        contact: FrameSprings { forces: vec![Vector3::zeros(); 4] },
+    };
+    let mut system = MultibodySystem::new(model, forces).unwrap();
+    let mut state = system.initial_state();
+    let mut selection = DofSelection::all_free(7);
+    for w in [body::WHEELSET_1, body::WHEELSET_2, body::WHEELSET_3, body::WHEELSET_4] {
+        selection.fix(w, 4); // spin: along the axle, which lies in the track plane
+    }
+    let weight = 30000.0 * STANDARD_GRAVITY;
+    let report = solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    let mut derivative = vec![0.0; state.len()];
+    crate::integrate::OdeSystem::derivative(&mut system, 0.0, &state, &mut derivative).unwrap();
+    let forces = &system.external().contact.forces;
+    let normal: f64 = forces.iter().map(|f| f.z).sum();
+    let along: f64 = forces.iter().map(|f| f.y).sum();
+    assert!(relative_error(normal, weight * libm::cos(cant)) < 1e-9, "normal {normal} N vs W cos φ = {} N ({report:?})", weight * libm::cos(cant));
+    assert!(relative_error(-along, weight * libm::sin(cant)) < 1e-9, "in-plane {along} N vs −W sin φ = {} N", -weight * libm::sin(cant));
+    let reading = system.accelerometer(&state, &derivative, 2).unwrap();
+    let carbody = BodyState::read(&state, body::CARBODY);
+    let (_, carbody_roll, _) = crate::dynamics::frame::yaw_roll_pitch(&carbody.rotation);
+    assert!(carbody_roll < -cant, "carbody roll {carbody_roll} rad vs track −{cant} rad");
+    let expected = carbody.rotation.transpose() * Vector3::new(0.0, 0.0, STANDARD_GRAVITY);
+    assert!((reading - expected).norm() < 1e-9, "carbody_front reads {reading:?}, expected {expected:?}");
+    assert!(reading.y < -STANDARD_GRAVITY * libm::sin(cant), "lateral reading {} m/s² (−g sin φ = {})", reading.y, -STANDARD_GRAVITY * libm::sin(cant));
+}
