@@ -306,6 +306,29 @@ impl<E: ExternalForces> MultibodySystem<E> {
         }
     }
 
+    /// Channel names of the accelerometer recording (CONTRACTS.md): `ay_<point>` and
+    /// `az_<point>` for every measurement point, in point order.
+    pub fn accelerometer_channel_names(&self) -> Vec<String> {
+        self.model
+            .measurement_points
+            .iter()
+            .flat_map(|p| [format!("ay_{}", p.name), format!("az_{}", p.name)])
+            .collect()
+    }
+
+    /// The recorded accelerometer channels (paper §3.1, Figure 8): for every measurement point
+    /// the lateral reading ÿ and the vertical reading z̈ with the static 1 g removed (z̈ − g), in
+    /// the body's axes, m/s², written as pairs into `out` (two values per point, the order of
+    /// [`Self::accelerometer_channel_names`]). `derivative` must be f(t, state).
+    pub fn accelerometer_channels(&self, state: &[f64], derivative: &[f64], out: &mut [f64]) {
+        let g = self.model.gravity;
+        for (point, pair) in self.model.measurement_points.iter().zip(out.chunks_exact_mut(2)) {
+            let reading = self.accelerometer_at(state, derivative, point.body, &point.point);
+            pair[0] = reading.y;
+            pair[1] = reading.z - g;
+        }
+    }
+
     /// Kinetic energy ½ m v² + ½ ω'ᵀ J' ω', J.
     pub fn kinetic_energy(&self, state: &[f64]) -> f64 {
         (0..self.mass.len())

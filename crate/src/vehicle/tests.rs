@@ -394,4 +394,10 @@ fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() 
     let expected = carbody.rotation.transpose() * Vector3::new(0.0, 0.0, STANDARD_GRAVITY);
     assert!((reading - expected).norm() < 1e-9, "carbody_front reads {reading:?}, expected {expected:?}");
     assert!(reading.y < -STANDARD_GRAVITY * libm::sin(cant), "lateral reading {} m/s² (−g sin φ = {})", reading.y, -STANDARD_GRAVITY * libm::sin(cant));
+    // The recorded channels: ay and az − g per Figure 8 point (CONTRACTS.md names).
+    let names = system.accelerometer_channel_names();
+    assert_eq!(names, ["ay_bogie_w1", "az_bogie_w1", "ay_bogie_w4", "az_bogie_w4", "ay_carbody_front", "az_carbody_front", "ay_carbody_rear", "az_carbody_rear"]);
+    let mut channels = [0.0; 8];
+    system.accelerometer_channels(&state, &derivative, &mut channels);
+    assert!((channels[4] - reading.y).abs() < 1e-12 && (channels[5] - (reading.z - STANDARD_GRAVITY)).abs() < 1e-12, "{channels:?}");
 }
