@@ -369,3 +369,43 @@ fn invalid_settings_name_the_field() {
     let error = Rk4::new(&system, 0.0, &kepler_start(), 1.0, 0.0, None).unwrap_err();
     assert!(error.to_string().contains("step"), "{error}");
 }
+
+#[test]
+fn rk4_output_between_steps_keeps_order_4() {
+    // Cubic Hermite interpolation with exact end derivatives has local error O(h^4), the
+    // same order as RK4's global error, so samples between steps converge with order 4.
+    let grid = OutputGrid::with_frequency(0.0, 200.0);
+    let mut worst = Vec::new();
+    for h in [0.1, 0.05, 0.025] {
+        let mut system = ExpSin;
+        let mut integrator = Rk4::new(&system, 0.0, &[1.0], 3.0, h, Some(grid)).unwrap();
+        let samples = run_to_end(&mut integrator, &mut system);
+        assert_eq!(samples.len(), 601);
+        worst.push(samples.iter().map(|(t, y)| (y[0] - exp_sin(*t)).abs()).fold(0.0, f64::max));
+    }
+    for order in observed_order(&worst) {
+        assert!(order > 3.7, "order {order} (errors {worst:?}), expected 4");
+    }
+}
+
+#[test]
+fn extending_the_end_time_and_restarting_continue_accurately() {
+    // y = exp(sin t): run to 1 s, extend to 2 s, then restart from the exact solution at
+    // 2 s and run to 3 s; each stage meets the tolerance.
+    let mut system = ExpSin;
+    let settings = Dopri5Settings::new(Tolerances::uniform(1, 1e-10, 1e-10));
+    let mut integrator = Dopri5::new(&system, 0.0, &[1.0], 1.0, settings, None).unwrap();
+    run_to_end(&mut integrator, &mut system);
+    assert!(integrator.is_finished());
+    integrator.set_end_time(2.0).unwrap();
+    run_to_end(&mut integrator, &mut system);
+    assert_eq!(integrator.time(), 2.0);
+    let error = (integrator.state()[0] - exp_sin(2.0)).abs();
+    assert!(error < 1e-8, "error {error:e} at 2 s");
+    integrator.restart(2.0, &[exp_sin(2.0)]).unwrap();
+    integrator.set_end_time(3.0).unwrap();
+    run_to_end(&mut integrator, &mut system);
+    let error = (integrator.state()[0] - exp_sin(3.0)).abs();
+    assert!(error < 1e-8, "error {error:e} at 3 s");
+    assert!(integrator.set_end_time(2.5).is_err(), "an end time before the current time is refused");
+}
