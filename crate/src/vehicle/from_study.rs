@@ -5,7 +5,7 @@
 //! and resolves body names to indices. Bodies start at rest at their Table 1 centres of mass
 //! with axes parallel to the global frame; wheelsets are the bodies with role `wheelset`, in
 //! document order (W1, W2, ... front to rear for the paper's vehicle). Gravity is
-//! [`crate::track::GRAVITY`] (9.81 m/s², the value the paper's reference checks use).
+//! [`super::STANDARD_GRAVITY`] (9.81 m/s², the value the paper's reference checks use).
 
 use super::{Anchor, MeasurementPoint, RigidBody, SpringDamper, VehicleError, VehicleModel};
 use crate::study::{BodyRole, Vehicle};
@@ -58,7 +58,7 @@ pub fn vehicle_from_study(vehicle: &Vehicle) -> Result<VehicleModel, VehicleErro
         .filter(|(_, b)| b.role == BodyRole::Wheelset)
         .map(|(index, _)| index)
         .collect();
-    let model = VehicleModel { bodies, spring_dampers, wheelsets, measurement_points, gravity: crate::track::GRAVITY };
+    let model = VehicleModel { bodies, spring_dampers, wheelsets, measurement_points, gravity: super::STANDARD_GRAVITY };
     model.validate().map_err(|error| error.prefixed("vehicle"))?;
     Ok(model)
 }

@@ -18,8 +18,9 @@ pub use from_study::vehicle_from_study;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-/// Standard gravity used by the paper's reference checks (wheel-rail-data.md §8: g = 9.81).
-pub const STANDARD_GRAVITY: f64 = 9.81;
+/// Standard gravity used by the paper's reference checks (wheel-rail-data.md §8: g = 9.81),
+/// the track module's value, so speeds from the NCA and the vehicle's weight agree.
+pub const STANDARD_GRAVITY: f64 = crate::track::GRAVITY;
 
 /// A rigid body with six degrees of freedom.
 #[derive(Debug, Clone, PartialEq)]
