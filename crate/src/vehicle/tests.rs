@@ -349,17 +349,12 @@ impl crate::dynamics::WheelsetContactModel for FrameSprings {
     }
 }
 
-#[test]
-fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() {
-    // Statics on a plane tilted by the cant φ = 5° (paper Table 4; right rail raised): the
-    // rails carry W cos φ normal to the track plane and W sin φ along it (towards the high
-    // side), W = 294.3 kN; an accelerometer on the carbody at rest reads g rotated into its
-    // axes, whose lateral part points to the high rail, and the carbody leans further to the
-    // low side than the track (its suspension yields to the in-plane weight component). Track-frame contact model and frames: test fixtures,
-    // through the production adapter WheelsetForces.
+/// The default study's vehicle at rest on a tangent with cant `cant` (rad), rails and contact
+/// replaced by the fixtures above through the production adapter; returns the system and its
+/// static equilibrium state.
+fn canted_equilibrium(cant: f64) -> (MultibodySystem<crate::dynamics::WheelsetForces<CantedTangent, FrameSprings>>, Vec<f64>) {
     use crate::dynamics::state::quaternion_from_rotation_vector;
     use crate::dynamics::WheelsetForces;
-    let cant = 5.0_f64.to_radians();
     let mut model = vehicle();
     let tilt = quaternion_from_rotation_vector(&Vector3::new(-cant, 0.0, 0.0));
     for body in model.bodies.iter_mut() {
@@ -379,13 +374,28 @@ fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() 
         selection.fix(w, 4); // spin: along the axle, which lies in the track plane
     }
     let weight = 30000.0 * STANDARD_GRAVITY;
-    let report = solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    (system, state)
+}
+
+#[test]
+fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() {
+    // Statics on a plane tilted by the cant φ = 5° (paper Table 4; right rail raised): the
+    // rails carry W cos φ normal to the track plane and W sin φ along it (towards the high
+    // side), W = 294.3 kN; an accelerometer on the carbody at rest reads g rotated into its
+    // axes, whose lateral part points to the high rail, and the carbody leans further to the
+    // low side than the track (its suspension yields to the in-plane weight component).
+    // Track-frame contact model and frames: test fixtures, through the production adapter
+    // WheelsetForces.
+    let cant = 5.0_f64.to_radians();
+    let weight = 30000.0 * STANDARD_GRAVITY;
+    let (mut system, state) = canted_equilibrium(cant);
     let mut derivative = vec![0.0; state.len()];
     crate::integrate::OdeSystem::derivative(&mut system, 0.0, &state, &mut derivative).unwrap();
     let forces = &system.external().contact.forces;
     let normal: f64 = forces.iter().map(|f| f.z).sum();
     let along: f64 = forces.iter().map(|f| f.y).sum();
-    assert!(relative_error(normal, weight * libm::cos(cant)) < 1e-9, "normal {normal} N vs W cos φ = {} N ({report:?})", weight * libm::cos(cant));
+    assert!(relative_error(normal, weight * libm::cos(cant)) < 1e-9, "normal {normal} N vs W cos φ = {} N", weight * libm::cos(cant));
     assert!(relative_error(-along, weight * libm::sin(cant)) < 1e-9, "in-plane {along} N vs −W sin φ = {} N", -weight * libm::sin(cant));
     let reading = system.accelerometer(&state, &derivative, 2).unwrap();
     let carbody = BodyState::read(&state, body::CARBODY);
@@ -400,4 +410,25 @@ fn vehicle_at_rest_on_canted_track_loads_the_rails_with_the_weight_components() 
     let mut channels = [0.0; 8];
     system.accelerometer_channels(&state, &derivative, &mut channels);
     assert!((channels[4] - reading.y).abs() < 1e-12 && (channels[5] - (reading.z - STANDARD_GRAVITY)).abs() < 1e-12, "{channels:?}");
+}
+
+#[test]
+fn carbody_roll_coefficient_on_cant_is_linear_for_small_angles() {
+    // EN 14363 flexibility coefficient: s = (carbody roll relative to the track) / (in-plane
+    // acceleration / g). At rest on cant φ the in-plane component of gravity is g sin φ, so
+    // s = φ_rel / sin φ; for small φ the statics is linear, so s is the same at 0.25° and 0.5°
+    // (within 1 %). The value (measured 2.27 for Table 2's suspension on 2026-12-14; 1.82 at 5°) is what turns
+    // NCA into the carbody's quasi-static lateral acceleration, ÿ* ≈ NCA (1 + s), at the
+    // same rail-level stand-in stiffness (the contact's roll stiffness is of that order).
+    let coefficient = |cant_deg: f64| {
+        let cant = cant_deg.to_radians();
+        let (_, state) = canted_equilibrium(cant);
+        let carbody = BodyState::read(&state, body::CARBODY);
+        let (_, roll, _) = crate::dynamics::frame::yaw_roll_pitch(&carbody.rotation);
+        (-roll - cant) / libm::sin(cant)
+    };
+    let small = coefficient(0.25);
+    let larger = coefficient(0.5);
+    assert!(relative_error(small, larger) < 0.01, "s = {small} at 0.25°, {larger} at 0.5°");
+    assert!(small > 0.0, "the carbody leans to the low side: s = {small}");
 }
