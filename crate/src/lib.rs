@@ -13,8 +13,11 @@
 pub mod homologation;
 pub mod objective;
 pub mod recording;
+pub mod dynamics;
+pub mod integrate;
 pub mod study;
 pub mod track;
+pub mod vehicle;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

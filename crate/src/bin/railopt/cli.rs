@@ -7,6 +7,8 @@ use std::process::ExitCode;
 mod cmd_cv;
 #[path = "cmd_study.rs"]
 mod cmd_study;
+#[path = "cmd_bench_dynamics.rs"]
+mod cmd_bench_dynamics;
 #[path = "cmd_track.rs"]
 mod cmd_track;
 
@@ -23,6 +25,8 @@ enum Command {
     Version,
     /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
     Cv(cmd_cv::CvArgs),
+    /// Time the multibody right-hand side of the paper's vehicle (no contact).
+    BenchDynamics(cmd_bench_dynamics::Args),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -39,6 +43,7 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::BenchDynamics(args) => cmd_bench_dynamics::run(&args),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
