@@ -10,6 +10,7 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod glods;
 pub mod track;
 
 #[cfg(target_arch = "wasm32")]

@@ -1,0 +1,307 @@
+//! GLODS settings (Custódio & Madeira 2015, §2; `shared/reference/glods.md`): the bounds of
+//! the design box, the evaluation budget, the search strategy and when it runs, the poll
+//! directions, the forcing function (simple or sufficient decrease), step and radius
+//! parameters in normalised units, the stopping tolerance and the batch structure.
+//!
+//! All geometry is in the normalised box y ∈ [0,1]^n with x = lower + y (upper − lower)
+//! (the GLODS-SI convention), so a step of 0.1 is a tenth of every variable's range whatever
+//! its unit (N/m or m/s²).
+
+use serde::{Deserialize, Serialize};
+
+use super::GlodsError;
+
+/// Where the search step puts its points (glods.md "One iteration", step 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SearchStrategy {
+    /// 2^n-centres (paper §5.2, Figure 20): centre and vertices, then centres of ever finer
+    /// sub-boxes, 2^n per call.
+    TwoNCentres,
+    /// Uniform random points from the seeded ChaCha8 generator.
+    Random,
+    /// A Latin hypercube of `search_points` points per call.
+    LatinHypercube,
+    /// The Halton sequence (bases 2, 3, 5, …), continued across calls.
+    Halton,
+    /// The Sobol sequence (Joe–Kuo direction numbers, at most 16 variables), continued across
+    /// calls.
+    Sobol,
+}
+
+/// When a search step runs (glods.md "When the search runs").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "rule")]
+pub enum SearchRule {
+    /// After `iterations` consecutive unsuccessful iterations (reference default 3). The
+    /// counter restarts after every search.
+    AfterUnsuccessful { iterations: usize },
+    /// Whenever at most `min_active` active points still have a step above the tolerance.
+    WhenFewActive { min_active: usize },
+}
+
+/// The poll directions (glods.md step 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PollDirections {
+    /// D = [I, −I]: the 2n coordinate directions.
+    Coordinate,
+    /// D = [H, −H] with H = I − 2 v vᵀ a Householder reflection of a fresh random unit vector v
+    /// at every poll: an orthonormal basis in a random orientation.
+    Rotated,
+}
+
+/// How a poll set is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "mode")]
+pub enum Polling {
+    /// The whole poll set (2n points, several centres with `min_poll_batch`) in one batch.
+    Complete,
+    /// The poll set of one centre in chunks of `chunk` points; the poll stops after the first
+    /// chunk that gives a success (chunk 1 is the reference's opportunistic polling).
+    Opportunistic { chunk: usize },
+}
+
+/// The forcing function ρ(α) of the merge rule (glods.md step 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Decrease {
+    /// ρ(α) = 0 (reference default).
+    Simple,
+    /// ρ(α) = α² (α in normalised units).
+    Sufficient,
+}
+
+/// Everything that defines one GLODS run. Two runs with equal configurations and equal
+/// evaluations produce the same points in the same order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GlodsConfig {
+    /// Lower bounds of the design variables (their own units).
+    pub lower: Vec<f64>,
+    /// Upper bounds of the design variables (their own units).
+    pub upper: Vec<f64>,
+    /// Maximum number of objective evaluations (cache hits are free).
+    #[serde(default = "default_budget")]
+    pub budget: usize,
+    /// Seed of the ChaCha8 generator (random search, Latin hypercube, rotated poll).
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default = "default_search")]
+    pub search: SearchStrategy,
+    /// Points per search call for random, Latin hypercube, Halton and Sobol (default 2^n, at
+    /// most 64). The 2^n-centres search always gives 2^n (2^n + 1 at level 0).
+    #[serde(default)]
+    pub search_points: Option<usize>,
+    #[serde(default = "default_search_rule")]
+    pub search_rule: SearchRule,
+    #[serde(default = "default_poll")]
+    pub poll: PollDirections,
+    #[serde(default = "default_polling")]
+    pub polling: Polling,
+    #[serde(default = "default_decrease")]
+    pub decrease: Decrease,
+    /// α0, the initial step in normalised units (GLODS-SI: 0.1).
+    #[serde(default = "default_initial_step")]
+    pub initial_step: f64,
+    /// r0, the initial comparison radius in normalised units (GLODS-SI: 0.2).
+    #[serde(default = "default_initial_radius")]
+    pub initial_radius: f64,
+    /// γ ≥ 1, step expansion on success (reference 2 with simple decrease).
+    #[serde(default = "default_expansion")]
+    pub expansion: f64,
+    /// β ∈ (0,1), step contraction on failure (reference 0.5).
+    #[serde(default = "default_contraction")]
+    pub contraction: f64,
+    /// The run stops when every active point has α below this (normalised units). The
+    /// reference 1e-8 is far too small when one evaluation is a vehicle simulation; 1e-3 is a
+    /// thousandth of every variable's range (1.8 kN/m on a 0.1–1.9 MN/m stiffness).
+    #[serde(default = "default_step_tolerance")]
+    pub step_tolerance: f64,
+    /// With complete polling, further active centres (next best) are polled in the same batch
+    /// until it holds at least this many points (0: one poll set per batch). This is part of
+    /// the algorithm, not of the machine: the number of workers never changes the run.
+    #[serde(default)]
+    pub min_poll_batch: usize,
+}
+
+fn default_budget() -> usize {
+    500
+}
+fn default_search() -> SearchStrategy {
+    SearchStrategy::TwoNCentres
+}
+fn default_search_rule() -> SearchRule {
+    SearchRule::AfterUnsuccessful { iterations: 3 }
+}
+fn default_poll() -> PollDirections {
+    PollDirections::Coordinate
+}
+fn default_polling() -> Polling {
+    Polling::Complete
+}
+fn default_decrease() -> Decrease {
+    Decrease::Simple
+}
+fn default_initial_step() -> f64 {
+    0.1
+}
+fn default_initial_radius() -> f64 {
+    0.2
+}
+fn default_expansion() -> f64 {
+    2.0
+}
+fn default_contraction() -> f64 {
+    0.5
+}
+fn default_step_tolerance() -> f64 {
+    1e-3
+}
+
+impl GlodsConfig {
+    /// The reference defaults (glods.md) for the box `lower..upper`: 2^n-centres search after
+    /// 3 unsuccessful iterations, complete coordinate poll, simple decrease, α0 = 0.1,
+    /// r0 = 0.2, γ = 2, β = 0.5, tolerance 1e-3, budget 500, seed 0.
+    pub fn new(lower: Vec<f64>, upper: Vec<f64>) -> GlodsConfig {
+        GlodsConfig {
+            lower,
+            upper,
+            budget: default_budget(),
+            seed: 0,
+            search: default_search(),
+            search_points: None,
+            search_rule: default_search_rule(),
+            poll: default_poll(),
+            polling: default_polling(),
+            decrease: default_decrease(),
+            initial_step: default_initial_step(),
+            initial_radius: default_initial_radius(),
+            expansion: default_expansion(),
+            contraction: default_contraction(),
+            step_tolerance: default_step_tolerance(),
+            min_poll_batch: 0,
+        }
+    }
+
+    /// Number of design variables.
+    pub fn dimension(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Points per call of the sequence searches (random, Latin hypercube, Halton, Sobol).
+    pub fn points_per_search(&self) -> usize {
+        match self.search_points {
+            Some(count) => count,
+            None => {
+                let n = self.dimension().min(6) as u32;
+                2usize.pow(n)
+            }
+        }
+    }
+
+    /// Checks every field; the error names the field and the offending value.
+    pub fn validate(&self) -> Result<(), GlodsError> {
+        let n = self.lower.len();
+        if n == 0 {
+            return Err(GlodsError::InvalidConfig { field: "lower".into(), message: "needs at least one variable".into() });
+        }
+        if self.upper.len() != n {
+            return Err(GlodsError::InvalidConfig {
+                field: "upper".into(),
+                message: format!("has {} values but lower has {}", self.upper.len(), n),
+            });
+        }
+        for (i, (&l, &u)) in self.lower.iter().zip(&self.upper).enumerate() {
+            if !l.is_finite() || !u.is_finite() {
+                return Err(GlodsError::InvalidConfig {
+                    field: format!("bounds[{i}]"),
+                    message: format!("must be finite, got {l}:{u}"),
+                });
+            }
+            if u <= l {
+                return Err(GlodsError::InvalidConfig {
+                    field: format!("bounds[{i}]"),
+                    message: format!("upper {u} must be > lower {l}"),
+                });
+            }
+        }
+        if n > 30 && self.search == SearchStrategy::TwoNCentres {
+            return Err(GlodsError::InvalidConfig {
+                field: "search".into(),
+                message: format!("2^n-centres needs 2^{n} points per call; use halton, sobol, latin_hypercube or random above 30 variables"),
+            });
+        }
+        if self.search == SearchStrategy::Sobol && n > super::search::SOBOL_MAX_DIMENSION {
+            return Err(GlodsError::InvalidConfig {
+                field: "search".into(),
+                message: format!("sobol supports at most {} variables, got {n}", super::search::SOBOL_MAX_DIMENSION),
+            });
+        }
+        if self.budget == 0 {
+            return Err(GlodsError::InvalidConfig { field: "budget".into(), message: "must be > 0".into() });
+        }
+        if self.search_points == Some(0) {
+            return Err(GlodsError::InvalidConfig { field: "search_points".into(), message: "must be > 0".into() });
+        }
+        let positive = |field: &str, value: f64| -> Result<(), GlodsError> {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(GlodsError::InvalidConfig { field: field.into(), message: format!("must be > 0, got {value}") })
+            }
+        };
+        positive("initial_step", self.initial_step)?;
+        positive("initial_radius", self.initial_radius)?;
+        positive("step_tolerance", self.step_tolerance)?;
+        if !(self.expansion.is_finite() && self.expansion >= 1.0) {
+            return Err(GlodsError::InvalidConfig {
+                field: "expansion".into(),
+                message: format!("must be >= 1, got {}", self.expansion),
+            });
+        }
+        if !(self.contraction > 0.0 && self.contraction < 1.0) {
+            return Err(GlodsError::InvalidConfig {
+                field: "contraction".into(),
+                message: format!("must be in (0, 1), got {}", self.contraction),
+            });
+        }
+        match self.search_rule {
+            SearchRule::AfterUnsuccessful { iterations: 0 } => {
+                return Err(GlodsError::InvalidConfig {
+                    field: "search_rule.iterations".into(),
+                    message: "must be >= 1".into(),
+                })
+            }
+            _ => {}
+        }
+        if let Polling::Opportunistic { chunk: 0 } = self.polling {
+            return Err(GlodsError::InvalidConfig { field: "polling.chunk".into(), message: "must be >= 1".into() });
+        }
+        Ok(())
+    }
+
+    /// x = lower + y (upper − lower).
+    pub fn to_physical(&self, y: &[f64]) -> Vec<f64> {
+        y.iter()
+            .zip(self.lower.iter().zip(&self.upper))
+            .map(|(&yi, (&l, &u))| l + yi * (u - l))
+            .collect()
+    }
+
+    /// y = (x − lower) / (upper − lower).
+    pub fn to_normalised(&self, x: &[f64]) -> Vec<f64> {
+        x.iter()
+            .zip(self.lower.iter().zip(&self.upper))
+            .map(|(&xi, (&l, &u))| (xi - l) / (u - l))
+            .collect()
+    }
+
+    /// ρ(α) of the merge rule.
+    pub fn forcing(&self, step: f64) -> f64 {
+        match self.decrease {
+            Decrease::Simple => 0.0,
+            Decrease::Sufficient => step * step,
+        }
+    }
+}

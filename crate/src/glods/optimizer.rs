@@ -1,0 +1,710 @@
+//! The GLODS iteration (Custódio & Madeira 2015, Algorithm 2.1; `shared/reference/glods.md`)
+//! as an ask/tell state machine: [`Glods::ask`] returns the next batch of points to evaluate,
+//! [`Glods::tell`] takes their values; the optimiser never calls an objective itself.
+//!
+//! One iteration is a search batch (the 2^n-centres or sequence points, merged in generation
+//! order; a success skips the poll) or a poll batch (the poll sets of one or more active
+//! centres, each merged in generation order), followed by the step update: the new active
+//! points of a successful poll get α ← γ α and r ← max(r, α); the centre of an unsuccessful poll
+//! gets α ← β α. Radii never shrink. The batch structure depends on the algorithm state and
+//! the configuration only, never on how many evaluators run or in which order their results
+//! arrive, so a seed fixes the sequence of evaluations.
+//!
+//! Failed evaluations (+∞, NaN, −∞: a derailment, a crashed simulation) are recorded in the
+//! evaluation log and never merged into the list, and every batch spends budget, so a region
+//! where every value is infinite ends at the budget (the reference code loops forever there).
+//! A cache returns the value of a point already evaluated for free.
+
+use std::collections::HashMap;
+
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+use super::config::{GlodsConfig, Polling, SearchRule, SearchStrategy};
+use super::merge::{merge, MergeOutcome, StoredPoint};
+use super::{poll, search, GlodsError};
+
+/// A point asked for, in the variables' own units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AskedPoint {
+    /// Evaluation id: the position of the point in the evaluation log.
+    pub id: u64,
+    pub x: Vec<f64>,
+}
+
+/// The points of one batch; evaluate them in any order, on any number of workers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Batch {
+    /// Batch number (0 for the initial search).
+    pub batch: u64,
+    pub points: Vec<AskedPoint>,
+}
+
+/// The value of one asked point (non-finite = failed evaluation).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationResult {
+    pub id: u64,
+    #[serde(with = "value_serde")]
+    pub f: f64,
+}
+
+/// One entry of the evaluation log.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationRecord {
+    pub id: u64,
+    pub batch: u64,
+    /// Normalised coordinates.
+    pub y: Vec<f64>,
+    /// The variables' own units.
+    pub x: Vec<f64>,
+    /// None until told; +∞ for a failed evaluation (serialised as "inf").
+    #[serde(with = "optional_value_serde")]
+    pub f: Option<f64>,
+}
+
+/// An active point: the approximation of one local minimiser.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ActivePoint {
+    pub x: Vec<f64>,
+    pub f: f64,
+    /// Step α (normalised).
+    pub step: f64,
+    /// Comparison radius r (normalised).
+    pub radius: f64,
+    pub evaluation: u64,
+}
+
+/// Why the run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum FinishReason {
+    /// The evaluation budget is spent.
+    Budget { evaluations: usize },
+    /// The budget is spent and every evaluation failed (all infinite or NaN).
+    BudgetAllFailed { evaluations: usize },
+    /// Every active point has α below the tolerance.
+    StepTolerance { tolerance: f64, active_points: usize },
+    /// Many iterations in a row produced no point to evaluate (every candidate cached or out
+    /// of the box): nothing new can be learnt.
+    NoNewPoints { iterations: usize },
+}
+
+impl std::fmt::Display for FinishReason {
+    fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FinishReason::Budget { evaluations } => write!(out, "evaluation budget of {evaluations} spent"),
+            FinishReason::BudgetAllFailed { evaluations } => write!(
+                out,
+                "evaluation budget of {evaluations} spent without a single finite value: every evaluation \
+                 was infinite or NaN (failed); check the bounds and the objective"
+            ),
+            FinishReason::StepTolerance { tolerance, active_points } => write!(
+                out,
+                "converged: all {active_points} active points have a step below {tolerance} (normalised)"
+            ),
+            FinishReason::NoNewPoints { iterations } => {
+                write!(out, "stopped: {iterations} iterations in a row gave no new point to evaluate")
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+enum BatchKind {
+    Initial,
+    Search,
+    /// Complete poll of the listed centres (indices into the list).
+    Poll { centres: Vec<usize> },
+    /// One chunk of an opportunistic poll.
+    PollChunk { centre: usize },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct BatchItem {
+    y: Vec<f64>,
+    /// Evaluation id (a new one, or the cached one).
+    evaluation: u64,
+    /// Which poll set of the batch the point belongs to (0 for searches).
+    group: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct PendingBatch {
+    batch: u64,
+    kind: BatchKind,
+    items: Vec<BatchItem>,
+    /// Evaluations of this batch not yet told.
+    waiting: Vec<u64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct OpportunisticPoll {
+    centre: usize,
+    points: Vec<Vec<f64>>,
+    next: usize,
+}
+
+/// Everything the optimiser knows; serialised for pause / store / resume.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GlodsState {
+    pub config: GlodsConfig,
+    points: Vec<StoredPoint>,
+    evaluations: Vec<EvaluationRecord>,
+    search: search::SearchProgress,
+    random_streams: u64,
+    iteration: u64,
+    batches: u64,
+    unsuccessful_iterations: usize,
+    poll_after_search: bool,
+    empty_iterations: usize,
+    opportunistic: Option<OpportunisticPoll>,
+    pending: Option<PendingBatch>,
+    best: Option<u64>,
+    finished: Option<FinishReason>,
+}
+
+/// The GLODS optimiser. Serialises to its full state (`serde_json::to_string(&glods)`), and
+/// a deserialised copy continues exactly as the original would have.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(try_from = "GlodsState", into = "GlodsState")]
+pub struct Glods {
+    state: GlodsState,
+    cache: HashMap<Vec<u64>, u64>,
+}
+
+impl From<Glods> for GlodsState {
+    fn from(glods: Glods) -> GlodsState {
+        glods.state
+    }
+}
+
+impl TryFrom<GlodsState> for Glods {
+    type Error = GlodsError;
+    fn try_from(state: GlodsState) -> Result<Glods, GlodsError> {
+        state.config.validate()?;
+        let n = state.config.dimension();
+        for (index, record) in state.evaluations.iter().enumerate() {
+            if record.id != index as u64 || record.y.len() != n {
+                return Err(GlodsError::InvalidState {
+                    message: format!("evaluations[{index}]: id {} or dimension {} inconsistent", record.id, record.y.len()),
+                });
+            }
+        }
+        let count = state.evaluations.len() as u64;
+        let bad_point = state.points.iter().position(|p| p.y.len() != n || p.evaluation >= count);
+        if let Some(index) = bad_point {
+            return Err(GlodsError::InvalidState { message: format!("points[{index}]: inconsistent with the evaluations") });
+        }
+        let cache = state.evaluations.iter().map(|r| (cache_key(&r.y), r.id)).collect();
+        Ok(Glods { state, cache })
+    }
+}
+
+/// Iterations without any point to evaluate before the run is declared stalled.
+const MAX_EMPTY_ITERATIONS: usize = 10_000;
+
+fn cache_key(y: &[f64]) -> Vec<u64> {
+    y.iter().map(|&c| if c == 0.0 { 0.0f64.to_bits() } else { c.to_bits() }).collect()
+}
+
+impl Glods {
+    /// A new run; the configuration is validated.
+    pub fn new(config: GlodsConfig) -> Result<Glods, GlodsError> {
+        config.validate()?;
+        let state = GlodsState {
+            config,
+            points: Vec::new(),
+            evaluations: Vec::new(),
+            search: search::SearchProgress::default(),
+            random_streams: 0,
+            iteration: 0,
+            batches: 0,
+            unsuccessful_iterations: 0,
+            poll_after_search: false,
+            empty_iterations: 0,
+            opportunistic: None,
+            pending: None,
+            best: None,
+            finished: None,
+        };
+        Ok(Glods { state, cache: HashMap::new() })
+    }
+
+    /// Restores a run from [`Glods::state_json`].
+    pub fn from_state_json(text: &str) -> Result<Glods, GlodsError> {
+        serde_json::from_str(text).map_err(|e| GlodsError::InvalidState { message: e.to_string() })
+    }
+
+    /// The complete state as JSON.
+    pub fn state_json(&self) -> String {
+        // Serialising plain data with string keys cannot fail.
+        serde_json::to_string(&self.state).unwrap_or_default()
+    }
+
+    pub fn config(&self) -> &GlodsConfig {
+        &self.state.config
+    }
+
+    /// The next batch to evaluate. While a batch is out, asking again returns its points that
+    /// have not been told yet. An empty batch means the run is finished.
+    pub fn ask(&mut self) -> Batch {
+        if let Some(pending) = &self.state.pending {
+            return self.batch_of(pending);
+        }
+        loop {
+            if self.state.finished.is_some() {
+                return Batch { batch: self.state.batches, points: Vec::new() };
+            }
+            let pending = self.prepare_batch();
+            if pending.waiting.is_empty() {
+                // Everything cached or nothing generated: process at once.
+                self.process(pending);
+                self.state.empty_iterations += 1;
+                if self.state.empty_iterations >= MAX_EMPTY_ITERATIONS && self.state.finished.is_none() {
+                    self.state.finished = Some(FinishReason::NoNewPoints { iterations: self.state.empty_iterations });
+                }
+                continue;
+            }
+            self.state.empty_iterations = 0;
+            let batch = self.batch_of(&pending);
+            self.state.pending = Some(pending);
+            return batch;
+        }
+    }
+
+    /// Takes values of asked points, in any order and any grouping. When the last point of the
+    /// batch is told the batch is merged in generation order.
+    pub fn tell(&mut self, results: &[EvaluationResult]) -> Result<(), GlodsError> {
+        let Some(pending) = self.state.pending.as_mut() else {
+            return match results.first() {
+                Some(result) => Err(GlodsError::UnknownEvaluation { id: result.id }),
+                None => Ok(()),
+            };
+        };
+        // Check all before changing anything.
+        for (k, result) in results.iter().enumerate() {
+            if !pending.waiting.contains(&result.id) || results[..k].iter().any(|r| r.id == result.id) {
+                let known = (result.id as usize) < self.state.evaluations.len();
+                return Err(if known {
+                    GlodsError::AlreadyTold { id: result.id }
+                } else {
+                    GlodsError::UnknownEvaluation { id: result.id }
+                });
+            }
+        }
+        for result in results {
+            pending.waiting.retain(|&id| id != result.id);
+            let value = if result.f.is_finite() { result.f } else { f64::INFINITY };
+            if let Some(record) = self.state.evaluations.get_mut(result.id as usize) {
+                record.f = Some(value);
+            }
+            if value.is_finite() {
+                let better = match self.state.best {
+                    None => true,
+                    Some(best) => {
+                        let best_f = self.state.evaluations.get(best as usize).and_then(|r| r.f).unwrap_or(f64::INFINITY);
+                        value < best_f || (value == best_f && result.id < best)
+                    }
+                };
+                if better {
+                    self.state.best = Some(result.id);
+                }
+            }
+        }
+        if pending.waiting.is_empty() {
+            if let Some(done) = self.state.pending.take() {
+                self.process(done);
+            }
+        }
+        Ok(())
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.state.finished.is_some()
+    }
+
+    pub fn finish_reason(&self) -> Option<&FinishReason> {
+        self.state.finished.as_ref()
+    }
+
+    /// Evaluations asked so far (cache hits excluded).
+    pub fn evaluations_used(&self) -> usize {
+        self.state.evaluations.len()
+    }
+
+    /// The evaluation log, in id order.
+    pub fn evaluations(&self) -> &[EvaluationRecord] {
+        &self.state.evaluations
+    }
+
+    /// Best finite evaluation so far: (x, f, id).
+    pub fn best(&self) -> Option<(Vec<f64>, f64, u64)> {
+        let id = self.state.best?;
+        let record = self.state.evaluations.get(id as usize)?;
+        Some((record.x.clone(), record.f?, id))
+    }
+
+    /// The active points (local minimiser approximations), best first.
+    pub fn active_points(&self) -> Vec<ActivePoint> {
+        let mut active: Vec<ActivePoint> = self
+            .state
+            .points
+            .iter()
+            .filter(|p| p.active)
+            .map(|p| ActivePoint {
+                x: self.state.config.to_physical(&p.y),
+                f: p.f,
+                step: p.step,
+                radius: p.radius,
+                evaluation: p.evaluation,
+            })
+            .collect();
+        active.sort_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)));
+        active
+    }
+
+    /// The stored list (normalised), for inspection.
+    pub fn stored_points(&self) -> &[StoredPoint] {
+        &self.state.points
+    }
+
+    /// Iterations completed (the initial search is iteration 0).
+    pub fn iteration(&self) -> u64 {
+        self.state.iteration
+    }
+
+    fn batch_of(&self, pending: &PendingBatch) -> Batch {
+        let points = pending
+            .waiting
+            .iter()
+            .filter_map(|&id| self.state.evaluations.get(id as usize))
+            .map(|r| AskedPoint { id: r.id, x: r.x.clone() })
+            .collect();
+        Batch { batch: pending.batch, points }
+    }
+
+    fn next_rng(&mut self) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.state.config.seed);
+        rng.set_stream(self.state.random_streams);
+        self.state.random_streams += 1;
+        rng
+    }
+
+    fn pollable_centres(&self) -> Vec<usize> {
+        let tolerance = self.state.config.step_tolerance;
+        let mut centres: Vec<usize> =
+            (0..self.state.points.len()).filter(|&i| self.state.points[i].active && self.state.points[i].step >= tolerance).collect();
+        centres.sort_by(|&a, &b| self.state.points[a].f.total_cmp(&self.state.points[b].f).then(a.cmp(&b)));
+        centres
+    }
+
+    fn search_due(&self, pollable: usize) -> bool {
+        if pollable == 0 {
+            return true;
+        }
+        if self.state.poll_after_search {
+            return false;
+        }
+        match self.state.config.search_rule {
+            SearchRule::AfterUnsuccessful { iterations } => self.state.unsuccessful_iterations >= iterations,
+            SearchRule::WhenFewActive { min_active } => pollable <= min_active,
+        }
+    }
+
+    fn search_points(&mut self, initial: bool) -> Vec<Vec<f64>> {
+        let n = self.state.config.dimension();
+        let count = self.state.config.points_per_search();
+        let mut points = match self.state.config.search {
+            SearchStrategy::TwoNCentres => return search::two_n_centres(n, &mut self.state.search),
+            SearchStrategy::Random => {
+                let mut rng = self.next_rng();
+                search::random_points(n, count, &mut rng)
+            }
+            SearchStrategy::LatinHypercube => {
+                let mut rng = self.next_rng();
+                search::latin_hypercube(n, count, &mut rng)
+            }
+            SearchStrategy::Halton => search::halton(n, count, &mut self.state.search),
+            SearchStrategy::Sobol => search::sobol(n, count, &mut self.state.search),
+        };
+        if initial {
+            points.insert(0, vec![0.5; n]);
+        }
+        points
+    }
+
+    /// Builds the next batch from the state (and only from it).
+    fn prepare_batch(&mut self) -> PendingBatch {
+        let batch = self.state.batches;
+        self.state.batches += 1;
+        let mut groups: Vec<Vec<Vec<f64>>> = Vec::new();
+        let kind = if self.state.iteration == 0 {
+            groups.push(self.search_points(true));
+            BatchKind::Initial
+        } else if let Some(opportunistic) = self.state.opportunistic.as_mut() {
+            let chunk = match self.state.config.polling {
+                Polling::Opportunistic { chunk } => chunk,
+                Polling::Complete => usize::MAX,
+            };
+            let end = opportunistic.points.len().min(opportunistic.next.saturating_add(chunk));
+            groups.push(opportunistic.points[opportunistic.next..end].to_vec());
+            opportunistic.next = end;
+            BatchKind::PollChunk { centre: opportunistic.centre }
+        } else {
+            let pollable = self.pollable_centres();
+            if self.search_due(pollable.len()) {
+                groups.push(self.search_points(false));
+                BatchKind::Search
+            } else {
+                let n = self.state.config.dimension();
+                let directions_kind = self.state.config.poll;
+                match self.state.config.polling {
+                    Polling::Complete => {
+                        let mut centres = Vec::new();
+                        let mut size = 0;
+                        for &centre in &pollable {
+                            if !centres.is_empty() && size >= self.state.config.min_poll_batch {
+                                break;
+                            }
+                            let mut rng = self.next_rng();
+                            let directions = poll::directions(n, directions_kind, &mut rng);
+                            let point = &self.state.points[centre];
+                            let set = poll::poll_points(&point.y, point.step, &directions);
+                            size += set.iter().filter(|y| !self.cache.contains_key(&cache_key(y))).count();
+                            groups.push(set);
+                            centres.push(centre);
+                        }
+                        BatchKind::Poll { centres }
+                    }
+                    Polling::Opportunistic { chunk } => {
+                        let centre = pollable[0];
+                        let mut rng = self.next_rng();
+                        let directions = poll::directions(n, directions_kind, &mut rng);
+                        let point = &self.state.points[centre];
+                        let set = poll::poll_points(&point.y, point.step, &directions);
+                        let end = set.len().min(chunk);
+                        groups.push(set[..end].to_vec());
+                        self.state.opportunistic = Some(OpportunisticPoll { centre, points: set, next: end });
+                        BatchKind::PollChunk { centre }
+                    }
+                }
+            }
+        };
+        // Register the points: cached ones reuse their evaluation, new ones get an id until
+        // the budget is reached.
+        let mut items = Vec::new();
+        let mut waiting = Vec::new();
+        for (group, points) in groups.into_iter().enumerate() {
+            for y in points {
+                let key = cache_key(&y);
+                if let Some(&evaluation) = self.cache.get(&key) {
+                    items.push(BatchItem { y, evaluation, group });
+                    continue;
+                }
+                if self.state.evaluations.len() >= self.state.config.budget {
+                    continue;
+                }
+                let id = self.state.evaluations.len() as u64;
+                let x = self.state.config.to_physical(&y);
+                self.state.evaluations.push(EvaluationRecord { id, batch, y: y.clone(), x, f: None });
+                self.cache.insert(key, id);
+                waiting.push(id);
+                items.push(BatchItem { y, evaluation: id, group });
+            }
+        }
+        PendingBatch { batch, kind, items, waiting }
+    }
+
+    fn value_of(&self, evaluation: u64) -> f64 {
+        self.state.evaluations.get(evaluation as usize).and_then(|r| r.f).unwrap_or(f64::INFINITY)
+    }
+
+    /// Merges the points of `items` (in order); returns the new active points that inherited
+    /// a step (to be expanded on a successful poll) and whether any merge succeeded.
+    fn merge_items(&mut self, items: &[&BatchItem]) -> (Vec<usize>, bool) {
+        let config = self.state.config.clone();
+        let mut inherited = Vec::new();
+        let mut success = false;
+        for item in items {
+            let f = self.value_of(item.evaluation);
+            if !f.is_finite() {
+                continue;
+            }
+            let outcome = merge(
+                &mut self.state.points,
+                &item.y,
+                f,
+                item.evaluation,
+                config.initial_step,
+                config.initial_radius,
+                |step| config.forcing(step),
+            );
+            if outcome.is_success() {
+                success = true;
+            }
+            match outcome {
+                MergeOutcome::Improved { index, .. } | MergeOutcome::Undecided { index } => inherited.push(index),
+                _ => {}
+            }
+        }
+        (inherited, success)
+    }
+
+    fn expand(&mut self, indices: &[usize]) {
+        let expansion = self.state.config.expansion;
+        for &index in indices {
+            if let Some(point) = self.state.points.get_mut(index) {
+                if point.active {
+                    point.step = (point.step * expansion).min(1.0);
+                    point.radius = point.radius.max(point.step);
+                }
+            }
+        }
+    }
+
+    fn contract(&mut self, centre: usize) {
+        let contraction = self.state.config.contraction;
+        if let Some(point) = self.state.points.get_mut(centre) {
+            point.step *= contraction;
+        }
+    }
+
+    fn end_iteration(&mut self, success: bool) {
+        self.state.iteration += 1;
+        self.state.poll_after_search = false;
+        if success {
+            self.state.unsuccessful_iterations = 0;
+        } else {
+            self.state.unsuccessful_iterations += 1;
+        }
+    }
+
+    fn process(&mut self, pending: PendingBatch) {
+        match &pending.kind {
+            BatchKind::Initial => {
+                let items: Vec<&BatchItem> = pending.items.iter().collect();
+                self.merge_items(&items);
+                self.state.iteration = 1;
+                self.state.unsuccessful_iterations = 0;
+            }
+            BatchKind::Search => {
+                let items: Vec<&BatchItem> = pending.items.iter().collect();
+                let (_, success) = self.merge_items(&items);
+                self.state.unsuccessful_iterations = 0;
+                if success {
+                    self.end_iteration(true);
+                } else {
+                    // An unsuccessful search is followed by the poll of the same iteration.
+                    self.state.poll_after_search = true;
+                }
+            }
+            BatchKind::Poll { centres } => {
+                let mut any_success = false;
+                for (group, &centre) in centres.iter().enumerate() {
+                    let items: Vec<&BatchItem> = pending.items.iter().filter(|i| i.group == group).collect();
+                    let (inherited, success) = self.merge_items(&items);
+                    if success {
+                        self.expand(&inherited);
+                        any_success = true;
+                    } else {
+                        self.contract(centre);
+                    }
+                }
+                self.end_iteration(any_success);
+            }
+            BatchKind::PollChunk { centre } => {
+                let items: Vec<&BatchItem> = pending.items.iter().collect();
+                let (inherited, success) = self.merge_items(&items);
+                let exhausted = self.state.opportunistic.as_ref().map_or(true, |o| o.next >= o.points.len());
+                if success {
+                    self.expand(&inherited);
+                    self.state.opportunistic = None;
+                    self.end_iteration(true);
+                } else if exhausted {
+                    self.contract(*centre);
+                    self.state.opportunistic = None;
+                    self.end_iteration(false);
+                }
+            }
+        }
+        self.check_stop();
+    }
+
+    fn check_stop(&mut self) {
+        if self.state.finished.is_some() {
+            return;
+        }
+        let used = self.state.evaluations.len();
+        if used >= self.state.config.budget && self.state.pending.is_none() {
+            let any_finite = self.state.evaluations.iter().any(|r| r.f.is_some_and(f64::is_finite));
+            self.state.finished = Some(if any_finite {
+                FinishReason::Budget { evaluations: used }
+            } else {
+                FinishReason::BudgetAllFailed { evaluations: used }
+            });
+            return;
+        }
+        let active = self.state.points.iter().filter(|p| p.active).count();
+        if active > 0 && self.state.opportunistic.is_none() && self.pollable_centres().is_empty() {
+            self.state.finished =
+                Some(FinishReason::StepTolerance { tolerance: self.state.config.step_tolerance, active_points: active });
+        }
+    }
+}
+
+/// f64 with non-finite values as the strings "inf", "-inf", "nan" (JSON has no infinity).
+mod value_serde {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+        if value.is_finite() {
+            serializer.serialize_f64(*value)
+        } else if value.is_nan() {
+            serializer.serialize_str("nan")
+        } else if *value > 0.0 {
+            serializer.serialize_str("inf")
+        } else {
+            serializer.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum NumberOrText {
+        Number(f64),
+        Text(String),
+        Null(()),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+        match NumberOrText::deserialize(deserializer)? {
+            NumberOrText::Number(value) => Ok(value),
+            NumberOrText::Null(()) => Ok(f64::NAN),
+            NumberOrText::Text(text) => match text.trim().to_ascii_lowercase().as_str() {
+                "inf" | "+inf" | "infinity" => Ok(f64::INFINITY),
+                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                other => Err(serde::de::Error::custom(format!("f: expected a number, \"inf\" or \"nan\", got \"{other}\""))),
+            },
+        }
+    }
+}
+
+mod optional_value_serde {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Wrapped(#[serde(with = "super::value_serde")] f64);
+
+    pub fn serialize<S: Serializer>(value: &Option<f64>, serializer: S) -> Result<S::Ok, S::Error> {
+        match value {
+            Some(v) => Wrapped(*v).serialize(serializer),
+            None => serializer.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<f64>, D::Error> {
+        Ok(Option::<Wrapped>::deserialize(deserializer)?.map(|w| w.0))
+    }
+}
