@@ -653,6 +653,26 @@ impl Glods {
     }
 }
 
+/// FNV-1a hash of the evaluation log (id, batch, x and f bit for bit): equal fingerprints mean
+/// two runs evaluated the same points in the same order with the same values, e.g. natively
+/// and in wasm.
+pub fn fingerprint(records: &[EvaluationRecord]) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |word: u64| {
+        for byte in word.to_le_bytes() {
+            hash ^= byte as u64;
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for record in records {
+        feed(record.id);
+        feed(record.batch);
+        record.x.iter().for_each(|v| feed(v.to_bits()));
+        feed(record.f.map_or(u64::MAX, f64::to_bits));
+    }
+    hash
+}
+
 /// f64 with non-finite values as the strings "inf", "-inf", "nan" (JSON has no infinity).
 mod value_serde {
     use serde::{Deserialize, Deserializer, Serializer};

@@ -1,6 +1,9 @@
 //! Argument parsing and dispatch for the `railopt` binary.
 
 use clap::{Parser, Subcommand};
+
+use crate::cmd_bench_glods;
+use crate::cmd_optimize;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -14,6 +17,10 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Optimise with GLODS: a STUDY's design variables, or a black-box objective command.
+    Optimize(cmd_optimize::OptimizeArgs),
+    /// Benchmark GLODS on bound-constrained test problems (not a test).
+    BenchGlods(cmd_bench_glods::BenchGlodsArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -29,5 +36,7 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Optimize(args) => cmd_optimize::run_optimize(args),
+        Command::BenchGlods(args) => cmd_bench_glods::run_bench(args),
     }
 }

@@ -1,0 +1,442 @@
+//! `railopt optimize`: the GLODS optimiser of the paper's §5.2 (issue 6 §3) from the command
+//! line.
+//!
+//! Black-box mode, for any simulator or function: `railopt optimize --bounds "l1:u1,l2:u2"
+//! --objective-cmd "CMD"`. CMD is started once per worker with `sh -c` and speaks a line
+//! protocol: railopt writes one line with the point's coordinates separated by spaces, CMD
+//! answers one line with the value (`inf` or `nan` for a failed evaluation). A command that
+//! dies, hangs past `--timeout` or answers something that is not a number is reported on
+//! stderr, counted as a failed evaluation and restarted; the run goes on. The environment
+//! variable RAILOPT_WORKER tells each copy its worker index.
+//!
+//! Study mode (`railopt optimize STUDY`) needs the vehicle simulation and is not available yet.
+
+use std::io::{BufRead, BufReader, IsTerminal, Write};
+use std::os::unix::process::CommandExt;
+use std::path::PathBuf;
+use std::process::{Child, ChildStdin, Command, ExitCode, Stdio};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use railopt::glods::{
+    run, EvaluationRequest, Evaluator, FinishReason, GlodsConfig, Observer, Polling, Progress, SearchStrategy,
+};
+
+#[derive(Args, Debug)]
+pub struct OptimizeArgs {
+    /// A study document (vehicle-study mode; not available yet).
+    pub study: Option<PathBuf>,
+    /// Black-box bounds "l1:u1,l2:u2,...", one pair per variable.
+    #[arg(long)]
+    pub bounds: Option<String>,
+    /// Black-box objective command, started once per worker with `sh -c`.
+    #[arg(long = "objective-cmd")]
+    pub objective_cmd: Option<String>,
+    /// Maximum number of evaluations.
+    #[arg(long, default_value_t = 500)]
+    pub budget: usize,
+    /// Evaluations run in parallel (does not change which points are evaluated).
+    #[arg(long, default_value_t = 1)]
+    pub workers: usize,
+    /// Seed of the random choices (random / Latin hypercube search, rotated poll).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Seconds one evaluation may take before the command is killed and restarted.
+    #[arg(long, default_value_t = 600.0)]
+    pub timeout: f64,
+    /// Search strategy: two-n-centres, random, latin-hypercube, halton, sobol.
+    #[arg(long, default_value = "two-n-centres")]
+    pub search: String,
+    /// Poll further active centres in one batch until it holds at least N points (changes the
+    /// run: more points per batch, fewer batches).
+    #[arg(long = "min-poll-batch", default_value_t = 0)]
+    pub min_poll_batch: usize,
+    /// Opportunistic polling in chunks of N points (0: complete polling).
+    #[arg(long = "opportunistic", default_value_t = 0)]
+    pub opportunistic: usize,
+    /// Stop when every active point's step is below this fraction of the ranges.
+    #[arg(long, default_value_t = 1e-3)]
+    pub tolerance: f64,
+    /// Write every evaluation as one JSON line {id, x, f} to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the result as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses "l1:u1,l2:u2,..." into lower and upper bounds; errors name the item.
+pub fn parse_bounds(text: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let mut lower = Vec::new();
+    let mut upper = Vec::new();
+    for (index, item) in text.split(',').enumerate() {
+        let item = item.trim();
+        let Some((low, high)) = item.split_once(':') else {
+            return Err(format!("--bounds: item {} (\"{item}\"): expected lower:upper", index + 1));
+        };
+        let parse = |value: &str, which: &str| -> Result<f64, String> {
+            match value.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!("--bounds: item {} (\"{item}\"): {which} \"{}\" is not a finite number", index + 1, value.trim())),
+            }
+        };
+        let (l, u) = (parse(low, "lower")?, parse(high, "upper")?);
+        if u <= l {
+            return Err(format!("--bounds: item {} (\"{item}\"): upper {u} must be greater than lower {l}", index + 1));
+        }
+        lower.push(l);
+        upper.push(u);
+    }
+    Ok((lower, upper))
+}
+
+fn parse_search(text: &str) -> Result<SearchStrategy, String> {
+    match text {
+        "two-n-centres" | "2n-centres" => Ok(SearchStrategy::TwoNCentres),
+        "random" => Ok(SearchStrategy::Random),
+        "latin-hypercube" | "lhs" => Ok(SearchStrategy::LatinHypercube),
+        "halton" => Ok(SearchStrategy::Halton),
+        "sobol" => Ok(SearchStrategy::Sobol),
+        other => Err(format!(
+            "--search: unknown strategy \"{other}\" (two-n-centres, random, latin-hypercube, halton, sobol)"
+        )),
+    }
+}
+
+/// One running copy of the objective command.
+struct ObjectiveProcess {
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<std::io::Result<String>>,
+}
+
+impl ObjectiveProcess {
+    fn start(command: &str, worker: usize) -> Result<ObjectiveProcess, String> {
+        // Own process group, so a hung command is killed with everything it started.
+        let mut child = Command::new("sh")
+            .arg("-c")
+            .arg(command)
+            .process_group(0)
+            .env("RAILOPT_WORKER", worker.to_string())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .map_err(|e| format!("cannot start `sh -c {command}`: {e}"))?;
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err("cannot open the pipes of the objective command".into());
+        };
+        let (sender, lines) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut reader = BufReader::new(stdout);
+            loop {
+                let mut line = String::new();
+                match reader.read_line(&mut line) {
+                    Ok(0) => return,
+                    Ok(_) => {
+                        if sender.send(Ok(line)).is_err() {
+                            return;
+                        }
+                    }
+                    Err(e) => {
+                        let _ = sender.send(Err(e));
+                        return;
+                    }
+                }
+            }
+        });
+        Ok(ObjectiveProcess { child, stdin, lines })
+    }
+
+    fn stop(mut self) -> String {
+        let group = format!("-{}", self.child.id());
+        let _ = Command::new("kill").args(["-KILL", "--", &group]).stderr(Stdio::null()).status();
+        let _ = self.child.kill();
+        match self.child.wait() {
+            Ok(status) => status.to_string(),
+            Err(e) => format!("wait failed: {e}"),
+        }
+    }
+}
+
+/// The black-box evaluator: one process per worker slot.
+struct CommandObjective {
+    command: String,
+    timeout: Duration,
+    slots: Vec<Mutex<Option<ObjectiveProcess>>>,
+}
+
+/// Parses the answer line: a number, or inf / nan (failed evaluation).
+fn parse_value(line: &str) -> Option<f64> {
+    let text = line.trim();
+    if text.is_empty() {
+        return None;
+    }
+    text.parse::<f64>().ok()
+}
+
+impl CommandObjective {
+    fn evaluate_in(&self, slot: &mut Option<ObjectiveProcess>, request: &EvaluationRequest<'_>) -> Result<f64, String> {
+        if slot.is_none() {
+            *slot = Some(ObjectiveProcess::start(&self.command, request.worker)?);
+        }
+        let Some(process) = slot.as_mut() else { return Err("no process".into()) };
+        let line: Vec<String> = request.x.iter().map(|v| v.to_string()).collect();
+        let written = writeln!(process.stdin, "{}", line.join(" ")).and_then(|_| process.stdin.flush());
+        if let Err(e) = written {
+            let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
+            return Err(format!("the command died before reading the point ({e}; {status})"));
+        }
+        match process.lines.recv_timeout(self.timeout) {
+            Ok(Ok(answer)) => match parse_value(&answer) {
+                Some(value) => Ok(value),
+                None => {
+                    slot.take().map(ObjectiveProcess::stop);
+                    Err(format!("the command answered {:?}, which is not a number, inf or nan; restarted", answer.trim_end()))
+                }
+            },
+            Ok(Err(e)) => {
+                let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
+                Err(format!("reading the answer failed ({e}; {status})"))
+            }
+            Err(RecvTimeoutError::Timeout) => {
+                slot.take().map(ObjectiveProcess::stop);
+                Err(format!("no answer within the timeout of {} s: killed and restarted", self.timeout.as_secs_f64()))
+            }
+            Err(RecvTimeoutError::Disconnected) => {
+                let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
+                Err(format!("the command died without answering ({status}); restarted"))
+            }
+        }
+    }
+}
+
+impl Evaluator for CommandObjective {
+    fn evaluate(&self, request: &EvaluationRequest<'_>) -> f64 {
+        let Some(slot) = self.slots.get(request.worker) else { return f64::NAN };
+        let mut guard = match slot.lock() {
+            Ok(guard) => guard,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        match self.evaluate_in(&mut guard, request) {
+            Ok(value) => value,
+            Err(message) => {
+                eprintln!(
+                    "railopt optimize: worker {}, evaluation {} at x = {:?}: {message}; counted as a failed evaluation",
+                    request.worker, request.id, request.x
+                );
+                f64::NAN
+            }
+        }
+    }
+}
+
+impl Drop for CommandObjective {
+    fn drop(&mut self) {
+        for slot in &self.slots {
+            if let Ok(mut guard) = slot.lock() {
+                if let Some(process) = guard.take() {
+                    process.stop();
+                }
+            }
+        }
+    }
+}
+
+/// Progress on stderr: evaluations, best f, active points, elapsed and remaining time; and the
+/// evaluation log.
+struct ProgressReport {
+    started: Instant,
+    terminal: bool,
+    log: Option<std::fs::File>,
+    log_error: Option<String>,
+}
+
+impl ProgressReport {
+    fn line(&self, progress: &Progress) -> String {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let remaining = if progress.evaluations > 0 {
+            elapsed / progress.evaluations as f64 * progress.budget.saturating_sub(progress.evaluations) as f64
+        } else {
+            f64::NAN
+        };
+        let best = progress.best_f.map_or("none yet".to_string(), |f| format!("{f:.6e}"));
+        format!(
+            "evaluations {}/{} | best f {best} | active {} | elapsed {elapsed:.1} s | remaining ≤ {remaining:.1} s",
+            progress.evaluations, progress.budget, progress.active_points
+        )
+    }
+}
+
+impl Observer for ProgressReport {
+    fn on_evaluation(&mut self, id: u64, x: &[f64], f: f64, progress: &Progress) {
+        if let Some(file) = self.log.as_mut() {
+            let value = if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("inf") };
+            let line = serde_json::json!({ "id": id, "x": x, "f": value });
+            if let Err(e) = writeln!(file, "{line}") {
+                self.log_error.get_or_insert(e.to_string());
+            }
+        }
+        if self.terminal {
+            eprint!("\r{}   ", self.line(progress));
+        }
+    }
+
+    fn on_batch(&mut self, progress: &Progress) {
+        if !self.terminal {
+            eprintln!("railopt optimize: {}", self.line(progress));
+        }
+    }
+}
+
+pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
+    match (&args.study, &args.objective_cmd) {
+        (Some(study), None) => {
+            eprintln!(
+                "railopt optimize {}: the vehicle-study mode is not available yet (the simulation it needs is \
+                 still being built); optimise a black-box objective with --bounds and --objective-cmd",
+                study.display()
+            );
+            return ExitCode::from(1);
+        }
+        (Some(_), Some(_)) => {
+            eprintln!("railopt optimize: give either a STUDY or --objective-cmd, not both");
+            return ExitCode::from(2);
+        }
+        (None, None) => {
+            eprintln!("railopt optimize: needs a STUDY, or --bounds and --objective-cmd for a black-box objective");
+            return ExitCode::from(2);
+        }
+        (None, Some(_)) => {}
+    }
+    let command = args.objective_cmd.clone().unwrap_or_default();
+    let Some(bounds) = args.bounds.as_deref() else {
+        eprintln!("railopt optimize: --objective-cmd needs --bounds \"l1:u1,l2:u2,...\"");
+        return ExitCode::from(2);
+    };
+    let (lower, upper) = match parse_bounds(bounds) {
+        Ok(b) => b,
+        Err(message) => {
+            eprintln!("railopt optimize: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    if !(args.timeout.is_finite() && args.timeout > 0.0) {
+        eprintln!("railopt optimize: --timeout: must be a positive number of seconds, got {}", args.timeout);
+        return ExitCode::from(2);
+    }
+    if args.workers == 0 {
+        eprintln!("railopt optimize: --workers: must be >= 1");
+        return ExitCode::from(2);
+    }
+    let mut config = GlodsConfig::new(lower, upper);
+    config.budget = args.budget;
+    config.seed = args.seed;
+    config.step_tolerance = args.tolerance;
+    config.min_poll_batch = args.min_poll_batch;
+    if args.opportunistic > 0 {
+        config.polling = Polling::Opportunistic { chunk: args.opportunistic };
+    }
+    config.search = match parse_search(&args.search) {
+        Ok(s) => s,
+        Err(message) => {
+            eprintln!("railopt optimize: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Err(error) = config.validate() {
+        eprintln!("railopt optimize: {error}");
+        return ExitCode::from(2);
+    }
+    let log = match &args.out {
+        Some(path) => match std::fs::File::create(path) {
+            Ok(file) => Some(file),
+            Err(e) => {
+                eprintln!("railopt optimize: --out {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    let objective = CommandObjective {
+        command,
+        timeout: Duration::from_secs_f64(args.timeout),
+        slots: (0..args.workers).map(|_| Mutex::new(None)).collect(),
+    };
+    let mut report = ProgressReport { started: Instant::now(), terminal: std::io::stderr().is_terminal(), log, log_error: None };
+    let result = run(config, &objective, args.workers, &mut report);
+    drop(objective);
+    if report.terminal {
+        eprintln!();
+    }
+    if let Some(error) = &report.log_error {
+        eprintln!("railopt optimize: writing the evaluation log failed: {error}");
+    }
+    let result = match result {
+        Ok(r) => r,
+        Err(error) => {
+            eprintln!("railopt optimize: {error}");
+            return ExitCode::from(1);
+        }
+    };
+    let failed = result.glods.evaluations().iter().filter(|r| !r.f.is_some_and(f64::is_finite)).count();
+    eprintln!("railopt optimize: {} ({failed} failed evaluations)", result.finish_reason);
+    if args.json {
+        let active: Vec<serde_json::Value> = result
+            .active_points
+            .iter()
+            .map(|a| serde_json::json!({ "x": a.x, "f": a.f, "step": a.step, "radius": a.radius }))
+            .collect();
+        let output = serde_json::json!({
+            "best": result.best.as_ref().map(|(x, f)| serde_json::json!({ "x": x, "f": f })),
+            "evaluations": result.evaluations,
+            "failed_evaluations": failed,
+            "active_points": active,
+            "finish": result.finish_reason,
+            "message": result.finish_reason.to_string(),
+        });
+        println!("{}", serde_json::to_string_pretty(&output).unwrap_or_default());
+    } else {
+        match &result.best {
+            Some((x, f)) => println!("best f = {f} at x = {x:?} after {} evaluations", result.evaluations),
+            None => println!("no finite value in {} evaluations", result.evaluations),
+        }
+        println!("active points (local minimisers found), best first:");
+        for a in &result.active_points {
+            println!("  f = {:<14.8e} x = {:?}  (step {:.2e})", a.f, a.x, a.step);
+        }
+    }
+    if matches!(result.finish_reason, FinishReason::BudgetAllFailed { .. }) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_parse_and_errors_name_the_item() {
+        assert_eq!(parse_bounds("-5:10, 0:15"), Ok((vec![-5.0, 0.0], vec![10.0, 15.0])));
+        let error = parse_bounds("0:1,2:x").expect_err("not a number");
+        assert!(error.contains("item 2") && error.contains("\"x\""), "{error}");
+        let error = parse_bounds("0:1,3:2").expect_err("empty range");
+        assert!(error.contains("item 2") && error.contains("greater"), "{error}");
+        assert!(parse_bounds("0-1").expect_err("no colon").contains("lower:upper"));
+    }
+
+    #[test]
+    fn values_parse_inf_and_nan() {
+        assert_eq!(parse_value("1.5\n"), Some(1.5));
+        assert_eq!(parse_value("inf"), Some(f64::INFINITY));
+        assert!(parse_value("nan").is_some_and(f64::is_nan));
+        assert_eq!(parse_value("hello"), None);
+        assert_eq!(parse_value("\n"), None);
+    }
+}
