@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use railopt::glods::{
     problems, run, EvaluationRecord, EvaluationResult, FinishReason, Glods, GlodsConfig, NoObserver, PollDirections,
-    SearchStrategy,
+    Polling, SearchStrategy,
 };
 
 fn log_of(records: &[EvaluationRecord]) -> Vec<(u64, u64, Vec<u64>, u64)> {
@@ -34,6 +34,8 @@ fn config_for(search: SearchStrategy, poll: PollDirections, min_poll_batch: usiz
     config.poll = poll;
     config.min_poll_batch = min_poll_batch;
     config.step_tolerance = 1e-6;
+    // Complete polling: batches of whole poll sets (several centres with min_poll_batch).
+    config.polling = Polling::Complete;
     config
 }
 
@@ -43,6 +45,7 @@ fn same_seed_same_evaluations_for_one_two_and_eight_workers() {
         (SearchStrategy::TwoNCentres, PollDirections::Coordinate, 0),
         (SearchStrategy::Random, PollDirections::Rotated, 0),
         (SearchStrategy::LatinHypercube, PollDirections::Coordinate, 8),
+        (SearchStrategy::Sobol, PollDirections::Coordinate, 0),
     ];
     for (search, poll, min_poll_batch) in cases {
         let mut logs = Vec::new();
@@ -162,7 +165,7 @@ fn cache_never_evaluates_a_point_twice() {
 
 #[test]
 fn tell_rejects_unknown_and_repeated_ids() {
-    let mut glods = Glods::new(GlodsConfig::new(vec![0.0], vec![1.0])).expect("config");
+    let mut glods = Glods::new(GlodsConfig::reference(vec![0.0], vec![1.0])).expect("config");
     let batch = glods.ask();
     assert_eq!(batch.points.len(), 3, "centre and two vertices");
     let unknown = glods.tell(&[EvaluationResult { id: 99, f: 1.0 }]).expect_err("unknown id");

@@ -89,8 +89,8 @@ pub struct GlodsConfig {
     pub seed: u64,
     #[serde(default = "default_search")]
     pub search: SearchStrategy,
-    /// Points per search call for random, Latin hypercube, Halton and Sobol (default 2^n, at
-    /// most 64). The 2^n-centres search always gives 2^n (2^n + 1 at level 0).
+    /// Points per search call for random, Latin hypercube, Halton and Sobol (default 4; 2 for
+    /// one variable). The 2^n-centres search always gives 2^n (2^n + 1 at level 0).
     #[serde(default)]
     pub search_points: Option<usize>,
     #[serde(default = "default_search_rule")]
@@ -118,6 +118,11 @@ pub struct GlodsConfig {
     /// thousandth of every variable's range (1.8 kN/m on a 0.1–1.9 MN/m stiffness).
     #[serde(default = "default_step_tolerance")]
     pub step_tolerance: f64,
+    /// After a poll that fails with every ± pair evaluated, evaluate the minimiser of the
+    /// diagonal quadratic model through the poll set (one extra evaluation, merged like a search
+    /// point): fast local convergence on smooth objectives at no change to the poll.
+    #[serde(default = "default_model_search")]
+    pub model_search: bool,
     /// With complete polling, further active centres (next best) are polled in the same batch
     /// until it holds at least this many points (0: one poll set per batch). This is part of
     /// the algorithm, not of the machine: the number of workers never changes the run.
@@ -125,20 +130,23 @@ pub struct GlodsConfig {
     pub min_poll_batch: usize,
 }
 
+fn default_model_search() -> bool {
+    true
+}
 fn default_budget() -> usize {
     500
 }
 fn default_search() -> SearchStrategy {
-    SearchStrategy::TwoNCentres
+    SearchStrategy::Sobol
 }
 fn default_search_rule() -> SearchRule {
-    SearchRule::AfterUnsuccessful { iterations: 3 }
+    SearchRule::AfterUnsuccessful { iterations: 5 }
 }
 fn default_poll() -> PollDirections {
     PollDirections::Coordinate
 }
 fn default_polling() -> Polling {
-    Polling::Complete
+    Polling::Opportunistic { chunk: 1 }
 }
 fn default_decrease() -> Decrease {
     Decrease::Simple
@@ -150,19 +158,23 @@ fn default_initial_radius() -> f64 {
     0.2
 }
 fn default_expansion() -> f64 {
-    2.0
+    1.0
 }
 fn default_contraction() -> f64 {
-    0.5
+    0.25
 }
 fn default_step_tolerance() -> f64 {
     1e-3
 }
 
 impl GlodsConfig {
-    /// The reference defaults (glods.md) for the box `lower..upper`: 2^n-centres search after
-    /// 3 unsuccessful iterations, complete coordinate poll, simple decrease, α0 = 0.1,
-    /// r0 = 0.2, γ = 2, β = 0.5, tolerance 1e-3, budget 500, seed 0.
+    /// railopt's defaults for the box `lower..upper`, tuned on the benchmark of
+    /// `railopt bench-glods` (scripts/bench_glods.py) for small budgets: Sobol search of 4
+    /// points after 5 unsuccessful iterations, opportunistic coordinate poll (one point at a
+    /// time, the last successful direction first), diagonal-model search after failed polls,
+    /// simple decrease, α0 = 0.1, r0 = 0.2, γ = 1 (so radii stay r0 and basins keep their own
+    /// active point), β = 0.25, tolerance 1e-3, budget 500, seed 0. With W parallel
+    /// evaluators, set `polling` to chunks of W (or complete polling with `min_poll_batch`).
     pub fn new(lower: Vec<f64>, upper: Vec<f64>) -> GlodsConfig {
         GlodsConfig {
             lower,
@@ -181,6 +193,22 @@ impl GlodsConfig {
             contraction: default_contraction(),
             step_tolerance: default_step_tolerance(),
             min_poll_batch: 0,
+            model_search: default_model_search(),
+        }
+    }
+
+    /// The reference algorithm of glods.md and the paper's §5.2 in normalised geometry:
+    /// 2^n-centres search after 3 unsuccessful iterations, complete coordinate poll, no model
+    /// search, simple decrease, α0 = 0.1, r0 = 0.2, γ = 2, β = 0.5 (tolerance 1e-3, budget 500).
+    pub fn reference(lower: Vec<f64>, upper: Vec<f64>) -> GlodsConfig {
+        GlodsConfig {
+            search: SearchStrategy::TwoNCentres,
+            search_rule: SearchRule::AfterUnsuccessful { iterations: 3 },
+            polling: Polling::Complete,
+            expansion: 2.0,
+            contraction: 0.5,
+            model_search: false,
+            ..GlodsConfig::new(lower, upper)
         }
     }
 
@@ -193,10 +221,7 @@ impl GlodsConfig {
     pub fn points_per_search(&self) -> usize {
         match self.search_points {
             Some(count) => count,
-            None => {
-                let n = self.dimension().min(6) as u32;
-                2usize.pow(n)
-            }
+            None => 2usize.pow(self.dimension().min(2) as u32),
         }
     }
 

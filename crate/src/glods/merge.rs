@@ -21,6 +21,10 @@ pub struct StoredPoint {
     pub active: bool,
     /// Index of the evaluation that produced the point.
     pub evaluation: u64,
+    /// Index in D of the coordinate poll direction that produced the point (polled first next
+    /// time with opportunistic polling).
+    #[serde(default)]
+    pub direction: Option<usize>,
 }
 
 /// What a merge did.
@@ -69,16 +73,20 @@ pub fn merge(
         list.iter().enumerate().filter(|(_, p)| distance(&p.y, y) <= p.radius).map(|(i, _)| i).collect();
     let index = list.len();
     if in_range.is_empty() {
-        list.push(StoredPoint { y: y.to_vec(), f, step: initial_step, radius: initial_radius, active: true, evaluation });
+        list.push(StoredPoint { y: y.to_vec(), f, step: initial_step, radius: initial_radius, active: true, evaluation, direction: None });
         return MergeOutcome::NewRegion { index };
     }
     let mut beaten = Vec::new();
+    let mut beaten_active = Vec::new();
     let mut dominated = false;
     for &i in &in_range {
         let point = &list[i];
         let rho = forcing(point.step);
         if f < point.f - rho {
             beaten.push(i);
+            if point.active {
+                beaten_active.push(i);
+            }
         } else if point.f <= f - rho {
             dominated = true;
         }
@@ -87,9 +95,17 @@ pub fn merge(
     for &i in &beaten {
         list[i].active = false;
     }
-    // Inherit the largest step among the beaten points, with that point's radius; without
-    // beaten points the largest step in range.
-    let donors = if beaten.is_empty() { &in_range } else { &beaten };
+    // Inherit the largest step among the beaten points that were still active, with that
+    // point's radius (points deactivated earlier keep the step they had when they lost, and
+    // must not hand it on); failing those, among all beaten points; without beaten points,
+    // the largest step in range.
+    let donors = if !beaten_active.is_empty() {
+        &beaten_active
+    } else if !beaten.is_empty() {
+        &beaten
+    } else {
+        &in_range
+    };
     let mut donor = donors[0];
     for &i in donors.iter() {
         if list[i].step > list[donor].step {
@@ -97,7 +113,7 @@ pub fn merge(
         }
     }
     let (step, radius) = (list[donor].step, list[donor].radius);
-    list.push(StoredPoint { y: y.to_vec(), f, step, radius, active: !dominated, evaluation });
+    list.push(StoredPoint { y: y.to_vec(), f, step, radius, active: !dominated, evaluation, direction: None });
     if dominated {
         MergeOutcome::Dominated { index }
     } else if beaten.is_empty() {
@@ -167,6 +183,19 @@ mod tests {
         assert_eq!(outcome, MergeOutcome::Improved { index: 2, beaten: vec![0, 1] });
         assert_eq!(list[2].step, 0.3);
         assert!(!list[0].active && !list[1].active && list[2].active);
+    }
+
+    /// Hand-worked: x beats an active point (α = 0.025) and an inactive one (α = 0.1, beaten
+    /// before); it inherits the active point's step 0.025, not the dead point's 0.1.
+    #[test]
+    fn step_is_inherited_from_active_points_only() {
+        let mut list = Vec::new();
+        merge(&mut list, &[0.5, 0.5], 2.0, 0, 0.1, 0.2, simple);
+        list[0].active = false;
+        list.push(StoredPoint { y: vec![0.55, 0.5], f: 1.0, step: 0.025, radius: 0.2, active: true, evaluation: 1, direction: None });
+        let outcome = merge(&mut list, &[0.56, 0.52], 0.5, 2, 0.1, 0.2, simple);
+        assert_eq!(outcome, MergeOutcome::Improved { index: 2, beaten: vec![0, 1] });
+        assert_eq!(list[2].step, 0.025, "inherited step");
     }
 
     /// Sufficient decrease ρ(α) = α²: with α = 0.5 a decrease of 0.1 beats nobody and is not

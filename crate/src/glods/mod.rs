@@ -19,6 +19,12 @@
 //! - The search counter restarts after each search, so with `search_freq` = 3 a search runs every
 //!   third unsuccessful iteration rather than in every iteration after the third.
 //! - Steps are capped at 1 (the size of the normalised box).
+//! - A merged point inherits the largest step among the beaten points that were still
+//!   active (glods.md: "among the points it beat"); inheriting from points deactivated long
+//!   ago handed their old large steps to every new point near them and stalled convergence
+//!   (Shekel 5: 2 816 evaluations to 1e-4 instead of 27).
+//! - Defaults are tuned on the benchmark (see `config::GlodsConfig::new`); the reference
+//!   algorithm is `GlodsConfig::reference`.
 
 pub mod config;
 #[cfg(not(target_arch = "wasm32"))]

@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::config::{GlodsConfig, Polling, SearchRule, SearchStrategy};
+use super::config::{GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy};
 use super::merge::{merge, MergeOutcome, StoredPoint};
 use super::{poll, search, GlodsError};
 
@@ -118,6 +118,17 @@ enum BatchKind {
     Poll { centres: Vec<usize> },
     /// One chunk of an opportunistic poll.
     PollChunk { centre: usize },
+    /// Minimisers of the diagonal quadratic models of failed polls.
+    Model,
+}
+
+/// What a failed poll leaves for the model search: centre, value, step and directions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct PollRecord {
+    centre: Vec<f64>,
+    value: f64,
+    step: f64,
+    directions: Vec<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -127,6 +138,9 @@ struct BatchItem {
     evaluation: u64,
     /// Which poll set of the batch the point belongs to (0 for searches).
     group: usize,
+    /// Coordinate poll direction that produced the point.
+    #[serde(default)]
+    direction: Option<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -136,13 +150,19 @@ struct PendingBatch {
     items: Vec<BatchItem>,
     /// Evaluations of this batch not yet told.
     waiting: Vec<u64>,
+    /// The directions of each poll set (for the model search).
+    #[serde(default)]
+    polls: Vec<PollRecord>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct OpportunisticPoll {
     centre: usize,
     points: Vec<Vec<f64>>,
+    #[serde(default)]
+    directions: Vec<Option<usize>>,
     next: usize,
+    poll: Option<PollRecord>,
 }
 
 /// Everything the optimiser knows; serialised for pause / store / resume.
@@ -159,6 +179,8 @@ pub struct GlodsState {
     poll_after_search: bool,
     empty_iterations: usize,
     opportunistic: Option<OpportunisticPoll>,
+    #[serde(default)]
+    model_points: Vec<Vec<f64>>,
     pending: Option<PendingBatch>,
     best: Option<u64>,
     finished: Option<FinishReason>,
@@ -224,6 +246,7 @@ impl Glods {
             poll_after_search: false,
             empty_iterations: 0,
             opportunistic: None,
+            model_points: Vec::new(),
             pending: None,
             best: None,
             finished: None,
@@ -438,9 +461,10 @@ impl Glods {
     fn prepare_batch(&mut self) -> PendingBatch {
         let batch = self.state.batches;
         self.state.batches += 1;
-        let mut groups: Vec<Vec<Vec<f64>>> = Vec::new();
+        let mut groups: Vec<Vec<(Option<usize>, Vec<f64>)>> = Vec::new();
+        let mut polls = Vec::new();
         let kind = if self.state.iteration == 0 {
-            groups.push(self.search_points(true));
+            groups.push(self.search_points(true).into_iter().map(|y| (None, y)).collect());
             BatchKind::Initial
         } else if let Some(opportunistic) = self.state.opportunistic.as_mut() {
             let chunk = match self.state.config.polling {
@@ -448,13 +472,18 @@ impl Glods {
                 Polling::Complete => usize::MAX,
             };
             let end = opportunistic.points.len().min(opportunistic.next.saturating_add(chunk));
-            groups.push(opportunistic.points[opportunistic.next..end].to_vec());
+            let chunk_points = (opportunistic.next..end)
+                .map(|k| (opportunistic.directions.get(k).copied().flatten(), opportunistic.points[k].clone()));
+            groups.push(chunk_points.collect());
             opportunistic.next = end;
             BatchKind::PollChunk { centre: opportunistic.centre }
+        } else if !self.state.model_points.is_empty() {
+            groups.push(std::mem::take(&mut self.state.model_points).into_iter().map(|y| (None, y)).collect());
+            BatchKind::Model
         } else {
             let pollable = self.pollable_centres();
             if self.search_due(pollable.len()) {
-                groups.push(self.search_points(false));
+                groups.push(self.search_points(false).into_iter().map(|y| (None, y)).collect());
                 BatchKind::Search
             } else {
                 let n = self.state.config.dimension();
@@ -471,8 +500,9 @@ impl Glods {
                             let directions = poll::directions(n, directions_kind, &mut rng);
                             let point = &self.state.points[centre];
                             let set = poll::poll_points(&point.y, point.step, &directions);
+                            polls.push(PollRecord { centre: point.y.clone(), value: point.f, step: point.step, directions: directions.clone() });
                             size += set.iter().filter(|y| !self.cache.contains_key(&cache_key(y))).count();
-                            groups.push(set);
+                            groups.push(set.into_iter().map(|y| (None, y)).collect());
                             centres.push(centre);
                         }
                         BatchKind::Poll { centres }
@@ -482,10 +512,21 @@ impl Glods {
                         let mut rng = self.next_rng();
                         let directions = poll::directions(n, directions_kind, &mut rng);
                         let point = &self.state.points[centre];
-                        let set = poll::poll_points(&point.y, point.step, &directions);
-                        let end = set.len().min(chunk);
-                        groups.push(set[..end].to_vec());
-                        self.state.opportunistic = Some(OpportunisticPoll { centre, points: set, next: end });
+                        let coordinate = directions_kind == PollDirections::Coordinate;
+                        let first = if coordinate { point.direction } else { None };
+                        let record = PollRecord { centre: point.y.clone(), value: point.f, step: point.step, directions: directions.clone() };
+                        let set = poll::indexed_poll_points(&point.y, point.step, &directions, first);
+                        let tagged: Vec<(Option<usize>, Vec<f64>)> =
+                            set.into_iter().map(|(k, y)| (coordinate.then_some(k), y)).collect();
+                        let end = tagged.len().min(chunk);
+                        groups.push(tagged[..end].to_vec());
+                        self.state.opportunistic = Some(OpportunisticPoll {
+                            centre,
+                            directions: tagged.iter().map(|(k, _)| *k).collect(),
+                            points: tagged.into_iter().map(|(_, y)| y).collect(),
+                            next: end,
+                            poll: Some(record),
+                        });
                         BatchKind::PollChunk { centre }
                     }
                 }
@@ -496,10 +537,10 @@ impl Glods {
         let mut items = Vec::new();
         let mut waiting = Vec::new();
         for (group, points) in groups.into_iter().enumerate() {
-            for y in points {
+            for (direction, y) in points {
                 let key = cache_key(&y);
                 if let Some(&evaluation) = self.cache.get(&key) {
-                    items.push(BatchItem { y, evaluation, group });
+                    items.push(BatchItem { y, evaluation, group, direction });
                     continue;
                 }
                 if self.state.evaluations.len() >= self.state.config.budget {
@@ -510,10 +551,10 @@ impl Glods {
                 self.state.evaluations.push(EvaluationRecord { id, batch, y: y.clone(), x, f: None });
                 self.cache.insert(key, id);
                 waiting.push(id);
-                items.push(BatchItem { y, evaluation: id, group });
+                items.push(BatchItem { y, evaluation: id, group, direction });
             }
         }
-        PendingBatch { batch, kind, items, waiting }
+        PendingBatch { batch, kind, items, waiting, polls }
     }
 
     fn value_of(&self, evaluation: u64) -> f64 {
@@ -544,7 +585,12 @@ impl Glods {
                 success = true;
             }
             match outcome {
-                MergeOutcome::Improved { index, .. } | MergeOutcome::Undecided { index } => inherited.push(index),
+                MergeOutcome::Improved { index, .. } | MergeOutcome::Undecided { index } => {
+                    if let Some(point) = self.state.points.get_mut(index) {
+                        point.direction = item.direction;
+                    }
+                    inherited.push(index)
+                }
                 _ => {}
             }
         }
@@ -567,6 +613,17 @@ impl Glods {
         let contraction = self.state.config.contraction;
         if let Some(point) = self.state.points.get_mut(centre) {
             point.step *= contraction;
+        }
+    }
+
+    /// Queues the model point of a failed poll (when the model search is on).
+    fn queue_model_point(&mut self, record: &PollRecord) {
+        if !self.state.config.model_search {
+            return;
+        }
+        let lookup = |y: &[f64]| self.cache.get(&cache_key(y)).map(|&id| self.value_of(id));
+        if let Some(point) = poll::diagonal_model_point(&record.centre, record.value, record.step, &record.directions, lookup) {
+            self.state.model_points.push(point);
         }
     }
 
@@ -609,6 +666,9 @@ impl Glods {
                         any_success = true;
                     } else {
                         self.contract(centre);
+                        if let Some(record) = pending.polls.get(group) {
+                            self.queue_model_point(record);
+                        }
                     }
                 }
                 self.end_iteration(any_success);
@@ -623,8 +683,17 @@ impl Glods {
                     self.end_iteration(true);
                 } else if exhausted {
                     self.contract(*centre);
-                    self.state.opportunistic = None;
+                    if let Some(record) = self.state.opportunistic.take().and_then(|o| o.poll) {
+                        self.queue_model_point(&record);
+                    }
                     self.end_iteration(false);
+                }
+            }
+            BatchKind::Model => {
+                let items: Vec<&BatchItem> = pending.items.iter().collect();
+                let (_, success) = self.merge_items(&items);
+                if success {
+                    self.state.unsuccessful_iterations = 0;
                 }
             }
         }

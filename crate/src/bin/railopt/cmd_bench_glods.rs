@@ -46,7 +46,8 @@ pub struct BenchGlodsArgs {
 /// The GLODS settings compared by the benchmark. All use a step tolerance of 1e-9 so that
 /// the budget, not convergence, ends the runs.
 pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsConfig> {
-    let mut config = GlodsConfig::new(problem.lower.clone(), problem.upper.clone());
+    // Everything but "defaults" starts from the reference algorithm (glods.md).
+    let mut config = GlodsConfig::reference(problem.lower.clone(), problem.upper.clone());
     config.budget = budget;
     config.step_tolerance = 1e-9;
     match name {
@@ -85,7 +86,26 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
             config.polling = Polling::Opportunistic { chunk: 1 };
             config.search_rule = SearchRule::AfterUnsuccessful { iterations: 1 };
         }
-        _ => return None,
+        // Free combinations for tuning: "opportunistic=1+expansion=1+search=halton+points=8+freq=3+step=0.1".
+        custom => {
+            for setting in custom.split('+') {
+                let (key, value) = setting.split_once('=')?;
+                match key {
+                    "opportunistic" => config.polling = Polling::Opportunistic { chunk: value.parse().ok()? },
+                    "expansion" => config.expansion = value.parse().ok()?,
+                    "search" => config.search = serde_json::from_value(serde_json::json!(value)).ok()?,
+                    "points" => config.search_points = Some(value.parse().ok()?),
+                    "freq" => config.search_rule = SearchRule::AfterUnsuccessful { iterations: value.parse().ok()? },
+                    "step" => config.initial_step = value.parse().ok()?,
+                    "contraction" => config.contraction = value.parse().ok()?,
+                    "radius" => config.initial_radius = value.parse().ok()?,
+                    "sufficient" => config.decrease = Decrease::Sufficient,
+                    "rotated" => config.poll = railopt::glods::PollDirections::Rotated,
+                    "model" => config.model_search = value == "1",
+                    _ => return None,
+                }
+            }
+        }
     }
     Some(config)
 }
@@ -179,8 +199,8 @@ fn parallel_report() -> ExitCode {
         for workers in [1usize, 2, 4, 8] {
             let mut config = GlodsConfig::new(problem.lower.clone(), problem.upper.clone());
             config.budget = 3000;
-            config.expansion = 1.0;
             config.step_tolerance = 1e-9;
+            config.polling = Polling::Complete;
             config.min_poll_batch = workers;
             let objective = problem.objective;
             let Ok(result) = run(config, &move |x: &[f64]| objective(x), workers, &mut NoObserver) else {

@@ -28,8 +28,8 @@ use railopt::glods::{
 pub struct OptimizeArgs {
     /// A study document (vehicle-study mode; not available yet).
     pub study: Option<PathBuf>,
-    /// Black-box bounds "l1:u1,l2:u2,...", one pair per variable.
-    #[arg(long)]
+    /// Black-box bounds "l1:u1,l2:u2,...", one pair per variable (may start with a minus).
+    #[arg(long, allow_hyphen_values = true)]
     pub bounds: Option<String>,
     /// Black-box objective command, started once per worker with `sh -c`.
     #[arg(long = "objective-cmd")]
@@ -46,16 +46,23 @@ pub struct OptimizeArgs {
     /// Seconds one evaluation may take before the command is killed and restarted.
     #[arg(long, default_value_t = 600.0)]
     pub timeout: f64,
-    /// Search strategy: two-n-centres, random, latin-hypercube, halton, sobol.
-    #[arg(long, default_value = "two-n-centres")]
+    /// Search strategy: sobol (default), two-n-centres (the paper's §5.2), random,
+    /// latin-hypercube, halton.
+    #[arg(long, default_value = "sobol")]
     pub search: String,
+    /// Use the reference GLODS of the paper and glods.md (2^n-centres, complete poll, γ = 2,
+    /// β = 0.5, no model search) instead of railopt's tuned defaults.
+    #[arg(long)]
+    pub reference: bool,
     /// Poll further active centres in one batch until it holds at least N points (changes the
     /// run: more points per batch, fewer batches).
     #[arg(long = "min-poll-batch", default_value_t = 0)]
     pub min_poll_batch: usize,
-    /// Opportunistic polling in chunks of N points (0: complete polling).
-    #[arg(long = "opportunistic", default_value_t = 0)]
-    pub opportunistic: usize,
+    /// Poll in chunks of N points, stopping at the first chunk with a success (default 1:
+    /// opportunistic); 0 polls complete poll sets. With W workers, N = W or 0 keeps them busy;
+    /// the chunk, unlike --workers, changes which points are evaluated.
+    #[arg(long = "poll-chunk")]
+    pub poll_chunk: Option<usize>,
     /// Stop when every active point's step is below this fraction of the ranges.
     #[arg(long, default_value_t = 1e-3)]
     pub tolerance: f64,
@@ -333,21 +340,25 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         eprintln!("railopt optimize: --workers: must be >= 1");
         return ExitCode::from(2);
     }
-    let mut config = GlodsConfig::new(lower, upper);
+    let mut config = if args.reference { GlodsConfig::reference(lower, upper) } else { GlodsConfig::new(lower, upper) };
     config.budget = args.budget;
     config.seed = args.seed;
     config.step_tolerance = args.tolerance;
     config.min_poll_batch = args.min_poll_batch;
-    if args.opportunistic > 0 {
-        config.polling = Polling::Opportunistic { chunk: args.opportunistic };
+    match args.poll_chunk {
+        Some(0) => config.polling = Polling::Complete,
+        Some(chunk) => config.polling = Polling::Opportunistic { chunk },
+        None => {}
     }
-    config.search = match parse_search(&args.search) {
-        Ok(s) => s,
-        Err(message) => {
-            eprintln!("railopt optimize: {message}");
-            return ExitCode::from(2);
-        }
-    };
+    if !args.reference || args.search != "sobol" {
+        config.search = match parse_search(&args.search) {
+            Ok(s) => s,
+            Err(message) => {
+                eprintln!("railopt optimize: {message}");
+                return ExitCode::from(2);
+            }
+        };
+    }
     if let Err(error) = config.validate() {
         eprintln!("railopt optimize: {error}");
         return ExitCode::from(2);

@@ -1,0 +1,114 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `railopt optimize` in black-box mode (issue 6 §3): the line protocol with a shell
+//! objective (`read` a line, `awk` computes the value), and objective commands that die, hang or answer garbage — each reported on
+//! stderr, counted as a failed evaluation and restarted while the run goes on.
+//!
+//! The objective is (x1 − 1)² + (x2 + 2)² on [−3, 4]², minimum 0 at (1, −2). The faulty
+//! commands misbehave only at the box's vertices (x1 = −3 or x1 = 4 exactly, which the
+//! 2^n-centres search evaluates at level 0, two of each), so the minimum is still found.
+
+use std::process::{Command, Output};
+
+/// Shell loop answering one line per point; FAULT runs first with $a and $b set.
+fn objective(fault: &str) -> String {
+    format!("while read a b; do {fault} awk -v a=\"$a\" -v b=\"$b\" 'BEGIN {{ print (a-1)^2 + (b+2)^2 }}'; done")
+}
+
+fn optimize(objective: &str, extra: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_railopt"));
+    command.args(["optimize", "--bounds", "-3:4,-3:4", "--objective-cmd", objective, "--json"]);
+    command.args(extra);
+    command.output().expect("railopt runs")
+}
+
+fn json_of(output: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&output.stdout);
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {text}"))
+}
+
+fn assert_found_minimum(output: &Output, evaluations: u64) {
+    let json = json_of(output);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "exit {:?}, stderr: {stderr}", output.status);
+    let best = &json["best"];
+    let f = best["f"].as_f64().expect("best f");
+    let x: Vec<f64> = best["x"].as_array().expect("best x").iter().filter_map(|v| v.as_f64()).collect();
+    assert!(f < 1e-4, "best f {f} at {x:?}; the minimum is 0 at (1, -2)");
+    assert!((x[0] - 1.0).abs() < 1e-2 && (x[1] + 2.0).abs() < 1e-2, "best x {x:?}, minimiser (1, -2)");
+    let used = json["evaluations"].as_u64().unwrap_or(0);
+    assert!(used > 0 && used <= evaluations, "evaluations {used}, budget {evaluations}: {json}");
+    assert!(json["active_points"].as_array().is_some_and(|a| !a.is_empty()), "active points: {json}");
+}
+
+#[test]
+fn line_protocol_finds_the_minimum_with_two_workers() {
+    let output = optimize(&objective(""), &["--budget", "120", "--workers", "2", "--tolerance", "1e-5"]);
+    assert_found_minimum(&output, 120);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("evaluations 5/120") && stderr.contains("best f") && stderr.contains("remaining"), "progress on stderr: {stderr}");
+}
+
+#[test]
+fn same_seed_same_result_whatever_the_number_of_workers() {
+    let args = ["--budget", "80", "--seed", "3", "--search", "random"];
+    let one = json_of(&optimize(&objective(""), &[&args[..], &["--workers", "1"]].concat()));
+    let four = json_of(&optimize(&objective(""), &[&args[..], &["--workers", "4"]].concat()));
+    assert_eq!(one["best"], four["best"], "W=1 {} vs W=4 {}", one["best"], four["best"]);
+    assert_eq!(one["active_points"], four["active_points"]);
+}
+
+#[test]
+fn command_that_dies_is_restarted() {
+    // Exits with status 3 when asked for a vertex with x1 = 4.
+    let dying = objective("if [ \"$a\" = 4 ]; then exit 3; fi;");
+    let output = optimize(&dying, &["--budget", "120", "--workers", "2", "--tolerance", "1e-5", "--search", "two-n-centres"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("died") && stderr.contains("counted as a failed evaluation"), "stderr: {stderr}");
+    assert_found_minimum(&output, 120);
+    assert_eq!(json_of(&output)["failed_evaluations"].as_u64(), Some(2), "two vertices have x1 = 4");
+}
+
+#[test]
+fn command_that_hangs_is_killed_after_the_timeout() {
+    let hanging = objective("if [ \"$a\" = 4 ]; then sleep 30; fi;");
+    let output = optimize(&hanging, &["--budget", "120", "--workers", "2", "--timeout", "0.5", "--tolerance", "1e-5", "--search", "two-n-centres"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("timeout of 0.5 s"), "stderr: {stderr}");
+    assert_found_minimum(&output, 120);
+    assert_eq!(json_of(&output)["failed_evaluations"].as_u64(), Some(2));
+}
+
+#[test]
+fn command_that_answers_garbage_is_reported() {
+    let garbage = objective("if [ \"$a\" = -3 ]; then echo hello; continue; fi;");
+    let output = optimize(&garbage, &["--budget", "120", "--tolerance", "1e-5", "--search", "two-n-centres"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("\"hello\", which is not a number"), "stderr: {stderr}");
+    assert_found_minimum(&output, 120);
+    assert_eq!(json_of(&output)["failed_evaluations"].as_u64(), Some(2));
+}
+
+#[test]
+fn all_failed_evaluations_end_at_the_budget_with_a_clear_message() {
+    let output = optimize("while read line; do echo inf; done", &["--budget", "30"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
+    assert!(stderr.contains("without a single finite value"), "stderr: {stderr}");
+    let json = json_of(&output);
+    assert!(json["best"].is_null() && json["evaluations"].as_u64() == Some(30), "{json}");
+}
+
+#[test]
+fn study_mode_is_not_available_yet_and_bad_bounds_name_the_item() {
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["optimize", "study.json"]).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(stderr.contains("not available yet"), "stderr: {stderr}");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt"))
+        .args(["optimize", "--bounds", "0:1,5:2", "--objective-cmd", "cat"])
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(stderr.contains("item 2") && stderr.contains("greater"), "stderr: {stderr}");
+}
