@@ -56,7 +56,8 @@ fn best_value_within_1e4_of_global_minimum() {
             result.active_points.len()
         );
         println!("{line}");
-        if !(best - minimum <= tolerance) || best < minimum - tolerance {
+        let within = (best - minimum).abs() <= tolerance;
+        if !within {
             failures.push(line);
         }
     }

@@ -291,14 +291,8 @@ impl GlodsConfig {
                 message: format!("must be in (0, 1), got {}", self.contraction),
             });
         }
-        match self.search_rule {
-            SearchRule::AfterUnsuccessful { iterations: 0 } => {
-                return Err(GlodsError::InvalidConfig {
-                    field: "search_rule.iterations".into(),
-                    message: "must be >= 1".into(),
-                })
-            }
-            _ => {}
+        if let SearchRule::AfterUnsuccessful { iterations: 0 } = self.search_rule {
+            return Err(GlodsError::InvalidConfig { field: "search_rule.iterations".into(), message: "must be >= 1".into() });
         }
         if let Polling::Opportunistic { chunk: 0 } = self.polling {
             return Err(GlodsError::InvalidConfig { field: "polling.chunk".into(), message: "must be >= 1".into() });

@@ -676,7 +676,7 @@ impl Glods {
             BatchKind::PollChunk { centre } => {
                 let items: Vec<&BatchItem> = pending.items.iter().collect();
                 let (inherited, success) = self.merge_items(&items);
-                let exhausted = self.state.opportunistic.as_ref().map_or(true, |o| o.next >= o.points.len());
+                let exhausted = self.state.opportunistic.as_ref().is_none_or(|o| o.next >= o.points.len());
                 if success {
                     self.expand(&inherited);
                     self.state.opportunistic = None;

@@ -147,7 +147,7 @@ fn first_primes(count: usize) -> Vec<u64> {
     let mut primes = Vec::with_capacity(count);
     let mut candidate = 2u64;
     while primes.len() < count {
-        if primes.iter().take_while(|&&p| p * p <= candidate).all(|&p| candidate % p != 0) {
+        if primes.iter().take_while(|&&p| p * p <= candidate).all(|&p| !candidate.is_multiple_of(p)) {
             primes.push(candidate);
         }
         candidate += 1;

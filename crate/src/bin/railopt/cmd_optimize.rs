@@ -48,8 +48,8 @@ pub struct OptimizeArgs {
     pub timeout: f64,
     /// Search strategy: sobol (default), two-n-centres (the paper's §5.2), random,
     /// latin-hypercube, halton.
-    #[arg(long, default_value = "sobol")]
-    pub search: String,
+    #[arg(long)]
+    pub search: Option<String>,
     /// Use the reference GLODS of the paper and glods.md (2^n-centres, complete poll, γ = 2,
     /// β = 0.5, no model search) instead of railopt's tuned defaults.
     #[arg(long)]
@@ -350,8 +350,8 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         Some(chunk) => config.polling = Polling::Opportunistic { chunk },
         None => {}
     }
-    if !args.reference || args.search != "sobol" {
-        config.search = match parse_search(&args.search) {
+    if let Some(search) = &args.search {
+        config.search = match parse_search(search) {
             Ok(s) => s,
             Err(message) => {
                 eprintln!("railopt optimize: {message}");
