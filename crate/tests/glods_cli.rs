@@ -112,3 +112,46 @@ fn study_mode_is_not_available_yet_and_bad_bounds_name_the_item() {
     assert_eq!(output.status.code(), Some(2));
     assert!(stderr.contains("item 2") && stderr.contains("greater"), "stderr: {stderr}");
 }
+
+/// A run stored with --state continues with --resume and a larger --budget: the log of the
+/// second part starts where the first stopped.
+#[test]
+fn stored_run_resumes_with_a_larger_budget() {
+    let directory = std::env::temp_dir().join(format!("railopt-glods-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).expect("temp dir");
+    let state = directory.join("state.json");
+    let (first_log, second_log) = (directory.join("first.jsonl"), directory.join("second.jsonl"));
+    let state_arg = state.to_string_lossy().to_string();
+    let first = optimize(
+        &objective(""),
+        &["--budget", "30", "--tolerance", "1e-9", "--state", &state_arg, "--out", &first_log.to_string_lossy()],
+    );
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert_eq!(json_of(&first)["evaluations"].as_u64(), Some(30));
+    let second = optimize(
+        &objective(""),
+        &["--budget", "60", "--resume", &state_arg, "--out", &second_log.to_string_lossy()],
+    );
+    assert!(second.status.success(), "{}", String::from_utf8_lossy(&second.stderr));
+    assert_eq!(json_of(&second)["evaluations"].as_u64(), Some(60));
+    let ids = |path: &std::path::Path| -> Vec<u64> {
+        std::fs::read_to_string(path)
+            .expect("log")
+            .lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).expect("json line")["id"].as_u64().expect("id"))
+            .collect()
+    };
+    let (mut first_ids, mut second_ids) = (ids(&first_log), ids(&second_log));
+    first_ids.sort();
+    second_ids.sort();
+    assert_eq!(first_ids, (0..30).collect::<Vec<u64>>());
+    assert_eq!(second_ids, (30..60).collect::<Vec<u64>>());
+    // Resuming with other bounds is refused, naming both.
+    let wrong = Command::new(env!("CARGO_BIN_EXE_railopt"))
+        .args(["optimize", "--bounds", "0:1,0:1", "--objective-cmd", "cat", "--resume", &state_arg])
+        .output()
+        .expect("runs");
+    assert_eq!(wrong.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&wrong.stderr).contains("stored run has bounds"));
+    let _ = std::fs::remove_dir_all(&directory);
+}

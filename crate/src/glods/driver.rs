@@ -56,8 +56,9 @@ pub struct Progress {
 pub trait Observer {
     /// An evaluation finished (in arrival order).
     fn on_evaluation(&mut self, _id: u64, _x: &[f64], _f: f64, _progress: &Progress) {}
-    /// A batch was merged (fixed order).
-    fn on_batch(&mut self, _progress: &Progress) {}
+    /// A batch was merged (fixed order); `glods` is the optimiser after the merge, e.g. to
+    /// store its state (`glods.state_json()`) so a stopped run can be resumed.
+    fn on_batch(&mut self, _progress: &Progress, _glods: &Glods) {}
 }
 
 /// An observer that observes nothing.
@@ -160,7 +161,7 @@ pub fn run_from<E: Evaluator, O: Observer>(
                     let x = coordinates.get(&result.id).cloned().unwrap_or_default();
                     observer.on_evaluation(result.id, &x, result.f, &progress_of(&glods));
                 }
-                observer.on_batch(&progress_of(&glods));
+                observer.on_batch(&progress_of(&glods), &glods);
             }
         })();
         drop(job_sender);

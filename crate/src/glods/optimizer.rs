@@ -343,6 +343,25 @@ impl Glods {
         Ok(())
     }
 
+    /// Changes the evaluation budget of a run (e.g. to continue a resumed run further). A run
+    /// that had ended on its budget continues when the new budget is larger.
+    pub fn set_budget(&mut self, budget: usize) -> Result<(), GlodsError> {
+        let used = self.state.evaluations.len();
+        if budget < used || budget == 0 {
+            return Err(GlodsError::InvalidConfig {
+                field: "budget".into(),
+                message: format!("{budget} is below the {used} evaluations already made"),
+            });
+        }
+        self.state.config.budget = budget;
+        let ended_on_budget =
+            matches!(self.state.finished, Some(FinishReason::Budget { .. } | FinishReason::BudgetAllFailed { .. }));
+        if ended_on_budget && budget > used {
+            self.state.finished = None;
+        }
+        Ok(())
+    }
+
     pub fn is_finished(&self) -> bool {
         self.state.finished.is_some()
     }

@@ -7,7 +7,8 @@
 //! answers one line with the value (`inf` or `nan` for a failed evaluation). A command that
 //! dies, hangs past `--timeout` or answers something that is not a number is reported on
 //! stderr, counted as a failed evaluation and restarted; the run goes on. The environment
-//! variable RAILOPT_WORKER tells each copy its worker index.
+//! variable RAILOPT_WORKER tells each copy its worker index. `--state FILE` stores the
+//! optimiser after every batch, `--resume FILE` continues a stored run.
 //!
 //! Study mode (`railopt optimize STUDY`) needs the vehicle simulation and is not available yet.
 
@@ -21,7 +22,8 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use railopt::glods::{
-    run, EvaluationRequest, Evaluator, FinishReason, GlodsConfig, Observer, Polling, Progress, SearchStrategy,
+    run_from, EvaluationRequest, Evaluator, FinishReason, Glods, GlodsConfig, Observer, Polling, Progress,
+    SearchStrategy,
 };
 
 #[derive(Args, Debug)]
@@ -34,9 +36,9 @@ pub struct OptimizeArgs {
     /// Black-box objective command, started once per worker with `sh -c`.
     #[arg(long = "objective-cmd")]
     pub objective_cmd: Option<String>,
-    /// Maximum number of evaluations.
-    #[arg(long, default_value_t = 500)]
-    pub budget: usize,
+    /// Maximum number of evaluations (default 500; with --resume, the stored budget).
+    #[arg(long)]
+    pub budget: Option<usize>,
     /// Evaluations run in parallel (does not change which points are evaluated).
     #[arg(long, default_value_t = 1)]
     pub workers: usize,
@@ -69,6 +71,13 @@ pub struct OptimizeArgs {
     /// Write every evaluation as one JSON line {id, x, f} to this file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Store the optimiser's state in this file after every batch (for --resume).
+    #[arg(long)]
+    pub state: Option<PathBuf>,
+    /// Continue the run stored in this state file (written by --state); the other settings
+    /// come from the file, --budget may extend it.
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
     /// Print the result as JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -254,13 +263,21 @@ impl Drop for CommandObjective {
     }
 }
 
-/// Progress on stderr: evaluations, best f, active points, elapsed and remaining time; and the
-/// evaluation log.
+/// Progress on stderr: evaluations, best f, active points, elapsed and remaining time; the
+/// evaluation log; the state file.
 struct ProgressReport {
     started: Instant,
     terminal: bool,
     log: Option<std::fs::File>,
     log_error: Option<String>,
+    state: Option<PathBuf>,
+}
+
+/// Writes the state next to the file and renames it over, so a crash leaves the last state.
+fn store_state(path: &std::path::Path, glods: &Glods) -> std::io::Result<()> {
+    let temporary = path.with_extension("tmp");
+    std::fs::write(&temporary, glods.state_json())?;
+    std::fs::rename(&temporary, path)
 }
 
 impl ProgressReport {
@@ -293,11 +310,37 @@ impl Observer for ProgressReport {
         }
     }
 
-    fn on_batch(&mut self, progress: &Progress) {
+    fn on_batch(&mut self, progress: &Progress, glods: &Glods) {
+        if let Some(path) = &self.state {
+            if let Err(e) = store_state(path, glods) {
+                self.log_error.get_or_insert(format!("--state {}: {e}", path.display()));
+            }
+        }
         if !self.terminal {
             eprintln!("railopt optimize: {}", self.line(progress));
         }
     }
+}
+
+/// Loads a stored run; its bounds must be those given.
+fn resume_from(path: &std::path::Path, config: &GlodsConfig, budget: Option<usize>) -> Result<Glods, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("--resume {}: {e}", path.display()))?;
+    let mut glods = Glods::from_state_json(&text).map_err(|e| format!("--resume {}: {e}", path.display()))?;
+    let stored = glods.config();
+    if stored.lower != config.lower || stored.upper != config.upper {
+        return Err(format!(
+            "--resume {}: the stored run has bounds {:?}..{:?}, --bounds gives {:?}..{:?}",
+            path.display(),
+            stored.lower,
+            stored.upper,
+            config.lower,
+            config.upper
+        ));
+    }
+    if let Some(budget) = budget {
+        glods.set_budget(budget).map_err(|e| format!("--budget: {e}"))?;
+    }
+    Ok(glods)
 }
 
 pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
@@ -341,7 +384,7 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         return ExitCode::from(2);
     }
     let mut config = if args.reference { GlodsConfig::reference(lower, upper) } else { GlodsConfig::new(lower, upper) };
-    config.budget = args.budget;
+    config.budget = args.budget.unwrap_or(500);
     config.seed = args.seed;
     config.step_tolerance = args.tolerance;
     config.min_poll_batch = args.min_poll_batch;
@@ -363,6 +406,17 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         eprintln!("railopt optimize: {error}");
         return ExitCode::from(2);
     }
+    let glods = match &args.resume {
+        None => Glods::new(config).map_err(|e| e.to_string()),
+        Some(path) => resume_from(path, &config, args.budget),
+    };
+    let glods = match glods {
+        Ok(g) => g,
+        Err(message) => {
+            eprintln!("railopt optimize: {message}");
+            return ExitCode::from(2);
+        }
+    };
     let log = match &args.out {
         Some(path) => match std::fs::File::create(path) {
             Ok(file) => Some(file),
@@ -378,8 +432,14 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         timeout: Duration::from_secs_f64(args.timeout),
         slots: (0..args.workers).map(|_| Mutex::new(None)).collect(),
     };
-    let mut report = ProgressReport { started: Instant::now(), terminal: std::io::stderr().is_terminal(), log, log_error: None };
-    let result = run(config, &objective, args.workers, &mut report);
+    let mut report = ProgressReport {
+        started: Instant::now(),
+        terminal: std::io::stderr().is_terminal(),
+        log,
+        log_error: None,
+        state: args.state.clone(),
+    };
+    let result = run_from(glods, &objective, args.workers, &mut report);
     drop(objective);
     if report.terminal {
         eprintln!();
