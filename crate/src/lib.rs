@@ -10,11 +10,12 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod dynamics;
+pub mod glods;
 pub mod homologation;
+pub mod integrate;
 pub mod objective;
 pub mod recording;
-pub mod dynamics;
-pub mod integrate;
 pub mod study;
 pub mod track;
 pub mod vehicle;

@@ -1,6 +1,9 @@
 //! Argument parsing and dispatch for the `railopt` binary.
 
 use clap::{Parser, Subcommand};
+
+use crate::cmd_bench_glods;
+use crate::cmd_optimize;
 use std::process::ExitCode;
 
 #[path = "cmd_cv.rs"]
@@ -32,6 +35,10 @@ enum Command {
     Study(cmd_study::StudyCommand),
     /// Build a study's track: length, zones, speed, irregularity statistics, sampled CSV.
     Track(cmd_track::TrackArgs),
+    /// Optimise with GLODS: a STUDY's design variables, or a black-box objective command.
+    Optimize(cmd_optimize::OptimizeArgs),
+    /// Benchmark GLODS on bound-constrained test problems (not a test).
+    BenchGlods(cmd_bench_glods::BenchGlodsArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -51,5 +58,7 @@ pub fn run() -> ExitCode {
         Command::Cv(args) => cmd_cv::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
+        Command::Optimize(args) => cmd_optimize::run_optimize(args),
+        Command::BenchGlods(args) => cmd_bench_glods::run_bench(args),
     }
 }
