@@ -14,6 +14,7 @@ pub mod dynamics;
 pub mod glods;
 pub mod homologation;
 pub mod integrate;
+pub mod json_f64;
 pub mod objective;
 pub mod recording;
 pub mod study;

@@ -214,17 +214,17 @@ pub struct Evaluation {
     /// Design variables.
     pub x: Vec<f64>,
     /// Objective f (eq. 15), +∞ when derailed.
-    #[serde(with = "extended_f64")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub f: f64,
     /// Dynamic Performance index (eq. 7), +∞ when derailed.
-    #[serde(with = "extended_f64")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub dp: f64,
     /// Non-compensated acceleration of the run, m/s².
     pub nca: f64,
     /// Operating speed V(NCA), m/s.
     pub speed: f64,
     /// Penalty P (eq. 16), +∞ when derailed.
-    #[serde(with = "extended_f64")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub penalty: f64,
     /// C = V_max / V(NCA) (eq. 17).
     pub penalty_weight: f64,
@@ -293,43 +293,6 @@ pub fn score(
                 derailment_reason: None,
                 cost,
             })
-        }
-    }
-}
-
-/// serde for f64 that may be ±∞ or NaN: finite values as JSON numbers, the others as the
-/// strings "inf", "-inf", "nan".
-pub mod extended_f64 {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::Error> {
-        if value.is_finite() {
-            serializer.serialize_f64(*value)
-        } else if value.is_nan() {
-            serializer.serialize_str("nan")
-        } else if *value > 0.0 {
-            serializer.serialize_str("inf")
-        } else {
-            serializer.serialize_str("-inf")
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Repr {
-        Number(f64),
-        Text(String),
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
-        match Repr::deserialize(deserializer)? {
-            Repr::Number(value) => Ok(value),
-            Repr::Text(text) => match text.as_str() {
-                "inf" | "+inf" | "infinity" => Ok(f64::INFINITY),
-                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
-                "nan" => Ok(f64::NAN),
-                other => Err(serde::de::Error::custom(format!("expected a number, \"inf\", \"-inf\" or \"nan\", got \"{other}\""))),
-            },
         }
     }
 }

@@ -45,7 +45,7 @@ pub struct Batch {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EvaluationResult {
     pub id: u64,
-    #[serde(with = "value_serde")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub f: f64,
 }
 
@@ -59,7 +59,7 @@ pub struct EvaluationRecord {
     /// The variables' own units.
     pub x: Vec<f64>,
     /// None until told; +∞ for a failed evaluation (serialised as "inf").
-    #[serde(with = "optional_value_serde")]
+    #[serde(with = "crate::json_f64::optional")]
     pub f: Option<f64>,
 }
 
@@ -761,58 +761,3 @@ pub fn fingerprint(records: &[EvaluationRecord]) -> u64 {
     hash
 }
 
-/// f64 with non-finite values as the strings "inf", "-inf", "nan" (JSON has no infinity).
-mod value_serde {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::Error> {
-        if value.is_finite() {
-            serializer.serialize_f64(*value)
-        } else if value.is_nan() {
-            serializer.serialize_str("nan")
-        } else if *value > 0.0 {
-            serializer.serialize_str("inf")
-        } else {
-            serializer.serialize_str("-inf")
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum NumberOrText {
-        Number(f64),
-        Text(String),
-        Null(()),
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
-        match NumberOrText::deserialize(deserializer)? {
-            NumberOrText::Number(value) => Ok(value),
-            NumberOrText::Null(()) => Ok(f64::NAN),
-            NumberOrText::Text(text) => match text.trim().to_ascii_lowercase().as_str() {
-                "inf" | "+inf" | "infinity" => Ok(f64::INFINITY),
-                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
-                "nan" => Ok(f64::NAN),
-                other => Err(serde::de::Error::custom(format!("f: expected a number, \"inf\" or \"nan\", got \"{other}\""))),
-            },
-        }
-    }
-}
-
-mod optional_value_serde {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    #[derive(Serialize, Deserialize)]
-    struct Wrapped(#[serde(with = "super::value_serde")] f64);
-
-    pub fn serialize<S: Serializer>(value: &Option<f64>, serializer: S) -> Result<S::Ok, S::Error> {
-        match value {
-            Some(v) => Wrapped(*v).serialize(serializer),
-            None => serializer.serialize_none(),
-        }
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<f64>, D::Error> {
-        Ok(Option::<Wrapped>::deserialize(deserializer)?.map(|w| w.0))
-    }
-}

@@ -234,11 +234,11 @@ pub enum HomologationError {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CvCell {
     /// Characteristic value, in the channel's unit.
-    #[serde(with = "crate::objective::extended_f64")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub value: f64,
     pub limit: f64,
     /// value / limit.
-    #[serde(with = "crate::objective::extended_f64")]
+    #[serde(with = "crate::json_f64::non_finite")]
     pub ratio: f64,
     /// value ≤ limit (paper eq. 14).
     pub pass: bool,
