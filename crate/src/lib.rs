@@ -10,6 +10,8 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod contact;
+pub mod profile;
 pub mod track;
 
 #[cfg(target_arch = "wasm32")]

@@ -1,0 +1,192 @@
+//! Hertz elliptic contact (reference data §4; Johnson, *Contact Mechanics*, 1985, §4.2) and
+//! the Lankarani–Nikravesh hysteresis damping of the paper's eq. (4).
+//!
+//! From the relative curvatures A (rolling direction) and B (lateral) the ellipse
+//! eccentricity e is found from B/A = [E(e)/(1−e²) − K(e)] / [K(e) − E(e)] (or the inverse
+//! when A > B), with K and E the complete elliptic integrals of the first and second kind
+//! (arithmetic–geometric mean, exact to rounding). Then, for a normal load N,
+//! `a_long = m c0`, `a_short = n c0`, `c0 = [3 N / (4 E* (A + B))]^(1/3)`,
+//! `m = [2 E(e) / (π (1 − e²))]^(1/3)`, `n = m sqrt(1 − e²)`, and the approach
+//! `δ = 3 N K(e) / (2 π E* a_long)`, so that `N = K_H δ^1.5`.
+//! `E* = 1 / ((1 − ν₁²)/E₁ + (1 − ν₂²)/E₂)` = `E / (2 (1 − ν²))` for wheel and rail of one steel.
+
+use core::f64::consts::PI;
+
+/// Complete elliptic integrals K(k) and E(k) of modulus k (0 ≤ k < 1) by the AGM.
+pub fn complete_elliptic_integrals(k: f64) -> (f64, f64) {
+    let mut a = 1.0;
+    let mut b = (1.0 - k * k).max(0.0).sqrt();
+    let mut c = k;
+    let mut sum = 0.5 * c * c; // Σ 2^(n−1) c_n², starting with n = 0
+    let mut power = 0.5;
+    for _ in 0..40 {
+        if c.abs() < 1e-16 {
+            break;
+        }
+        let a_next = 0.5 * (a + b);
+        let b_next = (a * b).sqrt();
+        c = 0.5 * (a - b);
+        a = a_next;
+        b = b_next;
+        power *= 2.0;
+        sum += power * c * c;
+    }
+    let complete_first = PI / (2.0 * a);
+    (complete_first, complete_first * (1.0 - sum))
+}
+
+/// Shape of a Hertz contact, independent of the load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzShape {
+    /// Stiffness K_H of `N = K_H δ^1.5` (N/m^1.5).
+    pub stiffness: f64,
+    /// Semi-axis in the rolling direction (a) and lateral (b) per unit load^(1/3): a = a1 N^(1/3).
+    pub semi_axis_longitudinal_per_load: f64,
+    pub semi_axis_lateral_per_load: f64,
+}
+
+impl HertzShape {
+    /// Semi-axes (a along rolling, b lateral), m, for a normal load N ≥ 0.
+    #[inline]
+    pub fn semi_axes(&self, normal_force: f64) -> (f64, f64) {
+        let scale = libm::cbrt(normal_force.max(0.0));
+        (self.semi_axis_longitudinal_per_load * scale, self.semi_axis_lateral_per_load * scale)
+    }
+}
+
+/// Ratio function B/A(e) for a ≥ b along A (the smaller curvature).
+fn curvature_ratio(e: f64) -> f64 {
+    let (k, ek) = complete_elliptic_integrals(e);
+    (ek / (1.0 - e * e) - k) / (k - ek)
+}
+
+/// Hertz shape for relative curvatures `a_curv` (rolling direction) and `b_curv` (lateral),
+/// both > 0 (1/m), and the combined modulus `e_star` (Pa).
+pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
+    let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
+    let ratio = large / small;
+    // solve curvature_ratio(e) = ratio by bisection in t = e² ∈ [0, 1)
+    let eccentricity = if ratio <= 1.0 + 1e-12 {
+        0.0
+    } else {
+        let (mut lo, mut hi) = (0.0f64, 1.0f64 - 1e-16);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if curvature_ratio(mid.sqrt()) < ratio {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (0.5 * (lo + hi)).sqrt()
+    };
+    let (k, ek) = complete_elliptic_integrals(eccentricity);
+    let one_minus = 1.0 - eccentricity * eccentricity;
+    let (m, n) = if eccentricity == 0.0 {
+        (1.0, 1.0)
+    } else {
+        let m = libm::cbrt(2.0 * ek / (PI * one_minus));
+        (m, m * one_minus.sqrt())
+    };
+    let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
+    let long = m * c0; // semi-major axis, along the smaller curvature
+    let short = n * c0;
+    let approach_per_load = 3.0 * k / (2.0 * PI * e_star * long);
+    let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
+    let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
+    HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }
+}
+
+/// Combined modulus E* for two bodies of the same material.
+pub fn combined_modulus(youngs_modulus: f64, poisson_ratio: f64) -> f64 {
+    youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio))
+}
+
+/// Normal force of eq. (4): `N = K δ^1.5 (1 + 3(1 − e²)/4 · δ̇/δ̇⁻)`, clamped at zero (the
+/// surfaces cannot pull). `reference_rate` is δ̇⁻ (see the module doc of `contact`).
+#[inline]
+pub fn normal_force(stiffness: f64, indentation: f64, indentation_rate: f64, restitution: f64, reference_rate: f64) -> f64 {
+    if indentation <= 0.0 {
+        return 0.0;
+    }
+    let elastic = stiffness * indentation * indentation.sqrt();
+    let damping = 0.75 * (1.0 - restitution * restitution) * indentation_rate / reference_rate;
+    (elastic * (1.0 + damping)).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const E: f64 = 210e9;
+    const NU: f64 = 0.3;
+
+    /// Abramowitz & Stegun table 17.1: K(sin 45°) = 1.854074677, E(sin 45°) = 1.350643881.
+    #[test]
+    fn elliptic_integrals_match_abramowitz_stegun() {
+        let (k, e) = complete_elliptic_integrals(core::f64::consts::FRAC_1_SQRT_2);
+        assert!((k - 1.854074677).abs() < 1e-9 && (e - 1.350643881).abs() < 1e-9, "K {k} E {e}");
+        let (k0, e0) = complete_elliptic_integrals(0.0);
+        assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
+    }
+
+    /// Equal curvatures → circular contact a = b and N = (4/3) E* √R δ^1.5 (Johnson eq. 4.22
+    /// with 1/R = A + B, reference §4).
+    #[test]
+    fn equal_radii_give_circular_contact_and_sphere_law() {
+        let radius = 0.46; // wheel rolling radius equal to a rail crown radius
+        let a_curv = 0.5 / radius;
+        let shape = hertz_shape(a_curv, a_curv, combined_modulus(E, NU));
+        let (a, b) = shape.semi_axes(50e3);
+        assert!((a - b).abs() < 1e-12 * a, "a {a} b {b}");
+        let effective_radius = 1.0 / (2.0 * a_curv);
+        let expected = 4.0 / 3.0 * combined_modulus(E, NU) * effective_radius.sqrt();
+        assert!((shape.stiffness - expected).abs() < 1e-9 * expected, "K_H {} expected {expected}", shape.stiffness);
+    }
+
+    /// The m, n table of reference §4 (computed there from complete elliptic integrals).
+    #[test]
+    fn semi_axis_coefficients_match_reference_table() {
+        for (theta_deg, m_ref, n_ref) in [(10.0, 6.611, 0.311), (30.0, 2.731, 0.493), (45.0, 1.926, 0.604), (70.0, 1.285, 0.800)] {
+            let cos_theta: f64 = libm::cos(theta_deg * PI / 180.0);
+            // A + B = 2 → c0 = (3/(8 E*))^(1/3) for N = 1
+            let a_curv = 1.0 - cos_theta; // A < B
+            let b_curv = 1.0 + cos_theta;
+            let e_star = 1e9;
+            let shape = hertz_shape(a_curv, b_curv, e_star);
+            let c0 = libm::cbrt(3.0 / (4.0 * e_star * 2.0));
+            let m = shape.semi_axis_longitudinal_per_load / c0;
+            let n = shape.semi_axis_lateral_per_load / c0;
+            assert!((m - m_ref).abs() < 1e-3 * m_ref.max(1.0) && (n - n_ref).abs() < 1.5e-3, "θ {theta_deg}: m {m} ({m_ref}), n {n} ({n_ref})");
+        }
+    }
+
+    /// Reference §4: tread r = 0.46 m on R300 crown K_H = 9.4e10 N/m^1.5 (δ = 66 µm at 50 kN);
+    /// the same wheel on the R13 gauge corner 5.0–5.4e10 with δ about 95–100 µm at 50 kN (the
+    /// upper end, 5.4e10, is r = 0.46 m itself on R13; a real flange contact at 60–70° sees the
+    /// longer longitudinal radius r/cos γ and is stiffer, which the contact search accounts for).
+    #[test]
+    fn stiffness_matches_reference_cases() {
+        let e_star = combined_modulus(E, NU);
+        let tread = hertz_shape(0.5 / 0.46, 0.5 / 0.300, e_star);
+        assert!((tread.stiffness / 9.4e10 - 1.0).abs() < 0.01, "tread on R300: K_H {:.4e}, reference 9.4e10", tread.stiffness);
+        let indentation = libm::pow(50e3 / tread.stiffness, 2.0 / 3.0);
+        assert!((indentation - 66e-6).abs() < 1e-6, "δ at 50 kN {indentation}, reference 66 µm");
+        let corner = hertz_shape(0.5 / 0.46, 0.5 / 0.013, e_star);
+        assert!((corner.stiffness / 5.4e10 - 1.0).abs() < 0.01, "r 0.46 m on R13: K_H {:.4e}, reference 5.4e10", corner.stiffness);
+        let corner_indentation = libm::pow(50e3 / corner.stiffness, 2.0 / 3.0);
+        assert!(corner_indentation > 95e-6 && corner_indentation < 100e-6, "δ on R13 at 50 kN {corner_indentation}");
+        let middle = hertz_shape(0.5 / 0.46, 0.5 / 0.080, e_star);
+        assert!((middle.stiffness / 7.2e10 - 1.0).abs() < 0.01, "tread on R80: K_H {:.4e}, reference 7.2e10", middle.stiffness);
+    }
+
+    #[test]
+    fn damping_follows_eq4_and_never_pulls() {
+        let (k, d): (f64, f64) = (1e10, 1e-4);
+        let elastic = k * d * d.sqrt();
+        let loading = normal_force(k, d, 0.05, 0.5, 0.1);
+        assert!((loading - elastic * (1.0 + 0.75 * 0.75 * 0.5)).abs() < 1e-9 * elastic, "{loading}");
+        assert_eq!(normal_force(k, d, -10.0, 0.5, 0.1), 0.0);
+        assert_eq!(normal_force(k, -1e-6, 0.0, 0.5, 0.1), 0.0);
+    }
+}
