@@ -61,33 +61,49 @@ fn curvature_ratio(e: f64) -> f64 {
 }
 
 /// Hertz shape for relative curvatures `a_curv` (rolling direction) and `b_curv` (lateral),
-/// both > 0 (1/m), and the combined modulus `e_star` (Pa).
+/// both > 0 (1/m), and the combined modulus `e_star` (Pa). The semi-axis ratio k' = b/a (≤ 1)
+/// solves the exact ratio equation by secant iterations in ln k', started from Johnson's
+/// approximation k' ≈ (A/B)^(2/3) (or from `guess`, the previous contact's ratio), to 1e-13.
 pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
+    hertz_shape_from(a_curv, b_curv, e_star, None)
+}
+
+/// As [`hertz_shape`], warm-started from a previous axis ratio k' = short/long in (0, 1].
+pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
-    let ratio = large / small;
-    // solve curvature_ratio(e) = ratio by bisection in t = e² ∈ [0, 1)
-    let eccentricity = if ratio <= 1.0 + 1e-12 {
-        0.0
+    let target = libm::log(large / small);
+    // axis ratio k' = short / long; e² = 1 − k'²
+    let axis_ratio = if target < 1e-7 {
+        1.0
     } else {
-        let (mut lo, mut hi) = (0.0f64, 1.0f64 - 1e-16);
-        for _ in 0..80 {
-            let mid = 0.5 * (lo + hi);
-            if curvature_ratio(mid.sqrt()) < ratio {
-                lo = mid;
-            } else {
-                hi = mid;
+        let residual = |x: f64| -> f64 {
+            let ratio = libm::exp(x);
+            let e = (1.0 - ratio * ratio).max(0.0).sqrt();
+            libm::log(curvature_ratio(e)) - target
+        };
+        let mut x0 = match guess {
+            Some(g) if g > 0.0 && g < 1.0 => libm::log(g),
+            _ => -2.0 / 3.0 * target,
+        };
+        let mut x1 = x0 * 1.001 - 1e-6;
+        let mut f0 = residual(x0);
+        let mut f1 = residual(x1);
+        for _ in 0..30 {
+            if (x1 - x0).abs() < 1e-13 || f1 == f0 {
+                break;
             }
+            let x2 = (x1 - f1 * (x1 - x0) / (f1 - f0)).min(-1e-9);
+            x0 = x1;
+            f0 = f1;
+            x1 = x2;
+            f1 = residual(x1);
         }
-        (0.5 * (lo + hi)).sqrt()
+        libm::exp(x1)
     };
+    let eccentricity = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
     let (k, ek) = complete_elliptic_integrals(eccentricity);
-    let one_minus = 1.0 - eccentricity * eccentricity;
-    let (m, n) = if eccentricity == 0.0 {
-        (1.0, 1.0)
-    } else {
-        let m = libm::cbrt(2.0 * ek / (PI * one_minus));
-        (m, m * one_minus.sqrt())
-    };
+    let m = if eccentricity == 0.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
+    let n = m * axis_ratio;
     let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
     let long = m * c0; // semi-major axis, along the smaller curvature
     let short = n * c0;

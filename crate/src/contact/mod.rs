@@ -1,4 +1,102 @@
-//! Wheel–rail contact (paper §2.3): placeholder during development.
+//! Wheel–rail contact (paper §2.3, eq. 2–4): for every wheel two potential contacts — tread
+//! and flange (Figure 6) — found online at each evaluation by a minimum-distance search
+//! between the wheel surface of revolution and the rail extruded along the track (eq. 2, see
+//! [`geometry`]), contact when the indentation is positive (eq. 3), Hertz normal force with
+//! Lankarani–Nikravesh hysteresis damping (eq. 4, [`hertz`]), Polach's creep forces with spin
+//! (reference [29], [`polach`]) using Kalker's coefficients ([`kalker`]); and the contact
+//! geometry tools of EN 15302: rolling-radius difference Δr(y) and equivalent conicity
+//! ([`conicity`]).
+//!
+//! # Frames and signs (read this before calling [`ContactModel::evaluate`])
+//! * **Track frame** — the local track frame at the wheelset's position s: origin on the
+//!   track centreline in the running plane (the plane through the tops of both rails), x along
+//!   the track in the direction of travel, y to the left, z up, perpendicular to the running
+//!   plane (the track's cant φ is part of this frame; gravity must be expressed in it by the
+//!   caller). Right-handed.
+//! * **Rails**: each rail's upright profile (y negative towards the gauge side, origin on the
+//!   crown) is inclined towards the track centre by the rail cant β and placed so that the two
+//!   gauge points (14 mm below the top of rail) are `gauge` apart, symmetric about the centre,
+//!   with the top of rail at z = 0. Irregularities move a rail rigidly by its lateral (+y) and
+//!   vertical (+z) deviation ([`RailState`]), in the track frame for both rails.
+//! * **Wheelset pose** ([`WheelsetState`]): lateral displacement y and vertical displacement z
+//!   of the axle centre — nominal height r0 above the running plane, so z ≈ 0 at rest (a few
+//!   tens of µm below with the load) — roll φ about x and yaw ψ about z relative to the track
+//!   frame, with the rotation matrix R = Rz(ψ) Rx(φ) (yaw applied after roll). Positive roll
+//!   lifts the left wheel; positive yaw turns the heading to the left. The wheelset's own axle
+//!   is R·e_y; the wheels have their flanges inside, flange backs ±flange_back_spacing/2 from
+//!   the centre, tape circles ±(flange_back_spacing/2 + tape_circle_offset).
+//! * **Rates**: ẏ, ż, φ̇, ψ̇ are rates relative to the track frame; the forward speed V is the
+//!   speed of the track frame along the track; `spin` Ω is the wheelset's angular velocity
+//!   about its axle (≈ V/r0 > 0 rolling forwards); `track_angular_velocity` is the track
+//!   frame's own angular velocity (≈ (dφ_cant/dt, 0, V/R) in a curve). From these the
+//!   absolute velocity of the wheel material at the contact is
+//!   `v = V e_x + (0, ẏ, ż) + ω_track × c + ω × (P − c)`, with
+//!   `ω = ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y`; the rail material is at rest except for
+//!   the rate of its irregularities (`lateral_rate`, `vertical_rate`).
+//! * **Contact frame** of each contact: x_c = track x (the rolling direction; the rail is
+//!   straight along x locally), n = unit normal from the rail into the wheel, y_c = n × x_c,
+//!   so (x_c, y_c, n) is right-handed on both wheels (y_c points left and, on the left wheel,
+//!   slightly up). The contact angle γ is the angle of n from z, positive towards the track
+//!   centre on either wheel: n = (0, −sin γ, cos γ) on the left wheel, (0, sin γ, cos γ) on the
+//!   right.
+//! * **Creepages** (Kalker): ξ = v·x_c / V, η = v·y_c / V, φ = ω·n / V (1/m), with v the wheel
+//!   material's velocity relative to the rail at the contact and V = max(|v_centre,x|,
+//!   `minimum_rolling_speed`).
+//! * **Forces** returned act **on the wheel** (the reaction on the rail is their opposite):
+//!   `creep_forces` (Fx, Fy, spin moment Mz) in the contact frame, `force` = Fx x_c + Fy y_c
+//!   + N n in the track frame, `moment` = (P − c) × force + Mz n about the wheelset centre c in
+//!   the track frame; the wheelset's resultant sums all four candidates.
+//!
+//! # Choices where the paper is silent
+//! * **Search**: the silhouette reduction of [`geometry`] solves eq. (2) exactly for a rail
+//!   that is straight along x over the contact (irregularity wavelengths ≥ 1 m are far longer
+//!   than a contact patch). A wheel profile is split at `flange_split` (S1002: −35 mm, where
+//!   the flange root begins); each region holds at most one candidate, the local minimum of the gap
+//!   inside it (a minimum on the region boundary belongs to the other region). S1002 on 54E1
+//!   at 1:40 has a second, smaller jump inside the tread region (tread → throat, y ≈ 4.5 mm,
+//!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum at the
+//!   next global search, a one-point model of that short two-point episode. Each
+//!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
+//!   falls back to a global search (1 mm sampling, then a root of the slope mismatch to 1 nm)
+//!   when the warm start fails or the pose has moved by more than 0.1 mm laterally, 0.2 mm
+//!   vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search — so a flange
+//!   minimum that appears while the tread is tracked is found within 0.1 mm of lateral motion.
+//! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
+//!   impact velocity taken from the contact's onset would make the force depend on history
+//!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic
+//!   velocity, `reference_indentation_rate` = 0.1 m/s by default: with e = 0.5 this gives a
+//!   viscous coefficient 0.56 N/δ̇⁻ ≈ 2·10⁵ N·s/m at a 36.8 kN wheel load, about 12 % of
+//!   critical damping of an unsprung wheel on its Hertz spring. The damped force is clamped at
+//!   zero (no adhesion while separating).
+//! * **Ellipse and friction load**: the semi-axes follow the elastic part K δ^1.5 (the
+//!   indentation geometry); Polach's Q is the damped normal force.
+//! * **Curvatures**: A = cos γ_w / (2ρ) (Meusnier), B = (κ_wheel + κ_rail)/2 from the profile
+//!   curvatures; in conformal or saddle contact B is held at ≥ 0.05 A.
+
+pub mod conicity;
+pub mod geometry;
 pub mod hertz;
 pub mod kalker;
 pub mod polach;
+mod wheelset;
+
+pub use geometry::WheelsetGeometry;
+pub use polach::CreepForces;
+pub use wheelset::{Candidate, ContactModel, ContactPoint, ContactSettings, Creepages, RailState, WheelContact, WheelsetContact, WheelsetContactCache, WheelsetState};
+
+use thiserror::Error;
+
+/// Errors of the contact model's construction and of the geometry tools.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ContactError {
+    #[error("{field}: {value} is out of range")]
+    OutOfRange { field: &'static str, value: f64 },
+    #[error("no contact found between wheel and rail at lateral shift {lateral_shift_mm} mm (the wheel is off the rail)")]
+    NoContact { lateral_shift_mm: f64 },
+    #[error("wheelset rest position did not converge at lateral shift {lateral_shift_mm} mm (gap left {left_gap_m} m, right {right_gap_m} m)")]
+    RestPositionNotConverged { lateral_shift_mm: f64, left_gap_m: f64, right_gap_m: f64 },
+}
+
+#[cfg(test)]
+mod tests;

@@ -115,13 +115,15 @@ pub struct WheelProfile {
 }
 
 impl WheelProfile {
-    /// The S1002 profile; tread/flange split at s = -26 mm (junction of sections B and C, where
-    /// the throat begins); contact searched from the flange tip (s = -55 mm) to s = +60 mm.
+    /// The S1002 profile; tread/flange split at s = −35 mm (junction of sections C and D, where
+    /// the flange root begins), so that the two-point contact of the jump from the throat to the
+    /// flange flank (S1002 on 54E1/60E1, at about the flangeway clearance) is carried by the two
+    /// candidates; contact searched from the flange tip (s = −55 mm) to s = +60 mm.
     pub fn s1002() -> WheelProfile {
         WheelProfile {
             name: "S1002".to_string(),
             curve: ProfileCurve::S1002,
-            flange_split: -0.026,
+            flange_split: -0.035,
             search_range: (-0.055, 0.060),
         }
     }
@@ -129,8 +131,8 @@ impl WheelProfile {
     /// A wheel profile from points (mm, EN 13715 convention: y from the tape circle positive to
     /// the field side, z radial height positive outward). The contact is searched from the
     /// flange tip (the point of largest z) to the field-side end. `flange_split_mm`, when not
-    /// given, is placed where the profile slope first exceeds 1:2 (26.6°) going from the tape
-    /// circle towards the flange — for S1002 this falls in the throat, close to −26 mm.
+    /// given, is placed where the profile slope first exceeds tan 40° going from the tape circle
+    /// towards the flange — for S1002 this falls at the flange root, close to −35 mm.
     pub fn from_points_mm(
         name: &str,
         points_mm: &[(f64, f64)],
@@ -164,7 +166,7 @@ impl WheelProfile {
                 let mut split = tip;
                 let mut y = 0.0f64.clamp(tip, hi);
                 while y > tip {
-                    if spline.eval(y).slope < -0.5 {
+                    if spline.eval(y).slope < -0.839 {
                         split = y;
                         break;
                     }

@@ -71,8 +71,8 @@ fn imported_profile_reproduces_sampled_s1002() {
     let knot = -30.0e-3;
     let (a, b) = (wheel.curve.eval(knot - 1e-10), wheel.curve.eval(knot + 1e-10));
     assert!((a.slope - b.slope).abs() < 1e-6 && (a.second_derivative - b.second_derivative).abs() < 1e-3, "C² at a knot: {a:?} {b:?}");
-    // the automatic split lands in the throat near S1002's −26 mm
-    assert!(wheel.flange_split < -0.020 && wheel.flange_split > -0.035, "automatic flange split {} m", wheel.flange_split);
+    // the automatic split lands at the flange root near S1002's −35 mm
+    assert!(wheel.flange_split < -0.032 && wheel.flange_split > -0.037, "automatic flange split {} m", wheel.flange_split);
     assert!((wheel.search_range.0 + 0.055).abs() < 1e-3, "flange tip found at {} m", wheel.search_range.0);
 }
 

@@ -1,0 +1,358 @@
+//! Contact geometry of one wheel on one rail (paper §2.3, eq. 2 and 3): placement of the
+//! canted rails from the gauge, the wheel's silhouette seen along the rail, and the search for
+//! the tread and flange contact points.
+//!
+//! The rail is a cylinder along the track's x axis, so the distance from any wheel point to it
+//! depends only on the point's (y, z). The closest wheel points therefore lie on the wheel's
+//! *silhouette* — the points where the wheel's surface normal has no x component — and eq. (2)
+//! reduces to a plane problem between the silhouette curve and the rail profile: for each
+//! profile coordinate `s` the silhouette angle θ(s) solves `c·N(s, θ) = 0` in closed form
+//! (`c` = track x in wheelset axes), and the contact is where the silhouette's slope equals the
+//! rail's (common normal) — a root of `h(s) = slope_wheel − slope_rail`, a minimum of the gap
+//! `g(s)` measured along the rail's own z axis. The normal indentation is `δ = −g cos α` with α
+//! the slope angle of the rail there (exact for locally flat surfaces, error O(δ²κ)). The
+//! longitudinal offset of the silhouette point is the flange lead under yaw.
+//!
+//! Both wheels are computed in *side coordinates*: for the right wheel the track's y axis is
+//! mirrored (y' = −y; roll and yaw change sign), so one code path serves both wheels.
+
+use crate::profile::{ProfilePoint, RailProfile, WheelProfile};
+
+/// Geometry of a wheelset and its track (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WheelsetGeometry {
+    /// Nominal rolling radius r0 at the tape circle (m); the paper's vehicle: 0.45.
+    pub nominal_rolling_radius: f64,
+    /// Distance between the inner faces (flange backs) of the two wheels (m); 1.360.
+    pub flange_back_spacing: f64,
+    /// Distance from the flange back to the tape circle (m); 0.070 for S1002 (EN 13715).
+    pub tape_circle_offset: f64,
+    /// Track gauge between the rails' gauge faces (m); 1.435.
+    pub track_gauge: f64,
+    /// Depth below the top of rail at which the gauge is measured (m); 0.014 (EN 13848-1).
+    pub gauge_measuring_depth: f64,
+    /// Inclination of each rail towards the track centre (rad); 1:40 → atan(1/40).
+    pub rail_cant: f64,
+}
+
+impl WheelsetGeometry {
+    /// The paper's vehicle on standard-gauge track with rail cant `1 : cant_ratio`.
+    pub fn standard(nominal_rolling_radius: f64, cant_ratio: f64) -> WheelsetGeometry {
+        WheelsetGeometry {
+            nominal_rolling_radius,
+            flange_back_spacing: 1.360,
+            tape_circle_offset: 0.070,
+            track_gauge: 1.435,
+            gauge_measuring_depth: 0.014,
+            rail_cant: libm::atan(1.0 / cant_ratio),
+        }
+    }
+
+    /// Lateral distance of a tape circle from the wheelset centre (m): 0.750 for 1360 + 2·70.
+    pub fn tape_circle_lateral(&self) -> f64 {
+        0.5 * self.flange_back_spacing + self.tape_circle_offset
+    }
+}
+
+/// The pose of one wheel relative to its rail, in side coordinates (see module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SidePose {
+    pub lateral: f64,
+    pub vertical: f64,
+    pub roll: f64,
+    pub yaw: f64,
+    pub rail_lateral: f64,
+    pub rail_vertical: f64,
+}
+
+/// Everything that is constant for one wheel at one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WheelFrame {
+    /// Wheelset rotation (side coordinates), row-major: R = Rz(yaw) Rx(roll).
+    pub rotation: [[f64; 3]; 3],
+    pub centre: [f64; 3],
+    c1: f64,
+    c2: f64,
+    c3: f64,
+    c_norm: f64,
+    pub rail_origin: (f64, f64),
+    cant_cos: f64,
+    cant_sin: f64,
+    tape_circle: f64,
+    nominal_radius: f64,
+}
+
+/// One point of the wheel silhouette and its relation to the rail.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SilhouettePoint {
+    /// Wheel point (side coordinates).
+    pub point: [f64; 3],
+    /// Wheel outward normal (side coordinates).
+    pub wheel_normal: [f64; 3],
+    /// Rail profile coordinate under the wheel point.
+    pub rail_y: f64,
+    pub rail: ProfilePoint,
+    pub wheel: ProfilePoint,
+    pub radius: f64,
+    /// Gap along the rail's z axis (m, negative = penetration).
+    pub gap: f64,
+    /// Slope mismatch wheel − rail in rail coordinates (zero at the contact).
+    pub mismatch: f64,
+}
+
+/// Rail placement shared by both rails (side coordinates of the left rail).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RailPlacement {
+    pub origin: (f64, f64),
+    pub cant_cos: f64,
+    pub cant_sin: f64,
+}
+
+impl RailPlacement {
+    /// Places the canted rail so that its gauge point (gauge-side point `depth` below the top of
+    /// rail) lies at y = gauge/2 and its top at z = 0 (the track frame's running plane).
+    pub fn new(rail: &RailProfile, geometry: &WheelsetGeometry) -> RailPlacement {
+        let (cant_sin, cant_cos) = (libm::sin(geometry.rail_cant), libm::cos(geometry.rail_cant));
+        let height = |y: f64| cant_sin * y + cant_cos * rail.curve.eval(y).z;
+        let (lo, hi) = rail.curve.range();
+        // top of rail: maximise height by golden section on the head
+        let (mut a, mut b) = (lo, hi);
+        let ratio = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..200 {
+            let x1 = b - ratio * (b - a);
+            let x2 = a + ratio * (b - a);
+            if height(x1) < height(x2) {
+                a = x1;
+            } else {
+                b = x2;
+            }
+        }
+        let top_y = 0.5 * (a + b);
+        let top = height(top_y);
+        let target = top - geometry.gauge_measuring_depth;
+        // gauge point: step towards the gauge side until below the measuring depth, then bisect
+        let mut outer = top_y;
+        let mut step = 1e-3;
+        while height(outer) > target && outer > lo - 0.1 {
+            outer -= step;
+            step *= 1.2;
+        }
+        let (mut inner, mut outer_y) = (top_y, outer);
+        for _ in 0..100 {
+            let mid = 0.5 * (inner + outer_y);
+            if height(mid) > target {
+                inner = mid;
+            } else {
+                outer_y = mid;
+            }
+        }
+        let gauge_y = 0.5 * (inner + outer_y);
+        let gauge_lateral = cant_cos * gauge_y - cant_sin * rail.curve.eval(gauge_y).z;
+        RailPlacement { origin: (0.5 * geometry.track_gauge - gauge_lateral, -top), cant_cos, cant_sin }
+    }
+
+    /// Side coordinates (y, z) of a rail profile point.
+    pub fn to_side(&self, origin: (f64, f64), y: f64, z: f64) -> (f64, f64) {
+        (origin.0 + self.cant_cos * y - self.cant_sin * z, origin.1 + self.cant_sin * y + self.cant_cos * z)
+    }
+}
+
+impl WheelFrame {
+    pub fn new(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry) -> WheelFrame {
+        let (sy, cy) = (libm::sin(pose.yaw), libm::cos(pose.yaw));
+        let (sr, cr) = (libm::sin(pose.roll), libm::cos(pose.roll));
+        // Rz(ψ) Rx(φ)
+        let rotation = [[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]];
+        // c = Rᵀ e_x = first row of R
+        let (c1, c2, c3) = (rotation[0][0], rotation[0][1], rotation[0][2]);
+        WheelFrame {
+            rotation,
+            centre: [0.0, pose.lateral, geometry.nominal_rolling_radius + pose.vertical],
+            c1,
+            c2,
+            c3,
+            c_norm: (c1 * c1 + c3 * c3).sqrt(),
+            rail_origin: (placement.origin.0 + pose.rail_lateral, placement.origin.1 + pose.rail_vertical),
+            cant_cos: placement.cant_cos,
+            cant_sin: placement.cant_sin,
+            tape_circle: geometry.tape_circle_lateral(),
+            nominal_radius: geometry.nominal_rolling_radius,
+        }
+    }
+
+    #[inline]
+    fn rotate(&self, v: [f64; 3]) -> [f64; 3] {
+        let r = &self.rotation;
+        [
+            r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+        ]
+    }
+
+    /// The silhouette point of the wheel at profile coordinate `s` and its gap to the rail.
+    #[inline]
+    pub fn silhouette(&self, wheel: &WheelProfile, rail: &RailProfile, s: f64) -> SilhouettePoint {
+        let profile = wheel.curve.eval(s);
+        let radius = self.nominal_radius + profile.z;
+        let radius_slope = profile.slope; // dρ/dy_w for a wheel whose flange faces −y
+        let q = (self.c2 * radius_slope / self.c_norm).clamp(-0.999, 0.999);
+        let cq = (1.0 - q * q).sqrt();
+        let sin_t = (self.c3 * cq + self.c1 * q) / self.c_norm;
+        let cos_t = (self.c1 * cq - self.c3 * q) / self.c_norm;
+        let local = [radius * sin_t, self.tape_circle + s, -radius * cos_t];
+        let inv = 1.0 / (1.0 + radius_slope * radius_slope).sqrt();
+        let normal_local = [sin_t * inv, -radius_slope * inv, -cos_t * inv];
+        let offset = self.rotate(local);
+        let point = [self.centre[0] + offset[0], self.centre[1] + offset[1], self.centre[2] + offset[2]];
+        let wheel_normal = self.rotate(normal_local);
+        let dy = point[1] - self.rail_origin.0;
+        let dz = point[2] - self.rail_origin.1;
+        let rail_y = self.cant_cos * dy + self.cant_sin * dz;
+        let rail_z = -self.cant_sin * dy + self.cant_cos * dz;
+        let normal_y = self.cant_cos * wheel_normal[1] + self.cant_sin * wheel_normal[2];
+        let normal_z = -self.cant_sin * wheel_normal[1] + self.cant_cos * wheel_normal[2];
+        let rail_point = rail.curve.eval(rail_y);
+        let wheel_slope = -normal_y / normal_z.min(-1e-9);
+        SilhouettePoint {
+            point,
+            wheel_normal,
+            rail_y,
+            rail: rail_point,
+            wheel: profile,
+            radius,
+            gap: rail_z - rail_point.z,
+            mismatch: wheel_slope - rail_point.slope,
+        }
+    }
+}
+
+/// Result of a search for the local gap minimum in one region.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Minimum {
+    pub s: f64,
+    pub point: SilhouettePoint,
+}
+
+const ROOT_TOLERANCE: f64 = 1e-9;
+
+/// Solves mismatch(s) = 0 on a bracket with mismatch(lo) < 0 < mismatch(hi) (Illinois).
+fn refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, mut lo: f64, mut f_lo: f64, mut hi: f64, mut f_hi: f64) -> Minimum {
+    let mut side = 0i8;
+    let mut best = frame.silhouette(wheel, rail, if -f_lo < f_hi { lo } else { hi });
+    let mut best_s = if -f_lo < f_hi { lo } else { hi };
+    for _ in 0..60 {
+        if hi - lo < ROOT_TOLERANCE {
+            break;
+        }
+        let mut s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if !(s > lo && s < hi) {
+            s = 0.5 * (lo + hi);
+        }
+        let p = frame.silhouette(wheel, rail, s);
+        best = p;
+        best_s = s;
+        if p.mismatch == 0.0 {
+            break;
+        }
+        if p.mismatch < 0.0 {
+            lo = s;
+            f_lo = p.mismatch;
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = s;
+            f_hi = p.mismatch;
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Minimum { s: best_s, point: best }
+}
+
+/// Sampling step of the global search (m).
+pub(crate) const GLOBAL_STEP: f64 = 1.0e-3;
+
+/// Global search: samples the gap every [`GLOBAL_STEP`] over `[lo, hi]`, then refines the
+/// smallest sample. Returns `None` when the smallest gap lies on the region's boundary (no
+/// local minimum inside: the contact, if any, belongs to the neighbouring region) unless
+/// `allow_boundary`.
+pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> Option<Minimum> {
+    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).max(2);
+    let step = (hi - lo) / count as f64;
+    let mut best_index = 0;
+    let mut best_gap = f64::INFINITY;
+    for i in 0..=count {
+        let s = lo + step * i as f64;
+        let gap = frame.silhouette(wheel, rail, s).gap;
+        if gap < best_gap {
+            best_gap = gap;
+            best_index = i;
+        }
+    }
+    let at = |i: usize| lo + step * i as f64;
+    if best_index == 0 || best_index == count {
+        let s = at(best_index);
+        let p = frame.silhouette(wheel, rail, s);
+        return if allow_boundary { Some(Minimum { s, point: p }) } else { None };
+    }
+    let (a, b) = (at(best_index - 1), at(best_index + 1));
+    let (pa, pb) = (frame.silhouette(wheel, rail, a), frame.silhouette(wheel, rail, b));
+    if pa.mismatch < 0.0 && pb.mismatch > 0.0 {
+        Some(refine(frame, wheel, rail, a, pa.mismatch, b, pb.mismatch))
+    } else {
+        // mismatch not bracketed (a kink in an imported profile): golden section on the gap
+        let (mut x0, mut x1) = (a, b);
+        let ratio = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..60 {
+            let l = x1 - ratio * (x1 - x0);
+            let r = x0 + ratio * (x1 - x0);
+            if frame.silhouette(wheel, rail, l).gap < frame.silhouette(wheel, rail, r).gap {
+                x1 = r;
+            } else {
+                x0 = l;
+            }
+        }
+        let s = 0.5 * (x0 + x1);
+        Some(Minimum { s, point: frame.silhouette(wheel, rail, s) })
+    }
+}
+
+/// Warm start: from the previous contact coordinate, step downhill until the slope mismatch
+/// changes sign, then refine. Fails (None) if the bracket leaves the region or needs more than
+/// a few millimetres, which sends the caller to the global search.
+pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, start: f64) -> Option<Minimum> {
+    if !(start > lo && start < hi) {
+        return None;
+    }
+    let p0 = frame.silhouette(wheel, rail, start);
+    if p0.mismatch == 0.0 {
+        return Some(Minimum { s: start, point: p0 });
+    }
+    let direction = if p0.mismatch > 0.0 { -1.0 } else { 1.0 };
+    let mut step = 2.0e-4;
+    let mut s_prev = start;
+    let mut f_prev = p0.mismatch;
+    for _ in 0..6 {
+        let s = s_prev + direction * step;
+        if !(s > lo && s < hi) {
+            return None;
+        }
+        let p = frame.silhouette(wheel, rail, s);
+        if (p.mismatch > 0.0) != (f_prev > 0.0) {
+            return Some(if direction < 0.0 {
+                refine(frame, wheel, rail, s, p.mismatch, s_prev, f_prev)
+            } else {
+                refine(frame, wheel, rail, s_prev, f_prev, s, p.mismatch)
+            });
+        }
+        s_prev = s;
+        f_prev = p.mismatch;
+        step *= 2.0;
+    }
+    None
+}

@@ -1,0 +1,488 @@
+//! One contact evaluation of a whole wheelset, shaped for the equations of motion: pose and
+//! rates in, per wheel and per candidate (tread, flange) the geometry, the Hertz normal force
+//! with eq. (4) damping, the creepages, the Polach creep forces, and the resultant on the
+//! wheelset. Frames and signs: see the module doc of [`crate::contact`].
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use super::geometry::{global_minimum, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::hertz::{combined_modulus, hertz_shape_from, normal_force};
+use super::kalker::kalker_coefficients;
+use super::polach::{polach_forces, CreepForces, CreepInput};
+use super::ContactError;
+use crate::profile::{RailProfile, WheelProfile};
+
+/// Material and friction data of the contact (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct ContactSettings {
+    /// Coefficient of friction μ.
+    pub friction: f64,
+    /// Young's modulus E of wheel and rail steel (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Coefficient of restitution e of eq. (4).
+    pub restitution: f64,
+    /// δ̇⁻ of eq. (4) for rolling contact (m/s); see the module doc.
+    pub reference_indentation_rate: f64,
+    /// Floor of the rolling speed used to normalise creepages (m/s), so that creep forces stay
+    /// finite (and act as viscous dampers) at standstill.
+    pub minimum_rolling_speed: f64,
+}
+
+impl Default for ContactSettings {
+    /// Dry steel: μ = 0.3, E = 210 GPa, ν = 0.3, e = 0.5, δ̇⁻ = 0.1 m/s, 1 m/s speed floor.
+    fn default() -> Self {
+        ContactSettings { friction: 0.3, youngs_modulus: 210e9, poisson_ratio: 0.3, restitution: 0.5, reference_indentation_rate: 0.1, minimum_rolling_speed: 1.0 }
+    }
+}
+
+impl ContactSettings {
+    /// Shear modulus G = E / (2 (1 + ν)) (8.1e10 Pa for steel, reference §3 gives 8.0e10).
+    pub fn shear_modulus(&self) -> f64 {
+        self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+    }
+
+    fn validate(&self) -> Result<(), ContactError> {
+        let checks: [(&'static str, f64, bool); 6] = [
+            ("friction", self.friction, self.friction >= 0.0 && self.friction <= 2.0),
+            ("youngs_modulus", self.youngs_modulus, self.youngs_modulus > 1e9 && self.youngs_modulus < 1e13),
+            ("poisson_ratio", self.poisson_ratio, self.poisson_ratio >= 0.0 && self.poisson_ratio <= 0.5),
+            ("restitution", self.restitution, self.restitution >= 0.0 && self.restitution <= 1.0),
+            ("reference_indentation_rate", self.reference_indentation_rate, self.reference_indentation_rate > 0.0),
+            ("minimum_rolling_speed", self.minimum_rolling_speed, self.minimum_rolling_speed > 0.0),
+        ];
+        for (field, value, ok) in checks {
+            if !ok || !value.is_finite() {
+                return Err(ContactError::OutOfRange { field, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The position and velocity of one rail at the wheelset's s (irregularities), track frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
+pub struct RailState {
+    /// Lateral deviation of the rail (m, +y = to the left).
+    pub lateral: f64,
+    /// Vertical deviation of the rail (m, +z = up).
+    pub vertical: f64,
+    /// Time rates of the deviations seen by the wheelset (m/s) = V · d(deviation)/ds.
+    pub lateral_rate: f64,
+    pub vertical_rate: f64,
+}
+
+/// Wheelset state relative to the local track frame at its position (see module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
+pub struct WheelsetState {
+    /// Lateral displacement of the wheelset centre (m, +y left).
+    pub lateral: f64,
+    /// Vertical displacement of the centre from its nominal height r0 above the running plane (m, +z up).
+    pub vertical: f64,
+    /// Roll about track x (rad, right-handed: positive lifts the left wheel).
+    pub roll: f64,
+    /// Yaw about track z (rad, right-handed: positive turns the wheelset's heading to the left,
+    /// the left wheel moves backward).
+    pub yaw: f64,
+    pub lateral_rate: f64,
+    pub vertical_rate: f64,
+    pub roll_rate: f64,
+    pub yaw_rate: f64,
+    /// Speed of the track frame along the track (m/s).
+    pub forward_speed: f64,
+    /// Angular velocity of the wheelset about its own axle (rad/s), ≈ V / r0 for forward rolling.
+    pub spin: f64,
+    /// Angular velocity of the local track frame itself, in its axes (rad/s): ≈ (cant rate, 0,
+    /// V × curvature) in transitions and curves. Zero on tangent track.
+    pub track_angular_velocity: [f64; 3],
+    pub left_rail: RailState,
+    pub right_rail: RailState,
+}
+
+/// Which of a wheel's two potential contacts (paper Figure 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Candidate {
+    Tread,
+    Flange,
+}
+
+/// Creepages of one contact (Kalker's definition, see [`super::polach`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Creepages {
+    pub longitudinal: f64,
+    pub lateral: f64,
+    /// Spin (1/m).
+    pub spin: f64,
+}
+
+/// One potential contact: geometry always (when a local gap minimum exists in the region),
+/// forces when the indentation is positive. Points and vectors in the track frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactPoint {
+    pub candidate: Candidate,
+    /// A local minimum of the gap exists in this region of the wheel profile.
+    pub found: bool,
+    /// Indentation > 0 (eq. 3).
+    pub in_contact: bool,
+    /// Profile coordinates of the contact: wheel `s` (m from the tape circle, + field side) and
+    /// rail `y` (m in the upright rail frame, − gauge side).
+    pub wheel_profile_coordinate: f64,
+    pub rail_profile_coordinate: f64,
+    pub wheel_point: Vector3<f64>,
+    pub rail_point: Vector3<f64>,
+    /// Unit normal at the contact, from the rail into the wheel.
+    pub normal: Vector3<f64>,
+    /// Gap along the canted rail's z axis (m; negative = interpenetration).
+    pub gap: f64,
+    /// Normal indentation δ (m; positive = contact).
+    pub indentation: f64,
+    /// dδ/dt (m/s).
+    pub indentation_rate: f64,
+    /// Contact angle (rad): angle of the normal from the track's z axis, positive when it leans
+    /// towards the track centre (tread ≈ 0.025–0.05, flange ≈ 1.2).
+    pub contact_angle: f64,
+    /// Wheel radius at the contact point (m).
+    pub rolling_radius: f64,
+    /// Hertz relative curvatures A (rolling direction) and B (lateral) (1/m).
+    pub curvature_longitudinal: f64,
+    pub curvature_lateral: f64,
+    /// Semi-axes a (rolling direction) and b (lateral) of the contact ellipse (m).
+    pub semi_axis_longitudinal: f64,
+    pub semi_axis_lateral: f64,
+    /// K_H of N = K_H δ^1.5 (N/m^1.5).
+    pub hertz_stiffness: f64,
+    /// Normal force, eq. (4) (N).
+    pub normal_force: f64,
+    pub creepages: Creepages,
+    /// Creep forces on the wheel in the contact frame (x_c = track x, y_c = n × x_c, n).
+    pub creep_forces: CreepForces,
+    /// Total contact force on the wheel (normal + creep) in the track frame (N).
+    pub force: Vector3<f64>,
+    /// Its moment about the wheelset centre, plus the spin moment, in the track frame (N·m).
+    pub moment: Vector3<f64>,
+}
+
+impl ContactPoint {
+    fn empty(candidate: Candidate) -> ContactPoint {
+        ContactPoint {
+            candidate,
+            found: false,
+            in_contact: false,
+            wheel_profile_coordinate: f64::NAN,
+            rail_profile_coordinate: f64::NAN,
+            wheel_point: Vector3::zeros(),
+            rail_point: Vector3::zeros(),
+            normal: Vector3::z(),
+            gap: f64::INFINITY,
+            indentation: 0.0,
+            indentation_rate: 0.0,
+            contact_angle: 0.0,
+            rolling_radius: f64::NAN,
+            curvature_longitudinal: 0.0,
+            curvature_lateral: 0.0,
+            semi_axis_longitudinal: 0.0,
+            semi_axis_lateral: 0.0,
+            hertz_stiffness: 0.0,
+            normal_force: 0.0,
+            creepages: Creepages::default(),
+            creep_forces: CreepForces::default(),
+            force: Vector3::zeros(),
+            moment: Vector3::zeros(),
+        }
+    }
+}
+
+/// Both candidates of one wheel.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WheelContact {
+    pub tread: ContactPoint,
+    pub flange: ContactPoint,
+}
+
+/// Result of one wheelset evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WheelsetContact {
+    pub left: WheelContact,
+    pub right: WheelContact,
+    /// Resultant contact force on the wheelset (track frame, N).
+    pub force: Vector3<f64>,
+    /// Resultant moment about the wheelset centre (track frame, N·m).
+    pub moment: Vector3<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct CandidateCache {
+    s: Option<f64>,
+    axis_ratio: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct WheelCache {
+    candidates: [CandidateCache; 2],
+    searched_at: Option<SidePose>,
+}
+
+/// Warm-start memory of one wheelset (keep one per wheelset between evaluations). It only
+/// speeds the search up: a stale or empty cache gives the same contact (to the solver tolerance
+/// of 1 nm in the profile coordinate) through the global search.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct WheelsetContactCache {
+    wheels: [WheelCache; 2],
+    /// Number of global searches performed (diagnostics).
+    pub global_searches: u64,
+}
+
+/// Pose changes beyond which a wheel's regions are searched globally again (a new local gap
+/// minimum — the flange — may have appeared): m, m, rad, rad, m, m.
+const STALE_LIMITS: [f64; 6] = [1.0e-4, 2.0e-4, 5.0e-4, 2.0e-3, 1.0e-4, 2.0e-4];
+
+fn is_stale(now: &SidePose, then: &SidePose) -> bool {
+    let d = [now.lateral - then.lateral, now.vertical - then.vertical, now.roll - then.roll, now.yaw - then.yaw, now.rail_lateral - then.rail_lateral, now.rail_vertical - then.rail_vertical];
+    d.iter().zip(STALE_LIMITS.iter()).any(|(delta, limit)| delta.abs() > *limit)
+}
+
+/// Wheel and rail profiles, wheelset geometry and material: everything the contact needs.
+#[derive(Debug, Clone)]
+pub struct ContactModel {
+    pub wheel: WheelProfile,
+    pub rail: RailProfile,
+    pub geometry: WheelsetGeometry,
+    pub settings: ContactSettings,
+    placement: RailPlacement,
+    e_star: f64,
+    shear_modulus: f64,
+}
+
+#[inline]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+impl ContactModel {
+    /// Checks the geometry and material and places the rails.
+    pub fn new(wheel: WheelProfile, rail: RailProfile, geometry: WheelsetGeometry, settings: ContactSettings) -> Result<ContactModel, ContactError> {
+        let checks: [(&'static str, f64, bool); 6] = [
+            ("nominal_rolling_radius", geometry.nominal_rolling_radius, geometry.nominal_rolling_radius > 0.1 && geometry.nominal_rolling_radius < 1.5),
+            ("flange_back_spacing", geometry.flange_back_spacing, geometry.flange_back_spacing > 0.5 && geometry.flange_back_spacing < 2.0),
+            ("tape_circle_offset", geometry.tape_circle_offset, geometry.tape_circle_offset > 0.0 && geometry.tape_circle_offset < 0.2),
+            ("track_gauge", geometry.track_gauge, geometry.track_gauge > geometry.flange_back_spacing && geometry.track_gauge < 2.0),
+            ("gauge_measuring_depth", geometry.gauge_measuring_depth, geometry.gauge_measuring_depth > 0.0 && geometry.gauge_measuring_depth < 0.05),
+            ("rail_cant", geometry.rail_cant, geometry.rail_cant.abs() < 0.1),
+        ];
+        for (field, value, ok) in checks {
+            if !ok || !value.is_finite() {
+                return Err(ContactError::OutOfRange { field, value });
+            }
+        }
+        settings.validate()?;
+        let placement = RailPlacement::new(&rail, &geometry);
+        Ok(ContactModel {
+            e_star: combined_modulus(settings.youngs_modulus, settings.poisson_ratio),
+            shear_modulus: settings.shear_modulus(),
+            wheel,
+            rail,
+            geometry,
+            settings,
+            placement,
+        })
+    }
+
+    /// Lateral position (track y, m) and height of the left rail's profile origin (crown top)
+    /// for a rail without irregularity; the right rail is its mirror image.
+    pub fn rail_origin(&self) -> (f64, f64) {
+        self.placement.origin
+    }
+
+    pub(crate) fn side_pose(state: &WheelsetState, right: bool) -> SidePose {
+        if right {
+            SidePose { lateral: -state.lateral, vertical: state.vertical, roll: -state.roll, yaw: -state.yaw, rail_lateral: -state.right_rail.lateral, rail_vertical: state.right_rail.vertical }
+        } else {
+            SidePose { lateral: state.lateral, vertical: state.vertical, roll: state.roll, yaw: state.yaw, rail_lateral: state.left_rail.lateral, rail_vertical: state.left_rail.vertical }
+        }
+    }
+
+    pub(crate) fn frame(&self, pose: &SidePose) -> WheelFrame {
+        WheelFrame::new(pose, &self.placement, &self.geometry)
+    }
+
+    /// The regions (s ranges) of the tread and flange candidates.
+    pub(crate) fn regions(&self) -> [(f64, f64); 2] {
+        let (lo, hi) = self.wheel.search_range;
+        [(self.wheel.flange_split, hi), (lo, self.wheel.flange_split)]
+    }
+
+    /// Evaluates both wheels of a wheelset. `cache` carries the previous solution (warm start).
+    pub fn evaluate(&self, state: &WheelsetState, cache: &mut WheelsetContactCache) -> WheelsetContact {
+        let velocity_centre = {
+            let centre = [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical];
+            let carried = cross(state.track_angular_velocity, centre);
+            [state.forward_speed + carried[0], state.lateral_rate + carried[1], state.vertical_rate + carried[2]]
+        };
+        // absolute angular velocity: ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y (R = Rz Rx)
+        let (sy, cy) = (libm::sin(state.yaw), libm::cos(state.yaw));
+        let (sr, cr) = (libm::sin(state.roll), libm::cos(state.roll));
+        let axle = [-sy * cr, cy * cr, sr];
+        let w = state.track_angular_velocity;
+        let angular_velocity = [
+            w[0] + state.roll_rate * cy + state.spin * axle[0],
+            w[1] + state.roll_rate * sy + state.spin * axle[1],
+            w[2] + state.yaw_rate + state.spin * axle[2],
+        ];
+        let rolling_speed = velocity_centre[0].abs().max(self.settings.minimum_rolling_speed);
+        let kinematics = Kinematics { centre: [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical], velocity_centre, angular_velocity, rolling_speed };
+
+        let mut wheels = [WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) }; 2];
+        for (index, right) in [false, true].into_iter().enumerate() {
+            let pose = Self::side_pose(state, right);
+            let frame = self.frame(&pose);
+            let wheel_cache = &mut cache.wheels[index];
+            let stale = match &wheel_cache.searched_at {
+                None => true,
+                Some(then) => is_stale(&pose, then),
+            };
+            let rail_state = if right { &state.right_rail } else { &state.left_rail };
+            let regions = self.regions();
+            let mut results: [Option<Minimum>; 2] = [None, None];
+            let mut need_global = stale;
+            if !stale {
+                for (k, (lo, hi)) in regions.into_iter().enumerate() {
+                    if let Some(s) = wheel_cache.candidates[k].s {
+                        results[k] = local_minimum(&frame, &self.wheel, &self.rail, lo, hi, s);
+                        need_global |= results[k].is_none();
+                    }
+                }
+            }
+            if need_global {
+                for (k, (lo, hi)) in regions.into_iter().enumerate() {
+                    results[k] = global_minimum(&frame, &self.wheel, &self.rail, lo, hi, false);
+                }
+                wheel_cache.searched_at = Some(pose);
+                cache.global_searches += 1;
+            }
+            for k in 0..2 {
+                wheel_cache.candidates[k].s = results[k].map(|m| m.s);
+            }
+            let candidates = [Candidate::Tread, Candidate::Flange];
+            let mut points = [ContactPoint::empty(Candidate::Tread), ContactPoint::empty(Candidate::Flange)];
+            for k in 0..2 {
+                if let Some(minimum) = results[k] {
+                    let guess = wheel_cache.candidates[k].axis_ratio;
+                    let (point, ratio) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, guess);
+                    wheel_cache.candidates[k].axis_ratio = ratio;
+                    points[k] = point;
+                }
+            }
+            wheels[index] = WheelContact { tread: points[0], flange: points[1] };
+        }
+        let mut force = Vector3::zeros();
+        let mut moment = Vector3::zeros();
+        for wheel in &wheels {
+            for point in [&wheel.tread, &wheel.flange] {
+                force += point.force;
+                moment += point.moment;
+            }
+        }
+        WheelsetContact { left: wheels[0], right: wheels[1], force, moment }
+    }
+
+    /// Geometry, normal and creep forces at one located gap minimum.
+    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, guess: Option<f64>) -> (ContactPoint, Option<f64>) {
+        let p: &SilhouettePoint = &minimum.point;
+        let mirror = if right { -1.0 } else { 1.0 };
+        let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
+        let normal = [0.0, -mirror * p.wheel_normal[1], -p.wheel_normal[2]];
+        let normal_length = (normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
+        let normal = [0.0, normal[1] / normal_length, normal[2] / normal_length];
+        // rail surface point below the wheel point (along the canted rail's z axis)
+        let rail_side = self.placement.to_side((self.placement.origin.0 + mirror * rail_state.lateral, self.placement.origin.1 + rail_state.vertical), p.rail_y, p.rail.z);
+        let rail_point = [p.point[0], mirror * rail_side.0, rail_side.1];
+        let slope_cos = 1.0 / (1.0 + p.rail.slope * p.rail.slope).sqrt();
+        let indentation = -p.gap * slope_cos;
+        // contact angle: positive when the normal leans towards the track centre
+        let contact_angle = libm::atan2(-mirror * normal[1], normal[2]);
+
+        // kinematics at the wheel point
+        let r = [wheel_point[0] - kinematics.centre[0], wheel_point[1] - kinematics.centre[1], wheel_point[2] - kinematics.centre[2]];
+        let rotation_part = cross(kinematics.angular_velocity, r);
+        let relative = [
+            kinematics.velocity_centre[0] + rotation_part[0],
+            kinematics.velocity_centre[1] + rotation_part[1] - rail_state.lateral_rate,
+            kinematics.velocity_centre[2] + rotation_part[2] - rail_state.vertical_rate,
+        ];
+        let indentation_rate = -dot(relative, normal);
+        let lateral_axis = [0.0, normal[2], -normal[1]]; // n × x_c
+        let v = kinematics.rolling_speed;
+        let creepages = Creepages { longitudinal: relative[0] / v, lateral: dot(relative, lateral_axis) / v, spin: dot(kinematics.angular_velocity, normal) / v };
+
+        // Hertz curvatures: wheel rolling-direction curvature cos(γw)/ρ, lateral profile
+        // curvatures of wheel and rail (convex positive); the rail is straight along x.
+        let wheel_longitudinal = 1.0 / (p.radius * (1.0 + p.wheel.slope * p.wheel.slope).sqrt());
+        let curvature_longitudinal = 0.5 * wheel_longitudinal;
+        let lateral_sum = 0.5 * (p.wheel.convex_curvature() + p.rail.convex_curvature());
+        // conformal (concave wheel hugging the rail) or saddle contacts leave Hertz theory:
+        // the lateral relative curvature is held at ≥ 5 % of the longitudinal one (b/a ≲ 10)
+        let curvature_lateral = lateral_sum.max(0.05 * curvature_longitudinal);
+
+        let mut point = ContactPoint {
+            candidate,
+            found: true,
+            in_contact: indentation > 0.0,
+            wheel_profile_coordinate: minimum.s,
+            rail_profile_coordinate: p.rail_y,
+            wheel_point: Vector3::from(wheel_point),
+            rail_point: Vector3::from(rail_point),
+            normal: Vector3::from(normal),
+            gap: p.gap,
+            indentation,
+            indentation_rate,
+            contact_angle,
+            rolling_radius: p.radius,
+            curvature_longitudinal,
+            curvature_lateral,
+            creepages,
+            ..ContactPoint::empty(candidate)
+        };
+        if indentation <= 0.0 {
+            return (point, guess);
+        }
+        let shape = hertz_shape_from(curvature_longitudinal, curvature_lateral, self.e_star, guess);
+        let elastic = shape.stiffness * indentation * indentation.sqrt();
+        let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
+        let (a, b) = shape.semi_axes(elastic);
+        let coefficients = kalker_coefficients(a, b, self.settings.poisson_ratio);
+        let creep = polach_forces(
+            &CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus },
+            &coefficients,
+        );
+        let force = [
+            creep.longitudinal + creep.lateral * lateral_axis[0] + normal_force * normal[0],
+            creep.lateral * lateral_axis[1] + normal_force * normal[1],
+            creep.lateral * lateral_axis[2] + normal_force * normal[2],
+        ];
+        let arm = cross(r, force);
+        let moment = [arm[0] + creep.spin_moment * normal[0], arm[1] + creep.spin_moment * normal[1], arm[2] + creep.spin_moment * normal[2]];
+        point.semi_axis_longitudinal = a;
+        point.semi_axis_lateral = b;
+        point.hertz_stiffness = shape.stiffness;
+        point.normal_force = normal_force;
+        point.creep_forces = creep;
+        point.force = Vector3::from(force);
+        point.moment = Vector3::from(moment);
+        let ratio = if a < b { a / b } else { b / a };
+        (point, Some(ratio))
+    }
+}
+
+struct Kinematics {
+    centre: [f64; 3],
+    velocity_centre: [f64; 3],
+    angular_velocity: [f64; 3],
+    rolling_speed: f64,
+}
