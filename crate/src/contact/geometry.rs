@@ -275,7 +275,7 @@ fn refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, mut lo: 
 }
 
 /// Sampling step of the global search (m).
-pub(crate) const GLOBAL_STEP: f64 = 1.0e-3;
+pub(crate) const GLOBAL_STEP: f64 = 2.0e-3;
 
 /// Global search: samples the gap every [`GLOBAL_STEP`] over `[lo, hi]`, then refines the
 /// smallest sample. Returns `None` when the smallest gap lies on the region's boundary (no
@@ -322,37 +322,40 @@ pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Ra
     }
 }
 
-/// Warm start: from the previous contact coordinate, step downhill until the slope mismatch
-/// changes sign, then refine. Fails (None) if the bracket leaves the region or needs more than
-/// a few millimetres, which sends the caller to the global search.
+/// Approximate derivative of the slope mismatch with respect to s (exact for a level, unyawed
+/// wheelset): wheel slope angle α_w = atan(−f'), seen in the canted rail frame.
+#[inline]
+fn mismatch_derivative(frame: &WheelFrame, p: &SilhouettePoint) -> f64 {
+    let wheel_slope = p.mismatch + p.rail.slope;
+    let df = p.wheel.slope;
+    let wheel_term = (1.0 + wheel_slope * wheel_slope) * (-p.wheel.second_derivative) / (1.0 + df * df);
+    let rail_y_rate = frame.cant_cos - frame.cant_sin * df;
+    wheel_term - p.rail.second_derivative * rail_y_rate
+}
+
+/// Warm start: Newton iterations on the slope mismatch from the previous contact coordinate
+/// (derivative of [`mismatch_derivative`]), steps limited to 2 mm, converged at 1 nm. Fails
+/// (None) when the step leaves the region, the mismatch is not increasing (not a minimum) or
+/// eight steps do not converge — the caller then searches globally.
 pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, start: f64) -> Option<Minimum> {
-    if !(start > lo && start < hi) {
-        return None;
-    }
-    let p0 = frame.silhouette(wheel, rail, start);
-    if p0.mismatch == 0.0 {
-        return Some(Minimum { s: start, point: p0 });
-    }
-    let direction = if p0.mismatch > 0.0 { -1.0 } else { 1.0 };
-    let mut step = 2.0e-4;
-    let mut s_prev = start;
-    let mut f_prev = p0.mismatch;
-    for _ in 0..6 {
-        let s = s_prev + direction * step;
+    let mut s = start;
+    for _ in 0..8 {
         if !(s > lo && s < hi) {
             return None;
         }
         let p = frame.silhouette(wheel, rail, s);
-        if (p.mismatch > 0.0) != (f_prev > 0.0) {
-            return Some(if direction < 0.0 {
-                refine(frame, wheel, rail, s, p.mismatch, s_prev, f_prev)
-            } else {
-                refine(frame, wheel, rail, s_prev, f_prev, s, p.mismatch)
-            });
+        let slope = mismatch_derivative(frame, &p);
+        if !(slope > 0.0) {
+            return None;
         }
-        s_prev = s;
-        f_prev = p.mismatch;
-        step *= 2.0;
+        let step = -p.mismatch / slope;
+        if step.abs() > 2e-3 {
+            return None;
+        }
+        if step.abs() < ROOT_TOLERANCE {
+            return Some(Minimum { s, point: p });
+        }
+        s += step;
     }
     None
 }

@@ -54,55 +54,56 @@ impl HertzShape {
     }
 }
 
-/// Ratio function B/A(e) for a ≥ b along A (the smaller curvature).
-fn curvature_ratio(e: f64) -> f64 {
+/// B/A as a function of the axis ratio k' = b/a ≤ 1 (e² = 1 − k'²), with K(e) and E(e).
+#[inline]
+fn curvature_ratio(axis_ratio: f64) -> (f64, f64, f64) {
+    let e = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
     let (k, ek) = complete_elliptic_integrals(e);
-    (ek / (1.0 - e * e) - k) / (k - ek)
+    ((ek / (axis_ratio * axis_ratio) - k) / (k - ek), k, ek)
 }
 
 /// Hertz shape for relative curvatures `a_curv` (rolling direction) and `b_curv` (lateral),
-/// both > 0 (1/m), and the combined modulus `e_star` (Pa). The semi-axis ratio k' = b/a (≤ 1)
-/// solves the exact ratio equation by secant iterations in ln k', started from Johnson's
-/// approximation k' ≈ (A/B)^(2/3) (or from `guess`, the previous contact's ratio), to 1e-13.
+/// both > 0 (1/m), and the combined modulus `e_star` (Pa).
 pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
     hertz_shape_from(a_curv, b_curv, e_star, None)
 }
 
 /// As [`hertz_shape`], warm-started from a previous axis ratio k' = short/long in (0, 1].
+///
+/// The axis ratio u = k' solves the exact ratio equation R(u) = B/A with
+/// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
+/// derivative (from dK/de and dE/de): dR/du = [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)²,
+/// started from the guess or from Johnson's approximation u ≈ (A/B)^(2/3), to |Δu| < 1e-12.
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
-    let target = libm::log(large / small);
-    // axis ratio k' = short / long; e² = 1 − k'²
-    let axis_ratio = if target < 1e-7 {
-        1.0
+    let target = large / small;
+    let (axis_ratio, k, ek) = if target < 1.0 + 1e-9 {
+        (1.0, PI / 2.0, PI / 2.0)
     } else {
-        let residual = |x: f64| -> f64 {
-            let ratio = libm::exp(x);
-            let e = (1.0 - ratio * ratio).max(0.0).sqrt();
-            libm::log(curvature_ratio(e)) - target
+        // a guess is kept if Johnson's relation R ≈ u^(−3/2) puts it within 30 % of the target
+        let mut u = match guess {
+            Some(g) if g > 0.0 && g < 1.0 && ((1.0 / (g * g.sqrt())) / target - 1.0).abs() < 0.3 => g,
+            _ => libm::pow(target, -2.0 / 3.0),
         };
-        let mut x0 = match guess {
-            Some(g) if g > 0.0 && g < 1.0 => libm::log(g),
-            _ => -2.0 / 3.0 * target,
-        };
-        let mut x1 = x0 * 1.001 - 1e-6;
-        let mut f0 = residual(x0);
-        let mut f1 = residual(x1);
-        for _ in 0..30 {
-            if (x1 - x0).abs() < 1e-13 || f1 == f0 {
+        let mut result = (u, PI / 2.0, PI / 2.0);
+        for _ in 0..40 {
+            let (ratio, k, ek) = curvature_ratio(u);
+            result = (u, k, ek);
+            let d = k - ek;
+            let derivative = ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d);
+            let step = -(ratio - target) / derivative;
+            if !step.is_finite() {
                 break;
             }
-            let x2 = (x1 - f1 * (x1 - x0) / (f1 - f0)).min(-1e-9);
-            x0 = x1;
-            f0 = f1;
-            x1 = x2;
-            f1 = residual(x1);
+            let next = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
+            if (next - u).abs() < 1e-12 {
+                break;
+            }
+            u = next;
         }
-        libm::exp(x1)
+        result
     };
-    let eccentricity = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
-    let (k, ek) = complete_elliptic_integrals(eccentricity);
-    let m = if eccentricity == 0.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
+    let m = if axis_ratio >= 1.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
     let n = m * axis_ratio;
     let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
     let long = m * c0; // semi-major axis, along the smaller curvature
@@ -194,6 +195,19 @@ mod tests {
         assert!(corner_indentation > 95e-6 && corner_indentation < 100e-6, "δ on R13 at 50 kN {corner_indentation}");
         let middle = hertz_shape(0.5 / 0.46, 0.5 / 0.080, e_star);
         assert!((middle.stiffness / 7.2e10 - 1.0).abs() < 0.01, "tread on R80: K_H {:.4e}, reference 7.2e10", middle.stiffness);
+    }
+
+    /// The warm start converges to the same ellipse from any previous axis ratio.
+    #[test]
+    fn warm_started_shape_is_independent_of_the_guess() {
+        for ratio in [1.001, 1.5, 3.0, 10.0, 60.0, 400.0] {
+            let cold = hertz_shape(1.0, ratio, 1e11);
+            for guess in [0.02, 0.3, 0.7, 0.999] {
+                let warm = hertz_shape_from(1.0, ratio, 1e11, Some(guess));
+                assert!((warm.stiffness / cold.stiffness - 1.0).abs() < 1e-10, "B/A {ratio}, guess {guess}: {} vs {}", warm.stiffness, cold.stiffness);
+                assert!((warm.semi_axis_lateral_per_load / cold.semi_axis_lateral_per_load - 1.0).abs() < 1e-10);
+            }
+        }
     }
 
     #[test]

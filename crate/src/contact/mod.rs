@@ -57,10 +57,11 @@
 //!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum at the
 //!   next global search, a one-point model of that short two-point episode. Each
 //!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
-//!   falls back to a global search (1 mm sampling, then a root of the slope mismatch to 1 nm)
-//!   when the warm start fails or the pose has moved by more than 0.1 mm laterally, 0.2 mm
+//!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie ≥ 10 mm
+//!   apart — then a root of the slope mismatch to 1 nm)
+//!   when the warm start fails or the pose has moved by more than 0.2 mm laterally, 0.2 mm
 //!   vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search — so a flange
-//!   minimum that appears while the tread is tracked is found within 0.1 mm of lateral motion.
+//!   minimum that appears while the tread is tracked is found within 0.2 mm of lateral motion.
 //! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
 //!   impact velocity taken from the contact's onset would make the force depend on history
 //!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic
@@ -79,6 +80,7 @@ pub mod hertz;
 pub mod kalker;
 pub mod polach;
 mod wheelset;
+pub mod workload;
 
 pub use geometry::WheelsetGeometry;
 pub use polach::CreepForces;

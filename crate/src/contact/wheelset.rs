@@ -237,7 +237,7 @@ pub struct WheelsetContactCache {
 
 /// Pose changes beyond which a wheel's regions are searched globally again (a new local gap
 /// minimum — the flange — may have appeared): m, m, rad, rad, m, m.
-const STALE_LIMITS: [f64; 6] = [1.0e-4, 2.0e-4, 5.0e-4, 2.0e-3, 1.0e-4, 2.0e-4];
+const STALE_LIMITS: [f64; 6] = [2.0e-4, 2.0e-4, 5.0e-4, 2.0e-3, 2.0e-4, 2.0e-4];
 
 fn is_stale(now: &SidePose, then: &SidePose) -> bool {
     let d = [now.lateral - then.lateral, now.vertical - then.vertical, now.roll - then.roll, now.yaw - then.yaw, now.rail_lateral - then.rail_lateral, now.rail_vertical - then.rail_vertical];

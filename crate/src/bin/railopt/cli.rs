@@ -14,6 +14,17 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Benchmark one full contact evaluation (4 wheelsets, 8 wheels); build with --release.
+    BenchContact {
+        /// Evaluations per run.
+        #[arg(long, default_value_t = 20000)]
+        evaluations: usize,
+        /// Number of runs (the median is reported).
+        #[arg(long, default_value_t = 7)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 pub fn run() -> ExitCode {
@@ -25,6 +36,7 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::BenchContact { evaluations, runs, json } => crate::cmd_bench_contact::run(evaluations, runs, json),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
