@@ -12,6 +12,7 @@
 
 pub mod contact;
 pub mod profile;
+pub mod study;
 pub mod track;
 
 #[cfg(target_arch = "wasm32")]

@@ -3,6 +3,11 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_study.rs"]
+mod cmd_study;
+#[path = "cmd_bench_contact.rs"]
+mod cmd_bench_contact;
+
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
 struct Cli {
@@ -25,6 +30,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The study document: print the paper's study, list scenarios, validate a file.
+    #[command(subcommand)]
+    Study(cmd_study::StudyCommand),
 }
 
 pub fn run() -> ExitCode {
@@ -36,10 +44,11 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
-        Command::BenchContact { evaluations, runs, json } => crate::cmd_bench_contact::run(evaluations, runs, json),
+        Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Study(command) => cmd_study::run(command),
     }
 }
