@@ -84,7 +84,7 @@ pub mod workload;
 
 pub use geometry::WheelsetGeometry;
 pub use polach::CreepForces;
-pub use wheelset::{Candidate, ContactModel, ContactPoint, ContactSettings, Creepages, RailState, WheelContact, WheelsetContact, WheelsetContactCache, WheelsetState};
+pub use wheelset::{Candidate, ContactModel, ContactPoint, ContactSettings, CreepModel, Creepages, RailState, WheelContact, WheelsetContact, WheelsetContactCache, WheelsetState};
 
 use thiserror::Error;
 

@@ -70,7 +70,10 @@ pub fn polach_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> C
         let km = 1.0 + 6.3 * (1.0 - libm::exp(-a / b));
         let em = 8.0 * b * (a * b).sqrt() * g * coefficients.c23 * syc.abs() / (3.0 * km * q * mu);
         let d = (em * em - 1.0) / (em * em + 1.0);
-        let bracket = em * (-d * d * d / 3.0 + d * d / 2.0 - 1.0 / 6.0) + (1.0 - d * d).max(0.0).powf(1.5) / 3.0;
+        let bracket = em * (-d * d * d / 3.0 + d * d / 2.0 - 1.0 / 6.0) + {
+            let w = (1.0 - d * d).max(0.0);
+            w * w.sqrt()
+        } / 3.0;
         9.0 / 16.0 * a * mu * km * bracket * q * phi / sc
     } else {
         0.0
@@ -79,6 +82,22 @@ pub fn polach_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> C
         longitudinal: -force * sx / sc,
         lateral: -force * sy / sc - spin_force,
         spin_moment: g * (a * b) * (a * b).sqrt() * coefficients.c23 * sy * saturation,
+    }
+}
+
+/// Kalker's linear theory (Kalker 1990; reference §3): `Fx = −G a b C11 ξ`,
+/// `Fy = −G a b C22 η − G (ab)^1.5 C23 φ`, `Mz = G (ab)^1.5 C23 η` (C32 = −C23; the C33 spin
+/// term is not in the reference table). No saturation.
+pub fn kalker_linear_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> CreepForces {
+    if !(input.normal_force > 0.0) {
+        return CreepForces::default();
+    }
+    let ab = input.a * input.b;
+    let g = input.shear_modulus;
+    CreepForces {
+        longitudinal: -g * ab * coefficients.c11 * input.longitudinal_creepage,
+        lateral: -g * ab * coefficients.c22 * input.lateral_creepage - g * ab * ab.sqrt() * coefficients.c23 * input.spin_creepage,
+        spin_moment: g * ab * ab.sqrt() * coefficients.c23 * input.lateral_creepage,
     }
 }
 
@@ -99,6 +118,10 @@ mod tests {
     /// Small creepage: Kalker's linear theory (reference §3) within 1 %.
     #[test]
     fn small_creepage_equals_kalker_linear_theory() {
+        // pure spin against the linear-theory function too
+        let (input, c) = contact(0.0, 0.0, 2e-3);
+        let (polach, linear) = (polach_forces(&input, &c), kalker_linear_forces(&input, &c));
+        assert!((polach.lateral / linear.lateral - 1.0).abs() < 0.01, "Fy Polach {} linear {}", polach.lateral, linear.lateral);
         let ab = 6.0e-3 * 4.5e-3;
         let (input, c) = contact(1e-5, 0.0, 0.0);
         let f = polach_forces(&input, &c);

@@ -9,9 +9,19 @@ use serde::Serialize;
 use super::geometry::{global_minimum, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
 use super::hertz::{combined_modulus, hertz_shape_from, normal_force};
 use super::kalker::kalker_coefficients;
-use super::polach::{polach_forces, CreepForces, CreepInput};
+use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
 use super::ContactError;
 use crate::profile::{RailProfile, WheelProfile};
+
+/// Tangential contact law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CreepModel {
+    /// Polach with spin, saturating at μN (the paper's, reference [29]).
+    Polach,
+    /// Kalker's linear theory (no saturation; valid for small creepages only).
+    KalkerLinear,
+}
 
 /// Material and friction data of the contact (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
@@ -29,12 +39,13 @@ pub struct ContactSettings {
     /// Floor of the rolling speed used to normalise creepages (m/s), so that creep forces stay
     /// finite (and act as viscous dampers) at standstill.
     pub minimum_rolling_speed: f64,
+    pub creep_model: CreepModel,
 }
 
 impl Default for ContactSettings {
     /// Dry steel: μ = 0.3, E = 210 GPa, ν = 0.3, e = 0.5, δ̇⁻ = 0.1 m/s, 1 m/s speed floor.
     fn default() -> Self {
-        ContactSettings { friction: 0.3, youngs_modulus: 210e9, poisson_ratio: 0.3, restitution: 0.5, reference_indentation_rate: 0.1, minimum_rolling_speed: 1.0 }
+        ContactSettings { friction: 0.3, youngs_modulus: 210e9, poisson_ratio: 0.3, restitution: 0.5, reference_indentation_rate: 0.1, minimum_rolling_speed: 1.0, creep_model: CreepModel::Polach }
     }
 }
 
@@ -457,10 +468,11 @@ impl ContactModel {
         let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
         let (a, b) = shape.semi_axes(elastic);
         let coefficients = kalker_coefficients(a, b, self.settings.poisson_ratio);
-        let creep = polach_forces(
-            &CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus },
-            &coefficients,
-        );
+        let input = CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus };
+        let creep = match self.settings.creep_model {
+            CreepModel::Polach => polach_forces(&input, &coefficients),
+            CreepModel::KalkerLinear => kalker_linear_forces(&input, &coefficients),
+        };
         let force = [
             creep.longitudinal + creep.lateral * lateral_axis[0] + normal_force * normal[0],
             creep.lateral * lateral_axis[1] + normal_force * normal[1],

@@ -13,6 +13,7 @@
 //! Physics stays out of this module: it only checks ranges and cross-references and turns the
 //! document into plain model structs.
 
+mod contact_model;
 mod default;
 pub mod schema;
 pub mod validate;
