@@ -7,6 +7,8 @@ use std::process::ExitCode;
 mod cmd_study;
 #[path = "cmd_bench_contact.rs"]
 mod cmd_bench_contact;
+#[path = "cmd_conicity.rs"]
+mod cmd_conicity;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -19,6 +21,22 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Rolling-radius difference Δr(y) and equivalent conicity of the study's wheel/rail pair (EN 15302).
+    Conicity {
+        /// Path of the study JSON.
+        study: std::path::PathBuf,
+        /// Amplitude of the equivalent conicity, mm.
+        #[arg(long, default_value_t = 3.0)]
+        amplitude: f64,
+        /// Step of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 0.5)]
+        step: f64,
+        /// Half range of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 10.0)]
+        range: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmark one full contact evaluation (4 wheelsets, 8 wheels); build with --release.
     BenchContact {
         /// Evaluations per run.
@@ -44,6 +62,7 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Conicity { study, amplitude, step, range, json } => cmd_conicity::run(&study, amplitude, step, range, json),
         Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
