@@ -79,6 +79,7 @@ pub mod geometry;
 pub mod hertz;
 pub mod kalker;
 pub mod polach;
+pub mod view;
 mod wheelset;
 pub mod workload;
 

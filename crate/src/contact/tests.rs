@@ -173,3 +173,17 @@ fn bad_contact_parameters_are_refused() {
     assert_eq!(error.to_string(), "poisson_ratio: 0.7 is out of range");
 }
 
+
+/// The drawn view puts each wheel on its rail: at the rest position the touching candidate's
+/// gap is zero and its point lies on both drawn polylines' neighbourhoods.
+#[test]
+fn geometry_view_places_wheels_on_rails() {
+    let model = s1002_on_54e1(40.0);
+    let view = super::view::contact_geometry_view(&model, 0.007).expect("view");
+    assert!(view.left_flange.found && view.left_flange.gap.abs() < 1e-9, "left flange gap {}", view.left_flange.gap);
+    let near = |line: &Vec<[f64; 2]>, y: f64, z: f64| line.iter().any(|p| (p[0] - y).hypot(p[1] - z) < 1e-3);
+    let p = view.left_flange.wheel_point;
+    assert!(near(&view.left_wheel, p.y, p.z) && near(&view.left_rail, p.y, p.z), "contact point {p:?} not on the drawn profiles");
+    assert!(view.right_wheel.iter().all(|p| p[0] < 0.0) && view.left_rail.iter().all(|p| p[0] > 0.0));
+    assert!(super::view::contact_geometry_view(&model, 0.5).is_err());
+}

@@ -311,6 +311,11 @@ impl ContactModel {
         self.placement.origin
     }
 
+    /// Side coordinates of a rail profile point for a rail whose origin is at `origin`.
+    pub(crate) fn placement_to_side(&self, origin: (f64, f64), y: f64, z: f64) -> (f64, f64) {
+        self.placement.to_side(origin, y, z)
+    }
+
     pub(crate) fn side_pose(state: &WheelsetState, right: bool) -> SidePose {
         if right {
             SidePose { lateral: -state.lateral, vertical: state.vertical, roll: -state.roll, yaw: -state.yaw, rail_lateral: -state.right_rail.lateral, rail_vertical: state.right_rail.vertical }

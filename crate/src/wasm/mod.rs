@@ -3,6 +3,8 @@
 //! same physics as the native command line. One file per area (track, contact, glods …),
 //! each declared below.
 
+mod contact;
+
 use wasm_bindgen::prelude::*;
 
 /// The crate version, so the page can show which solver it loaded.
