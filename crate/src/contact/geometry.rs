@@ -159,8 +159,13 @@ impl RailPlacement {
 
 impl WheelFrame {
     pub fn new(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry) -> WheelFrame {
-        let (sy, cy) = (libm::sin(pose.yaw), libm::cos(pose.yaw));
-        let (sr, cr) = (libm::sin(pose.roll), libm::cos(pose.roll));
+        let trig = (libm::sin(pose.yaw), libm::cos(pose.yaw), libm::sin(pose.roll), libm::cos(pose.roll));
+        WheelFrame::with_trig(pose, placement, geometry, trig)
+    }
+
+    /// As [`Self::new`] with (sin ψ, cos ψ, sin φ, cos φ) of the pose given.
+    pub fn with_trig(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry, trig: (f64, f64, f64, f64)) -> WheelFrame {
+        let (sy, cy, sr, cr) = trig;
         // Rz(ψ) Rx(φ)
         let rotation = [[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]];
         // c = Rᵀ e_x = first row of R
@@ -301,6 +306,10 @@ pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Ra
         return if allow_boundary { Some(Minimum { s, point: p }) } else { None };
     }
     let (a, b) = (at(best_index - 1), at(best_index + 1));
+    // Newton from the best sample, kept if it stays in the sampled bracket
+    if let Some(found) = local_minimum(frame, wheel, rail, a, b, at(best_index)) {
+        return Some(found);
+    }
     let (pa, pb) = (frame.silhouette(wheel, rail, a), frame.silhouette(wheel, rail, b));
     if pa.mismatch < 0.0 && pb.mismatch > 0.0 {
         Some(refine(frame, wheel, rail, a, pa.mismatch, b, pb.mismatch))
@@ -333,21 +342,29 @@ fn mismatch_derivative(frame: &WheelFrame, p: &SilhouettePoint) -> f64 {
     wheel_term - p.rail.second_derivative * rail_y_rate
 }
 
-/// Warm start: Newton iterations on the slope mismatch from the previous contact coordinate
-/// (derivative of [`mismatch_derivative`]), steps limited to 2 mm, converged at 1 nm. Fails
-/// (None) when the step leaves the region, the mismatch is not increasing (not a minimum) or
-/// eight steps do not converge — the caller then searches globally.
+/// Warm start: from the previous contact coordinate, a Newton step on the slope mismatch with
+/// the derivative of [`mismatch_derivative`], then secant steps (superlinear), steps limited to
+/// 2 mm, converged at 1 nm. Fails (None) when a step leaves the region, the mismatch is not
+/// increasing (not a minimum) or ten steps do not converge — the caller then searches globally.
 pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, start: f64) -> Option<Minimum> {
     let mut s = start;
-    for _ in 0..8 {
+    let mut previous: Option<(f64, f64)> = None;
+    for _ in 0..10 {
         if !(s > lo && s < hi) {
             return None;
         }
         let p = frame.silhouette(wheel, rail, s);
-        let slope = mismatch_derivative(frame, &p);
-        if !(slope > 0.0) {
+        let model_slope = mismatch_derivative(frame, &p);
+        if !(model_slope > 0.0) {
             return None;
         }
+        let slope = match previous {
+            Some((s0, h0)) if s != s0 => {
+                let secant = (p.mismatch - h0) / (s - s0);
+                if secant > 0.0 && secant.is_finite() { secant } else { model_slope }
+            }
+            _ => model_slope,
+        };
         let step = -p.mismatch / slope;
         if step.abs() > 2e-3 {
             return None;
@@ -355,6 +372,7 @@ pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Rai
         if step.abs() < ROOT_TOLERANCE {
             return Some(Minimum { s, point: p });
         }
+        previous = Some((s, p.mismatch));
         s += step;
     }
     None

@@ -68,41 +68,84 @@ pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
     hertz_shape_from(a_curv, b_curv, e_star, None)
 }
 
+/// What the previous solve of a contact leaves for the next one: the curvature ratio B/A (≥ 1),
+/// the axis ratio u = k' that solved it and dR/du there (a first-order predictor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzMemory {
+    pub curvature_ratio: f64,
+    pub axis_ratio: f64,
+    pub derivative: f64,
+}
+
+/// dR/du from K, E at u: [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)².
+#[inline]
+fn ratio_derivative(u: f64, k: f64, ek: f64) -> f64 {
+    let d = k - ek;
+    ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d)
+}
+
+/// Newton solve of R(u) = target from `u`; returns (u, K, E, dR/du).
+fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
+    let mut result = (u, PI / 2.0, PI / 2.0, -1.5 * target / u);
+    for _ in 0..40 {
+        let (ratio, k, ek) = curvature_ratio(u);
+        let derivative = ratio_derivative(u, k, ek);
+        result = (u, k, ek, derivative);
+        let step = -(ratio - target) / derivative;
+        if !step.is_finite() {
+            break;
+        }
+        let next = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
+        if (next - u).abs() < 1e-12 {
+            break;
+        }
+        u = next;
+    }
+    result
+}
+
 /// As [`hertz_shape`], warm-started from a previous axis ratio k' = short/long in (0, 1].
 ///
-/// The axis ratio u = k' solves the exact ratio equation R(u) = B/A with
+/// The axis ratio u = k' solves the exact ratio equation B/A = R(u) with
 /// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
-/// derivative (from dK/de and dE/de): dR/du = [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)²,
-/// started from the guess or from Johnson's approximation u ≈ (A/B)^(2/3), to |Δu| < 1e-12.
+/// derivative (from dK/de and dE/de) of [`ratio_derivative`], started from the guess or from
+/// Johnson's approximation u ≈ (A/B)^(2/3), to |Δu| < 1e-12.
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
+    let memory = guess.map(|g| HertzMemory { curvature_ratio: 1.0 / (g * g.sqrt()), axis_ratio: g, derivative: f64::INFINITY });
+    hertz_shape_predicted(a_curv, b_curv, e_star, memory.as_ref()).0
+}
+
+/// As [`hertz_shape`], predicted from the previous solve of the same contact: the first-order
+/// prediction u + ΔR / (dR/du) is corrected by one Newton step when it satisfies the ratio
+/// equation to 1e-8 (one evaluation of K and E; stiffness and semi-axes then exact to ~1e-8);
+/// otherwise Newton's method continues from it to 1e-12.
+pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Option<&HertzMemory>) -> (HertzShape, HertzMemory) {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
     let target = large / small;
-    let (axis_ratio, k, ek) = if target < 1.0 + 1e-9 {
-        (1.0, PI / 2.0, PI / 2.0)
+    let (axis_ratio, k, ek, derivative) = if target < 1.0 + 1e-9 {
+        (1.0, PI / 2.0, PI / 2.0, f64::NEG_INFINITY)
     } else {
-        // a guess is kept if Johnson's relation R ≈ u^(−3/2) puts it within 30 % of the target
-        let mut u = match guess {
-            Some(g) if g > 0.0 && g < 1.0 && ((1.0 / (g * g.sqrt())) / target - 1.0).abs() < 0.3 => g,
-            _ => libm::pow(target, -2.0 / 3.0),
-        };
-        let mut result = (u, PI / 2.0, PI / 2.0);
-        for _ in 0..40 {
-            let (ratio, k, ek) = curvature_ratio(u);
-            result = (u, k, ek);
-            let d = k - ek;
-            let derivative = ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d);
-            let step = -(ratio - target) / derivative;
-            if !step.is_finite() {
-                break;
+        let predicted = previous.and_then(|memory| {
+            let u = memory.axis_ratio + (target - memory.curvature_ratio) / memory.derivative;
+            // keep a prediction that Johnson's relation R ≈ u^(−3/2) puts within 30 % of the target
+            (u > 0.0 && u < 1.0 && ((1.0 / (u * u.sqrt())) / target - 1.0).abs() < 0.3).then_some(u)
+        });
+        match predicted {
+            Some(u) => {
+                let (ratio, k, ek) = curvature_ratio(u);
+                if (ratio - target).abs() <= 1e-8 * target {
+                    // one Newton correction without re-evaluating K and E: u exact to ~1e-16,
+                    // K and E taken at a point within 1e-8 of it (relative error ~1e-8)
+                    let derivative = ratio_derivative(u, k, ek);
+                    (u - (ratio - target) / derivative, k, ek, derivative)
+                } else {
+                    solve_axis_ratio(target, u)
+                }
             }
-            let next = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
-            if (next - u).abs() < 1e-12 {
-                break;
-            }
-            u = next;
+            None => solve_axis_ratio(target, libm::pow(target, -2.0 / 3.0)),
         }
-        result
     };
+    let memory = HertzMemory { curvature_ratio: target, axis_ratio, derivative };
     let m = if axis_ratio >= 1.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
     let n = m * axis_ratio;
     let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
@@ -111,7 +154,7 @@ pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64
     let approach_per_load = 3.0 * k / (2.0 * PI * e_star * long);
     let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
     let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
-    HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }
+    (HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }, memory)
 }
 
 /// Combined modulus E* for two bodies of the same material.

@@ -53,20 +53,46 @@ fn across_poisson(values: [f64; 3], poisson_ratio: f64) -> f64 {
     1.0 / (l0 / values[0] + l1 / values[1] + l2 / values[2])
 }
 
+/// The table collapsed onto one Poisson's ratio (the quadratic through 1/C done once), for
+/// repeated look-ups in the contact evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KalkerTable {
+    a_over_b: [KalkerCoefficients; 10],
+    b_over_a: [KalkerCoefficients; 10],
+}
+
+impl KalkerTable {
+    pub fn for_poisson(poisson_ratio: f64) -> KalkerTable {
+        let collapse = |table: &[(f64, [f64; 3], [f64; 3], [f64; 3]); 10]| {
+            let mut out = [KalkerCoefficients { c11: 0.0, c22: 0.0, c23: 0.0 }; 10];
+            for (row, target) in table.iter().zip(out.iter_mut()) {
+                *target = KalkerCoefficients { c11: across_poisson(row.1, poisson_ratio), c22: across_poisson(row.2, poisson_ratio), c23: across_poisson(row.3, poisson_ratio) };
+            }
+            out
+        };
+        KalkerTable { a_over_b: collapse(&A_OVER_B), b_over_a: collapse(&B_OVER_A) }
+    }
+
+    /// Coefficients for semi-axes `a` (rolling direction) and `b` (lateral).
+    #[inline]
+    pub fn coefficients(&self, a: f64, b: f64) -> KalkerCoefficients {
+        let (table, g) = if a <= b { (&self.a_over_b, a / b) } else { (&self.b_over_a, b / a) };
+        let g = if g.is_finite() { g.clamp(0.1, 1.0) } else { 1.0 };
+        let position = (g - 0.1) / 0.1;
+        let index = (position.floor() as usize).min(8);
+        let t = position - index as f64;
+        let (lower, upper) = (&table[index], &table[index + 1]);
+        KalkerCoefficients {
+            c11: lower.c11 + t * (upper.c11 - lower.c11),
+            c22: lower.c22 + t * (upper.c22 - lower.c22),
+            c23: lower.c23 + t * (upper.c23 - lower.c23),
+        }
+    }
+}
+
 /// Coefficients for semi-axes `a` (rolling direction) and `b` (lateral) and Poisson's ratio.
 pub fn kalker_coefficients(a: f64, b: f64, poisson_ratio: f64) -> KalkerCoefficients {
-    let table = if a <= b { &A_OVER_B } else { &B_OVER_A };
-    let g = if a <= b { a / b } else { b / a };
-    let g = if g.is_finite() { g.clamp(0.1, 1.0) } else { 1.0 };
-    let position = (g - 0.1) / 0.1;
-    let index = (position.floor() as usize).min(8);
-    let t = position - index as f64;
-    let (lower, upper) = (&table[index], &table[index + 1]);
-    let blend = |pick: fn(&(f64, [f64; 3], [f64; 3], [f64; 3])) -> [f64; 3]| {
-        let (p, q) = (pick(lower), pick(upper));
-        across_poisson(p, poisson_ratio) * (1.0 - t) + across_poisson(q, poisson_ratio) * t
-    };
-    KalkerCoefficients { c11: blend(|row| row.1), c22: blend(|row| row.2), c23: blend(|row| row.3) }
+    KalkerTable::for_poisson(poisson_ratio).coefficients(a, b)
 }
 
 #[cfg(test)]

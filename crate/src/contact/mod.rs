@@ -59,9 +59,10 @@
 //!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
 //!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie ≥ 10 mm
 //!   apart — then a root of the slope mismatch to 1 nm)
-//!   when the warm start fails or the pose has moved by more than 0.2 mm laterally, 0.2 mm
-//!   vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search — so a flange
-//!   minimum that appears while the tread is tracked is found within 0.2 mm of lateral motion.
+//!   when the warm start fails or the wheel has moved relative to its rail by more than 0.25 mm
+//!   laterally or vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search —
+//!   so a flange minimum that appears while the tread is tracked is found within 0.25 mm of
+//!   lateral motion.
 //! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
 //!   impact velocity taken from the contact's onset would make the force depend on history
 //!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic

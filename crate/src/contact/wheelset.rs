@@ -7,8 +7,8 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::geometry::{global_minimum, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
-use super::hertz::{combined_modulus, hertz_shape_from, normal_force};
-use super::kalker::kalker_coefficients;
+use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
+use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
 use super::ContactError;
 use crate::profile::{RailProfile, WheelProfile};
@@ -227,7 +227,7 @@ pub struct WheelsetContact {
 #[derive(Debug, Clone, Copy, Default)]
 struct CandidateCache {
     s: Option<f64>,
-    axis_ratio: Option<f64>,
+    hertz: Option<HertzMemory>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -246,12 +246,18 @@ pub struct WheelsetContactCache {
     pub global_searches: u64,
 }
 
-/// Pose changes beyond which a wheel's regions are searched globally again (a new local gap
-/// minimum — the flange — may have appeared): m, m, rad, rad, m, m.
-const STALE_LIMITS: [f64; 6] = [2.0e-4, 2.0e-4, 5.0e-4, 2.0e-3, 2.0e-4, 2.0e-4];
+/// Changes of the wheel's pose relative to its rail beyond which its regions are searched
+/// globally again (a new local gap minimum — the flange — may have appeared): lateral and
+/// vertical (m, wheel relative to rail), roll and yaw (rad).
+const STALE_LIMITS: [f64; 4] = [2.5e-4, 2.5e-4, 5.0e-4, 2.0e-3];
 
 fn is_stale(now: &SidePose, then: &SidePose) -> bool {
-    let d = [now.lateral - then.lateral, now.vertical - then.vertical, now.roll - then.roll, now.yaw - then.yaw, now.rail_lateral - then.rail_lateral, now.rail_vertical - then.rail_vertical];
+    let d = [
+        (now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral),
+        (now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical),
+        now.roll - then.roll,
+        now.yaw - then.yaw,
+    ];
     d.iter().zip(STALE_LIMITS.iter()).any(|(delta, limit)| delta.abs() > *limit)
 }
 
@@ -265,6 +271,7 @@ pub struct ContactModel {
     placement: RailPlacement,
     e_star: f64,
     shear_modulus: f64,
+    kalker: KalkerTable,
 }
 
 #[inline]
@@ -297,6 +304,7 @@ impl ContactModel {
         Ok(ContactModel {
             e_star: combined_modulus(settings.youngs_modulus, settings.poisson_ratio),
             shear_modulus: settings.shear_modulus(),
+            kalker: KalkerTable::for_poisson(settings.poisson_ratio),
             wheel,
             rail,
             geometry,
@@ -328,6 +336,11 @@ impl ContactModel {
         WheelFrame::new(pose, &self.placement, &self.geometry)
     }
 
+    /// As [`Self::frame`] with sin/cos of the side pose's yaw and roll already known.
+    fn frame_with_trig(&self, pose: &SidePose, trig: (f64, f64, f64, f64)) -> WheelFrame {
+        WheelFrame::with_trig(pose, &self.placement, &self.geometry, trig)
+    }
+
     /// The regions (s ranges) of the tread and flange candidates.
     pub(crate) fn regions(&self) -> [(f64, f64); 2] {
         let (lo, hi) = self.wheel.search_range;
@@ -357,7 +370,9 @@ impl ContactModel {
         let mut wheels = [WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) }; 2];
         for (index, right) in [false, true].into_iter().enumerate() {
             let pose = Self::side_pose(state, right);
-            let frame = self.frame(&pose);
+            // mirrored side: yaw and roll change sign, so their sines do
+            let sign = if right { -1.0 } else { 1.0 };
+            let frame = self.frame_with_trig(&pose, (sign * sy, cy, sign * sr, cr));
             let wheel_cache = &mut cache.wheels[index];
             let stale = match &wheel_cache.searched_at {
                 None => true,
@@ -389,9 +404,9 @@ impl ContactModel {
             let mut points = [ContactPoint::empty(Candidate::Tread), ContactPoint::empty(Candidate::Flange)];
             for k in 0..2 {
                 if let Some(minimum) = results[k] {
-                    let guess = wheel_cache.candidates[k].axis_ratio;
-                    let (point, ratio) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, guess);
-                    wheel_cache.candidates[k].axis_ratio = ratio;
+                    let previous = wheel_cache.candidates[k].hertz;
+                    let (point, memory) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, previous);
+                    wheel_cache.candidates[k].hertz = memory;
                     points[k] = point;
                 }
             }
@@ -409,7 +424,7 @@ impl ContactModel {
     }
 
     /// Geometry, normal and creep forces at one located gap minimum.
-    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, guess: Option<f64>) -> (ContactPoint, Option<f64>) {
+    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> (ContactPoint, Option<HertzMemory>) {
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
         let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
@@ -466,13 +481,13 @@ impl ContactModel {
             ..ContactPoint::empty(candidate)
         };
         if indentation <= 0.0 {
-            return (point, guess);
+            return (point, previous);
         }
-        let shape = hertz_shape_from(curvature_longitudinal, curvature_lateral, self.e_star, guess);
+        let (shape, memory) = hertz_shape_predicted(curvature_longitudinal, curvature_lateral, self.e_star, previous.as_ref());
         let elastic = shape.stiffness * indentation * indentation.sqrt();
         let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
         let (a, b) = shape.semi_axes(elastic);
-        let coefficients = kalker_coefficients(a, b, self.settings.poisson_ratio);
+        let coefficients = self.kalker.coefficients(a, b);
         let input = CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus };
         let creep = match self.settings.creep_model {
             CreepModel::Polach => polach_forces(&input, &coefficients),
@@ -492,8 +507,7 @@ impl ContactModel {
         point.creep_forces = creep;
         point.force = Vector3::from(force);
         point.moment = Vector3::from(moment);
-        let ratio = if a < b { a / b } else { b / a };
-        (point, Some(ratio))
+        (point, Some(memory))
     }
 }
 
