@@ -11,7 +11,10 @@
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
 pub mod contact;
+pub mod homologation;
+pub mod objective;
 pub mod profile;
+pub mod recording;
 pub mod study;
 pub mod track;
 

@@ -3,12 +3,16 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_cv.rs"]
+mod cmd_cv;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_bench_contact.rs"]
 mod cmd_bench_contact;
 #[path = "cmd_conicity.rs"]
 mod cmd_conicity;
+#[path = "cmd_track.rs"]
+mod cmd_track;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -48,9 +52,13 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
+    Cv(cmd_cv::CvArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
+    /// Build a study's track: length, zones, speed, irregularity statistics, sampled CSV.
+    Track(cmd_track::TrackArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -68,6 +76,8 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Cv(args) => cmd_cv::run(&args),
         Command::Study(command) => cmd_study::run(command),
+        Command::Track(args) => cmd_track::run(args),
     }
 }
