@@ -57,6 +57,7 @@ impl HertzShape {
 /// B/A as a function of the axis ratio k' = b/a ≤ 1 (e² = 1 − k'²), with K(e) and E(e).
 #[inline]
 fn curvature_ratio(axis_ratio: f64) -> (f64, f64, f64) {
+    AGM.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
     let e = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
     let (k, ek) = complete_elliptic_integrals(e);
     ((ek / (axis_ratio * axis_ratio) - k) / (k - ek), k, ek)
@@ -84,6 +85,21 @@ fn ratio_derivative(u: f64, k: f64, ek: f64) -> f64 {
     ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d)
 }
 
+/// Newton step from `u` with K, E known there: returns the corrected (u, K, E) when the step is
+/// below 1e-5 u — K and E carried to the new point by their exact derivatives
+/// dK/du = (uK − E/u)/e², dE/du = u(K − E)/e², so that all three are accurate to O(step²)
+/// ≈ 1e-10 — or `None` when a further evaluation is needed.
+#[inline]
+fn final_step(u: f64, k: f64, ek: f64, step: f64) -> Option<(f64, f64, f64)> {
+    if step.abs() >= 1e-5 * u {
+        return None;
+    }
+    let e2 = 1.0 - u * u;
+    let dk = (u * k - ek / u) / e2;
+    let de = u * (k - ek) / e2;
+    Some((u + step, k + dk * step, ek + de * step))
+}
+
 /// Newton solve of R(u) = target from `u`; returns (u, K, E, dR/du).
 fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
     let mut result = (u, PI / 2.0, PI / 2.0, -1.5 * target / u);
@@ -95,11 +111,10 @@ fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
         if !step.is_finite() {
             break;
         }
-        let next = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
-        if (next - u).abs() < 1e-12 {
-            break;
+        if let Some((u1, k1, ek1)) = final_step(u, k, ek, step) {
+            return (u1, k1, ek1, derivative);
         }
-        u = next;
+        u = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
     }
     result
 }
@@ -109,16 +124,16 @@ fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
 /// The axis ratio u = k' solves the exact ratio equation B/A = R(u) with
 /// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
 /// derivative (from dK/de and dE/de) of [`ratio_derivative`], started from the guess or from
-/// Johnson's approximation u ≈ (A/B)^(2/3), to |Δu| < 1e-12.
+/// Johnson's approximation u ≈ (A/B)^(2/3), until the step is below 1e-5 u (then quadratic
+/// convergence and the Taylor update of K and E leave errors ~1e-10).
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
     let memory = guess.map(|g| HertzMemory { curvature_ratio: 1.0 / (g * g.sqrt()), axis_ratio: g, derivative: f64::INFINITY });
     hertz_shape_predicted(a_curv, b_curv, e_star, memory.as_ref()).0
 }
 
-/// As [`hertz_shape`], predicted from the previous solve of the same contact: the first-order
-/// prediction u + ΔR / (dR/du) is corrected by one Newton step when it satisfies the ratio
-/// equation to 1e-8 (one evaluation of K and E; stiffness and semi-axes then exact to ~1e-8);
-/// otherwise Newton's method continues from it to 1e-12.
+/// As [`hertz_shape`], predicted from the previous solve of the same contact: Newton's method
+/// starts from the first-order prediction u + ΔR / (dR/du), which during a simulation is close
+/// enough for one evaluation of K and E and the final step of [`final_step`].
 pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Option<&HertzMemory>) -> (HertzShape, HertzMemory) {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
     let target = large / small;
@@ -131,17 +146,7 @@ pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Op
             (u > 0.0 && u < 1.0 && ((1.0 / (u * u.sqrt())) / target - 1.0).abs() < 0.3).then_some(u)
         });
         match predicted {
-            Some(u) => {
-                let (ratio, k, ek) = curvature_ratio(u);
-                if (ratio - target).abs() <= 1e-8 * target {
-                    // one Newton correction without re-evaluating K and E: u exact to ~1e-16,
-                    // K and E taken at a point within 1e-8 of it (relative error ~1e-8)
-                    let derivative = ratio_derivative(u, k, ek);
-                    (u - (ratio - target) / derivative, k, ek, derivative)
-                } else {
-                    solve_axis_ratio(target, u)
-                }
-            }
+            Some(u) => solve_axis_ratio(target, u),
             None => solve_axis_ratio(target, libm::pow(target, -2.0 / 3.0)),
         }
     };
@@ -240,6 +245,22 @@ mod tests {
         assert!((middle.stiffness / 7.2e10 - 1.0).abs() < 0.01, "tread on R80: K_H {:.4e}, reference 7.2e10", middle.stiffness);
     }
 
+    /// The solved axis ratio satisfies the exact ratio equation: against a 200-step bisection.
+    #[test]
+    fn axis_ratio_solves_the_exact_equation() {
+        for ratio in [1.01, 2.0, 7.5, 40.0, 900.0] {
+            let shape = hertz_shape(1.0, ratio, 1e11);
+            let u = shape.semi_axis_longitudinal_per_load.min(shape.semi_axis_lateral_per_load) / shape.semi_axis_longitudinal_per_load.max(shape.semi_axis_lateral_per_load);
+            let (mut lo, mut hi) = (1e-9f64, 1.0 - 1e-15);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if curvature_ratio(mid).0 > ratio { lo = mid } else { hi = mid }
+            }
+            let exact = 0.5 * (lo + hi);
+            assert!((u / exact - 1.0).abs() < 1e-9, "B/A {ratio}: u {u} exact {exact}");
+        }
+    }
+
     /// The warm start converges to the same ellipse from any previous axis ratio.
     #[test]
     fn warm_started_shape_is_independent_of_the_guess() {
@@ -263,3 +284,5 @@ mod tests {
         assert_eq!(normal_force(k, -1e-6, 0.0, 0.5, 0.1), 0.0);
     }
 }
+
+pub static AGM: core::sync::atomic::AtomicU64 = core::sync::atomic::AtomicU64::new(0);
