@@ -125,7 +125,7 @@ fn conical_wheel_gives_rigid_geometry_conicity() {
         let y = -60.0 + i as f64;
         (y, -y / 20.0)
     }).collect();
-    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None).expect("cone");
+    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
     let model = ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model");
     let neglected = equivalent_conicity(&model, 0.003, RollMode::Neglected).expect("conicity");
     assert!((neglected / 0.05 - 1.0).abs() < 0.01, "roll neglected: γe {neglected}, rigid geometry 0.05");

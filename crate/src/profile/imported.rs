@@ -68,8 +68,9 @@ fn segments_cross(p1: (f64, f64), p2: (f64, f64), q1: (f64, f64), q2: (f64, f64)
     ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
 }
 
-/// Validates a point list (mm) and returns the spline in m.
-pub(crate) fn build(profile: &str, points_mm: &[(f64, f64)], kind: ProfileKind) -> Result<CubicSpline, ProfileError> {
+/// Validates a point list (mm) and returns the spline in m, interpolating when `smoothing_mm`
+/// is 0, else Reinsch's smoothing spline with that smoothing length (mm).
+pub(crate) fn build(profile: &str, points_mm: &[(f64, f64)], kind: ProfileKind, smoothing_mm: f64) -> Result<CubicSpline, ProfileError> {
     let name = || profile.to_string();
     if points_mm.len() < MINIMUM_POINTS {
         return Err(ProfileError::TooFewPoints { profile: name(), count: points_mm.len(), minimum: MINIMUM_POINTS });
@@ -114,5 +115,8 @@ pub(crate) fn build(profile: &str, points_mm: &[(f64, f64)], kind: ProfileKind) 
     }
     let y = points_mm.iter().map(|p| p.0 * 1e-3).collect();
     let z = points_mm.iter().map(|p| p.1 * 1e-3).collect();
-    Ok(CubicSpline::new(y, z))
+    if !(smoothing_mm >= 0.0 && smoothing_mm <= 5.0) {
+        return Err(ProfileError::SmoothingOutOfRange { profile: name(), smoothing_mm });
+    }
+    Ok(CubicSpline::smoothing(y, z, smoothing_mm * 1e-3))
 }

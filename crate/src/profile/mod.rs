@@ -47,6 +47,8 @@ pub enum ProfileError {
     NotOrdered { profile: String, index: usize, y_mm: f64, previous_mm: f64 },
     #[error("line {line}: {message}")]
     Csv { line: usize, message: String },
+    #[error("{profile}: smoothing length {smoothing_mm} mm must be within 0..5 mm")]
+    SmoothingOutOfRange { profile: String, smoothing_mm: f64 },
     #[error("{profile}: flange split {split_mm} mm lies outside the profile ({min_mm}..{max_mm} mm)")]
     SplitOutOfRange { profile: String, split_mm: f64, min_mm: f64, max_mm: f64 },
 }
@@ -133,12 +135,17 @@ impl WheelProfile {
     /// flange tip (the point of largest z) to the field-side end. `flange_split_mm`, when not
     /// given, is placed where the profile slope first exceeds tan 40° going from the tape circle
     /// towards the flange — for S1002 this falls at the flange root, close to −35 mm.
+    ///
+    /// `smoothing_mm` is the smoothing length (mm) of Reinsch's smoothing spline: 0 interpolates;
+    /// a measured profile's noise (a few µm) needs ~1 mm, because an interpolant's curvature —
+    /// which sets the Hertz ellipse — amplifies noise by 1/h².
     pub fn from_points_mm(
         name: &str,
         points_mm: &[(f64, f64)],
         flange_split_mm: Option<f64>,
+        smoothing_mm: f64,
     ) -> Result<WheelProfile, ProfileError> {
-        let spline = imported::build(name, points_mm, ProfileKind::Wheel)?;
+        let spline = imported::build(name, points_mm, ProfileKind::Wheel, smoothing_mm)?;
         let (lo, hi) = spline.range();
         // flange tip = highest point
         let mut tip = lo;
@@ -194,9 +201,10 @@ impl RailProfile {
     pub fn uic60_60e1() -> RailProfile {
         RailProfile { name: "60E1".to_string(), curve: ProfileCurve::RailHead(RailHead::e60e1()) }
     }
-    /// A rail profile from points (mm; y negative to the gauge side, z up, origin on the crown).
-    pub fn from_points_mm(name: &str, points_mm: &[(f64, f64)]) -> Result<RailProfile, ProfileError> {
-        Ok(RailProfile { name: name.to_string(), curve: ProfileCurve::Spline(imported::build(name, points_mm, ProfileKind::Rail)?) })
+    /// A rail profile from points (mm; y negative to the gauge side, z up, origin on the crown),
+    /// `smoothing_mm` as for [`WheelProfile::from_points_mm`].
+    pub fn from_points_mm(name: &str, points_mm: &[(f64, f64)], smoothing_mm: f64) -> Result<RailProfile, ProfileError> {
+        Ok(RailProfile { name: name.to_string(), curve: ProfileCurve::Spline(imported::build(name, points_mm, ProfileKind::Rail, smoothing_mm)?) })
     }
 }
 

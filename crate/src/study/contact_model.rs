@@ -6,6 +6,12 @@ use super::{Contact, FieldError, Study};
 use crate::contact::{ContactModel, ContactSettings, CreepModel as ContactCreepModel, WheelsetGeometry};
 use crate::profile::{RailProfile, WheelProfile};
 
+/// Smoothing length of imported profiles (mm, Reinsch spline, see `profile`): 1 mm keeps a
+/// profilometer's few-µm noise out of the curvatures that set the Hertz ellipse (≈ 1 1/m left
+/// from 2 µm noise at 0.25 mm spacing) while leaving wheel and rail features (radii ≥ 12 mm)
+/// in place.
+pub const IMPORT_SMOOTHING_MM: f64 = 1.0;
+
 impl Study {
     /// The wheel–rail contact model of this study.
     pub fn contact_model(&self) -> Result<ContactModel, FieldError> {
@@ -13,7 +19,7 @@ impl Study {
             super::WheelProfile::S1002 => WheelProfile::s1002(),
             super::WheelProfile::Points { points_mm } => {
                 let points: Vec<(f64, f64)> = points_mm.iter().map(|p| (p[0], p[1])).collect();
-                WheelProfile::from_points_mm("wheel", &points, None).map_err(|error| FieldError { path: "wheel_rail.wheel_profile.points_mm".into(), message: error.to_string() })?
+                WheelProfile::from_points_mm("wheel", &points, None, IMPORT_SMOOTHING_MM).map_err(|error| FieldError { path: "wheel_rail.wheel_profile.points_mm".into(), message: error.to_string() })?
             }
         };
         let rail = match &self.wheel_rail.rail_profile {
@@ -21,7 +27,7 @@ impl Study {
             super::RailProfile::Uic60E1 => RailProfile::uic60_60e1(),
             super::RailProfile::Points { points_mm } => {
                 let points: Vec<(f64, f64)> = points_mm.iter().map(|p| (p[0], p[1])).collect();
-                RailProfile::from_points_mm("rail", &points).map_err(|error| FieldError { path: "wheel_rail.rail_profile.points_mm".into(), message: error.to_string() })?
+                RailProfile::from_points_mm("rail", &points, IMPORT_SMOOTHING_MM).map_err(|error| FieldError { path: "wheel_rail.rail_profile.points_mm".into(), message: error.to_string() })?
             }
         };
         let geometry = WheelsetGeometry {
