@@ -287,18 +287,52 @@ pub(crate) const GLOBAL_STEP: f64 = 2.0e-3;
 /// local minimum inside: the contact, if any, belongs to the neighbouring region) unless
 /// `allow_boundary`.
 pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> Option<Minimum> {
-    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).max(2);
+    global_minimum_with_margin(frame, wheel, rail, lo, hi, allow_boundary).0
+}
+
+/// Result of [`global_minimum_with_margin`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GlobalSearch {
+    pub minimum: Option<Minimum>,
+    /// How far (m) the next-lowest sampled local minimum of the region lies above the chosen one
+    /// (infinite when there is none).
+    pub competitor_margin: f64,
+    /// The lowest sampled gap of the region (m), also when it lies on the boundary: a minimum
+    /// born later inside the region cannot start below it.
+    pub lowest_gap: f64,
+}
+
+/// Most samples of one global search.
+const MAXIMUM_SAMPLES: usize = 128;
+
+/// As [`global_minimum`], also telling how close a competing contact is ([`GlobalSearch`]).
+pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, f64, f64) {
+    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
     let step = (hi - lo) / count as f64;
+    let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
     let mut best_index = 0;
     let mut best_gap = f64::INFINITY;
-    for i in 0..=count {
+    for (i, slot) in gaps.iter_mut().enumerate().take(count + 1) {
         let s = lo + step * i as f64;
         let gap = frame.silhouette(wheel, rail, s).gap;
+        *slot = gap;
         if gap < best_gap {
             best_gap = gap;
             best_index = i;
         }
     }
+    let mut competitor = f64::INFINITY;
+    for i in 1..count {
+        if (i as isize - best_index as isize).abs() >= 2 && gaps[i] <= gaps[i - 1] && gaps[i] <= gaps[i + 1] {
+            competitor = competitor.min(gaps[i]);
+        }
+    }
+    let margin = (competitor - best_gap).max(0.0);
+    (global_refine(frame, wheel, rail, lo, step, count, best_index, allow_boundary), margin, best_gap)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, step: f64, count: usize, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
     let at = |i: usize| lo + step * i as f64;
     if best_index == 0 || best_index == count {
         let s = at(best_index);

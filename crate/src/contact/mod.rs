@@ -54,15 +54,19 @@
 //!   the flange root begins); each region holds at most one candidate, the local minimum of the gap
 //!   inside it (a minimum on the region boundary belongs to the other region). S1002 on 54E1
 //!   at 1:40 has a second, smaller jump inside the tread region (tread → throat, y ≈ 4.5 mm,
-//!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum at the
-//!   next global search, a one-point model of that short two-point episode. Each
+//!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum, a
+//!   one-point model of that short two-point episode. Each
 //!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
 //!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie ≥ 10 mm
 //!   apart — then a root of the slope mismatch to 1 nm)
 //!   when the warm start fails or the wheel has moved relative to its rail by more than 0.25 mm
 //!   laterally or vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search —
 //!   so a flange minimum that appears while the tread is tracked is found within 0.25 mm of
-//!   lateral motion.
+//!   lateral motion. When a second local minimum of the same region — or the lowest gap of a
+//!   region without a minimum, below which a newly born minimum cannot start — lies less than
+//!   0.75 mm above the wheel's contact, the lateral limit shrinks to a third of that margin
+//!   (down to 5 µm), so the warm start neither keeps a minimum that another has overtaken nor
+//!   misses a flange contact being born.
 //! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
 //!   impact velocity taken from the contact's onset would make the force depend on history
 //!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::geometry::{global_minimum, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::geometry::{global_minimum_with_margin, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
 use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
 use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
@@ -234,6 +234,9 @@ struct CandidateCache {
 struct WheelCache {
     candidates: [CandidateCache; 2],
     searched_at: Option<SidePose>,
+    /// Relative lateral motion after which the regions are searched again (m): 0.25 mm, less
+    /// when a competing gap minimum lies close above the chosen one (see [`is_stale`]).
+    lateral_limit: f64,
 }
 
 /// Warm-start memory of one wheelset (keep one per wheelset between evaluations). It only
@@ -248,17 +251,22 @@ pub struct WheelsetContactCache {
 
 /// Changes of the wheel's pose relative to its rail beyond which its regions are searched
 /// globally again (a new local gap minimum — the flange — may have appeared): lateral and
-/// vertical (m, wheel relative to rail), roll and yaw (rad).
+/// vertical (m, wheel relative to rail), roll and yaw (rad). The lateral limit shrinks to a
+/// third of the margin by which a competing minimum of the same region lies above the chosen
+/// one (two minima's gaps drift apart by at most ~3 × the lateral motion, the tangent of a
+/// flange angle), down to 5 µm: near a jump of the contact the search is global every step.
 const STALE_LIMITS: [f64; 4] = [2.5e-4, 2.5e-4, 5.0e-4, 2.0e-3];
+const MINIMUM_LATERAL_LIMIT: f64 = 5e-6;
 
-fn is_stale(now: &SidePose, then: &SidePose) -> bool {
+fn is_stale(now: &SidePose, then: &SidePose, lateral_limit: f64) -> bool {
     let d = [
         (now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral),
         (now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical),
         now.roll - then.roll,
         now.yaw - then.yaw,
     ];
-    d.iter().zip(STALE_LIMITS.iter()).any(|(delta, limit)| delta.abs() > *limit)
+    let limits = [lateral_limit, STALE_LIMITS[1], STALE_LIMITS[2], STALE_LIMITS[3]];
+    d.iter().zip(limits.iter()).any(|(delta, limit)| delta.abs() > *limit)
 }
 
 /// Wheel and rail profiles, wheelset geometry and material: everything the contact needs.
@@ -376,7 +384,7 @@ impl ContactModel {
             let wheel_cache = &mut cache.wheels[index];
             let stale = match &wheel_cache.searched_at {
                 None => true,
-                Some(then) => is_stale(&pose, then),
+                Some(then) => is_stale(&pose, then, wheel_cache.lateral_limit),
             };
             let rail_state = if right { &state.right_rail } else { &state.left_rail };
             let regions = self.regions();
@@ -391,9 +399,23 @@ impl ContactModel {
                 }
             }
             if need_global {
+                // margin: competitors inside a region, and regions without a minimum whose
+                // lowest (boundary) gap is near the wheel's contact — where one may be born
+                let mut margin = f64::INFINITY;
+                let mut lowest = [f64::INFINITY; 2];
                 for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    results[k] = global_minimum(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    let (found, competitor, lowest_gap) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    results[k] = found;
+                    lowest[k] = lowest_gap;
+                    margin = margin.min(competitor);
                 }
+                let contact_gap = results.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
+                for k in 0..2 {
+                    if results[k].is_none() && contact_gap.is_finite() {
+                        margin = margin.min((lowest[k] - contact_gap).max(0.0));
+                    }
+                }
+                wheel_cache.lateral_limit = (margin / 3.0).clamp(MINIMUM_LATERAL_LIMIT, STALE_LIMITS[0]);
                 wheel_cache.searched_at = Some(pose);
                 cache.global_searches += 1;
             }
