@@ -123,7 +123,7 @@ fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
 ///
 /// The axis ratio u = k' solves the exact ratio equation B/A = R(u) with
 /// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
-/// derivative (from dK/de and dE/de) of [`ratio_derivative`], started from the guess or from
+/// derivative (from dK/de and dE/de) of `ratio_derivative`, started from the guess or from
 /// Johnson's approximation u ≈ (A/B)^(2/3), until the step is below 1e-5 u (then quadratic
 /// convergence and the Taylor update of K and E leave errors ~1e-10).
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
@@ -133,7 +133,7 @@ pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64
 
 /// As [`hertz_shape`], predicted from the previous solve of the same contact: Newton's method
 /// starts from the first-order prediction u + ΔR / (dR/du), which during a simulation is close
-/// enough for one evaluation of K and E and the final step of [`final_step`].
+/// enough for one evaluation of K and E and the final step of `final_step`.
 pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Option<&HertzMemory>) -> (HertzShape, HertzMemory) {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
     let target = large / small;

@@ -3,7 +3,7 @@
 //! between the wheel surface of revolution and the rail extruded along the track (eq. 2, see
 //! [`geometry`]), contact when the indentation is positive (eq. 3), Hertz normal force with
 //! Lankarani–Nikravesh hysteresis damping (eq. 4, [`hertz`]), Polach's creep forces with spin
-//! (reference [29], [`polach`]) using Kalker's coefficients ([`kalker`]); and the contact
+//! (the paper's reference \[29\], [`polach`]) using Kalker's coefficients ([`kalker`]); and the contact
 //! geometry tools of EN 15302: rolling-radius difference Δr(y) and equivalent conicity
 //! ([`conicity`]).
 //!
@@ -19,8 +19,11 @@
 //!   with the top of rail at z = 0. Irregularities move a rail rigidly by its lateral (+y) and
 //!   vertical (+z) deviation ([`RailState`]), in the track frame for both rails.
 //! * **Wheelset pose** ([`WheelsetState`]): lateral displacement y and vertical displacement z
-//!   of the axle centre — nominal height r0 above the running plane, so z ≈ 0 at rest (a few
-//!   tens of µm below with the load) — roll φ about x and yaw ψ about z relative to the track
+//!   of the axle centre from its nominal height r0 above the running plane (z is the frame
+//!   component of the centre minus r0: for S1002/54E1 at 1:40 the rigid rest height is
+//!   z = −0.13 mm, because the contact sits on the gauge side of the crown, and the 36.8 kN
+//!   load lowers it by another 60 µm; [`conicity::rigid_rest_position`] gives it for any pose)
+//!   — roll φ about x and yaw ψ about z relative to the track
 //!   frame, with the rotation matrix R = Rz(ψ) Rx(φ) (yaw applied after roll). Positive roll
 //!   lifts the left wheel; positive yaw turns the heading to the left. The wheelset's own axle
 //!   is R·e_y; the wheels have their flanges inside, flange backs ±flange_back_spacing/2 from
@@ -28,7 +31,9 @@
 //! * **Rates**: ẏ, ż, φ̇, ψ̇ are rates relative to the track frame; the forward speed V is the
 //!   speed of the track frame along the track; `spin` Ω is the wheelset's angular velocity
 //!   about its axle (≈ V/r0 > 0 rolling forwards); `track_angular_velocity` is the track
-//!   frame's own angular velocity (≈ (dφ_cant/dt, 0, V/R) in a curve). From these the
+//!   frame's own angular velocity (≈ (dφ_cant/dt, 0, V/R) in a curve). If the frame does not
+//!   follow the wheelset exactly, add the wheelset's longitudinal rate relative to the frame to
+//!   `forward_speed` (the contact takes the centre at x = 0 of the frame). From these the
 //!   absolute velocity of the wheel material at the contact is
 //!   `v = V e_x + (0, ẏ, ż) + ω_track × c + ω × (P − c)`, with
 //!   `ω = ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y`; the rail material is at rest except for

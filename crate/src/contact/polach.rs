@@ -1,5 +1,5 @@
 //! Polach's creep-force model with spin (Polach, "A fast wheel–rail forces calculation computer
-//! code", Vehicle System Dynamics Suppl. 33, 1999, and Polach 2000; the paper's reference [29]),
+//! code", Vehicle System Dynamics Suppl. 33, 1999, and Polach 2000; the paper's reference \[29\]),
 //! in the form of reference data §5, with Kalker's coefficients of [`super::kalker`].
 //!
 //! Sign convention (Kalker's): creepages are the velocity of the wheel surface relative to the

@@ -17,7 +17,7 @@ use crate::profile::{RailProfile, WheelProfile};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CreepModel {
-    /// Polach with spin, saturating at μN (the paper's, reference [29]).
+    /// Polach with spin, saturating at μN (the paper's, reference \[29\]).
     Polach,
     /// Kalker's linear theory (no saturation; valid for small creepages only).
     KalkerLinear,
