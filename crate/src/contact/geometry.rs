@@ -290,45 +290,71 @@ pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Ra
     global_minimum_with_margin(frame, wheel, rail, lo, hi, allow_boundary).0
 }
 
-/// Result of [`global_minimum_with_margin`].
+/// Most samples of one global search.
+const MAXIMUM_SAMPLES: usize = 128;
+
+/// How close the competition of a global search is.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct GlobalSearch {
-    pub minimum: Option<Minimum>,
-    /// How far (m) the next-lowest sampled local minimum of the region lies above the chosen one
-    /// (infinite when there is none).
-    pub competitor_margin: f64,
+pub(crate) struct Competition {
+    /// Smallest gap difference (m) between the chosen minimum and another sampled local minimum
+    /// of the region (infinite when there is none).
+    pub margin: f64,
+    /// Relative lateral motion (m) that could close that margin: margin / |slope difference|
+    /// (a lateral shift Δy changes a gap by about −slope·Δy in the rail frame), the slope
+    /// difference taken at least 0.1.
+    pub lateral_allowance: f64,
     /// The lowest sampled gap of the region (m), also when it lies on the boundary: a minimum
     /// born later inside the region cannot start below it.
     pub lowest_gap: f64,
 }
 
-/// Most samples of one global search.
-const MAXIMUM_SAMPLES: usize = 128;
-
-/// As [`global_minimum`], also telling how close a competing contact is ([`GlobalSearch`]).
-pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, f64, f64) {
+/// As [`global_minimum`], also telling how close a competing contact is. Every sampled local
+/// minimum is refined (a sharp, conformal basin — the throat on the gauge corner — may hide
+/// its bottom between samples), and the lowest refined gap wins.
+pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, Competition) {
     let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
     let step = (hi - lo) / count as f64;
     let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
-    let mut best_index = 0;
-    let mut best_gap = f64::INFINITY;
+    let mut lowest_gap = f64::INFINITY;
     for (i, slot) in gaps.iter_mut().enumerate().take(count + 1) {
-        let s = lo + step * i as f64;
-        let gap = frame.silhouette(wheel, rail, s).gap;
-        *slot = gap;
-        if gap < best_gap {
-            best_gap = gap;
-            best_index = i;
+        *slot = frame.silhouette(wheel, rail, lo + step * i as f64).gap;
+        lowest_gap = lowest_gap.min(*slot);
+    }
+    // refine each sampled local minimum (boundaries included: an interior minimum may lie
+    // within the first step)
+    let mut found: [Option<Minimum>; 8] = [None; 8];
+    let mut n = 0;
+    for i in 0..=count {
+        let left_ok = i == 0 || gaps[i] <= gaps[i - 1];
+        let right_ok = i == count || gaps[i] <= gaps[i + 1];
+        if left_ok && right_ok && n < found.len() {
+            if let Some(m) = global_refine(frame, wheel, rail, lo, step, count, i, allow_boundary) {
+                // the same minimum reached from two neighbouring samples counts once
+                if !found[..n].iter().flatten().any(|other| (other.s - m.s).abs() < 1e-7) {
+                    found[n] = Some(m);
+                    n += 1;
+                }
+            }
         }
     }
-    let mut competitor = f64::INFINITY;
-    for i in 1..count {
-        if (i as isize - best_index as isize).abs() >= 2 && gaps[i] <= gaps[i - 1] && gaps[i] <= gaps[i + 1] {
-            competitor = competitor.min(gaps[i]);
+    let mut best: Option<Minimum> = None;
+    for m in found[..n].iter().flatten() {
+        if best.map_or(true, |b| m.point.gap < b.point.gap) {
+            best = Some(*m);
         }
     }
-    let margin = (competitor - best_gap).max(0.0);
-    (global_refine(frame, wheel, rail, lo, step, count, best_index, allow_boundary), margin, best_gap)
+    let mut margin = f64::INFINITY;
+    let mut lateral_allowance = f64::INFINITY;
+    if let Some(b) = best {
+        for m in found[..n].iter().flatten() {
+            if (m.s - b.s).abs() >= 1e-7 {
+                let difference = (m.point.gap - b.point.gap).max(0.0);
+                margin = margin.min(difference);
+                lateral_allowance = lateral_allowance.min(difference / (m.point.rail.slope - b.point.rail.slope).abs().max(0.1));
+            }
+        }
+    }
+    (best, Competition { margin, lateral_allowance, lowest_gap })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -337,6 +363,16 @@ fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, l
     if best_index == 0 || best_index == count {
         let s = at(best_index);
         let p = frame.silhouette(wheel, rail, s);
+        // the smallest sample on the boundary may still have an interior minimum within the
+        // first step: the gap falls into the region there (mismatch < 0 at lo, > 0 at hi)
+        let inner = if best_index == 0 { at(1) } else { at(count - 1) };
+        let q = frame.silhouette(wheel, rail, inner);
+        if best_index == 0 && p.mismatch < 0.0 && q.mismatch > 0.0 {
+            return Some(refine(frame, wheel, rail, s, p.mismatch, inner, q.mismatch));
+        }
+        if best_index == count && p.mismatch > 0.0 && q.mismatch < 0.0 {
+            return Some(refine(frame, wheel, rail, inner, q.mismatch, s, p.mismatch));
+        }
         return if allow_boundary { Some(Minimum { s, point: p }) } else { None };
     }
     let (a, b) = (at(best_index - 1), at(best_index + 1));

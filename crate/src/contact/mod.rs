@@ -67,11 +67,11 @@
 //!   when the warm start fails or the wheel has moved relative to its rail by more than 0.25 mm
 //!   laterally or vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search —
 //!   so a flange minimum that appears while the tread is tracked is found within 0.25 mm of
-//!   lateral motion. When a second local minimum of the same region — or the lowest gap of a
-//!   region without a minimum, below which a newly born minimum cannot start — lies less than
-//!   0.75 mm above the wheel's contact, the lateral limit shrinks to a third of that margin
-//!   (down to 5 µm), so the warm start neither keeps a minimum that another has overtaken nor
-//!   misses a flange contact being born.
+//!   lateral motion. Near a competing minimum of the same region — or a region without a
+//!   minimum whose lowest gap lies close above the wheel's contact, where a new one may be born —
+//!   the limits shrink with the gap margin (down to 5 µm and 5 µrad), so the warm start neither
+//!   keeps a minimum that another has overtaken nor misses a flange contact being born (property
+//!   test: warm start = global search over lateral ±15 mm, yaw ±25 mrad).
 //! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
 //!   impact velocity taken from the contact's onset would make the force depend on history
 //!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic

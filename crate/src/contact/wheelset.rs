@@ -234,9 +234,8 @@ struct CandidateCache {
 struct WheelCache {
     candidates: [CandidateCache; 2],
     searched_at: Option<SidePose>,
-    /// Relative lateral motion after which the regions are searched again (m): 0.25 mm, less
-    /// when a competing gap minimum lies close above the chosen one (see [`is_stale`]).
-    lateral_limit: f64,
+    /// Pose changes after which the regions are searched again (see [`is_stale`]).
+    limits: StaleLimits,
 }
 
 /// Warm-start memory of one wheelset (keep one per wheelset between evaluations). It only
@@ -251,22 +250,35 @@ pub struct WheelsetContactCache {
 
 /// Changes of the wheel's pose relative to its rail beyond which its regions are searched
 /// globally again (a new local gap minimum — the flange — may have appeared): lateral and
-/// vertical (m, wheel relative to rail), roll and yaw (rad). The lateral limit shrinks to a
-/// third of the margin by which a competing minimum of the same region lies above the chosen
-/// one (two minima's gaps drift apart by at most ~3 × the lateral motion, the tangent of a
-/// flange angle), down to 5 µm: near a jump of the contact the search is global every step.
-const STALE_LIMITS: [f64; 4] = [2.5e-4, 2.5e-4, 5.0e-4, 2.0e-3];
-const MINIMUM_LATERAL_LIMIT: f64 = 5e-6;
+/// vertical (m, wheel relative to rail), roll and yaw (rad). Near a competing minimum the
+/// limits shrink so that the competitor cannot overtake the tracked minimum unseen: the gap
+/// margin G between them allows a lateral motion G/|slope difference| (see
+/// [`super::geometry::Competition`]), a roll G / 0.05 m (two points of one wheel lie at most
+/// 50 mm apart laterally) and a yaw G / 1.3 m (flange lead r·tan γ ≤ 0.47 m × 2.7); a region
+/// without a minimum, whose lowest gap lies G above the contact, allows G/3 laterally (a born
+/// minimum's slope is unknown; 3 bounds the tangent of a flange angle). Lower limits 5 µm and
+/// 5 µrad: near a jump the search is global at every step.
+const STALE_LIMITS: StaleLimits = StaleLimits { lateral: 2.5e-4, vertical: 2.5e-4, roll: 5.0e-4, yaw: 2.0e-3 };
 
-fn is_stale(now: &SidePose, then: &SidePose, lateral_limit: f64) -> bool {
-    let d = [
-        (now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral),
-        (now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical),
-        now.roll - then.roll,
-        now.yaw - then.yaw,
-    ];
-    let limits = [lateral_limit, STALE_LIMITS[1], STALE_LIMITS[2], STALE_LIMITS[3]];
-    d.iter().zip(limits.iter()).any(|(delta, limit)| delta.abs() > *limit)
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StaleLimits {
+    lateral: f64,
+    vertical: f64,
+    roll: f64,
+    yaw: f64,
+}
+
+impl Default for StaleLimits {
+    fn default() -> Self {
+        STALE_LIMITS
+    }
+}
+
+fn is_stale(now: &SidePose, then: &SidePose, limits: &StaleLimits) -> bool {
+    ((now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral)).abs() > limits.lateral
+        || ((now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical)).abs() > limits.vertical
+        || (now.roll - then.roll).abs() > limits.roll
+        || (now.yaw - then.yaw).abs() > limits.yaw
 }
 
 /// Wheel and rail profiles, wheelset geometry and material: everything the contact needs.
@@ -384,7 +396,7 @@ impl ContactModel {
             let wheel_cache = &mut cache.wheels[index];
             let stale = match &wheel_cache.searched_at {
                 None => true,
-                Some(then) => is_stale(&pose, then, wheel_cache.lateral_limit),
+                Some(then) => is_stale(&pose, then, &wheel_cache.limits),
             };
             let rail_state = if right { &state.right_rail } else { &state.left_rail };
             let regions = self.regions();
@@ -399,23 +411,32 @@ impl ContactModel {
                 }
             }
             if need_global {
-                // margin: competitors inside a region, and regions without a minimum whose
-                // lowest (boundary) gap is near the wheel's contact — where one may be born
+                // competitors inside a region, and regions without a minimum whose lowest
+                // (boundary) gap is near the wheel's contact — where one may be born
                 let mut margin = f64::INFINITY;
+                let mut lateral = f64::INFINITY;
                 let mut lowest = [f64::INFINITY; 2];
                 for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    let (found, competitor, lowest_gap) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    let (found, competition) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
                     results[k] = found;
-                    lowest[k] = lowest_gap;
-                    margin = margin.min(competitor);
+                    lowest[k] = competition.lowest_gap;
+                    margin = margin.min(competition.margin);
+                    lateral = lateral.min(competition.lateral_allowance);
                 }
                 let contact_gap = results.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
                 for k in 0..2 {
                     if results[k].is_none() && contact_gap.is_finite() {
-                        margin = margin.min((lowest[k] - contact_gap).max(0.0));
+                        let birth = (lowest[k] - contact_gap).max(0.0);
+                        margin = margin.min(birth);
+                        lateral = lateral.min(birth / 3.0);
                     }
                 }
-                wheel_cache.lateral_limit = (margin / 3.0).clamp(MINIMUM_LATERAL_LIMIT, STALE_LIMITS[0]);
+                wheel_cache.limits = StaleLimits {
+                    lateral: lateral.clamp(5e-6, STALE_LIMITS.lateral),
+                    vertical: STALE_LIMITS.vertical,
+                    roll: (margin / 0.05).clamp(5e-6, STALE_LIMITS.roll),
+                    yaw: (margin / 1.3).clamp(5e-6, STALE_LIMITS.yaw),
+                };
                 wheel_cache.searched_at = Some(pose);
                 cache.global_searches += 1;
             }
