@@ -187,3 +187,31 @@ fn geometry_view_places_wheels_on_rails() {
     assert!(view.right_wheel.iter().all(|p| p[0] < 0.0) && view.left_rail.iter().all(|p| p[0] > 0.0));
     assert!(super::view::contact_geometry_view(&model, 0.5).is_err());
 }
+
+/// Creepage kinematics (Kalker's definitions, see the module doc): a centred wheelset rolling
+/// at Ω = V / r_contact has no longitudinal or lateral creepage and spin −Ω sin γ / V on the
+/// left wheel (+ on the right); yawed by ψ it slips laterally with η = −ψ cos γ (the wheel
+/// material moves to the right of its rail when it heads left), and the rail pushes it left.
+#[test]
+fn creepages_follow_rigid_body_kinematics() {
+    let model = s1002_on_54e1(40.0);
+    let speed = 20.0;
+    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
+    let first = model.evaluate(&base, &mut WheelsetContactCache::default());
+    let radius = first.left.tread.rolling_radius;
+    let rolling = WheelsetState { spin: speed / radius, ..base };
+    let contact = model.evaluate(&rolling, &mut WheelsetContactCache::default());
+    let (left, right) = (contact.left.tread, contact.right.tread);
+    assert!(left.creepages.longitudinal.abs() < 1e-4 && left.creepages.lateral.abs() < 1e-9, "{:?}", left.creepages);
+    let expected_spin = -libm::sin(left.contact_angle) / radius;
+    assert!((left.creepages.spin / expected_spin - 1.0).abs() < 1e-3, "spin {} vs −sin γ / r {expected_spin}", left.creepages.spin);
+    assert!((right.creepages.spin + left.creepages.spin).abs() < 1e-9, "right spin {}", right.creepages.spin);
+
+    let yaw = 2e-3;
+    let yawed = WheelsetState { yaw, ..rolling };
+    let contact = model.evaluate(&yawed, &mut WheelsetContactCache::default());
+    let left = contact.left.tread;
+    let expected = -yaw * libm::cos(left.contact_angle);
+    assert!((left.creepages.lateral / expected - 1.0).abs() < 0.01, "η {} vs −ψ cos γ {expected}", left.creepages.lateral);
+    assert!(left.creep_forces.lateral > 0.0 && contact.force.y > 0.0, "lateral creep force {} / ΣFy {}", left.creep_forces.lateral, contact.force.y);
+}
