@@ -62,8 +62,9 @@
 //!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum, a
 //!   one-point model of that short two-point episode. Each
 //!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
-//!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie ≥ 10 mm
-//!   apart — then a root of the slope mismatch to 1 nm)
+//!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie several mm
+//!   apart — then every sampled local minimum refined to
+//!   a root of the slope mismatch within 1 nm, the lowest winning)
 //!   when the warm start fails or the wheel has moved relative to its rail by more than 0.25 mm
 //!   laterally or vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search —
 //!   so a flange minimum that appears while the tread is tracked is found within 0.25 mm of
