@@ -3,7 +3,10 @@
 //! same physics as the native command line. One file per area (track, contact, glods …),
 //! each declared below.
 
+pub mod contact;
 pub mod glods;
+pub mod study;
+pub mod track;
 
 use wasm_bindgen::prelude::*;
 
@@ -13,5 +16,3 @@ pub fn solver_version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-pub mod study;
-pub mod track;
