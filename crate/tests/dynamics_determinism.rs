@@ -88,11 +88,19 @@ fn vehicle_on_axle_support_settles_and_hashes_identically() {
     let lateral_left = (end[1] - equilibrium[1]).abs();
     assert!(lateral_left < 0.2 * 0.005, "carbody lateral offset {lateral_left} m after 1.5 s (started at 5 mm)");
     let stats = integrator.stats();
+    let hash = fnv1a(end);
     report(&format!(
         "dynamics determinism: final-state hash {:016x}, {} steps, {} rejected, {} rhs",
-        fnv1a(end),
+        hash,
         stats.steps,
         stats.rejected_steps,
         stats.rhs_evaluations
     ));
+    // The same bits on both targets: this constant was measured natively (x86_64) and the
+    // same test asserts it under wasm-bindgen-test-runner. A change to the dynamics or the
+    // integrator that moves it must update it here, on purpose.
+    assert_eq!(hash, FINAL_STATE_HASH, "final-state hash {hash:016x}, expected {FINAL_STATE_HASH:016x}");
 }
+
+/// FNV-1a hash of the final state's bits, measured 2026-12-14 (935 steps, 6200 right-hand sides).
+const FINAL_STATE_HASH: u64 = 0x863720a573e189fe;
