@@ -1,0 +1,191 @@
+// End-to-end tests of the built page (dist/) in headless Debian Chromium: the page loads with no
+// console or worker errors, both plots are drawn, a shared URL restores the study exactly, and
+// damaged, foreign or invalid links show a clear message while the default study stays.
+// Screenshots (laptop and phone widths) go to test-results/.
+
+import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import type { Server } from 'node:http';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { chromium, type BrowserContext, type Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { serveStatic } from '../../scripts/serve.mjs';
+import { prettyJson } from '../../web/json-text';
+import { LINK_PREFIX, encodeStudy } from '../../web/share';
+
+const ROOT = path.resolve(import.meta.dirname, '../..');
+const SHOTS = path.join(ROOT, 'test-results');
+const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
+let server: Server;
+let base: string;
+let context: BrowserContext;
+let profile: string;
+
+beforeAll(async () => {
+  ({ server, url: base } = (await serveStatic(path.join(ROOT, 'dist'), 0)) as { server: Server; url: string });
+  profile = mkdtempSync(path.join(tmpdir(), 'railopt-chromium-'));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: CHROMIUM_ARGS,
+    acceptDownloads: true,
+    viewport: { width: 1280, height: 900 },
+  });
+  mkdirSync(SHOTS, { recursive: true });
+});
+
+afterAll(async () => {
+  await context?.close();
+  await new Promise((resolve) => server?.close(resolve));
+  if (profile) rmSync(profile, { recursive: true, force: true });
+});
+
+interface Opened {
+  page: Page;
+  /** Console errors, uncaught exceptions and worker errors seen so far. */
+  problems: string[];
+}
+
+/** Opens the page at `fragment` and waits until it is ready (or has failed to start). */
+async function open(fragment = ''): Promise<Opened> {
+  const page = await context.newPage();
+  const problems: string[] = [];
+  page.on('console', (message) => {
+    if (message.type() === 'error') problems.push(`console: ${message.text()}`);
+  });
+  page.on('pageerror', (error) => problems.push(`page: ${error.message}`));
+  page.on('worker', (worker) => worker.on('close', () => problems.push(`worker closed: ${worker.url()}`)));
+  page.on('requestfailed', (request) => problems.push(`request failed: ${request.url()}`));
+  await page.goto(base + fragment);
+  await page.waitForSelector('body[data-state="ready"], body[data-state="failed"]', { timeout: 45_000 });
+  return { page, problems };
+}
+
+async function message(page: Page): Promise<string | null> {
+  return page.evaluate(() => {
+    const box = document.getElementById('message');
+    return box && !box.hidden ? (box.textContent ?? '') : null;
+  });
+}
+
+/** The study as the Export button saves it. */
+async function exported(page: Page): Promise<string> {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+  return readFileSync(await download.path(), 'utf8');
+}
+
+/** Pixels of the plot's canvas that are not background, and the number of distinct colours. */
+async function ink(page: Page, container: string): Promise<{ width: number; inked: number; colours: number }> {
+  return page.evaluate((selector) => {
+    const canvas = document.querySelector<HTMLCanvasElement>(`${selector} canvas`);
+    if (!canvas) return { width: 0, inked: 0, colours: 0 };
+    const { data } = canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height);
+    let inked = 0;
+    const colours = new Set<number>();
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i + 3]! > 0) {
+        inked += 1;
+        colours.add((data[i]! << 16) | (data[i + 1]! << 8) | data[i + 2]!);
+      }
+    }
+    return { width: canvas.width, inked, colours: colours.size };
+  }, container);
+}
+
+let defaultStudy = '';
+
+describe('the page', () => {
+  it('loads the default study with no console or worker errors and draws both plots', async () => {
+    const { page, problems } = await open();
+    expect(await page.getAttribute('body', 'data-state')).toBe('ready');
+    expect(await message(page)).toBeNull();
+    const summary = (await page.textContent('#summary')) ?? '';
+    expect(summary).toMatch(/Vehicle: \d+ bodies, \d+ spring-dampers/);
+    expect(summary).toMatch(/Track: \d+ sections/);
+    expect(summary).toContain('Design variables');
+    for (const plot of ['#plot-geometry', '#plot-irregularities']) {
+      const { width, inked, colours } = await ink(page, plot);
+      expect(width, `${plot} canvas width`).toBeGreaterThan(200);
+      // Curves, shading and axes: well beyond an empty frame.
+      expect(inked, `${plot}: inked pixels`).toBeGreaterThan(2000);
+      expect(colours, `${plot}: distinct colours`).toBeGreaterThan(3);
+    }
+    defaultStudy = await exported(page);
+    expect(JSON.parse(defaultStudy)).toMatchObject({ schema: 1 });
+    await page.screenshot({ path: path.join(SHOTS, 'page-laptop.png'), fullPage: true });
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.waitForTimeout(300);
+    await page.screenshot({ path: path.join(SHOTS, 'page-phone.png'), fullPage: false });
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('restores a shared study exactly from the URL', async () => {
+    const study = JSON.parse(defaultStudy) as { name: string; run: { nca: number } };
+    study.name = 'Shared from a link — ü, "quotes"';
+    study.run.nca = 0.625;
+    const original = JSON.stringify(study, null, 2);
+    const { page, problems } = await open('#' + encodeStudy(original));
+    expect(await message(page)).toBeNull();
+    expect(await page.textContent('#summary')).toContain('Shared from a link — ü, "quotes"');
+    expect(await exported(page)).toBe(prettyJson(original) + '\n');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('writes the shown study into the URL with Share, and the link reopens it', async () => {
+    const { page, problems } = await open();
+    await page.selectOption('#scenario', 'T2');
+    await page.waitForFunction(() => document.getElementById('status')?.textContent?.includes('track samples'));
+    const chosen = await exported(page);
+    await page.click('#share');
+    const url = page.url();
+    expect(new URL(url).hash.startsWith('#' + LINK_PREFIX)).toBe(true);
+    const reopened = await open(new URL(url).hash);
+    expect(await exported(reopened.page)).toBe(chosen);
+    expect([...problems, ...reopened.problems]).toEqual([]);
+    await page.close();
+    await reopened.page.close();
+  });
+
+  it('shows a clear message for a damaged link and keeps the default study', async () => {
+    const fragment = encodeStudy(defaultStudy);
+    const middle = LINK_PREFIX.length + Math.floor((fragment.length - LINK_PREFIX.length) / 2);
+    const damaged = fragment.slice(0, middle) + (fragment[middle] === 'A' ? 'B' : 'A') + fragment.slice(middle + 1);
+    for (const [hash, expected] of [
+      ['#' + damaged, /This study link cannot be opened: the link is damaged/],
+      ['#' + fragment.slice(0, fragment.length - 40), /This study link cannot be opened: the link is damaged/],
+      ['#hello-world', /not a railopt study/],
+    ] as const) {
+      const { page, problems } = await open(hash);
+      expect(await page.getAttribute('body', 'data-state')).toBe('ready');
+      expect(await message(page)).toMatch(expected);
+      expect(await message(page)).toContain('The default study is shown instead.');
+      expect(await exported(page)).toBe(defaultStudy);
+      expect(problems).toEqual([]);
+      await page.close();
+    }
+  });
+
+  it('lists the field errors of an invalid study in a link and keeps the default study', async () => {
+    const study = JSON.parse(defaultStudy) as { vehicle: { bodies: { mass: number }[] } };
+    study.vehicle.bodies[0]!.mass = -1;
+    const { page, problems } = await open('#' + encodeStudy(JSON.stringify(study)));
+    const text = await message(page);
+    expect(text).toContain('is not a valid study');
+    expect(text).toContain('vehicle.bodies[0].mass');
+    expect(await exported(page)).toBe(defaultStudy);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+});

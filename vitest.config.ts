@@ -1,0 +1,9 @@
+// TypeScript unit and property tests (tests/unit), in Node.
+import { defineConfig } from 'vitest/config';
+
+export default defineConfig({
+  test: {
+    include: ['tests/unit/**/*.test.ts'],
+    environment: 'node',
+  },
+});

@@ -1,0 +1,244 @@
+// The first page: loads the solver into a module worker, shows the default study (or the one in
+// the URL fragment) as a summary with the track plots, and imports, exports and shares studies.
+//
+// The wasm is compiled once here (WebAssembly.compileStreaming) and the compiled module is handed
+// to the worker, so later pools of workers share one compilation. Every study goes through the
+// solver's validate_study before it is shown; a study that does not validate, or a link that
+// cannot be read, leaves the study on screen in place and says what is wrong.
+
+import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
+import type { FieldError } from '../worker/protocol';
+import { prettyJson } from './json-text';
+import { drawTrackPlots, plotStep, type Plots } from './plots';
+import { decodeStudy, encodeStudy } from './share';
+import { SolverClient, SolverError } from './solver';
+import { renderSummary } from './summary';
+
+type Source = 'default' | 'link' | 'file' | 'scenario';
+
+interface Shown {
+  text: string;
+  name: string;
+  source: Source;
+}
+
+function byId<T extends HTMLElement>(id: string): T {
+  const node = document.getElementById(id);
+  if (!node) throw new Error(`page is missing #${id}`);
+  return node as T;
+}
+
+const ui = {
+  status: byId<HTMLParagraphElement>('status'),
+  message: byId<HTMLDivElement>('message'),
+  summary: byId<HTMLDivElement>('summary'),
+  geometry: byId<HTMLDivElement>('plot-geometry'),
+  irregularities: byId<HTMLDivElement>('plot-irregularities'),
+  scenario: byId<HTMLSelectElement>('scenario'),
+  importInput: byId<HTMLInputElement>('import'),
+  exportButton: byId<HTMLButtonElement>('export'),
+  shareButton: byId<HTMLButtonElement>('share'),
+  shareUrl: byId<HTMLInputElement>('share-url'),
+  version: byId<HTMLSpanElement>('version'),
+};
+
+let solver: SolverClient;
+let defaultStudy = '';
+let shown: Shown | null = null;
+let plots: Plots | null = null;
+
+function setState(state: 'loading' | 'ready' | 'failed'): void {
+  document.body.dataset.state = state;
+}
+
+function clearMessage(): void {
+  ui.message.hidden = true;
+  ui.message.replaceChildren();
+}
+
+/** Shows a problem the user can act on: a heading line and, optionally, field errors. */
+function showMessage(text: string, errors: FieldError[] = []): void {
+  const p = document.createElement('p');
+  p.textContent = text;
+  ui.message.replaceChildren(p);
+  if (errors.length > 0) {
+    const list = document.createElement('ul');
+    for (const error of errors.slice(0, 50)) {
+      const item = document.createElement('li');
+      const path = document.createElement('code');
+      path.textContent = error.path || '(document)';
+      item.append(path, `: ${error.message}`);
+      list.append(item);
+    }
+    if (errors.length > 50) {
+      const more = document.createElement('li');
+      more.textContent = `… and ${errors.length - 50} more`;
+      list.append(more);
+    }
+    ui.message.append(list);
+  }
+  ui.message.hidden = false;
+}
+
+function studyName(text: string): string {
+  try {
+    const name = (JSON.parse(text) as { name?: unknown }).name;
+    return typeof name === 'string' && name ? name : 'study';
+  } catch {
+    return 'study';
+  }
+}
+
+/** Validates `text` in the worker; the errors, or an empty list. */
+async function validate(text: string): Promise<FieldError[]> {
+  return solver.call('validate_study', { study: text });
+}
+
+/** Computes the track and draws the summary and both plots for a study that validated. */
+async function show(text: string, source: Source): Promise<void> {
+  ui.status.textContent = 'Computing the track…';
+  const summary = await solver.call('track_summary', { study: text });
+  const samples = await solver.call('track_samples', { study: text, step_m: plotStep(summary.length_m) });
+  plots?.destroy();
+  ui.summary.replaceChildren(renderSummary(JSON.parse(text), summary));
+  plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
+  shown = { text, name: studyName(text), source };
+  ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
+  ui.shareUrl.hidden = true;
+  setState('ready');
+}
+
+/** Replaces the URL fragment without adding a history entry or firing hashchange. */
+function setFragment(fragment: string): void {
+  const url = new URL(window.location.href);
+  url.hash = fragment;
+  window.history.replaceState(null, '', url);
+}
+
+/**
+ * Shows a candidate study (from a link, a file or a scenario) if it validates; otherwise keeps
+ * the study on screen and lists the errors. Returns whether it was adopted.
+ */
+async function adopt(text: string, source: Source, what: string): Promise<boolean> {
+  const errors = await validate(text);
+  if (errors.length > 0) {
+    const keep = shown ? `"${shown.name}" stays on screen` : 'the default study is shown instead';
+    showMessage(`The ${what} is not a valid study (${errors.length} error${errors.length > 1 ? 's' : ''}); ${keep}.`, errors);
+    return false;
+  }
+  clearMessage();
+  await show(text, source);
+  return true;
+}
+
+/** Opens the study in the URL fragment; a damaged or foreign link leaves the default study. */
+async function openFragment(fragment: string): Promise<void> {
+  const decoded = decodeStudy(fragment);
+  if (!decoded.ok) {
+    showMessage(`This study link cannot be opened: ${decoded.error.message}. The default study is shown instead.`);
+    await show(defaultStudy, 'default');
+    return;
+  }
+  if (!(await adopt(decoded.study, 'link', 'study in this link'))) await show(defaultStudy, 'default');
+}
+
+function download(name: string, text: string): void {
+  const blob = new Blob([text], { type: 'application/json' });
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = `${name.replace(/[^\w.-]+/g, '_') || 'study'}.json`;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+/** Runs a user action, turning an unexpected failure into a visible message and a console error. */
+function guarded(action: () => Promise<void>): () => void {
+  return () => {
+    action().catch((error: unknown) => {
+      console.error(error);
+      showMessage(error instanceof Error ? error.message : String(error));
+    });
+  };
+}
+
+function wireControls(): void {
+  ui.scenario.addEventListener(
+    'change',
+    guarded(async () => {
+      const name = ui.scenario.value;
+      const text = name ? await solver.call('scenario_study', { name }) : defaultStudy;
+      if (await adopt(text, name ? 'scenario' : 'default', `scenario ${name}`)) setFragment('');
+    }),
+  );
+  ui.importInput.addEventListener(
+    'change',
+    guarded(async () => {
+      const file = ui.importInput.files?.[0];
+      ui.importInput.value = '';
+      if (!file) return;
+      const text = await file.text();
+      if (await adopt(text, 'file', `file ${file.name}`)) setFragment(encodeStudy(text));
+    }),
+  );
+  ui.exportButton.addEventListener('click', () => {
+    if (shown) download(shown.name, prettyJson(shown.text) + '\n');
+  });
+  ui.shareButton.addEventListener(
+    'click',
+    guarded(async () => {
+      if (!shown) return;
+      setFragment(encodeStudy(shown.text));
+      ui.shareUrl.value = window.location.href;
+      ui.shareUrl.hidden = false;
+      ui.shareUrl.select();
+      try {
+        await navigator.clipboard.writeText(window.location.href);
+        ui.status.textContent = 'Share link copied to the clipboard';
+      } catch {
+        ui.status.textContent = 'Share link in the box below (copy it from there)';
+      }
+    }),
+  );
+  window.addEventListener(
+    'hashchange',
+    guarded(async () => {
+      const fragment = window.location.hash;
+      if (fragment.length > 1) await openFragment(fragment);
+    }),
+  );
+  for (const control of [ui.scenario, ui.importInput, ui.exportButton, ui.shareButton]) control.disabled = false;
+}
+
+async function compileSolver(): Promise<WebAssembly.Module> {
+  const response = await fetch(wasmUrl);
+  if (!response.ok) throw new Error(`could not fetch the solver (${wasmUrl}: HTTP ${response.status})`);
+  if (response.headers.get('content-type')?.startsWith('application/wasm')) {
+    return WebAssembly.compileStreaming(response);
+  }
+  // Static hosts that do not know .wasm: compile from the bytes instead.
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+async function boot(): Promise<void> {
+  const module = await compileSolver();
+  const worker = new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'solver' });
+  const started = await SolverClient.start(worker, module);
+  solver = started.client;
+  ui.version.textContent = `railopt solver ${started.version}`;
+  defaultStudy = await solver.call('default_study', {});
+  wireControls();
+  const fragment = window.location.hash;
+  if (fragment.length > 1) await openFragment(fragment);
+  else await show(defaultStudy, 'default');
+}
+
+boot().catch((error: unknown) => {
+  console.error(error);
+  const where = error instanceof SolverError ? `the solver (${error.method})` : 'the page';
+  showMessage(`railopt could not start: ${where} failed: ${error instanceof Error ? error.message : String(error)}`);
+  ui.status.textContent = 'Failed to start';
+  setState('failed');
+});
