@@ -11,6 +11,9 @@
 //! lies in the horizontal plane (no vertical alignment), the cant φ rotates the track plane
 //! about the centreline; rail cant β tilts each rail towards the track centre by atan(1/n).
 
+// `!(a < b)` is meant throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod fft;
 pub mod geometry;
 pub mod irregularity;
@@ -31,10 +34,18 @@ use thiserror::Error;
 pub enum TrackError {
     /// A number outside its physical range.
     #[error("{field}: {value} {reason}")]
-    Parameter { field: &'static str, value: f64, reason: &'static str },
+    Parameter {
+        field: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// A malformed measured-irregularity CSV.
     #[error("line {line}{}: {message}", if column.is_empty() { String::new() } else { format!(", column \"{column}\"") })]
-    Csv { line: usize, column: String, message: String },
+    Csv {
+        line: usize,
+        column: String,
+        message: String,
+    },
     /// A measured record that does not fit the track.
     #[error("measured irregularities: {message}")]
     Record { message: String },
@@ -67,6 +78,18 @@ pub struct Track {
     irregularities: RailIrregularities,
 }
 
+/// Orthonormal, right-handed frame of the track at one s: `tangent` along the centreline in the
+/// direction of increasing s, `lateral` in the canted track plane towards the left rail,
+/// `normal` perpendicular to the track plane, upwards (tangent × lateral = normal). Positive
+/// cant φ tilts the plane so the right rail is higher: lateral = cos φ n_h − sin φ e_z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackFrame {
+    pub origin: [f64; 3],
+    pub tangent: [f64; 3],
+    pub lateral: [f64; 3],
+    pub normal: [f64; 3],
+}
+
 /// The D1 wavelength band of EN 13848 (3–25 m).
 pub const D1_BAND: (f64, f64) = (3.0, 25.0);
 
@@ -90,24 +113,44 @@ pub struct TrackSamples {
 impl Track {
     pub fn build(definition: &TrackDefinition) -> Result<Track, TrackError> {
         if !(definition.gauge.is_finite() && definition.gauge > 0.0) {
-            return Err(TrackError::Parameter { field: "gauge", value: definition.gauge, reason: "must be > 0" });
+            return Err(TrackError::Parameter {
+                field: "gauge",
+                value: definition.gauge,
+                reason: "must be > 0",
+            });
         }
         if !definition.rail_cant.is_finite() {
-            return Err(TrackError::Parameter { field: "rail_cant", value: definition.rail_cant, reason: "must be finite" });
+            return Err(TrackError::Parameter {
+                field: "rail_cant",
+                value: definition.rail_cant,
+                reason: "must be finite",
+            });
         }
         for section in &definition.sections {
             let length = section.length();
             if !(length.is_finite() && length > 0.0) {
-                return Err(TrackError::Parameter { field: "length", value: length, reason: "must be > 0" });
+                return Err(TrackError::Parameter {
+                    field: "length",
+                    value: length,
+                    reason: "must be > 0",
+                });
             }
         }
         let centreline = Centreline::new(&definition.sections, definition.repeats);
         if !(centreline.length() > 0.0) {
             return Err(TrackError::Empty);
         }
-        let irregularities =
-            RailIrregularities::build(&definition.irregularities, centreline.length(), centreline.settling_tangent_end())?;
-        Ok(Track { centreline, gauge: definition.gauge, rail_cant: definition.rail_cant, irregularities })
+        let irregularities = RailIrregularities::build(
+            &definition.irregularities,
+            centreline.length(),
+            centreline.settling_tangent_end(),
+        )?;
+        Ok(Track {
+            centreline,
+            gauge: definition.gauge,
+            rail_cant: definition.rail_cant,
+            irregularities,
+        })
     }
 
     pub fn length(&self) -> f64 {
@@ -126,6 +169,33 @@ impl Track {
     /// Nominal geometry at s.
     pub fn at(&self, s: f64) -> TrackPoint {
         self.centreline.at(s)
+    }
+
+    /// The track frame at s (see [`TrackFrame`]), cant included, irregularities not.
+    pub fn frame(&self, s: f64) -> TrackFrame {
+        let point = self.at(s);
+        let (sin_heading, cos_heading) = (libm::sin(point.heading), libm::cos(point.heading));
+        let (sin_cant, cos_cant) = (libm::sin(point.cant), libm::cos(point.cant));
+        // Horizontal left normal n_h = (−sin θ, cos θ, 0); the cant turns (n_h, z) about the
+        // tangent so that positive cant raises the right rail.
+        TrackFrame {
+            origin: [point.x, point.y, 0.0],
+            tangent: [cos_heading, sin_heading, 0.0],
+            lateral: [-sin_heading * cos_cant, cos_heading * cos_cant, -sin_cant],
+            normal: [-sin_heading * sin_cant, cos_heading * sin_cant, cos_cant],
+        }
+    }
+
+    /// Global position of the point `lateral` m to the left of the centreline and `height` m
+    /// above the canted track plane at s (e.g. a rail's nominal reference point, to which the
+    /// caller adds [`Track::irregularities_at`] along `lateral` and `normal`).
+    pub fn point_in_track_frame(&self, s: f64, lateral: f64, height: f64) -> [f64; 3] {
+        let frame = self.frame(s);
+        let mut p = frame.origin;
+        for ((coordinate, l), n) in p.iter_mut().zip(frame.lateral).zip(frame.normal) {
+            *coordinate += lateral * l + height * n;
+        }
+        p
     }
 
     /// Rail deviations at s (zero on the first tangent).
@@ -150,11 +220,19 @@ impl Track {
     pub fn samples(&self, step: f64) -> Result<TrackSamples, TrackError> {
         let length = self.length();
         if !(step.is_finite() && step > 0.0) {
-            return Err(TrackError::Parameter { field: "step", value: step, reason: "must be > 0" });
+            return Err(TrackError::Parameter {
+                field: "step",
+                value: step,
+                reason: "must be > 0",
+            });
         }
         let count = libm::floor(length / step) as usize + 1;
         if count > 10_000_000 {
-            return Err(TrackError::Parameter { field: "step", value: step, reason: "gives more than 10 million samples" });
+            return Err(TrackError::Parameter {
+                field: "step",
+                value: step,
+                reason: "gives more than 10 million samples",
+            });
         }
         let mut samples = TrackSamples::default();
         let mut positions: Vec<f64> = (0..count).map(|i| step * i as f64).collect();
@@ -182,7 +260,7 @@ impl Track {
     /// Standard deviation (m) of each rail deviation [left lateral, left vertical, right
     /// lateral, right vertical] in the wavelength band [λmin, λmax], over the part of the track
     /// where the irregularities are fully faded in (after the first tangent and the blend).
-    /// The deviations are sampled every λmin/16, zero-padded to twice the length and filtered
+    /// The deviations are sampled every λmin/16 (coarser beyond ~200 km), zero-padded to twice the length and filtered
     /// by an ideal (brick-wall) band-pass in the frequency domain.
     pub fn irregularity_std_in_band(&self, wavelength_min: f64, wavelength_max: f64) -> [f64; 4] {
         if self.irregularities.is_none() || !(wavelength_min > 0.0 && wavelength_max > wavelength_min) {
@@ -194,8 +272,9 @@ impl Track {
         if !(end > start) {
             return [0.0; 4];
         }
-        let step = wavelength_min / 16.0;
-        let count = (libm::floor((end - start) / step) as usize + 1).min(1 << 22);
+        // λmin/16, coarsened on tracks beyond about 200 km so the transform stays ≤ 2^21 points.
+        let step = (wavelength_min / 16.0).max((end - start) / (1 << 20) as f64);
+        let count = (libm::floor((end - start) / step) as usize + 1).min(1 << 20);
         let points = (2 * count).next_power_of_two();
         let mut result = [0.0; 4];
         for (rail, value) in result.iter_mut().enumerate() {
