@@ -2,8 +2,9 @@
 // with the name of the stage and the command that failed:
 //   1. cargo test --workspace                                  native Rust tests
 //   2. cargo test --target wasm32-unknown-unknown --test '*'   wasm-bindgen tests of crate/tests/ in Node
-//   3. vitest (tests/unit)                                     TypeScript unit and property tests
-//   4. build: wasm (release) + page → dist/
+//   3. build: wasm (release) + page → dist/                    (the next two stages use it)
+//   4. vitest (tests/unit)                                     TypeScript unit and property tests,
+//                                                              and the worker code on the real wasm
 //   5. vitest (tests/e2e)                                      the built page in headless Chromium
 // Ends with one line "tests: N passed, M failed" summed over all stages.
 //
@@ -33,7 +34,7 @@ async function vitest(config, label) {
   rmSync(report, { force: true });
   const args = ['run', '--config', config, '--reporter=default', '--reporter=json', `--outputFile.json=${report}`];
   try {
-    await run(path.join(BIN, 'vitest'), args, { label: `${label} tests`, env: { FORCE_COLOR: '0' } });
+    await run(path.join(BIN, 'vitest'), args, { label: `${label} tests`, env: { NO_COLOR: '1' } });
   } finally {
     if (existsSync(report)) {
       const { numPassedTests, numFailedTests } = JSON.parse(readFileSync(report, 'utf8'));
@@ -67,11 +68,11 @@ async function main() {
     }),
   );
 
-  heading('3/5 TypeScript unit tests (vitest, tests/unit)');
-  await vitest('vitest.config.ts', 'unit');
-
-  heading('4/5 build the page for the browser tests');
+  heading('3/5 build the wasm and the page');
   await build();
+
+  heading('4/5 TypeScript unit tests (vitest, tests/unit)');
+  await vitest('vitest.config.ts', 'unit');
 
   heading('5/5 browser end-to-end tests (headless Chromium, tests/e2e)');
   await vitest('vitest.e2e.config.ts', 'e2e');

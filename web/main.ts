@@ -105,6 +105,8 @@ async function show(text: string, source: Source): Promise<void> {
   shown = { text, name: studyName(text), source };
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
+  // Tells observers (and the browser tests) that a new study is on screen.
+  document.body.dataset.shown = String(Number(document.body.dataset.shown ?? '0') + 1);
   setState('ready');
 }
 

@@ -72,8 +72,8 @@ export function drawTrackPlots(
       scales: { x: { time: false } },
       series: [
         { label: 's (km)', value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
-        { label: 'curvature (1/km)', stroke: '#0072b2', width: 1.5, scale: 'k', value: (_u, v) => (v == null ? '—' : v.toFixed(4)) },
-        { label: 'cant (°)', stroke: '#d55e00', width: 1.5, scale: 'cant', value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
+        { label: 'curvature (1/km)', stroke: '#0072b2', width: 3, scale: 'k', value: (_u, v) => (v == null ? '—' : v.toFixed(4)) },
+        { label: 'cant (°)', stroke: '#d55e00', width: 1.5, dash: [6, 4], scale: 'cant', value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
       ],
       axes: [
         { ...AXIS, label: 'distance s (km)' },
@@ -90,7 +90,8 @@ export function drawTrackPlots(
     {
       ...size(irregularityContainer),
       title: 'Rail irregularities against distance (paper Figure 10)',
-      scales: { x: { time: false } },
+      // A study without irregularities gives a flat line at 0: show it on a ±1 mm axis.
+      scales: { x: { time: false }, y: { range: (_u, min, max) => (min === max ? [min - 1, max + 1] : uPlot.rangeNum(min, max, 0.1, true)) } },
       series: [
         { label: 's (km)', value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
         { label: 'left lateral (mm)', stroke: '#0072b2', width: 1, value: (_u, v) => mm(v) },

@@ -113,13 +113,21 @@ function sectionRow(section: unknown, index: number): string[] {
   return [`${index + 1}`, kind, fmt(length), '∞', '0'];
 }
 
+function spectrumName(spectrum: unknown): string {
+  const name = str(spectrum);
+  const erri = /^erri_b176_(low|high)$/.exec(name);
+  if (erri) return `ERRI B176 ${erri[1]}`;
+  const fra = /^fra_(\d)$/.exec(name);
+  return fra ? `FRA class ${fra[1]}` : name;
+}
+
 function irregularityText(irregularities: unknown): string {
   const irr = obj(irregularities);
   switch (irr.kind) {
     case 'none':
       return 'none (nominal geometry)';
     case 'synthetic':
-      return `synthesised from the ${str(irr.spectrum).replace(/_/g, ' ')} PSD, seed ${String(irr.seed)}, wavelengths ${fmt(num(irr.wavelength_min))}–${fmt(num(irr.wavelength_max))} m`;
+      return `synthesised from the ${spectrumName(irr.spectrum)} PSD, seed ${String(irr.seed)}, wavelengths ${fmt(num(irr.wavelength_min))}–${fmt(num(irr.wavelength_max))} m`;
     case 'measured':
       return `measured, from ${str(irr.file)}`;
     case 'samples':
@@ -184,7 +192,7 @@ export function renderSummary(study: unknown, track: TrackSummary): HTMLElement 
   );
   root.append(intro);
 
-  const vehicleCard = el('section', undefined, 'card');
+  const vehicleCard = el('section', undefined, 'card wide');
   vehicleCard.append(el('h2', `Vehicle: ${bodies.length} bodies, ${springDampers.length} spring-dampers`));
   vehicleCard.append(
     table(
@@ -215,7 +223,7 @@ export function renderSummary(study: unknown, track: TrackSummary): HTMLElement 
   );
   root.append(vehicleCard);
 
-  const trackCard = el('section', undefined, 'card');
+  const trackCard = el('section', undefined, 'card wide');
   const sections = arr(trackSpec.sections);
   const zones = track.zones;
   trackCard.append(el('h2', `Track: ${sections.length} sections × ${String(trackSpec.repeats ?? DASH)}, ${fmt(track.length_m)} m`));
@@ -250,6 +258,7 @@ export function renderSummary(study: unknown, track: TrackSummary): HTMLElement 
   designCard.append(
     table('Design variables and bounds', ['Variable', 'Lower', 'Upper', 'Unit'], variables.map((v) => designVariableRow(v, springDampers))),
   );
-  root.append(designCard);
+  // Short cards side by side, the wide tables below.
+  root.replaceChildren(intro, designCard, vehicleCard, trackCard);
   return root;
 }

@@ -64,7 +64,11 @@ async function open(fragment = ''): Promise<Opened> {
     if (message.type() === 'error') problems.push(`console: ${message.text()}`);
   });
   page.on('pageerror', (error) => problems.push(`page: ${error.message}`));
-  page.on('worker', (worker) => worker.on('close', () => problems.push(`worker closed: ${worker.url()}`)));
+  page.on('worker', (worker) =>
+    worker.on('console', (message) => {
+      if (message.type() === 'error') problems.push(`worker console: ${message.text()}`);
+    }),
+  );
   page.on('requestfailed', (request) => problems.push(`request failed: ${request.url()}`));
   await page.goto(base + fragment);
   await page.waitForSelector('body[data-state="ready"], body[data-state="failed"]', { timeout: 45_000 });
@@ -102,7 +106,14 @@ async function ink(page: Page, container: string): Promise<{ width: number; inke
   }, container);
 }
 
+/** The default study, as the page exports it. */
 let defaultStudy = '';
+
+beforeAll(async () => {
+  const { page } = await open();
+  defaultStudy = await exported(page);
+  await page.close();
+});
 
 describe('the page', () => {
   it('loads the default study with no console or worker errors and draws both plots', async () => {
@@ -120,12 +131,11 @@ describe('the page', () => {
       expect(inked, `${plot}: inked pixels`).toBeGreaterThan(2000);
       expect(colours, `${plot}: distinct colours`).toBeGreaterThan(3);
     }
-    defaultStudy = await exported(page);
     expect(JSON.parse(defaultStudy)).toMatchObject({ schema: 1 });
     await page.screenshot({ path: path.join(SHOTS, 'page-laptop.png'), fullPage: true });
     await page.setViewportSize({ width: 390, height: 844 });
     await page.waitForTimeout(300);
-    await page.screenshot({ path: path.join(SHOTS, 'page-phone.png'), fullPage: false });
+    await page.screenshot({ path: path.join(SHOTS, 'page-phone.png'), fullPage: true });
     expect(problems).toEqual([]);
     await page.close();
   });
@@ -145,9 +155,14 @@ describe('the page', () => {
 
   it('writes the shown study into the URL with Share, and the link reopens it', async () => {
     const { page, problems } = await open();
-    await page.selectOption('#scenario', 'T2');
-    await page.waitForFunction(() => document.getElementById('status')?.textContent?.includes('track samples'));
+    const before = Number(await page.getAttribute('body', 'data-shown'));
+    await page.selectOption('#scenario', 'T4');
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
     const chosen = await exported(page);
+    expect(JSON.parse(chosen)).toMatchObject({ track: { irregularities: { kind: 'synthetic' } } });
+    const { inked } = await ink(page, '#plot-irregularities');
+    expect(inked, 'irregularity plot of T4: inked pixels').toBeGreaterThan(2000);
+    await page.screenshot({ path: path.join(SHOTS, 'page-T4-laptop.png'), fullPage: true });
     await page.click('#share');
     const url = page.url();
     expect(new URL(url).hash.startsWith('#' + LINK_PREFIX)).toBe(true);

@@ -1,0 +1,87 @@
+// The worker's code (worker/dispatch.ts, worker/load.ts) on the real railopt wasm, in Node:
+// the same module the page loads (worker/pkg/, built by scripts/build.mjs before this stage).
+// Checks the wasm API of CONTRACTS.md as the page uses it, the study-link codec against the
+// solver's own validation, and the paper's Table 8 speed for the default study's NCA.
+
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { Dispatcher } from '../../worker/dispatch';
+import { loadSolver } from '../../worker/load';
+import type { FieldError, Method, Params, Result, TrackSamples, TrackSummary } from '../../worker/protocol';
+import { decodeStudy, encodeStudy } from '../../web/share';
+
+const ROOT = path.resolve(import.meta.dirname, '../..');
+const WASM = path.join(ROOT, 'worker', 'pkg', 'railopt_bg.wasm');
+
+let dispatcher: Dispatcher;
+let nextId = 1;
+
+async function call<M extends Method>(method: M, params: Params<M>): Promise<Result<M>> {
+  const reply = await dispatcher.handle({ id: nextId++, method, params });
+  if (!reply.ok) throw new Error(`${method}: ${reply.error.message}`);
+  return reply.result as Result<M>;
+}
+
+beforeAll(async () => {
+  if (!existsSync(WASM)) throw new Error(`${WASM} is missing: run "npm run build" first`);
+  const module = await WebAssembly.compile(readFileSync(WASM));
+  dispatcher = new Dispatcher(loadSolver);
+  await call('init', { module });
+});
+
+describe('the real solver behind the worker protocol', () => {
+  it('reports the crate version', async () => {
+    const cargo = readFileSync(path.join(ROOT, 'crate', 'Cargo.toml'), 'utf8');
+    expect(await call('version', {})).toBe(/^version = "([^"]+)"/m.exec(cargo)?.[1]);
+  });
+
+  it('has a default study and six scenarios that validate', async () => {
+    const study = await call('default_study', {});
+    expect(JSON.parse(study)).toMatchObject({ schema: 1 });
+    expect(await call('validate_study', { study })).toEqual([]);
+    for (const name of ['T1', 'T2', 'T3', 'T4', 'T5', 'T6']) {
+      const scenario = await call('scenario_study', { name });
+      expect(await call('validate_study', { study: scenario }), name).toEqual([]);
+    }
+    await expect(call('scenario_study', { name: 'T7' })).rejects.toThrow(/T7/);
+  });
+
+  it('gives field paths for invalid studies and line/column for malformed JSON', async () => {
+    const study = JSON.parse(await call('default_study', {})) as { vehicle: { bodies: { mass: number }[] } };
+    study.vehicle.bodies[0]!.mass = -1;
+    const errors: FieldError[] = await call('validate_study', { study: JSON.stringify(study) });
+    expect(errors.map((e) => e.path)).toContain('vehicle.bodies[0].mass');
+    const malformed = await call('validate_study', { study: '{"schema": 1,\n  "name": }' });
+    expect(malformed).toHaveLength(1);
+    expect(malformed[0]!.path).toBe('');
+    expect(malformed[0]!.message).toMatch(/line 2/);
+  });
+
+  it('restores a study from a link that the solver reads exactly as the original', async () => {
+    const original = await call('default_study', {});
+    const decoded = decodeStudy(encodeStudy(original));
+    if (!decoded.ok) throw new Error(decoded.error.message);
+    expect(await call('validate_study', { study: decoded.study })).toEqual([]);
+    const a: TrackSummary = await call('track_summary', { study: original });
+    const b: TrackSummary = await call('track_summary', { study: decoded.study });
+    expect(b).toEqual(a);
+  });
+
+  it('samples the default track with equal-length columns and the Table 8 speed', async () => {
+    const study = await call('default_study', {});
+    const summary: TrackSummary = await call('track_summary', { study });
+    const step = 1;
+    const samples: TrackSamples = await call('track_samples', { study, step_m: step });
+    const n = samples.s_m.length;
+    expect(n).toBeGreaterThan(100);
+    for (const [column, values] of Object.entries(samples)) expect((values as unknown[]).length, column).toBe(n);
+    expect(samples.s_m[0]).toBe(0);
+    expect(samples.s_m[1]).toBe(step);
+    expect(summary.length_m - samples.s_m[n - 1]!).toBeLessThanOrEqual(step);
+    expect(new Set(samples.zone)).toEqual(new Set(['tangent', 'transition', 'curve']));
+    // Paper Table 8: NCA 0.5 m/s² on R = 1000 m with 5° cant gives 36.88 m/s (eq. 6, g = 9.81).
+    expect(summary.nca_mps2).toBe(0.5);
+    expect(Math.abs(summary.speed_mps - 36.88), `speed ${summary.speed_mps} m/s, Table 8: 36.88`).toBeLessThan(0.005);
+  });
+});
