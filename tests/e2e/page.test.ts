@@ -199,7 +199,32 @@ describe('the page', () => {
     const text = await message(page);
     expect(text).toContain('is not a valid study');
     expect(text).toContain('vehicle.bodies[0].mass');
+    await page.screenshot({ path: path.join(SHOTS, 'page-invalid-link.png'), clip: { x: 0, y: 0, width: 1280, height: 400 } });
     expect(await exported(page)).toBe(defaultStudy);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('imports a study file, puts it in the URL, and rejects a malformed file with its line', async () => {
+    const { page, problems } = await open();
+    const study = JSON.parse(defaultStudy) as { name: string; track: { repeats: number } };
+    study.name = 'Imported from a file';
+    study.track.repeats = 3;
+    const text = JSON.stringify(study, null, 2);
+    const before = Number(await page.getAttribute('body', 'data-shown'));
+    await page.setInputFiles('#import', { name: 'imported.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
+    expect(await page.textContent('#summary')).toContain('Track: 5 sections × 3, 750 m');
+    expect(new URL(page.url()).hash).toBe('#' + encodeStudy(text));
+    expect(await exported(page)).toBe(prettyJson(text) + '\n');
+
+    await page.setInputFiles('#import', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{\n  "schema": 1,\n  "name": \n}') });
+    await page.waitForSelector('#message:not([hidden])');
+    const shown = await message(page);
+    expect(shown).toContain('The file broken.json is not a valid study');
+    expect(shown).toMatch(/line \d+/);
+    expect(shown).toContain('"Imported from a file" stays on screen');
+    expect(await exported(page)).toBe(prettyJson(text) + '\n');
     expect(problems).toEqual([]);
     await page.close();
   });
