@@ -173,6 +173,12 @@ export function renderSummary(study: unknown, track: TrackSummary): HTMLElement 
   const homologation = obj(s.homologation);
   const objective = obj(s.objective);
   const optimiser = obj(s.optimiser);
+  const wheelRail = obj(s.wheel_rail);
+  const contact = obj(s.contact);
+  const profile = (p: unknown) => {
+    const kind = str(obj(p).kind);
+    return kind === 'points' ? 'imported points' : kind.toUpperCase();
+  };
 
   const intro = el('section', undefined, 'card');
   intro.append(el('h2', str(s.name)));
@@ -185,6 +191,8 @@ export function renderSummary(study: unknown, track: TrackSummary): HTMLElement 
       ['Speed for this NCA', `${fmt(speed)} m/s (${fmt(speed * 3.6)} km/h)`],
       ['Track length', `${fmt(track.length_m / 1000)} km`],
       ['Output rate', `${fmt(num(run.output_rate_hz))} Hz`],
+      ['Wheel / rail', `${profile(wheelRail.wheel_profile)} wheel on ${profile(wheelRail.rail_profile)} rail, rolling radius ${fmt(num(wheelRail.nominal_rolling_radius))} m`],
+      ['Contact', `friction coefficient ${fmt(num(contact.friction_coefficient))}, ${str(contact.creep_model)} creep forces`],
       ['Homologation', `${arr(homologation.quantities).length} quantities, α = ${fmt(num(homologation.alpha))}, β = ${fmt(num(homologation.beta))}`],
       ['Objective', `μ = ${fmt(num(objective.mu))}`],
       ['Optimiser', `budget ${String(optimiser.budget ?? DASH)} runs, seed ${String(optimiser.seed ?? DASH)}`],
