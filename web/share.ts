@@ -30,7 +30,8 @@ export type ShareErrorKind =
   | 'checksum'
   | 'utf8'
   | 'json'
-  | 'not_object';
+  | 'not_object'
+  | 'unreadable';
 
 export interface ShareError {
   kind: ShareErrorKind;
@@ -209,6 +210,6 @@ export function decodeStudy(fragment: string): DecodeResult {
   } catch (error) {
     // Defensive: nothing above is expected to throw, but a link must never break the page.
     const why = error instanceof Error ? error.message : String(error);
-    return failure({ kind: 'compression', message: `the link cannot be read (${why})` });
+    return failure({ kind: 'unreadable', message: `the link cannot be read (${why})` });
   }
 }

@@ -17,7 +17,7 @@ import {
   type ShareErrorKind,
 } from '../../web/share';
 
-const KINDS: ShareErrorKind[] = ['empty', 'foreign', 'version', 'too_large', 'base64', 'compression', 'checksum', 'utf8', 'json', 'not_object'];
+const KINDS: ShareErrorKind[] = ['empty', 'foreign', 'version', 'too_large', 'base64', 'compression', 'checksum', 'utf8', 'json', 'not_object', 'unreadable'];
 
 /** A decode result that is a typed error with a readable message. */
 function expectTypedError(result: DecodeResult): void {
