@@ -9,17 +9,19 @@ fn railopt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_railopt"))
 }
 
-fn default_study_file() -> std::path::PathBuf {
+/// The default study written to a temporary file of its own per test (`test_name`), so tests
+/// running in parallel never delete each other's file.
+fn default_study_file(test_name: &str) -> std::path::PathBuf {
     let output = railopt().args(["study", "default"]).output().expect("runs");
     assert!(output.status.success());
-    let path = std::env::temp_dir().join(format!("railopt-contact-cli-{}.json", std::process::id()));
+    let path = std::env::temp_dir().join(format!("railopt-contact-cli-{test_name}-{}.json", std::process::id()));
     std::fs::write(&path, &output.stdout).expect("writes");
     path
 }
 
 #[test]
 fn conicity_of_the_default_study() {
-    let study = default_study_file();
+    let study = default_study_file("conicity");
     let output = railopt().args(["conicity", study.to_str().unwrap(), "--amplitude", "3", "--step", "1", "--range", "8", "--json"]).output().expect("runs");
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let value: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
@@ -37,7 +39,7 @@ fn conicity_of_the_default_study() {
 
 #[test]
 fn conicity_refuses_bad_input() {
-    let study = default_study_file();
+    let study = default_study_file("refusal");
     let output = railopt().args(["conicity", study.to_str().unwrap(), "--amplitude=-1"]).output().expect("runs");
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--amplitude"));
