@@ -13,6 +13,7 @@ import { drawTrackPlots, plotStep, type Plots } from './plots';
 import { decodeStudy, encodeStudy } from './share';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
+import { ContactView } from './contact';
 
 type Source = 'default' | 'link' | 'file' | 'scenario';
 
@@ -46,6 +47,7 @@ let solver: SolverClient;
 let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
+let contact: ContactView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -103,6 +105,7 @@ async function show(text: string, source: Source): Promise<void> {
   ui.summary.replaceChildren(renderSummary(JSON.parse(text), summary));
   plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
   shown = { text, name: studyName(text), source };
+  await contact?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -231,6 +234,18 @@ async function boot(): Promise<void> {
   solver = started.client;
   ui.version.textContent = `railopt solver ${started.version}`;
   defaultStudy = await solver.call('default_study', {});
+  contact = new ContactView(() => solver, {
+    shift: byId('shift'),
+    slider: byId('shift-range'),
+    shiftError: byId('shift-error'),
+    amplitude: byId('amplitude'),
+    amplitudeError: byId('amplitude-error'),
+    drawing: byId('contact-drawing'),
+    table: byId('contact-table'),
+    plot: byId('plot-conicity'),
+    conicity: byId('conicity'),
+    problem: byId('contact-problem'),
+  });
   wireControls();
   const fragment = window.location.hash;
   if (fragment.length > 1) await openFragment(fragment);

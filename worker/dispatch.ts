@@ -4,9 +4,11 @@
 
 import {
   isMethod,
+  type ContactGeometry,
   type FieldError,
   type Method,
   type Response,
+  type RollingRadiusCurve,
   type TrackSamples,
   type TrackSummary,
 } from './protocol';
@@ -19,6 +21,8 @@ export interface SolverApi {
   validate_study(json: string): FieldError[];
   track_summary(json: string): TrackSummary;
   track_samples(json: string, step_m: number): TrackSamples;
+  contact_geometry(json: string, lateral_shift_m: number): ContactGeometry;
+  rolling_radius_difference(json: string, amplitude_m: number): RollingRadiusCurve;
 }
 
 /** Instantiates the wasm from a compiled module and returns its functions. */
@@ -49,6 +53,12 @@ function positive(params: Record<string, unknown>, key: string): number {
   if (typeof value !== 'number' || !Number.isFinite(value) || value <= 0) {
     throw new Error(`params.${key}: must be a number > 0`);
   }
+  return value;
+}
+
+function finite(params: Record<string, unknown>, key: string): number {
+  const value = params[key];
+  if (typeof value !== 'number' || !Number.isFinite(value)) throw new Error(`params.${key}: must be a finite number`);
   return value;
 }
 
@@ -96,6 +106,10 @@ export class Dispatcher {
         return solver.track_summary(text(params, 'study'));
       case 'track_samples':
         return solver.track_samples(text(params, 'study'), positive(params, 'step_m'));
+      case 'contact_geometry':
+        return solver.contact_geometry(text(params, 'study'), finite(params, 'lateral_shift_m'));
+      case 'rolling_radius_difference':
+        return solver.rolling_radius_difference(text(params, 'study'), positive(params, 'amplitude_m'));
     }
   }
 }

@@ -12,6 +12,8 @@ const REQUIRED: (keyof SolverApi)[] = [
   'validate_study',
   'track_summary',
   'track_samples',
+  'contact_geometry',
+  'rolling_radius_difference',
 ];
 
 export async function loadSolver(module: WebAssembly.Module): Promise<SolverApi> {

@@ -46,6 +46,59 @@ export interface TrackSamples {
   right_vertical_mm: number[];
 }
 
+/** One contact candidate of a wheel (crate contact::ContactPoint; points in the track frame, m). */
+export interface ContactCandidate {
+  candidate: 'tread' | 'flange';
+  /** A local minimum of the wheel–rail gap exists in this region of the wheel profile. */
+  found: boolean;
+  /** Indentation > 0 at the rigid rest position. */
+  in_contact: boolean;
+  wheel_point: [number, number, number];
+  rail_point: [number, number, number];
+  normal: [number, number, number];
+  /** Gap along the canted rail's z axis (m). */
+  gap: number;
+  indentation: number;
+  /** Angle of the normal from the track's z axis (rad), + towards the track centre. */
+  contact_angle: number;
+  /** Wheel radius at the contact point (m). */
+  rolling_radius: number;
+}
+
+/** `contact_geometry` (crate/src/wasm/contact.rs): the wheelset at rest at a lateral shift. */
+export interface ContactGeometry {
+  lateral_shift: number;
+  rest: {
+    lateral_shift: number;
+    vertical: number;
+    roll: number;
+    left: { rolling_radius: number; contact_angle: number; candidate: 'tread' | 'flange' };
+    right: { rolling_radius: number; contact_angle: number; candidate: 'tread' | 'flange' };
+    radius_difference: number;
+  };
+  /** Profiles as [y, z] points (m, track frame, y + left, z + up). */
+  left_wheel: [number, number][];
+  right_wheel: [number, number][];
+  left_rail: [number, number][];
+  right_rail: [number, number][];
+  left_tread: ContactCandidate;
+  left_flange: ContactCandidate;
+  right_tread: ContactCandidate;
+  right_flange: ContactCandidate;
+}
+
+/** `rolling_radius_difference`: Δr(y) for y = −10 … +10 mm and the EN 15302 equivalent conicity. */
+export interface RollingRadiusCurve {
+  amplitude_m: number;
+  equivalent_conicity: number;
+  lateral_shift_m: number[];
+  radius_difference_m: number[];
+  left_contact_angle_rad: number[];
+  right_contact_angle_rad: number[];
+  left_candidate: ('tread' | 'flange')[];
+  right_candidate: ('tread' | 'flange')[];
+}
+
 export interface Methods {
   init: { params: { module: WebAssembly.Module }; result: { version: string } };
   version: { params: Record<string, never>; result: string };
@@ -54,6 +107,8 @@ export interface Methods {
   validate_study: { params: { study: string }; result: FieldError[] };
   track_summary: { params: { study: string }; result: TrackSummary };
   track_samples: { params: { study: string; step_m: number }; result: TrackSamples };
+  contact_geometry: { params: { study: string; lateral_shift_m: number }; result: ContactGeometry };
+  rolling_radius_difference: { params: { study: string; amplitude_m: number }; result: RollingRadiusCurve };
 }
 
 export type Method = keyof Methods;
@@ -83,6 +138,8 @@ export const METHODS: readonly Method[] = [
   'validate_study',
   'track_summary',
   'track_samples',
+  'contact_geometry',
+  'rolling_radius_difference',
 ];
 
 export function isMethod(value: unknown): value is Method {

@@ -25,6 +25,12 @@ const standIn: SolverApi = {
     s_m: [0, step], x_m: [0, step], y_m: [0, 0], heading_rad: [0, 0], curvature_per_m: [0, 0], cant_rad: [0, 0],
     zone: ['tangent', 'tangent'], left_lateral_mm: [0, 0], left_vertical_mm: [0, 0], right_lateral_mm: [0, 0], right_vertical_mm: [0, 0],
   }),
+  contact_geometry: (_json, shift) => {
+    throw new Error(`lateral_shift_m: ${shift} is outside ±0.02 m`);
+  },
+  rolling_radius_difference: () => {
+    throw new Error('wheel.profile: too few points');
+  },
 };
 
 type Listener = (event: never) => void;
@@ -79,6 +85,9 @@ describe('solver protocol', () => {
     expect(await reply({ id: 2, method: 'init', params: { module: 'nope' } })).toMatchObject({ id: 2, ok: false, error: { message: 'params.module: must be a WebAssembly.Module' } });
     expect(await reply({ id: 3, method: 'init', params: { module: EMPTY_MODULE } })).toEqual({ id: 3, ok: true, result: { version: '9.9.9' } });
     expect(await reply({ id: 4, method: 'track_samples', params: { study: '{}', step_m: 0 } })).toMatchObject({ ok: false, error: { message: 'params.step_m: must be a number > 0' } });
+    expect(await reply({ id: 7, method: 'contact_geometry', params: { study: '{}', lateral_shift_m: 'x' } })).toMatchObject({ ok: false, error: { message: 'params.lateral_shift_m: must be a finite number' } });
+    expect(await reply({ id: 8, method: 'contact_geometry', params: { study: '{}', lateral_shift_m: 0.05 } })).toMatchObject({ ok: false, error: { method: 'contact_geometry', message: 'lateral_shift_m: 0.05 is outside ±0.02 m' } });
+    expect(await reply({ id: 9, method: 'rolling_radius_difference', params: { study: '{}', amplitude_m: -1 } })).toMatchObject({ ok: false, error: { message: 'params.amplitude_m: must be a number > 0' } });
     expect(await reply({ id: 5, method: 'validate_study', params: {} })).toMatchObject({ ok: false, error: { message: 'params.study: must be a string' } });
     expect(await reply({ id: 6, method: 'simulate', params: {} })).toMatchObject({ id: 6, ok: false, error: { message: 'unknown request "simulate"' } });
     expect(await reply('garbage')).toMatchObject({ id: -1, ok: false });
