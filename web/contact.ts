@@ -131,17 +131,30 @@ function svgPanel(window: Window2, label: string, widthPx: number): SVGSVGElemen
   return svg;
 }
 
-/** A millimetre grid (every `step` mm) with labels, inside a panel. */
-function grid(svg: SVGSVGElement, window: Window2, step: number, fontMm: number): void {
+/** A millimetre grid (every `step` mm) inside a panel. */
+function grid(svg: SVGSVGElement, window: Window2, step: number, _font: number): void {
   const g = el('g', { class: 'grid' });
   for (let x = Math.ceil(window.x0 / step) * step; x <= window.x1; x += step) {
     g.append(el('line', { x1: x, y1: -window.z1, x2: x, y2: -window.z0, stroke: 'rgba(0,0,0,0.08)', 'stroke-width': 1, 'vector-effect': 'non-scaling-stroke' }));
-    const t = el('text', { x: x + fontMm * 0.2, y: -window.z0 - fontMm * 0.3, 'font-size': fontMm, fill: '#666' });
-    t.textContent = `${-x}`;
-    g.append(t);
   }
   for (let z = Math.ceil(window.z0 / step) * step; z <= window.z1; z += step) {
     g.append(el('line', { x1: window.x0, y1: -z, x2: window.x1, y2: -z, stroke: 'rgba(0,0,0,0.08)', 'stroke-width': 1, 'vector-effect': 'non-scaling-stroke' }));
+  }
+  svg.append(g);
+}
+
+/** Labels of the grid (y along the bottom, z along the left edge), drawn over the shapes. */
+function gridLabels(svg: SVGSVGElement, window: Window2, step: number, fontMm: number): void {
+  const g = el('g', { class: 'grid-labels', 'font-size': fontMm, fill: '#444', stroke: '#fcfcfc', 'stroke-width': fontMm * 0.25, 'paint-order': 'stroke' });
+  for (let x = Math.ceil((window.x0 + fontMm) / step) * step; x <= window.x1 - fontMm * 2; x += step) {
+    const t = el('text', { x, y: -window.z0 - fontMm * 0.4, 'text-anchor': 'middle' });
+    t.textContent = `${Math.round(-x)}`;
+    g.append(t);
+  }
+  for (let z = Math.ceil((window.z0 + fontMm * 1.5) / step) * step; z <= window.z1 - fontMm * 2; z += step) {
+    const t = el('text', { x: window.x0 + fontMm * 0.3, y: -z + fontMm * 0.35 });
+    t.textContent = `${Math.round(z)}`;
+    g.append(t);
   }
   svg.append(g);
 }
@@ -164,32 +177,40 @@ export function drawContactGeometry(container: HTMLElement, geometry: ContactGeo
   const width = Math.max(260, container.clientWidth || 600);
   container.replaceChildren();
 
-  // Overview: the whole wheelset (both wheel profiles, both rails, the axle line), true scale.
-  const all = [...geometry.left_wheel, ...geometry.right_wheel, ...geometry.left_rail, ...geometry.right_rail];
+  // Overview: the whole wheelset (both wheel profiles, both rails, the axle), true scale.
+  const wheels = [...geometry.left_wheel, ...geometry.right_wheel];
+  const rails = [...geometry.left_rail, ...geometry.right_rail];
+  const all = [...wheels, ...rails];
+  const wheelHeight = 70; // mm of wheel drawn above the profile's highest point
   const overview = bounds(all, 12);
-  overview.z0 -= 25; // room for the rail webs
+  const topZ = Math.max(...wheels.map((p) => p[1])) * 1e3 + wheelHeight;
+  overview.z1 = topZ + 8;
   const over = svgPanel(overview, 'wheelset on its rails, whole track width, true scale', width);
   over.classList.add('overview');
   const mmPerPx = (overview.x1 - overview.x0) / width;
   const font = 12 * mmPerPx;
-  const wheelHeight = 25;
-  for (const wheel of [geometry.left_wheel, geometry.right_wheel]) over.append(wheelShape(wheel, wheelHeight));
-  for (const rail of [geometry.left_rail, geometry.right_rail]) over.append(railShape(rail, 20));
   const lw = geometry.left_wheel;
   const rw = geometry.right_wheel;
-  const axleZ = Math.max(...all.map((p) => p[1])) + wheelHeight * 1e-3 * 0.6;
   if (lw.length && rw.length) {
+    // The axle between the wheels' inner faces, centred on the wheelset's (rolled) axis.
     const inner = (w: [number, number][]) => w.reduce((a, b) => (Math.abs(b[0]) < Math.abs(a[0]) ? b : a));
     const [a, b] = [inner(lw), inner(rw)];
-    over.append(polyline([[a[0], axleZ], [b[0], axleZ]], { stroke: '#0072b2', 'stroke-width': 2, 'stroke-dasharray': '6 4' }));
+    const axleZ = (topZ - 25) / 1e3;
+    over.append(polyline([[a[0], axleZ + a[1] - b[1]], [b[0], axleZ]], { stroke: '#0072b2', 'stroke-width': 3 }));
   }
+  for (const wheel of [geometry.left_wheel, geometry.right_wheel]) over.append(wheelShape(wheel, wheelHeight));
+  for (const rail of [geometry.left_rail, geometry.right_rail]) over.append(railShape(rail, 20));
   for (const point of [geometry.left_tread, geometry.left_flange, geometry.right_tread, geometry.right_flange]) {
     if (point.found) over.append(marker(point, 3.5 * mmPerPx));
   }
-  caption(over, overview, `y = ${(geometry.lateral_shift * 1e3).toFixed(1)} mm, roll ${(geometry.rest.roll * 1e3).toFixed(2)} mrad — whole wheelset (true scale)`, font);
+  const title = document.createElement('p');
+  title.className = 'contact-caption';
+  title.textContent = `Whole wheelset at y = ${(geometry.lateral_shift * 1e3).toFixed(1)} mm, roll ${(geometry.rest.roll * 1e3).toFixed(2)} mrad (true scale; zooms on the contact zones below)`;
+  container.append(title);
   container.append(over);
 
-  // Zooms on the two contact zones, true scale, side by side (stacked on a phone).
+  // Zooms on the two contact zones, true scale, side by side (stacked on a phone): 100 × 55 mm,
+  // 60 mm on the track-centre side of the rail crown so that the flange stays in view.
   const zooms = document.createElement('div');
   zooms.className = 'contact-zooms';
   const zoomWidth = width >= 560 ? Math.floor((width - 12) / 2) : width;
@@ -198,17 +219,18 @@ export function drawContactGeometry(container: HTMLElement, geometry: ContactGeo
     const tread = side === 'left' ? geometry.left_tread : geometry.right_tread;
     const flange = side === 'left' ? geometry.left_flange : geometry.right_flange;
     const wheel = side === 'left' ? geometry.left_wheel : geometry.right_wheel;
-    // 90 mm × 45 mm around the rail head's crown.
     const crown = rail.reduce((a, b) => (b[1] > a[1] ? b : a), rail[0] ?? [0, 0]);
     const cx = -crown[0] * 1e3;
     const cz = crown[1] * 1e3;
-    const zoom: Window2 = { x0: cx - 45, x1: cx + 45, z0: cz - 15, z1: cz + 30 };
+    // Screen x = −y: the track centre is to the right of the left rail and to the left of the right one.
+    const zoom: Window2 = side === 'left' ? { x0: cx - 40, x1: cx + 60, z0: cz - 35, z1: cz + 20 } : { x0: cx - 60, x1: cx + 40, z0: cz - 35, z1: cz + 20 };
     const svg = svgPanel(zoom, `${side} wheel on the ${side} rail, contact zone, true scale`, zoomWidth);
     svg.classList.add(`zoom-${side}`);
     const zoomMmPerPx = (zoom.x1 - zoom.x0) / zoomWidth;
-    grid(svg, zoom, 10, 10 * zoomMmPerPx);
-    svg.append(wheelShape(wheel, 40), railShape(rail, 30));
+    grid(svg, zoom, 10, 0);
+    svg.append(wheelShape(wheel, 40), railShape(rail, 40));
     for (const point of [tread, flange]) if (point.found) svg.append(marker(point, 4 * zoomMmPerPx));
+    gridLabels(svg, zoom, 10, 10 * zoomMmPerPx);
     caption(svg, zoom, `${side} wheel on ${side} rail (y, z in mm)`, 12 * zoomMmPerPx);
     zooms.append(svg);
   }
@@ -297,23 +319,24 @@ export function drawRadiusDifference(container: HTMLElement, curve: RollingRadiu
   const plot = new uPlot(
     {
       ...plotSize(container),
-      title: 'Rolling-radius difference Δr(y) (wheelset free to roll)',
+      title: 'Rolling-radius difference Δr = r_left − r_right against y (wheelset free to roll)',
       plugins: [marker],
       scales: { x: { time: false } },
       series: [
         { label: 'y (mm)', value: (_u, v) => (v == null ? '—' : v.toFixed(2)) },
-        { label: 'Δr (mm)', stroke: '#0072b2', width: 2.5, value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
+        { label: 'Δr (mm)', stroke: '#0072b2', width: 2.5, points: { show: false }, value: (_u, v) => (v == null ? '—' : v.toFixed(3)) },
         {
           label: `equivalent cone 2γe·y (γe ${curve.equivalent_conicity.toFixed(3)})`,
           stroke: '#777',
           width: 1.2,
           dash: [6, 4],
+          points: { show: false },
           value: (_u, v) => (v == null ? '—' : v.toFixed(3)),
         },
       ],
       axes: [
         { ...AXIS, label: 'lateral shift y (mm, + left)' },
-        { ...AXIS, label: 'Δr = r_left − r_right (mm)' },
+        { ...AXIS, label: 'Δr (mm)' },
       ],
     },
     [y, dr, cone],
