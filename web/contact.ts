@@ -390,9 +390,18 @@ export class ContactView {
     for (const control of [ui.shift, ui.slider, ui.amplitude]) control.disabled = false;
   }
 
+  /**
+   * Recomputes the view for a study that validated. A contact that cannot be computed (e.g. a
+   * profile pair that never touches) is reported inside the view; the rest of the page stays.
+   */
   async setStudy(study: string): Promise<void> {
     this.study = study;
-    await Promise.all([this.updateGeometry(), this.updateCurve()]);
+    this.ui.problem.hidden = true;
+    try {
+      await Promise.all([this.updateGeometry(), this.updateCurve()]);
+    } catch (error) {
+      this.problem(error);
+    }
   }
 
   private onShiftTyped(): void {
