@@ -7,6 +7,10 @@ use std::process::ExitCode;
 mod cmd_study;
 #[path = "cmd_track.rs"]
 mod cmd_track;
+#[path = "cmd_bench_contact.rs"]
+mod cmd_bench_contact;
+#[path = "cmd_conicity.rs"]
+mod cmd_conicity;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -19,6 +23,33 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
+    /// Rolling-radius difference Δr(y) and equivalent conicity of the study's wheel/rail pair (EN 15302).
+    Conicity {
+        /// Path of the study JSON.
+        study: std::path::PathBuf,
+        /// Amplitude of the equivalent conicity, mm.
+        #[arg(long, default_value_t = 3.0)]
+        amplitude: f64,
+        /// Step of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 0.5)]
+        step: f64,
+        /// Half range of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 10.0)]
+        range: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Benchmark one full contact evaluation (4 wheelsets, 8 wheels); build with --release.
+    BenchContact {
+        /// Evaluations per run.
+        #[arg(long, default_value_t = 20000)]
+        evaluations: usize,
+        /// Number of runs (the median is reported).
+        #[arg(long, default_value_t = 7)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -35,6 +66,8 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Conicity { study, amplitude, step, range, json } => cmd_conicity::run(&study, amplitude, step, range, json),
+        Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
