@@ -12,8 +12,11 @@
 
 pub mod contact;
 pub mod profile;
+pub mod dynamics;
+pub mod integrate;
 pub mod study;
 pub mod track;
+pub mod vehicle;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

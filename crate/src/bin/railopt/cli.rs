@@ -11,6 +11,8 @@ mod cmd_track;
 mod cmd_bench_contact;
 #[path = "cmd_conicity.rs"]
 mod cmd_conicity;
+#[path = "cmd_bench_dynamics.rs"]
+mod cmd_bench_dynamics;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -50,6 +52,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Time the multibody right-hand side of the paper's vehicle (no contact).
+    BenchDynamics(cmd_bench_dynamics::Args),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -68,6 +72,7 @@ pub fn run() -> ExitCode {
     match cli.command {
         Command::Conicity { study, amplitude, step, range, json } => cmd_conicity::run(&study, amplitude, step, range, json),
         Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
+        Command::BenchDynamics(args) => cmd_bench_dynamics::run(&args),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
