@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+#[path = "cmd_cv.rs"]
+mod cmd_cv;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_track.rs"]
@@ -54,6 +56,8 @@ enum Command {
     },
     /// Time the multibody right-hand side of the paper's vehicle (no contact).
     BenchDynamics(cmd_bench_dynamics::Args),
+    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
+    Cv(cmd_cv::CvArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -77,6 +81,7 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Cv(args) => cmd_cv::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
     }
