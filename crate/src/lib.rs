@@ -17,6 +17,7 @@ pub mod integrate;
 pub mod homologation;
 pub mod objective;
 pub mod recording;
+pub mod simulate;
 pub mod study;
 pub mod track;
 pub mod vehicle;

@@ -13,3 +13,4 @@ pub fn solver_version() -> String {
 
 pub mod study;
 pub mod track;
+pub mod simulate;

@@ -5,6 +5,10 @@ use std::process::ExitCode;
 
 #[path = "cmd_cv.rs"]
 mod cmd_cv;
+#[path = "cmd_simulate.rs"]
+mod cmd_simulate;
+#[path = "cmd_bench.rs"]
+mod cmd_bench;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_track.rs"]
@@ -58,6 +62,10 @@ enum Command {
     BenchDynamics(cmd_bench_dynamics::Args),
     /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
     Cv(cmd_cv::CvArgs),
+    /// Run one simulation of a study: equilibrium, the run at V(NCA), summary and channels CSV.
+    Simulate(cmd_simulate::SimulateArgs),
+    /// Benchmark the default run (T1 x 8, 2000 m, NCA 0.5) natively; build with --release.
+    Bench(cmd_bench::BenchArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -82,6 +90,8 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Cv(args) => cmd_cv::run(&args),
+        Command::Simulate(args) => cmd_simulate::run(&args),
+        Command::Bench(args) => cmd_bench::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
     }

@@ -1,0 +1,122 @@
+//! `railopt simulate STUDY [--scenario T1..T6] [--x x1,x2,...| --nca A] [--channels FILE.csv]
+//! [--json]`: one run of the study (issue 4 §5): static equilibrium, the run at V(NCA) over the
+//! whole track, a summary (speed, distance, simulated and wall time, steps, right-hand-side
+//! evaluations, derailed and why, wheel-load range) and the channels CSV (CONTRACTS.md).
+//! `--scenario` replaces the study's track sections and irregularities by those of scenario
+//! T1..T6 (paper Table 4), keeping its repeats. `--x` is the design point in the variables' own
+//! units (N/m, N·s/m, m/s²), one value per `design_variables` entry; `--nca` only sets the NCA.
+//! Exit code 2 on bad input, 0 otherwise (a derailment is a result, not an error).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Args;
+use railopt::simulate::{Scenario, Simulation, SimulationSettings};
+use railopt::study::{self, Study};
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// Path of the study JSON.
+    pub study: PathBuf,
+    /// Run on the track of scenario T1..T6 (paper Table 4) instead of the study's.
+    #[arg(long)]
+    pub scenario: Option<String>,
+    /// Design point, comma separated, in the design variables' units (e.g. 1e6,1e6,1e6,0.5).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "nca")]
+    pub x: Option<Vec<f64>>,
+    /// Non-compensated acceleration of the run, m/s² (only the speed changes).
+    #[arg(long)]
+    pub nca: Option<f64>,
+    /// Write the recorded channels to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub channels: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The study of a command line: read, parsed, scenario applied, NCA set.
+pub fn load_study(path: &Path, scenario: Option<&str>, nca: Option<f64>) -> Result<(Study, PathBuf), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut study = study::parse_study(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if let Some(name) = scenario {
+        let scenario = study::scenario_study(name).map_err(|e| format!("--scenario: {e}"))?;
+        study.track.sections = scenario.track.sections;
+        study.track.irregularities = scenario.track.irregularities;
+    }
+    if let Some(nca) = nca {
+        if !nca.is_finite() {
+            return Err(format!("--nca: {nca} is not a finite number"));
+        }
+        study.run.nca = nca;
+    }
+    let errors = study::validate(&study);
+    if !errors.is_empty() {
+        return Err(format!("{}: {}", path.display(), study::StudyError::Invalid { errors }));
+    }
+    Ok((study, path.parent().map(Path::to_path_buf).unwrap_or_default()))
+}
+
+/// Builds and runs one simulation; returns it with the wall time in seconds.
+pub fn run_simulation(study: &Study, base: &Path, x: Option<&[f64]>) -> Result<(Simulation, f64), String> {
+    let read_file = |name: &str| -> Result<String, String> {
+        let path = base.join(name);
+        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let start = Instant::now();
+    let scenario = Scenario::build(study, x, &read_file).map_err(|e| e.to_string())?;
+    let mut simulation = Simulation::new(scenario, &SimulationSettings::default()).map_err(|e| e.to_string())?;
+    simulation.run_to_end(2000);
+    Ok((simulation, start.elapsed().as_secs_f64()))
+}
+
+pub fn run(args: &SimulateArgs) -> ExitCode {
+    match execute(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn execute(args: &SimulateArgs) -> Result<(), String> {
+    let (study, base) = load_study(&args.study, args.scenario.as_deref(), args.nca)?;
+    let (simulation, wall) = run_simulation(&study, &base, args.x.as_deref())?;
+    let summary = simulation.summary();
+    let mut channels_note = None;
+    if let Some(path) = &args.channels {
+        match simulation.recording() {
+            Ok(recording) => {
+                std::fs::write(path, recording.to_csv_string()).map_err(|e| format!("{}: {e}", path.display()))?;
+                channels_note = Some(format!("channels written to {}", path.display()));
+            }
+            Err(error) => channels_note = Some(format!("no channels written ({error})")),
+        }
+    }
+    if args.json {
+        let mut value = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+        if let Some(object) = value.as_object_mut() {
+            object.insert("wall_time_s".into(), serde_json::json!(wall));
+            if let Some(note) = &channels_note {
+                object.insert("channels".into(), serde_json::json!(note));
+            }
+        }
+        println!("{}", serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?);
+    } else {
+        println!("run of study \"{}\"", summary.name);
+        println!("  speed {:.3} m/s ({:.1} km/h) at NCA {} m/s²", summary.speed_mps, summary.speed_mps * 3.6, summary.nca_mps2);
+        println!("  distance {:.2} m of a {:.2} m track, simulated {:.3} s, wall {:.3} s ({:.2} simulated s per wall s)", summary.distance_m, summary.track_length_m, summary.simulated_time_s, wall, summary.simulated_time_s / wall.max(1e-9));
+        println!("  steps {} (+{} rejected), right-hand sides {}, samples {}", summary.steps, summary.rejected_steps, summary.rhs_evaluations, summary.samples);
+        println!("  wheel loads Q: min {:.1} kN, max {:.1} kN", summary.min_wheel_load_n * 1e-3, summary.max_wheel_load_n * 1e-3);
+        match &summary.derailment {
+            Some(d) => println!("  DERAILED at s = {:.2} m, t = {:.3} s: {}", d.distance_m, d.time_s, d.message),
+            None => println!("  derailed: no"),
+        }
+        if let Some(note) = &channels_note {
+            println!("  {note}");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,81 @@
+//! wasm API of one simulation run (issue 4 §5): a study and a design point in, the run
+//! advanced in chunks so a worker can post progress and the page can cancel, then the summary,
+//! the channels decimated for drawing and the full-resolution channels CSV for export.
+//! Same code as the native `railopt simulate`, so the numbers are the same bits.
+
+use wasm_bindgen::prelude::*;
+
+use crate::simulate::{Scenario, Simulation, SimulationSettings};
+use crate::study;
+
+fn no_files(name: &str) -> Result<String, String> {
+    Err(format!(
+        "the browser cannot read \"{name}\"; embed the record in the study as {{\"kind\": \"samples\", \"s\": [...], \"left_lateral_mm\": [...], ...}}"
+    ))
+}
+
+/// Decimated channels for plots: every n-th sample.
+#[derive(serde::Serialize)]
+struct DecimatedChannels {
+    step: usize,
+    s_m: Vec<f64>,
+    t_s: Vec<f64>,
+    zone: Vec<&'static str>,
+    names: Vec<String>,
+    /// One array per name, same order.
+    values: Vec<Vec<f64>>,
+}
+
+/// One run of a study at a design point (`x` in the design variables' own units; `undefined`
+/// for the study as it stands). Throws with a message naming the field on bad input.
+#[wasm_bindgen]
+pub struct SimulationRun {
+    inner: Simulation,
+}
+
+#[wasm_bindgen]
+impl SimulationRun {
+    #[wasm_bindgen(constructor)]
+    pub fn new(study_json: &str, x: Option<Vec<f64>>) -> Result<SimulationRun, JsError> {
+        let study = study::parse_study(study_json).map_err(|e| JsError::new(&e.to_string()))?;
+        let scenario = Scenario::build(&study, x.as_deref(), &no_files).map_err(|e| JsError::new(&e.to_string()))?;
+        let inner = Simulation::new(scenario, &SimulationSettings::default()).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(SimulationRun { inner })
+    }
+
+    /// Takes at most `max_steps` integrator steps; returns the progress fraction [0, 1].
+    pub fn advance(&mut self, max_steps: usize) -> f64 {
+        self.inner.advance(max_steps)
+    }
+
+    pub fn progress(&self) -> f64 {
+        self.inner.progress()
+    }
+
+    #[wasm_bindgen(js_name = isFinished)]
+    pub fn is_finished(&self) -> bool {
+        self.inner.is_finished()
+    }
+
+    /// The run summary (`railopt simulate --json` without the wall time).
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        let json = serde_json::to_string(&self.inner.summary()).map_err(|e| JsError::new(&e.to_string()))?;
+        js_sys::JSON::parse(&json).map_err(|_| JsError::new("summary: JSON.parse failed"))
+    }
+
+    /// Every `n`-th sample of every channel (n ≥ 1): `{step, s_m, t_s, zone, names, values}`.
+    pub fn channels_decimated(&self, n: usize) -> Result<JsValue, JsError> {
+        let step = n.max(1);
+        let (s, t, zone) = self.inner.sample_axes();
+        let pick = |values: &[f64]| values.iter().step_by(step).copied().collect::<Vec<f64>>();
+        let names: Vec<String> = self.inner.channel_names().to_vec();
+        let values = names.iter().map(|name| self.inner.channel(name).map(pick).unwrap_or_default()).collect();
+        let decimated = DecimatedChannels { step, s_m: pick(s), t_s: pick(t), zone: zone.iter().step_by(step).map(|z| z.as_str()).collect(), names, values };
+        serde_wasm_bindgen::to_value(&decimated).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// The full-resolution channels CSV (CONTRACTS.md format).
+    pub fn channels_csv(&self) -> Result<String, JsError> {
+        self.inner.recording().map(|r| r.to_csv_string()).map_err(|e| JsError::new(&e.to_string()))
+    }
+}

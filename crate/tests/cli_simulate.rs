@@ -1,0 +1,65 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `railopt simulate` end to end (issue 4 §5): the summary JSON, the channels CSV in the
+//! CONTRACTS.md format (read back by `recording`), and bad arguments refused with exit code 2
+//! and a message naming the argument.
+
+use railopt::recording::{ReadOptions, Recording};
+use railopt::study::{default_study, to_json, CurveDirection, SpeedReference, TrackSection};
+use std::process::Command;
+
+const CANT_5_DEG: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// The paper's study on a 50 m track (tangent 20 m, transition 25 m, curve R = 1000 m 5 m).
+fn short_study_file(name: &str) -> std::path::PathBuf {
+    let mut study = default_study();
+    study.track.repeats = 1;
+    study.track.sections = vec![
+        TrackSection::Tangent { length: 20.0 },
+        TrackSection::Transition { length: 25.0, end_curvature: 1e-3, end_cant: CANT_5_DEG },
+        TrackSection::Curve { radius: 1000.0, length: 5.0, cant: CANT_5_DEG, direction: CurveDirection::Left },
+    ];
+    study.run.speed_reference = SpeedReference::CurveSection { section: 2 };
+    let dir = std::env::temp_dir().join(format!("railopt-cli-simulate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, to_json(&study)).expect("write study");
+    path
+}
+
+#[test]
+fn simulate_prints_a_summary_and_writes_contract_channels() {
+    let study = short_study_file("short.json");
+    let csv = study.with_file_name("channels.csv");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt"))
+        .args(["simulate", study.to_str().unwrap(), "--x", "1e6,1e6,1e6,0.5", "--channels", csv.to_str().unwrap(), "--json"])
+        .output()
+        .expect("run railopt");
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&output.stdout).expect("summary JSON");
+    println!("{summary}");
+    // paper Table 8: NCA 0.5 on R = 1000 m, cant 5° → 36.88 m/s
+    assert!((summary["speed_mps"].as_f64().unwrap() - 36.88).abs() < 0.01, "{summary}");
+    assert_eq!(summary["derailed"], serde_json::json!(false));
+    assert!(summary["steps"].as_u64().unwrap() > 0 && summary["rhs_evaluations"].as_u64().unwrap() > summary["steps"].as_u64().unwrap());
+    let (min, max) = (summary["min_wheel_load_n"].as_f64().unwrap(), summary["max_wheel_load_n"].as_f64().unwrap());
+    assert!(min > 0.0 && min < 36_787.5 && max > 36_787.5, "wheel loads {min} … {max} N around the static 36.79 kN");
+    let text = std::fs::read_to_string(&csv).expect("channels file");
+    let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
+    assert!(header.starts_with("s,t,zone,"), "{header}");
+    let required: Vec<String> = ["ay_bogie_w1", "ay_bogie_w4", "ay_carbody_front", "ay_carbody_rear", "az_carbody_front", "az_carbody_rear", "Q_w1_left", "Q_w4_right", "Y_w2_left", "sumY_w3", "y_w4", "yaw_w1"].iter().map(|s| s.to_string()).collect();
+    let recording = Recording::from_csv_str(&text, &ReadOptions { expected_rate_hz: Some(200.0), required_channels: required, ..ReadOptions::default() }).expect("valid channel file");
+    assert_eq!(recording.len() as u64, summary["samples"].as_u64().unwrap());
+    assert!(recording.zone.contains(&railopt::track::Zone::Transition));
+}
+
+#[test]
+fn simulate_refuses_bad_arguments_naming_them() {
+    let study = short_study_file("bad.json");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["simulate", study.to_str().unwrap(), "--x", "1e6,1e6"]).output().expect("run railopt");
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("x: 2 values given, the study has 4 design variables"), "{stderr}");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["simulate", study.to_str().unwrap(), "--scenario", "T9"]).output().expect("run railopt");
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--scenario"), "{}", String::from_utf8_lossy(&output.stderr));
+}
