@@ -134,7 +134,7 @@ impl Default for SimulationSettings {
     /// changes the channels' rms by well under 1 %).
     fn default() -> Self {
         SimulationSettings {
-            tolerances: StateTolerances { relative: 1e-4, position: 1e-8, orientation: 1e-8, velocity: 1e-5, angular_velocity: 1e-3 },
+            tolerances: StateTolerances { relative: 4e-4, position: 4e-8, orientation: 4e-8, velocity: 4e-5, angular_velocity: 4e-3 },
             max_step: 5e-3,
             min_step: 1e-8,
             unloaded_wheel_time: 0.1,

@@ -19,6 +19,12 @@ pub struct BenchArgs {
     /// Scenario of paper Table 4.
     #[arg(long, default_value = "T1")]
     pub scenario: String,
+    /// Multiply the default tolerances by this factor (convergence and cost studies).
+    #[arg(long, default_value_t = 1.0)]
+    pub tolerance_factor: f64,
+    /// Largest integrator step, s (default: SimulationSettings::default).
+    #[arg(long)]
+    pub max_step: Option<f64>,
     #[arg(long)]
     pub json: bool,
 }
@@ -42,7 +48,12 @@ pub fn run(args: &BenchArgs) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-        let mut simulation = match Simulation::new(scenario, &SimulationSettings::default()) {
+        let mut settings = SimulationSettings::default();
+        settings.tolerances = settings.tolerances.scaled(args.tolerance_factor);
+        if let Some(max_step) = args.max_step {
+            settings.max_step = max_step;
+        }
+        let mut simulation = match Simulation::new(scenario, &settings) {
             Ok(simulation) => simulation,
             Err(error) => {
                 eprintln!("error: {error}");
