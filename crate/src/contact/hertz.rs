@@ -57,6 +57,7 @@ impl HertzShape {
 /// B/A as a function of the axis ratio k' = b/a ≤ 1 (e² = 1 − k'²), with K(e) and E(e).
 #[inline]
 fn curvature_ratio(axis_ratio: f64) -> (f64, f64, f64) {
+    AGM.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
     let e = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
     let (k, ek) = complete_elliptic_integrals(e);
     ((ek / (axis_ratio * axis_ratio) - k) / (k - ek), k, ek)
@@ -68,41 +69,88 @@ pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
     hertz_shape_from(a_curv, b_curv, e_star, None)
 }
 
+/// What the previous solve of a contact leaves for the next one: the curvature ratio B/A (≥ 1),
+/// the axis ratio u = k' that solved it and dR/du there (a first-order predictor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzMemory {
+    pub curvature_ratio: f64,
+    pub axis_ratio: f64,
+    pub derivative: f64,
+}
+
+/// dR/du from K, E at u: [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)².
+#[inline]
+fn ratio_derivative(u: f64, k: f64, ek: f64) -> f64 {
+    let d = k - ek;
+    ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d)
+}
+
+/// Newton step from `u` with K, E known there: returns the corrected (u, K, E) when the step is
+/// below 1e-5 u — K and E carried to the new point by their exact derivatives
+/// dK/du = (uK − E/u)/e², dE/du = u(K − E)/e², so that all three are accurate to O(step²)
+/// ≈ 1e-10 — or `None` when a further evaluation is needed.
+#[inline]
+fn final_step(u: f64, k: f64, ek: f64, step: f64) -> Option<(f64, f64, f64)> {
+    if step.abs() >= 1e-5 * u {
+        return None;
+    }
+    let e2 = 1.0 - u * u;
+    let dk = (u * k - ek / u) / e2;
+    let de = u * (k - ek) / e2;
+    Some((u + step, k + dk * step, ek + de * step))
+}
+
+/// Newton solve of R(u) = target from `u`; returns (u, K, E, dR/du).
+fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
+    let mut result = (u, PI / 2.0, PI / 2.0, -1.5 * target / u);
+    for _ in 0..40 {
+        let (ratio, k, ek) = curvature_ratio(u);
+        let derivative = ratio_derivative(u, k, ek);
+        result = (u, k, ek, derivative);
+        let step = -(ratio - target) / derivative;
+        if !step.is_finite() {
+            break;
+        }
+        if let Some((u1, k1, ek1)) = final_step(u, k, ek, step) {
+            return (u1, k1, ek1, derivative);
+        }
+        u = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
+    }
+    result
+}
+
 /// As [`hertz_shape`], warm-started from a previous axis ratio k' = short/long in (0, 1].
 ///
-/// The axis ratio u = k' solves the exact ratio equation R(u) = B/A with
+/// The axis ratio u = k' solves the exact ratio equation B/A = R(u) with
 /// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
-/// derivative (from dK/de and dE/de): dR/du = [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)²,
-/// started from the guess or from Johnson's approximation u ≈ (A/B)^(2/3), to |Δu| < 1e-12.
+/// derivative (from dK/de and dE/de) of `ratio_derivative`, started from the guess or from
+/// Johnson's approximation u ≈ (A/B)^(2/3), until the step is below 1e-5 u (then quadratic
+/// convergence and the Taylor update of K and E leave errors ~1e-10).
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
+    let memory = guess.map(|g| HertzMemory { curvature_ratio: 1.0 / (g * g.sqrt()), axis_ratio: g, derivative: f64::INFINITY });
+    hertz_shape_predicted(a_curv, b_curv, e_star, memory.as_ref()).0
+}
+
+/// As [`hertz_shape`], predicted from the previous solve of the same contact: Newton's method
+/// starts from the first-order prediction u + ΔR / (dR/du), which during a simulation is close
+/// enough for one evaluation of K and E and the final step of `final_step`.
+pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Option<&HertzMemory>) -> (HertzShape, HertzMemory) {
     let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
     let target = large / small;
-    let (axis_ratio, k, ek) = if target < 1.0 + 1e-9 {
-        (1.0, PI / 2.0, PI / 2.0)
+    let (axis_ratio, k, ek, derivative) = if target < 1.0 + 1e-9 {
+        (1.0, PI / 2.0, PI / 2.0, f64::NEG_INFINITY)
     } else {
-        // a guess is kept if Johnson's relation R ≈ u^(−3/2) puts it within 30 % of the target
-        let mut u = match guess {
-            Some(g) if g > 0.0 && g < 1.0 && ((1.0 / (g * g.sqrt())) / target - 1.0).abs() < 0.3 => g,
-            _ => libm::pow(target, -2.0 / 3.0),
-        };
-        let mut result = (u, PI / 2.0, PI / 2.0);
-        for _ in 0..40 {
-            let (ratio, k, ek) = curvature_ratio(u);
-            result = (u, k, ek);
-            let d = k - ek;
-            let derivative = ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d);
-            let step = -(ratio - target) / derivative;
-            if !step.is_finite() {
-                break;
-            }
-            let next = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
-            if (next - u).abs() < 1e-12 {
-                break;
-            }
-            u = next;
+        let predicted = previous.and_then(|memory| {
+            let u = memory.axis_ratio + (target - memory.curvature_ratio) / memory.derivative;
+            // keep a prediction that Johnson's relation R ≈ u^(−3/2) puts within 30 % of the target
+            (u > 0.0 && u < 1.0 && ((1.0 / (u * u.sqrt())) / target - 1.0).abs() < 0.3).then_some(u)
+        });
+        match predicted {
+            Some(u) => solve_axis_ratio(target, u),
+            None => solve_axis_ratio(target, libm::pow(target, -2.0 / 3.0)),
         }
-        result
     };
+    let memory = HertzMemory { curvature_ratio: target, axis_ratio, derivative };
     let m = if axis_ratio >= 1.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
     let n = m * axis_ratio;
     let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
@@ -111,7 +159,7 @@ pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64
     let approach_per_load = 3.0 * k / (2.0 * PI * e_star * long);
     let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
     let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
-    HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }
+    (HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }, memory)
 }
 
 /// Combined modulus E* for two bodies of the same material.
@@ -197,6 +245,22 @@ mod tests {
         assert!((middle.stiffness / 7.2e10 - 1.0).abs() < 0.01, "tread on R80: K_H {:.4e}, reference 7.2e10", middle.stiffness);
     }
 
+    /// The solved axis ratio satisfies the exact ratio equation: against a 200-step bisection.
+    #[test]
+    fn axis_ratio_solves_the_exact_equation() {
+        for ratio in [1.01, 2.0, 7.5, 40.0, 900.0] {
+            let shape = hertz_shape(1.0, ratio, 1e11);
+            let u = shape.semi_axis_longitudinal_per_load.min(shape.semi_axis_lateral_per_load) / shape.semi_axis_longitudinal_per_load.max(shape.semi_axis_lateral_per_load);
+            let (mut lo, mut hi) = (1e-9f64, 1.0 - 1e-15);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if curvature_ratio(mid).0 > ratio { lo = mid } else { hi = mid }
+            }
+            let exact = 0.5 * (lo + hi);
+            assert!((u / exact - 1.0).abs() < 1e-9, "B/A {ratio}: u {u} exact {exact}");
+        }
+    }
+
     /// The warm start converges to the same ellipse from any previous axis ratio.
     #[test]
     fn warm_started_shape_is_independent_of_the_guess() {
@@ -220,3 +284,5 @@ mod tests {
         assert_eq!(normal_force(k, -1e-6, 0.0, 0.5, 0.1), 0.0);
     }
 }
+
+pub static AGM: core::sync::atomic::AtomicU64 = core::sync::atomic::AtomicU64::new(0);

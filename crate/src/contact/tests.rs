@@ -125,7 +125,7 @@ fn conical_wheel_gives_rigid_geometry_conicity() {
         let y = -60.0 + i as f64;
         (y, -y / 20.0)
     }).collect();
-    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None).expect("cone");
+    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
     let model = ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model");
     let neglected = equivalent_conicity(&model, 0.003, RollMode::Neglected).expect("conicity");
     assert!((neglected / 0.05 - 1.0).abs() < 0.01, "roll neglected: γe {neglected}, rigid geometry 0.05");
@@ -173,3 +173,45 @@ fn bad_contact_parameters_are_refused() {
     assert_eq!(error.to_string(), "poisson_ratio: 0.7 is out of range");
 }
 
+
+/// The drawn view puts each wheel on its rail: at the rest position the touching candidate's
+/// gap is zero and its point lies on both drawn polylines' neighbourhoods.
+#[test]
+fn geometry_view_places_wheels_on_rails() {
+    let model = s1002_on_54e1(40.0);
+    let view = super::view::contact_geometry_view(&model, 0.007).expect("view");
+    assert!(view.left_flange.found && view.left_flange.gap.abs() < 1e-9, "left flange gap {}", view.left_flange.gap);
+    let near = |line: &Vec<[f64; 2]>, y: f64, z: f64| line.iter().any(|p| (p[0] - y).hypot(p[1] - z) < 1e-3);
+    let p = view.left_flange.wheel_point;
+    assert!(near(&view.left_wheel, p.y, p.z) && near(&view.left_rail, p.y, p.z), "contact point {p:?} not on the drawn profiles");
+    assert!(view.right_wheel.iter().all(|p| p[0] < 0.0) && view.left_rail.iter().all(|p| p[0] > 0.0));
+    assert!(super::view::contact_geometry_view(&model, 0.5).is_err());
+}
+
+/// Creepage kinematics (Kalker's definitions, see the module doc): a centred wheelset rolling
+/// at Ω = V / r_contact has no longitudinal or lateral creepage and spin −Ω sin γ / V on the
+/// left wheel (+ on the right); yawed by ψ it slips laterally with η = −ψ cos γ (the wheel
+/// material moves to the right of its rail when it heads left), and the rail pushes it left.
+#[test]
+fn creepages_follow_rigid_body_kinematics() {
+    let model = s1002_on_54e1(40.0);
+    let speed = 20.0;
+    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
+    let first = model.evaluate(&base, &mut WheelsetContactCache::default());
+    let radius = first.left.tread.rolling_radius;
+    let rolling = WheelsetState { spin: speed / radius, ..base };
+    let contact = model.evaluate(&rolling, &mut WheelsetContactCache::default());
+    let (left, right) = (contact.left.tread, contact.right.tread);
+    assert!(left.creepages.longitudinal.abs() < 1e-4 && left.creepages.lateral.abs() < 1e-9, "{:?}", left.creepages);
+    let expected_spin = -libm::sin(left.contact_angle) / radius;
+    assert!((left.creepages.spin / expected_spin - 1.0).abs() < 1e-3, "spin {} vs −sin γ / r {expected_spin}", left.creepages.spin);
+    assert!((right.creepages.spin + left.creepages.spin).abs() < 1e-9, "right spin {}", right.creepages.spin);
+
+    let yaw = 2e-3;
+    let yawed = WheelsetState { yaw, ..rolling };
+    let contact = model.evaluate(&yawed, &mut WheelsetContactCache::default());
+    let left = contact.left.tread;
+    let expected = -yaw * libm::cos(left.contact_angle);
+    assert!((left.creepages.lateral / expected - 1.0).abs() < 0.01, "η {} vs −ψ cos γ {expected}", left.creepages.lateral);
+    assert!(left.creep_forces.lateral > 0.0 && contact.force.y > 0.0, "lateral creep force {} / ΣFy {}", left.creep_forces.lateral, contact.force.y);
+}
