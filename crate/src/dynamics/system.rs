@@ -112,6 +112,7 @@ pub struct MultibodySystem<E> {
     loads: Vec<BodyLoad>,
     external_loads: Vec<BodyLoad>,
     element_states: Vec<ElementState>,
+    quaternion_stabilisation: f64,
 }
 
 impl<E: ExternalForces> MultibodySystem<E> {
@@ -155,9 +156,16 @@ impl<E: ExternalForces> MultibodySystem<E> {
             loads: vec![BodyLoad::default(); n],
             external_loads: vec![BodyLoad::default(); n],
             element_states: vec![ElementState::default(); model.spring_dampers.len()],
+            quaternion_stabilisation: QUATERNION_STABILISATION,
             model,
             external,
         })
+    }
+
+    /// Sets the rate λ (1/s, ≥ 0) of the Euler-parameter norm stabilisation; 0 switches it
+    /// off. Default [`QUATERNION_STABILISATION`].
+    pub fn set_quaternion_stabilisation(&mut self, rate: f64) {
+        self.quaternion_stabilisation = if rate.is_finite() && rate > 0.0 { rate } else { 0.0 };
     }
 
     pub fn model(&self) -> &VehicleModel {
@@ -298,6 +306,29 @@ impl<E: ExternalForces> MultibodySystem<E> {
         }
     }
 
+    /// Channel names of the accelerometer recording (CONTRACTS.md): `ay_<point>` and
+    /// `az_<point>` for every measurement point, in point order.
+    pub fn accelerometer_channel_names(&self) -> Vec<String> {
+        self.model
+            .measurement_points
+            .iter()
+            .flat_map(|p| [format!("ay_{}", p.name), format!("az_{}", p.name)])
+            .collect()
+    }
+
+    /// The recorded accelerometer channels (paper §3.1, Figure 8): for every measurement point
+    /// the lateral reading ÿ and the vertical reading z̈ with the static 1 g removed (z̈ − g), in
+    /// the body's axes, m/s², written as pairs into `out` (two values per point, the order of
+    /// [`Self::accelerometer_channel_names`]). `derivative` must be f(t, state).
+    pub fn accelerometer_channels(&self, state: &[f64], derivative: &[f64], out: &mut [f64]) {
+        let g = self.model.gravity;
+        for (point, pair) in self.model.measurement_points.iter().zip(out.chunks_exact_mut(2)) {
+            let reading = self.accelerometer_at(state, derivative, point.body, &point.point);
+            pair[0] = reading.y;
+            pair[1] = reading.z - g;
+        }
+    }
+
     /// Kinetic energy ½ m v² + ½ ω'ᵀ J' ω', J.
     pub fn kinetic_energy(&self, state: &[f64]) -> f64 {
         (0..self.mass.len())
@@ -359,7 +390,7 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
             // Euler-parameter kinematics on the stored (unnormalised) p, with stabilisation.
             let (e0, e1, e2, e3) = (s[ORIENTATION], s[ORIENTATION + 1], s[ORIENTATION + 2], s[ORIENTATION + 3]);
             let w = &body.angular_velocity;
-            let drift = QUATERNION_STABILISATION * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
+            let drift = self.quaternion_stabilisation * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
             d[ORIENTATION] = 0.5 * (-e1 * w.x - e2 * w.y - e3 * w.z) + drift * e0;
             d[ORIENTATION + 1] = 0.5 * (e0 * w.x + e2 * w.z - e3 * w.y) + drift * e1;
             d[ORIENTATION + 2] = 0.5 * (e0 * w.y + e3 * w.x - e1 * w.z) + drift * e2;
