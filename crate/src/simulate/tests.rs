@@ -20,7 +20,7 @@ fn cone_contact() -> ContactModel {
         let y = -60.0 + i as f64;
         (y, -y / 20.0)
     }).collect();
-    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None).expect("cone");
+    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
     ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
 }
 
