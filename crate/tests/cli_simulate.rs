@@ -65,3 +65,28 @@ fn simulate_refuses_bad_arguments_naming_them() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--scenario"), "{}", String::from_utf8_lossy(&output.stderr));
 }
+
+/// `railopt evaluate` (issue 5 §3) on one T1 section (250 m: settling tangent, transition,
+/// curve R = 1000 m, transition, tangent): the run, the 16 × 2 CV table, DP, P, C and f as
+/// eq. (15) combines them, with the study's fixed Table 5 weights.
+#[test]
+fn evaluate_prints_the_cv_table_and_the_objective() {
+    let mut study = default_study();
+    study.track.repeats = 1;
+    let path = std::env::temp_dir().join(format!("railopt-cli-evaluate-{}.json", std::process::id()));
+    std::fs::write(&path, to_json(&study)).expect("write study");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["evaluate", path.to_str().unwrap(), "--x", "1e6,1e6,1e6,0.5", "--json"]).output().expect("run railopt");
+    let _ = std::fs::remove_file(&path);
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let evaluation: serde_json::Value = serde_json::from_slice(&output.stdout).expect("evaluation JSON");
+    assert_eq!(evaluation["derailed"], serde_json::json!(false));
+    let rows = evaluation["cv_table"]["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 16);
+    let (dp, p, c, f, nca) = (evaluation["dp"].as_f64().unwrap(), evaluation["penalty"].as_f64().unwrap(), evaluation["penalty_weight"].as_f64().unwrap(), evaluation["f"].as_f64().unwrap(), evaluation["nca"].as_f64().unwrap());
+    println!("DP {dp} P {p} C {c} f {f}");
+    // eq. (6), (17): C = V(NCA 1) / V(NCA 0.5) = 43.15 / 36.88 on R = 1000 m, cant 5°
+    let speed = |a: f64| (1000.0 * (a + 9.81 * CANT_5_DEG.sin()) / CANT_5_DEG.cos()).sqrt();
+    assert!((c - speed(1.0) / speed(0.5)).abs() < 1e-9, "C {c}, expected {}", speed(1.0) / speed(0.5));
+    // eq. (15) with μ = 0.5
+    assert!((f - (0.5 * dp - 0.5 * nca + p * c)).abs() < 1e-9 * f.abs().max(1.0), "f {f} vs eq. 15");
+}

@@ -9,6 +9,8 @@ mod cmd_cv;
 mod cmd_simulate;
 #[path = "cmd_bench.rs"]
 mod cmd_bench;
+#[path = "cmd_evaluate.rs"]
+mod cmd_evaluate;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_track.rs"]
@@ -66,6 +68,8 @@ enum Command {
     Simulate(cmd_simulate::SimulateArgs),
     /// Benchmark the default run (T1 x 8, 2000 m, NCA 0.5) natively; build with --release.
     Bench(cmd_bench::BenchArgs),
+    /// Evaluate one design point: the run, the CV table, DP, P, C and f (paper eq. 7-18).
+    Evaluate(cmd_evaluate::EvaluateArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -92,6 +96,7 @@ pub fn run() -> ExitCode {
         Command::Cv(args) => cmd_cv::run(&args),
         Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Bench(args) => cmd_bench::run(&args),
+        Command::Evaluate(args) => cmd_evaluate::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
     }

@@ -1,0 +1,98 @@
+//! `railopt evaluate STUDY [--scenario T] [--x x1,x2,...] [--json]` (issue 5 §3): one design
+//! point end to end — the run of `railopt simulate`, the EN 14363 post-processing of its
+//! channels (`homologation::evaluate` with the study's `homologation` section), and the
+//! objective (`objective::score`, paper eq. 7–18) with the study's weights: `fixed` weights as
+//! given (Table 5), or `reference_design` weights from eq. (11) on a reference run of the
+//! study's original design (one extra run). Prints the CV table with the weights, DP, P, C
+//! and f; a derailed run scores f = DP = +∞ (eq. 18). Exit code 2 on bad input or when the
+//! recording cannot be post-processed (e.g. a track too short for one section per zone).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use railopt::homologation::{self, CvTable, Settings};
+use railopt::objective::{self, ObjectiveSettings, RunCost, RunOutcome, Weights};
+use railopt::simulate::{current_design_point, Simulation};
+use railopt::study::{self, Study};
+
+use super::cmd_cv::settings_from_study;
+use super::cmd_simulate::{load_study, run_simulation};
+
+#[derive(Args)]
+pub struct EvaluateArgs {
+    /// Path of the study JSON.
+    pub study: PathBuf,
+    /// Run on the track of scenario T1..T6 (paper Table 4) instead of the study's.
+    #[arg(long)]
+    pub scenario: Option<String>,
+    /// Design point, comma separated, in the design variables' units; default: the study's
+    /// original design.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub x: Option<Vec<f64>>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &EvaluateArgs) -> ExitCode {
+    match execute(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The CV table of a completed run, or the derailment.
+fn outcome_of(simulation: &Simulation, settings: &Settings) -> Result<RunOutcome, String> {
+    if let Some(derailment) = simulation.derailment() {
+        return Ok(RunOutcome::Derailed { reason: format!("at s = {:.1} m, t = {:.3} s: {}", derailment.distance_m, derailment.time_s, derailment.message) });
+    }
+    let recording = simulation.recording().map_err(|e| e.to_string())?;
+    let table = homologation::evaluate(&recording, settings).map_err(|e| format!("post-processing: {e}"))?;
+    Ok(RunOutcome::Completed(table))
+}
+
+fn weights_of(study: &Study, base: &std::path::Path, settings: &Settings) -> Result<Weights, String> {
+    match &study.objective.weights {
+        study::Weights::Fixed { tangent, curve } => Ok(Weights {
+            values: tangent.iter().zip(curve).map(|(t, c)| [*t, *c]).collect(),
+            groups: settings.quantities.iter().map(|q| q.group).collect(),
+        }),
+        study::Weights::ReferenceDesign => {
+            let original = current_design_point(study);
+            let (reference, _) = run_simulation(study, base, Some(&original))?;
+            match outcome_of(&reference, settings)? {
+                RunOutcome::Completed(table) => objective::weights_from_reference(&table).map_err(|e| format!("reference weights: {e}")),
+                RunOutcome::Derailed { reason } => Err(format!("reference design derailed ({reason}); eq. 11 needs its CVs — give fixed weights")),
+            }
+        }
+    }
+}
+
+fn execute(args: &EvaluateArgs) -> Result<(), String> {
+    let (study, base) = load_study(&args.study, args.scenario.as_deref(), None)?;
+    let settings = settings_from_study(&study.homologation)?;
+    let x = args.x.clone().unwrap_or_else(|| current_design_point(&study));
+    let (simulation, wall) = run_simulation(&study, &base, Some(&x))?;
+    let outcome = outcome_of(&simulation, &settings)?;
+    let weights = weights_of(&study, &base, &settings)?;
+    let objective_settings = ObjectiveSettings { alpha: study.homologation.alpha, beta: study.homologation.beta, mu: study.objective.mu, nca_of_max_speed_mps2: study.objective.v_max_nca };
+    let summary = simulation.summary();
+    let cost = RunCost { steps: summary.steps, rhs_evaluations: summary.rhs_evaluations, simulated_time_s: summary.simulated_time_s, wall_time_s: Some(wall) };
+    let speed_of_nca = |nca: f64| study.speed_for_nca(nca).unwrap_or(f64::NAN);
+    let evaluation = objective::score(x, outcome, simulation.nca(), &speed_of_nca, &weights, &objective_settings, cost).map_err(|e| format!("objective: {e}"))?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&evaluation).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    println!("evaluation of study \"{}\" at x = {:?}", study.name, evaluation.x);
+    println!("  NCA {} m/s², speed {:.3} m/s; run: {} steps, {:.3} s simulated, {:.3} s wall", evaluation.nca, evaluation.speed, summary.steps, summary.simulated_time_s, wall);
+    match &evaluation.cv_table {
+        Some(table) => print!("{}", CvTable::to_text(table, Some(&weights.values))),
+        None => println!("  DERAILED: {}", evaluation.derailment_reason.as_deref().unwrap_or("")),
+    }
+    println!("  DP {:.4}  P {:.4}  C {:.4}  f {:.4}", evaluation.dp, evaluation.penalty, evaluation.penalty_weight, evaluation.f);
+    Ok(())
+}
