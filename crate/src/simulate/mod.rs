@@ -66,7 +66,39 @@
 //!   budget exhausted (`max_steps_per_simulated_second`), so a run never hangs.
 //!
 //! Determinism: everything here is arithmetic, `sqrt` and `libm`; a native and a wasm run
-//! take the same steps and record the same bits.
+//! take the same steps and record the same bits. (test `tests/simulate_golden.rs` + `tests/wasm_simulate.rs`:
+//! the same fingerprint — steps, evaluations and an FNV hash of every sample's bits).
+//!
+//! # Tolerances (convergence study)
+//! Dormand–Prince 5(4) with per-kind absolute tolerances ([`StateTolerances`]): positions and
+//! Euler parameters 4e-8, velocities 4e-5 m/s, angular velocities 4e-3 rad/s, relative 4e-4 on
+//! velocities, largest step 5 ms. The position tolerance is set by the wheel loads: a Hertz
+//! contact at 36.8 kN has about 1e9 N/m, so 4e-8 m is 40 N (0.1 % of Q); at 1e-6 m the dense
+//! output alone put ±50 % noise on Q. Halving all tolerances changes the rms of every excited
+//! channel by at most 0.036 % (test `halving_the_tolerance_…`, symmetric vertical excitation);
+//! cost of the 2000 m benchmark against the factor on these tolerances: ×0.25 62 251 steps,
+//! ×0.5 53 853, ×1 46 287, ×2 40 286 (`railopt bench --tolerance-factor F`).
+//!
+//! # Measured behaviour of the paper's vehicle as modelled (reported, not tuned)
+//! - It is above its critical speed at the NCA 0.5 speed: released 2 mm off centre on tangent
+//!   track at 36.88 m/s it settles into a hunting limit cycle of about 6.2 mm with flange
+//!   contact, and the lateral motion also grows at 20 and 27 m/s (S1002 on 54E1 at 1:40,
+//!   Table 2 suspension). Lateral trajectories therefore diverge exponentially from round-off
+//!   differences (a tolerance change moves them; the vertical dynamics converge).
+//! - Its carbody roll is soft (secondary springs ±0.53 m apart, centre of gravity 0.65 m above
+//!   the lateral springs): at NCA 0.5 on R = 1000 m it rolls 108 mrad outward and the
+//!   quasi-static ÿ* is 1.54 m/s² = 0.5 + 1.06 (g·φ) — the paper's Table 5 gives 1.33.
+//! - The linear cant ramp of a transition starts with a kink of the outer rail (vertical rate
+//!   0.1 m/s at 36.9 m/s on a 25 m transition), which unloads single wheels for a few
+//!   milliseconds; that is below the 0.1 s wheel-lift limit.
+//!
+//! # Benchmark (`railopt bench`, `scripts/bench_wasm.sh`; T1 × 8, 2000 m, NCA 0.5, 54.04 s)
+//! 46 287 steps (+8 941 rejected), 342 286 right-hand sides. Native release: 4.4 s median of
+//! 3 (12.3 simulated s per wall s) on the shared 2-core machine at load ≈ 4.8; wasm in Node 20:
+//! 5.14 / 5.60 / 7.15 s, median 5.6 s (9.7 simulated s per wall s), the same steps and bits.
+//! About 70 % of the time is the contact evaluation (`perf`: `ContactModel::evaluate`,
+//! `WheelFrame::silhouette`, profile evaluation), 6 % the multibody right-hand side, 2.5 %
+//! the track lookups of the track following.
 
 pub mod wheel_rail;
 
