@@ -100,6 +100,9 @@
 //! `WheelFrame::silhouette`, profile evaluation), 6 % the multibody right-hand side, 2.5 %
 //! the track lookups of the track following.
 
+// `!(a < b)` is meant: it also rejects NaN, which `a >= b` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod wheel_rail;
 
 #[cfg(test)]
