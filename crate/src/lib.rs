@@ -19,6 +19,7 @@ pub mod json_f64;
 pub mod objective;
 pub mod profile;
 pub mod recording;
+pub mod simulate;
 pub mod study;
 pub mod track;
 pub mod vehicle;

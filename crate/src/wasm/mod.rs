@@ -5,6 +5,7 @@
 
 pub mod contact;
 pub mod glods;
+pub mod simulate;
 pub mod study;
 pub mod track;
 

@@ -8,6 +8,12 @@ use std::process::ExitCode;
 
 #[path = "cmd_cv.rs"]
 mod cmd_cv;
+#[path = "cmd_simulate.rs"]
+mod cmd_simulate;
+#[path = "cmd_bench.rs"]
+mod cmd_bench;
+#[path = "cmd_evaluate.rs"]
+mod cmd_evaluate;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_bench_dynamics.rs"]
@@ -59,6 +65,12 @@ enum Command {
     },
     /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
     Cv(cmd_cv::CvArgs),
+    /// Run one simulation of a study: equilibrium, the run at V(NCA), summary and channels CSV.
+    Simulate(cmd_simulate::SimulateArgs),
+    /// Benchmark the default run (T1 x 8, 2000 m, NCA 0.5) natively; build with --release.
+    Bench(cmd_bench::BenchArgs),
+    /// Evaluate one design point: the run, the CV table, DP, P, C and f (paper eq. 7-18).
+    Evaluate(cmd_evaluate::EvaluateArgs),
     /// Time the multibody right-hand side of the paper's vehicle (no contact).
     BenchDynamics(cmd_bench_dynamics::Args),
     /// The study document: print the paper's study, list scenarios, validate a file.
@@ -89,6 +101,9 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Cv(args) => cmd_cv::run(&args),
+        Command::Simulate(args) => cmd_simulate::run(&args),
+        Command::Bench(args) => cmd_bench::run(&args),
+        Command::Evaluate(args) => cmd_evaluate::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
         Command::Optimize(args) => cmd_optimize::run_optimize(args),
