@@ -17,6 +17,7 @@ pub mod integrate;
 pub mod json_f64;
 pub mod objective;
 pub mod recording;
+pub mod studies;
 pub mod study;
 pub mod track;
 pub mod vehicle;

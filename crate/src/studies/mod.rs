@@ -1,0 +1,222 @@
+//! The paper's preliminary studies (§4.1, §4.2, §4.4) and the reference weights of eq. (11)
+//! (§4.3, Table 5), as orchestration over one narrow seam: [`RunCase`], "run this study (a
+//! study document with its design point already applied) and give me the recording, or tell
+//! me it derailed". Everything here is post-processing and bookkeeping; the vehicle
+//! simulation lives behind the seam.
+//!
+//! - [`screening`]: scenarios T1–T6 of Table 4 at NCA 0.5 m/s², CVs as percentages of the
+//!   limits, tangent and curve (Figures 11, 12);
+//! - [`track_length`]: one run over N repeated sections, CVs over the first 1..N sections
+//!   (Figures 14–17) and the number of sections after which each CV stays within a band of
+//!   its final value;
+//! - [`sensitivity`]: the 13 potential design variables of Table 6 (bounds χ·v0 … (2 − χ)·v0,
+//!   eq. 12) at x = 0.40 … 0.60, DP of each run (Figure 18), the ranking by ΔDP (Figure 19);
+//! - [`weights`]: w_ij of eq. (11) from a reference design's run, printed as Table 5 and
+//!   stored into the study as `objective.weights = {kind: fixed}`;
+//! - [`settings`]: the study's `homologation` and `objective` sections as
+//!   [`homologation::Settings`](crate::homologation::Settings),
+//!   [`ObjectiveSettings`](crate::objective::ObjectiveSettings) and
+//!   [`Weights`](crate::objective::Weights).
+//!
+//! Independent cases run in parallel on native threads ([`run_parallel`]: `std::thread::scope`,
+//! W workers taking cases in order from a shared counter, every result stored at its case's
+//! index), so the result does not depend on W. On wasm32 `std::thread` is not available and
+//! the cases run one after another in the calling thread (the page runs cases in Web Workers
+//! itself); the results are the same.
+//!
+//! A case that derails is a result (eq. 18: DP = f = +∞), not an error; a case the runner
+//! cannot run at all (invalid scenario, no simulator) is an error that names the case.
+
+pub mod screening;
+pub mod sensitivity;
+pub mod settings;
+pub mod track_length;
+pub mod weights;
+
+#[cfg(test)]
+mod tests;
+
+pub use screening::{screening, ScenarioResult, ScreeningResult};
+pub use sensitivity::{sensitivity, table6_variables, SensitivityResult, SENSITIVITY_VALUES};
+pub use settings::{homologation_settings, objective_settings, study_weights, weights_to_study};
+pub use track_length::{settling_count, track_length, TrackLengthResult, DEFAULT_SETTLING_BAND};
+pub use weights::{reference_weights, ReferenceWeightsResult};
+
+use crate::homologation::{self, CvTable, HomologationError};
+use crate::objective::{self, Evaluation, ObjectiveError, ObjectiveSettings, RunCost, RunOutcome, Weights};
+use crate::recording::Recording;
+use crate::study::{Study, StudyError};
+
+/// Where and why a run left the rails (eq. 18).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Derailment {
+    pub reason: String,
+    /// Distance along the track where it happened, m.
+    pub distance_m: f64,
+    /// Simulated time when it happened, s.
+    pub time_s: f64,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseResult {
+    /// Ran to the end of the track.
+    Completed(Recording),
+    /// Derailed on the way.
+    Derailed(Derailment),
+}
+
+/// A run's result and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseOutcome {
+    pub result: CaseResult,
+    pub cost: RunCost,
+}
+
+/// Why a runner could not run a case at all (a derailment is not one of these).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// This build has no vehicle simulation to run studies with.
+    #[error("simulation not available: {0}")]
+    SimulationUnavailable(String),
+    /// The runner refused or failed to set up the case (the message says why).
+    #[error("{0}")]
+    Failed(String),
+}
+
+/// The seam between the studies and the vehicle simulation: run one study document (design
+/// point already applied, e.g. by [`Study::with_design_point`]) from start to end of its
+/// track. `Sync` because the studies call it from several threads at once.
+pub trait RunCase: Sync {
+    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError>;
+}
+
+/// Errors of the studies; each names the argument or the case it concerns.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudiesError {
+    #[error("scenario \"{name}\": unknown (expected one of T1, T2, T3, T4, T5, T6)")]
+    UnknownScenario { name: String },
+    #[error("scenarios: the list is empty")]
+    NoScenarios,
+    #[error("chi = {chi}: must be > 0 and < 1 (Table 6 bounds χ·v0 … (2 − χ)·v0)")]
+    BadChi { chi: f64 },
+    #[error("sections = {sections}: must be at least 1")]
+    BadSectionCount { sections: u32 },
+    #[error("band = {band}: must be a finite fraction > 0 (e.g. 0.05 for ±5 %)")]
+    BadBand { band: f64 },
+    #[error("reference: has {found} values, but the study has {expected} design variables")]
+    ReferenceLength { found: usize, expected: usize },
+    #[error("{path}: {message}")]
+    BadStudy { path: String, message: String },
+    #[error("{context}: {source}")]
+    Study { context: String, source: StudyError },
+    #[error("case {case}: {source}")]
+    Case { case: String, source: CaseError },
+    #[error("case {case}: post-processing: {source}")]
+    Homologation { case: String, source: HomologationError },
+    #[error("case {case}: objective: {source}")]
+    Objective { case: String, source: ObjectiveError },
+    #[error("case {case} (the reference design) derailed at s = {distance_m} m: {reason}; eq. (11) needs its CVs")]
+    ReferenceDerailed { case: String, reason: String, distance_m: f64 },
+}
+
+/// Worker count: 0 means one per available core (at least 1).
+pub fn effective_workers(workers: usize) -> usize {
+    if workers > 0 {
+        return workers;
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::thread::available_parallelism().map(usize::from).unwrap_or(1)
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        1
+    }
+}
+
+/// Runs `task` on every case with up to `workers` threads (0 = one per core); result k belongs
+/// to case k whatever the worker count.
+pub fn run_parallel<T: Sync, R: Send>(cases: &[T], workers: usize, task: &(dyn Fn(&T) -> R + Sync)) -> Vec<R> {
+    let workers = effective_workers(workers).min(cases.len().max(1));
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = workers;
+        cases.iter().map(task).collect()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        if workers <= 1 {
+            return cases.iter().map(task).collect();
+        }
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        use std::sync::Mutex;
+        let next = AtomicUsize::new(0);
+        let slots: Mutex<Vec<Option<R>>> = Mutex::new((0..cases.len()).map(|_| None).collect());
+        std::thread::scope(|scope| {
+            for _ in 0..workers {
+                scope.spawn(|| loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(case) = cases.get(index) else { break };
+                    let result = task(case);
+                    if let Ok(mut slots) = slots.lock() {
+                        if let Some(slot) = slots.get_mut(index) {
+                            *slot = Some(result);
+                        }
+                    }
+                });
+            }
+        });
+        // Every index below cases.len() was taken by exactly one worker, so every slot is filled
+        // (a panicking task propagates out of the scope before this point).
+        slots.into_inner().map(|slots| slots.into_iter().flatten().collect()).unwrap_or_default()
+    }
+}
+
+/// A completed run's CV table, or its derailment.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum CaseCv {
+    Completed { table: CvTable },
+    Derailed { derailment: Derailment },
+}
+
+impl CaseCv {
+    pub fn table(&self) -> Option<&CvTable> {
+        match self {
+            CaseCv::Completed { table } => Some(table),
+            CaseCv::Derailed { .. } => None,
+        }
+    }
+}
+
+/// Runs one case and post-processes it with the study's homologation settings.
+pub fn run_cv(runner: &dyn RunCase, study: &Study, case: &str) -> Result<(CaseCv, RunCost), StudiesError> {
+    let settings = homologation_settings(study)?;
+    let outcome = runner.run(study).map_err(|source| StudiesError::Case { case: case.to_string(), source })?;
+    Ok((outcome_cv(&outcome, &settings, case)?, outcome.cost))
+}
+
+/// A run's outcome as a CV table (paper §3.1, Table 3).
+pub fn outcome_cv(outcome: &CaseOutcome, settings: &homologation::Settings, case: &str) -> Result<CaseCv, StudiesError> {
+    match &outcome.result {
+        CaseResult::Completed(recording) => homologation::evaluate(recording, settings)
+            .map(|table| CaseCv::Completed { table })
+            .map_err(|source| StudiesError::Homologation { case: case.to_string(), source }),
+        CaseResult::Derailed(derailment) => Ok(CaseCv::Derailed { derailment: derailment.clone() }),
+    }
+}
+
+/// The [`Evaluation`] (eq. 15–18) of a case already reduced to its CVs; `x` is the design point
+/// recorded in the evaluation, `study` the document that was run (its run.nca and speed
+/// reference give NCA, V(NCA) and C).
+pub fn evaluation_of(study: &Study, x: Vec<f64>, cv: &CaseCv, cost: RunCost, weights: &Weights, settings: &ObjectiveSettings, case: &str) -> Result<Evaluation, StudiesError> {
+    let outcome = match cv {
+        CaseCv::Completed { table } => RunOutcome::Completed(table.clone()),
+        CaseCv::Derailed { derailment } => RunOutcome::Derailed { reason: format!("{} (s = {} m, t = {} s)", derailment.reason, derailment.distance_m, derailment.time_s) },
+    };
+    // V(NCA) of eq. 6 on the study's reference curve; an impossible speed reaches `score` as NaN
+    // and is reported there with the NCA it was asked for.
+    let speed_of_nca = |nca: f64| study.speed_for_nca(nca).unwrap_or(f64::NAN);
+    objective::score(x, outcome, study.run.nca, &speed_of_nca, weights, settings, cost).map_err(|source| StudiesError::Objective { case: case.to_string(), source })
+}
