@@ -14,6 +14,16 @@ mod cmd_study;
 mod cmd_bench_dynamics;
 #[path = "cmd_track.rs"]
 mod cmd_track;
+#[path = "studies_common.rs"]
+pub mod studies_common;
+#[path = "cmd_screening.rs"]
+mod cmd_screening;
+#[path = "cmd_track_length.rs"]
+mod cmd_track_length;
+#[path = "cmd_sensitivity.rs"]
+mod cmd_sensitivity;
+#[path = "cmd_weights.rs"]
+mod cmd_weights;
 
 #[derive(Parser)]
 #[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
@@ -39,6 +49,14 @@ enum Command {
     Optimize(cmd_optimize::OptimizeArgs),
     /// Benchmark GLODS on bound-constrained test problems (not a test).
     BenchGlods(cmd_bench_glods::BenchGlodsArgs),
+    /// Scenario screening T1-T6 at NCA 0.5: CVs as % of the limits (paper §4.1, Figures 11-12).
+    Screening(cmd_screening::ScreeningArgs),
+    /// CVs against the number of repeated track sections, and where they settle (paper §4.2).
+    TrackLength(cmd_track_length::TrackLengthArgs),
+    /// DP sensitivity to the 13 potential design variables of Table 6 (paper §4.4, Figures 18-19).
+    Sensitivity(cmd_sensitivity::SensitivityArgs),
+    /// Reference weights of eq. (11) from a run of the reference design (Table 5 layout).
+    Weights(cmd_weights::WeightsArgs),
 }
 
 pub fn run() -> ExitCode {
@@ -60,5 +78,9 @@ pub fn run() -> ExitCode {
         Command::Track(args) => cmd_track::run(args),
         Command::Optimize(args) => cmd_optimize::run_optimize(args),
         Command::BenchGlods(args) => cmd_bench_glods::run_bench(args),
+        Command::Screening(args) => cmd_screening::run(&args),
+        Command::TrackLength(args) => cmd_track_length::run(&args),
+        Command::Sensitivity(args) => cmd_sensitivity::run(&args),
+        Command::Weights(args) => cmd_weights::run(&args),
     }
 }

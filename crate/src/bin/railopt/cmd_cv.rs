@@ -9,11 +9,11 @@
 //! takes the zone of each sample from the study's track at the sample's `s`; a file with a zone
 //! column keeps its own zones.
 //!
-//! The conversion from the study's homologation section to `homologation::Settings` lives here
-//! (`settings_from_study`) until the study module provides one; fields the study does not carry
-//! (standard deviation form, minimum rate, minimum section duration) keep the paper defaults.
+//! The conversion from the study's homologation section to `homologation::Settings` is
+//! `railopt::studies::homologation_settings`; fields the study does not carry (standard
+//! deviation form, minimum rate, minimum section duration) keep the paper defaults.
 
-use railopt::homologation::{self, FilterBand, Group, Settings, Statistic};
+use railopt::homologation::{self, Settings};
 use railopt::recording::{ReadOptions, Recording};
 use railopt::study::{self, report};
 use std::path::{Path, PathBuf};
@@ -43,49 +43,6 @@ pub fn run(args: &CvArgs) -> ExitCode {
     }
 }
 
-/// The study's homologation section as post-processing settings.
-pub fn settings_from_study(section: &study::Homologation) -> Result<Settings, String> {
-    let defaults = Settings::paper_table3();
-    let mut quantities = Vec::with_capacity(section.quantities.len());
-    for (index, quantity) in section.quantities.iter().enumerate() {
-        if usize::try_from(quantity.i).ok() != Some(index + 1) {
-            return Err(format!("homologation.quantities[{index}].i: is {}, expected {} (quantities are numbered in order from 1)", quantity.i, index + 1));
-        }
-        let (filter, filter_poles) = match quantity.filter {
-            study::Filter::LowPass { cutoff_hz, poles } => (FilterBand::LowPass { cutoff_hz }, poles),
-            study::Filter::BandPass { low_hz, high_hz, poles } => (FilterBand::BandPass { low_hz, high_hz }, poles),
-        };
-        let statistic = match quantity.statistic {
-            study::Statistic::MaxAbsPercentiles { low_percent, high_percent } => Statistic::MaxAbsPercentiles { low_percent, high_percent },
-            study::Statistic::Rms => Statistic::Rms,
-            study::Statistic::Percentile { percent } => Statistic::Percentile { percent },
-        };
-        let group = match quantity.group {
-            study::QuantityGroup::Safety => Group::Safety,
-            study::QuantityGroup::Ride => Group::Ride,
-        };
-        quantities.push(homologation::Quantity {
-            name: quantity.name.clone(),
-            channel: quantity.channel.clone(),
-            filter,
-            filter_poles,
-            statistic,
-            k: quantity.k,
-            limit_tangent: quantity.limit_tangent,
-            limit_curve: quantity.limit_curve,
-            group,
-        });
-    }
-    let settings = Settings {
-        quantities,
-        exclude_first_tangent: section.exclude_settling_tangent,
-        transitions_in_curve_sections: !section.exclude_transitions,
-        ..defaults
-    };
-    settings.validate().map_err(|error| format!("homologation.{error}"))?;
-    Ok(settings)
-}
-
 fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
     let path = args.channels.display().to_string();
     let (settings, track) = match &args.study {
@@ -94,7 +51,7 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
             let name = study_path.display();
             let text = std::fs::read_to_string(study_path).map_err(|e| (2, format!("{name}: {e}")))?;
             let study = study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))?;
-            let settings = settings_from_study(&study.homologation).map_err(|e| (2, format!("{name}: {e}")))?;
+            let settings = railopt::studies::homologation_settings(&study).map_err(|e| (2, format!("{name}: {e}")))?;
             let base = study_path.parent().map(Path::to_path_buf).unwrap_or_default();
             let read_file = |file: &str| -> Result<String, String> {
                 let full = base.join(file);
@@ -122,27 +79,4 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
         println!("{}", if table.all_pass() { "all CVs within their limits" } else { "some CVs exceed their limits" });
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    // The paper's study carries Table 3 (CONTRACTS.md); converted, it must be exactly the
-    // post-processing defaults.
-    #[test]
-    fn default_study_settings_are_paper_table3() {
-        let converted = settings_from_study(&study::default_study().homologation).unwrap();
-        assert_eq!(converted, Settings::paper_table3());
-    }
-
-    #[test]
-    fn misnumbered_quantities_are_refused() {
-        let mut section = study::default_study().homologation;
-        section.quantities[3].i = 9;
-        assert_eq!(settings_from_study(&section).unwrap_err(), "homologation.quantities[3].i: is 9, expected 4 (quantities are numbered in order from 1)");
-        let mut section = study::default_study().homologation;
-        section.quantities[2].k = -1.0;
-        assert_eq!(settings_from_study(&section).unwrap_err(), "homologation.quantities[2].k: must be finite and >= 0");
-    }
 }

@@ -1,0 +1,56 @@
+//! What the study commands (`screening`, `track-length`, `sensitivity`, `weights`) share:
+//! reading the study, parsing number lists, printing JSON, and the runner of the vehicle
+//! simulation behind `railopt::studies::RunCase`.
+
+use railopt::studies::RunCase;
+use railopt::study::{self, Study};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// A command's failure: exit code (2 invalid input, 1 other) and message.
+pub type Failure = (u8, String);
+
+/// Prints the error and returns the exit code.
+pub fn finish(result: Result<(), Failure>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// Reads and validates a study file.
+pub fn read_study(path: &Path) -> Result<Study, Failure> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| (2, format!("{name}: {e}")))?;
+    study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))
+}
+
+/// "a,b,c" as numbers; errors name the argument and the item.
+pub fn parse_list(argument: &str, text: &str) -> Result<Vec<f64>, Failure> {
+    text.split(',')
+        .enumerate()
+        .map(|(index, item)| match item.trim().parse::<f64>() {
+            Ok(value) if value.is_finite() => Ok(value),
+            _ => Err((2, format!("{argument}: item {} (\"{}\") is not a finite number", index + 1, item.trim()))),
+        })
+        .collect()
+}
+
+/// Pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
+    let json = serde_json::to_string_pretty(value).map_err(|e| (1, format!("cannot write JSON: {e}")))?;
+    println!("{json}");
+    Ok(())
+}
+
+/// The runner of the vehicle simulation for studies read from `study_path` (measured
+/// irregularity files are read relative to it). This build has no vehicle simulation yet
+/// (branch `simulate`), so every study command stops here with a clear error instead of
+/// producing numbers.
+pub fn simulation_runner(study_path: &Path) -> Result<Box<dyn RunCase>, Failure> {
+    let _base: PathBuf = study_path.parent().map(Path::to_path_buf).unwrap_or_default();
+    Err((1, "simulation not available: this build of railopt has no vehicle simulation (crate::simulate), so the study cannot be run; the arguments and the study were checked".to_string()))
+}
