@@ -10,13 +10,16 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod contact;
 pub mod dynamics;
 pub mod glods;
 pub mod homologation;
 pub mod integrate;
 pub mod json_f64;
 pub mod objective;
+pub mod profile;
 pub mod recording;
+pub mod simulate;
 pub mod studies;
 pub mod study;
 pub mod track;

@@ -48,6 +48,7 @@
 //! Physics stays out of this module: it only checks ranges and cross-references and turns the
 //! document into plain model structs.
 
+mod contact_model;
 mod default;
 pub mod design;
 pub mod report;

@@ -15,3 +15,4 @@ pub fn solver_version() -> String {
 
 pub mod study;
 pub mod track;
+pub mod simulate;

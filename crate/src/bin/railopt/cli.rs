@@ -8,12 +8,20 @@ use std::process::ExitCode;
 
 #[path = "cmd_cv.rs"]
 mod cmd_cv;
+#[path = "cmd_simulate.rs"]
+mod cmd_simulate;
+#[path = "cmd_bench.rs"]
+mod cmd_bench;
 #[path = "cmd_study.rs"]
 mod cmd_study;
-#[path = "cmd_bench_dynamics.rs"]
-mod cmd_bench_dynamics;
 #[path = "cmd_track.rs"]
 mod cmd_track;
+#[path = "cmd_bench_contact.rs"]
+mod cmd_bench_contact;
+#[path = "cmd_conicity.rs"]
+mod cmd_conicity;
+#[path = "cmd_bench_dynamics.rs"]
+mod cmd_bench_dynamics;
 #[path = "studies_common.rs"]
 pub mod studies_common;
 #[path = "cmd_screening.rs"]
@@ -36,10 +44,41 @@ struct Cli {
 enum Command {
     /// Print the solver version.
     Version,
-    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
-    Cv(cmd_cv::CvArgs),
+    /// Rolling-radius difference Δr(y) and equivalent conicity of the study's wheel/rail pair (EN 15302).
+    Conicity {
+        /// Path of the study JSON.
+        study: std::path::PathBuf,
+        /// Amplitude of the equivalent conicity, mm.
+        #[arg(long, default_value_t = 3.0)]
+        amplitude: f64,
+        /// Step of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 0.5)]
+        step: f64,
+        /// Half range of the Δr(y) table, mm.
+        #[arg(long, default_value_t = 10.0)]
+        range: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Benchmark one full contact evaluation (4 wheelsets, 8 wheels); build with --release.
+    BenchContact {
+        /// Evaluations per run.
+        #[arg(long, default_value_t = 20000)]
+        evaluations: usize,
+        /// Number of runs (the median is reported).
+        #[arg(long, default_value_t = 7)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Time the multibody right-hand side of the paper's vehicle (no contact).
     BenchDynamics(cmd_bench_dynamics::Args),
+    /// Post-process a channel CSV into the EN 14363 CV table (paper Table 5 layout).
+    Cv(cmd_cv::CvArgs),
+    /// Run one simulation of a study: equilibrium, the run at V(NCA), summary and channels CSV.
+    Simulate(cmd_simulate::SimulateArgs),
+    /// Benchmark the default run (T1 x 8, 2000 m, NCA 0.5) natively; build with --release.
+    Bench(cmd_bench::BenchArgs),
     /// The study document: print the paper's study, list scenarios, validate a file.
     #[command(subcommand)]
     Study(cmd_study::StudyCommand),
@@ -68,12 +107,16 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Conicity { study, amplitude, step, range, json } => cmd_conicity::run(&study, amplitude, step, range, json),
+        Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
         Command::BenchDynamics(args) => cmd_bench_dynamics::run(&args),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
         Command::Cv(args) => cmd_cv::run(&args),
+        Command::Simulate(args) => cmd_simulate::run(&args),
+        Command::Bench(args) => cmd_bench::run(&args),
         Command::Study(command) => cmd_study::run(command),
         Command::Track(args) => cmd_track::run(args),
         Command::Optimize(args) => cmd_optimize::run_optimize(args),
