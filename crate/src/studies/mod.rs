@@ -13,6 +13,7 @@
 //!   eq. 12) at x = 0.40 … 0.60, DP of each run (Figure 18), the ranking by ΔDP (Figure 19);
 //! - [`weights`]: w_ij of eq. (11) from a reference design's run, printed as Table 5 and
 //!   stored into the study as `objective.weights = {kind: fixed}`;
+//! - [`simulated`]: the seam implemented with the vehicle simulation ([`crate::simulate`]);
 //! - [`settings`]: the study's `homologation` and `objective` sections as
 //!   [`homologation::Settings`](crate::homologation::Settings),
 //!   [`ObjectiveSettings`](crate::objective::ObjectiveSettings) and
@@ -30,6 +31,7 @@
 pub mod screening;
 pub mod sensitivity;
 pub mod settings;
+pub mod simulated;
 pub mod track_length;
 pub mod weights;
 
@@ -38,6 +40,7 @@ mod tests;
 
 pub use screening::{screening, ScenarioResult, ScreeningResult};
 pub use sensitivity::{sensitivity, table6_variables, SensitivityResult, SENSITIVITY_VALUES};
+pub use simulated::SimulatedRun;
 pub use settings::{homologation_settings, objective_settings, study_weights, weights_to_study};
 pub use track_length::{settling_count, track_length, TrackLengthResult, DEFAULT_SETTLING_BAND};
 pub use weights::{reference_weights, ReferenceWeightsResult};

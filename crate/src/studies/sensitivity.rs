@@ -103,7 +103,7 @@ pub struct SensitivityResult {
     pub values: Vec<f64>,
     /// "fixed" (the study's weights) or "reference_design" (eq. 11 from a run of the study).
     pub weights_source: String,
-    /// Highest finite DP of all runs.
+    /// Highest finite DP of all runs (−∞ when every run derailed).
     #[serde(with = "crate::json_f64::non_finite")]
     pub highest_dp: f64,
     pub variables: Vec<VariableSensitivity>,
@@ -115,8 +115,26 @@ pub struct SensitivityResult {
 }
 
 /// Runs the sensitivity study of §4.4 with `workers` threads.
-pub fn sensitivity(study: &Study, chi: f64, values: &[f64], runner: &dyn RunCase, workers: usize) -> Result<SensitivityResult, StudiesError> {
+/// `only`: the variables to vary (k = 1..13, Table 6 order; None: all 13); the others stay at
+/// x = 0.5 and are not reported.
+pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize]>, runner: &dyn RunCase, workers: usize) -> Result<SensitivityResult, StudiesError> {
     let variables = table6_variables(study, chi)?;
+    let varied: Vec<usize> = match only {
+        None => (0..variables.len()).collect(),
+        Some([]) => return Err(StudiesError::BadStudy { path: "variables".into(), message: "the list is empty".into() }),
+        Some(list) => {
+            let mut varied = Vec::with_capacity(list.len());
+            for &k in list {
+                if !(1..=variables.len()).contains(&k) {
+                    return Err(StudiesError::BadStudy { path: "variables".into(), message: format!("k = {k}: must be within 1..{} (Table 6 order)", variables.len()) });
+                }
+                if !varied.contains(&(k - 1)) {
+                    varied.push(k - 1);
+                }
+            }
+            varied
+        }
+    };
     if let Some(x) = values.iter().find(|x| !(x.is_finite() && (0.0..=1.0).contains(*x))) {
         return Err(StudiesError::BadStudy { path: "values".into(), message: format!("x = {x}: must be within [0, 1] (eq. 12)") });
     }
@@ -132,6 +150,9 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], runner: &dyn RunCase
     let mut points: Vec<Vec<f64>> = Vec::new();
     let mut run_index = vec![vec![0usize; values.len()]; variables.len()];
     for (k, slots) in run_index.iter_mut().enumerate() {
+        if !varied.contains(&k) {
+            continue;
+        }
         for (slot, &x) in slots.iter_mut().zip(values) {
             let mut point = base.clone();
             if let Some(v) = point.get_mut(k) {
@@ -188,6 +209,7 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], runner: &dyn RunCase
     let mut rows: Vec<VariableSensitivity> = variables
         .iter()
         .enumerate()
+        .filter(|(k, _)| varied.contains(k))
         .map(|(k, variable)| {
             let runs: Vec<SensitivityRun> = values
                 .iter()
@@ -202,7 +224,7 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], runner: &dyn RunCase
                 max - min
             };
             let (lower, upper) = bounds.get(k).copied().unwrap_or((f64::NAN, f64::NAN));
-            VariableSensitivity { k: k + 1, label: variable.label(), lower, original: physical(k, 0.5), upper, runs, delta_dp, delta_dp_percent: 100.0 * delta_dp / highest_dp, rank: 0 }
+            VariableSensitivity { k: k + 1, label: variable.label(), lower, original: physical(k, 0.5), upper, runs, delta_dp, delta_dp_percent: if delta_dp.is_infinite() { f64::INFINITY } else { 100.0 * delta_dp / highest_dp }, rank: 0 }
         })
         .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();

@@ -274,7 +274,7 @@ const COEFFICIENTS: [f64; 13] = [0.8, -0.9, 0.05, 0.3, -0.2, 0.1, 0.15, 0.7, -0.
 fn sensitivity_ranks_variables_by_their_known_delta_dp() {
     let study = short_study(2);
     let runner = fixture(COEFFICIENTS);
-    let result = sensitivity(&study, 0.1, &SENSITIVITY_VALUES, &runner, 2).unwrap();
+    let result = sensitivity(&study, 0.1, &SENSITIVITY_VALUES, None, &runner, 2).unwrap();
     assert_eq!(result.variables.len(), 13);
     assert_eq!(result.evaluations.len(), 53, "13 × 4 + 1 distinct runs");
     assert_eq!(result.weights_source, "fixed");
@@ -313,14 +313,30 @@ fn sensitivity_ranks_variables_by_their_known_delta_dp() {
     assert!(close(base_dp, dp, 1e-3), "base DP {base_dp} vs hand calculation {dp}");
 }
 
+// A subset of the variables: only those are varied and reported, with the same ΔDP.
+#[test]
+fn sensitivity_of_a_subset_of_the_variables() {
+    let study = short_study(1);
+    let runner = fixture(COEFFICIENTS);
+    let result = sensitivity(&study, 0.1, &[0.4, 0.5, 0.6], Some(&[13, 2]), &runner, 2).unwrap();
+    assert_eq!(result.variables.iter().map(|v| v.k).collect::<Vec<_>>(), [2, 13]);
+    assert_eq!(result.evaluations.len(), 5, "2 × 2 + 1 distinct runs");
+    assert_eq!(result.ranking, ["k_ps_lat", "nca"]);
+    // highest DP = DP0 (1 + 0.1 · 0.9): ΔDP_2 = 0.2 · 0.9 / 1.09, ΔDP_13 = 0.2 · 0.5 / 1.09
+    for (v, a) in result.variables.iter().zip([0.9, 0.5]) {
+        let expected = 100.0 * 0.2 * a / 1.09;
+        assert!(close(v.delta_dp_percent, expected, 1e-9), "{}: {} % vs {expected} %", v.label, v.delta_dp_percent);
+    }
+}
+
 #[test]
 fn sensitivity_is_the_same_for_one_and_four_workers_and_reference_weights_work() {
     let mut study = short_study(1);
     study.objective.weights = crate::study::Weights::ReferenceDesign;
     let runner = fixture(COEFFICIENTS);
     let values = [0.45, 0.5, 0.55];
-    let one = sensitivity(&study, 0.1, &values, &runner, 1).unwrap();
-    let four = sensitivity(&study, 0.1, &values, &runner, 4).unwrap();
+    let one = sensitivity(&study, 0.1, &values, None, &runner, 1).unwrap();
+    let four = sensitivity(&study, 0.1, &values, None, &runner, 4).unwrap();
     assert_eq!(one.variables, four.variables);
     assert_eq!(one.evaluations, four.evaluations);
     assert_eq!(one.ranking, four.ranking);
@@ -403,22 +419,24 @@ fn bad_arguments_are_refused_with_their_name() {
     assert_eq!(error.to_string(), "scenario \"T7\": unknown (expected one of T1, T2, T3, T4, T5, T6)");
     assert_eq!(screening(&study, Some(&[]), &runner, 1).unwrap_err(), StudiesError::NoScenarios);
     for chi in [0.0, 1.0, -0.1, 1.5, f64::NAN] {
-        match sensitivity(&study, chi, &SENSITIVITY_VALUES, &runner, 1) {
+        match sensitivity(&study, chi, &SENSITIVITY_VALUES, None, &runner, 1) {
             Err(StudiesError::BadChi { chi: found }) => assert!(found.to_bits() == chi.to_bits()),
             other => panic!("chi = {chi}: expected BadChi, got {other:?}"),
         }
     }
-    assert_eq!(sensitivity(&study, 0.1, &[0.5, 1.2], &runner, 1).unwrap_err().to_string(), "values: x = 1.2: must be within [0, 1] (eq. 12)");
+    assert_eq!(sensitivity(&study, 0.1, &[0.5, 1.2], None, &runner, 1).unwrap_err().to_string(), "values: x = 1.2: must be within [0, 1] (eq. 12)");
     assert_eq!(track_length(&study, 0, 0.05, &runner).unwrap_err().to_string(), "sections = 0: must be at least 1");
     assert_eq!(track_length(&study, 2, 0.0, &runner).unwrap_err(), StudiesError::BadBand { band: 0.0 });
     let error = reference_weights(&study, Some(&[1e6, 1e6, 1e6]), &runner).unwrap_err();
     assert_eq!(error.to_string(), "reference: has 3 values, but the study has 4 design variables");
     let error = reference_weights(&study, Some(&[3e6, 1e6, 1e6, 0.5]), &runner).unwrap_err();
     assert!(error.to_string().contains("design_variables[0]: k_ps_long = 3000000 is outside [100000, 1900000]"), "{error}");
+    let error = sensitivity(&study, 0.1, &SENSITIVITY_VALUES, Some(&[1, 14]), &runner, 1).unwrap_err();
+    assert_eq!(error.to_string(), "variables: k = 14: must be within 1..13 (Table 6 order)");
     // A group whose elements differ has no single v0 for Table 6.
     let mut uneven = study.clone();
     uneven.vehicle.spring_dampers.iter_mut().find(|e| e.group == crate::study::SuspensionGroup::SsVert).unwrap().c = 1.0;
-    let error = sensitivity(&uneven, 0.1, &SENSITIVITY_VALUES, &runner, 1).unwrap_err();
+    let error = sensitivity(&uneven, 0.1, &SENSITIVITY_VALUES, None, &runner, 1).unwrap_err();
     assert!(error.to_string().contains("group ss_vert") && error.to_string().contains("c_ss_vert"), "{error}");
 }
 
@@ -449,8 +467,8 @@ fn runner_failures_name_the_case_and_derailments_are_results() {
     assert!(result.scenarios.iter().all(|s| s.percent.is_empty() && matches!(s.cv, CaseCv::Derailed { .. })));
     assert!(result.to_text().contains("DERAILED at s = 123.0 m"));
     // Eq. 18: DP = +∞ for every run, so every ΔDP is +∞.
-    let result = sensitivity(&study, 0.1, &[0.45, 0.55], &AlwaysDerails, 2).unwrap();
-    assert!(result.variables.iter().all(|v| v.delta_dp == f64::INFINITY && v.runs.iter().all(|r| r.derailed && r.dp == f64::INFINITY)));
+    let result = sensitivity(&study, 0.1, &[0.45, 0.55], None, &AlwaysDerails, 2).unwrap();
+    assert!(result.variables.iter().all(|v| v.delta_dp == f64::INFINITY && v.delta_dp_percent == f64::INFINITY && v.runs.iter().all(|r| r.derailed && r.dp == f64::INFINITY)));
     let error = reference_weights(&study, None, &AlwaysDerails).unwrap_err();
     assert_eq!(error.to_string(), "case reference design (the reference design) derailed at s = 123 m: flange climbing on w1; eq. (11) needs its CVs");
 }

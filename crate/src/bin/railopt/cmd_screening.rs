@@ -3,7 +3,7 @@
 //! NCA 0.5 m/s², every CV as a percentage of its limit, tangent and curve
 //! (`railopt::studies::screening`).
 
-use crate::cli::studies_common::{finish, print_json, read_study, simulation_runner, Failure};
+use crate::cli::studies_common::{finish, CliRunner, print_json, read_study, Failure};
 use railopt::studies::{screening, screening::scenario_case};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,8 +33,8 @@ fn execute(args: &ScreeningArgs) -> Result<(), Failure> {
     for name in names.iter().flatten() {
         scenario_case(&study, name).map_err(|e| (2, format!("--scenarios: {e}")))?;
     }
-    let runner = simulation_runner(&args.study)?;
-    let result = screening(&study, names.as_deref(), runner.as_ref(), args.workers).map_err(|e| (1, e.to_string()))?;
+    let runner = CliRunner::for_study(&args.study);
+    let result = screening(&study, names.as_deref(), &runner, args.workers).map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

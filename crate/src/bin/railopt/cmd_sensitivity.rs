@@ -1,9 +1,9 @@
-//! `railopt sensitivity STUDY [--chi 0.1] [--values 0.40,..] [--workers W] [--json]`: the
+//! `railopt sensitivity STUDY [--chi 0.1] [--values 0.40,..] [--variables k,..] [--workers W] [--json]`: the
 //! sensitivity study of the paper's §4.4 (Table 6, eq. 12, Figures 18 and 19): each of the 13
 //! potential design variables at x = 0.40 … 0.60 with the others at x = 0.5, DP of every run and
 //! the ranking by ΔDP (`railopt::studies::sensitivity`).
 
-use crate::cli::studies_common::{finish, parse_list, print_json, read_study, simulation_runner, Failure};
+use crate::cli::studies_common::{finish, CliRunner, parse_list, print_json, read_study, Failure};
 use railopt::studies::{sensitivity, sensitivity::PAPER_CHI, table6_variables, SENSITIVITY_VALUES};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,6 +18,9 @@ pub struct SensitivityArgs {
     /// Values of x (eq. 12) each variable takes, comma separated (default 0.40,0.45,0.50,0.55,0.60).
     #[arg(long)]
     pub values: Option<String>,
+    /// Only these variables, k = 1..13 in Table 6 order, comma separated (default all).
+    #[arg(long)]
+    pub variables: Option<String>,
     /// Runs in parallel (0 = one per core).
     #[arg(long, default_value_t = 0)]
     pub workers: usize,
@@ -40,8 +43,20 @@ fn execute(args: &SensitivityArgs) -> Result<(), Failure> {
     if let Some(x) = values.iter().find(|x| !(0.0..=1.0).contains(*x)) {
         return Err((2, format!("--values: x = {x} must be within [0, 1] (eq. 12)")));
     }
-    let runner = simulation_runner(&args.study)?;
-    let result = sensitivity(&study, args.chi, &values, runner.as_ref(), args.workers).map_err(|e| (1, e.to_string()))?;
+    let only: Option<Vec<usize>> = match &args.variables {
+        None => None,
+        Some(text) => Some(
+            text.split(',')
+                .enumerate()
+                .map(|(index, item)| item.trim().parse::<usize>().map_err(|_| (2, format!("--variables: item {} (\"{}\") is not a variable number 1..13", index + 1, item.trim()))))
+                .collect::<Result<_, _>>()?,
+        ),
+    };
+    if let Some(k) = only.iter().flatten().find(|k| !(1..=13).contains(*k)) {
+        return Err((2, format!("--variables: k = {k}: must be within 1..13 (Table 6 order)")));
+    }
+    let runner = CliRunner::for_study(&args.study);
+    let result = sensitivity(&study, args.chi, &values, only.as_deref(), &runner, args.workers).map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

@@ -3,7 +3,7 @@
 //! CV over the first 1..N sections and where it settles within ±B of its N-section value
 //! (`railopt::studies::track_length`).
 
-use crate::cli::studies_common::{finish, print_json, read_study, simulation_runner, Failure};
+use crate::cli::studies_common::{finish, CliRunner, print_json, read_study, Failure};
 use railopt::studies::{track_length, track_length::PAPER_SECTION_COUNT, StudiesError, DEFAULT_SETTLING_BAND};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,8 +35,8 @@ fn execute(args: &TrackLengthArgs) -> Result<(), Failure> {
     if !(args.band.is_finite() && args.band > 0.0) {
         return Err((2, format!("--band: {}", StudiesError::BadBand { band: args.band })));
     }
-    let runner = simulation_runner(&args.study)?;
-    let result = track_length(&study, args.sections, args.band, runner.as_ref()).map_err(|e| (1, e.to_string()))?;
+    let runner = CliRunner::for_study(&args.study);
+    let result = track_length(&study, args.sections, args.band, &runner).map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

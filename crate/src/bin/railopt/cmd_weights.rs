@@ -4,7 +4,7 @@
 //! and printed in the layout of Table 5; `--write` stores the study with
 //! `objective.weights = {kind: fixed, tangent, curve}` to OUT (`railopt::studies::weights`).
 
-use crate::cli::studies_common::{finish, parse_list, print_json, read_study, simulation_runner, Failure};
+use crate::cli::studies_common::{finish, CliRunner, parse_list, print_json, read_study, Failure};
 use railopt::studies::{reference_weights, weights::reference_case, weights_to_study};
 use railopt::study;
 use std::path::PathBuf;
@@ -36,8 +36,8 @@ fn execute(args: &WeightsArgs) -> Result<(), Failure> {
         None => None,
     };
     reference_case(&study, reference.as_deref()).map_err(|e| (2, format!("--{e}")))?;
-    let runner = simulation_runner(&args.study)?;
-    let result = reference_weights(&study, reference.as_deref(), runner.as_ref()).map_err(|e| (1, e.to_string()))?;
+    let runner = CliRunner::for_study(&args.study);
+    let result = reference_weights(&study, reference.as_deref(), &runner).map_err(|e| (1, e.to_string()))?;
     if let Some(out) = &args.write {
         let stored = weights_to_study(&study, &result.weights);
         std::fs::write(out, study::to_json(&stored) + "\n").map_err(|e| (1, format!("{}: {e}", out.display())))?;

@@ -1,11 +1,13 @@
 //! What the study commands (`screening`, `track-length`, `sensitivity`, `weights`) share:
 //! reading the study, parsing number lists, printing JSON, and the runner of the vehicle
-//! simulation behind `railopt::studies::RunCase`.
+//! simulation behind `railopt::studies::RunCase` (with the wall time of each run measured here,
+//! since the library has no clock).
 
-use railopt::studies::RunCase;
+use railopt::studies::{CaseError, CaseOutcome, RunCase, SimulatedRun};
 use railopt::study::{self, Study};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// A command's failure: exit code (2 invalid input, 1 other) and message.
 pub type Failure = (u8, String);
@@ -46,11 +48,27 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The runner of the vehicle simulation for studies read from `study_path` (measured
-/// irregularity files are read relative to it). This build has no vehicle simulation yet
-/// (branch `simulate`), so every study command stops here with a clear error instead of
-/// producing numbers.
-pub fn simulation_runner(study_path: &Path) -> Result<Box<dyn RunCase>, Failure> {
-    let _base: PathBuf = study_path.parent().map(Path::to_path_buf).unwrap_or_default();
-    Err((1, "simulation not available: this build of railopt has no vehicle simulation (crate::simulate), so the study cannot be run; the arguments and the study were checked".to_string()))
+/// The vehicle simulation with the study's directory for measured-irregularity files, each run
+/// timed.
+pub struct CliRunner {
+    base: PathBuf,
+}
+
+impl CliRunner {
+    pub fn for_study(study_path: &Path) -> CliRunner {
+        CliRunner { base: study_path.parent().map(Path::to_path_buf).unwrap_or_default() }
+    }
+}
+
+impl RunCase for CliRunner {
+    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
+        let read_file = |name: &str| -> Result<String, String> {
+            let path = self.base.join(name);
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+        };
+        let start = Instant::now();
+        let mut outcome = SimulatedRun::new(&read_file).run(study)?;
+        outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
+        Ok(outcome)
+    }
 }
