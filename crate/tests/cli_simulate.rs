@@ -42,7 +42,9 @@ fn simulate_prints_a_summary_and_writes_contract_channels() {
     assert_eq!(summary["derailed"], serde_json::json!(false));
     assert!(summary["steps"].as_u64().unwrap() > 0 && summary["rhs_evaluations"].as_u64().unwrap() > summary["steps"].as_u64().unwrap());
     let (min, max) = (summary["min_wheel_load_n"].as_f64().unwrap(), summary["max_wheel_load_n"].as_f64().unwrap());
-    assert!(min > 0.0 && min < 36_787.5 && max > 36_787.5, "wheel loads {min} … {max} N around the static 36.79 kN");
+    // the cant ramp of the transition starts with a kink of the outer rail (0.1 m/s vertical
+    // rate at 36.9 m/s), which unloads wheels for a few milliseconds: min ≥ 0, not > 0
+    assert!(min >= 0.0 && min < 36_787.5 && max > 36_787.5, "wheel loads {min} … {max} N around the static 36.79 kN");
     let text = std::fs::read_to_string(&csv).expect("channels file");
     let header = text.lines().find(|l| !l.starts_with('#')).expect("header");
     assert!(header.starts_with("s,t,zone,"), "{header}");
@@ -62,4 +64,29 @@ fn simulate_refuses_bad_arguments_naming_them() {
     let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["simulate", study.to_str().unwrap(), "--scenario", "T9"]).output().expect("run railopt");
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--scenario"), "{}", String::from_utf8_lossy(&output.stderr));
+}
+
+/// `railopt evaluate` (issue 5 §3) on one T1 section (250 m: settling tangent, transition,
+/// curve R = 1000 m, transition, tangent): the run, the 16 × 2 CV table, DP, P, C and f as
+/// eq. (15) combines them, with the study's fixed Table 5 weights.
+#[test]
+fn evaluate_prints_the_cv_table_and_the_objective() {
+    let mut study = default_study();
+    study.track.repeats = 1;
+    let path = std::env::temp_dir().join(format!("railopt-cli-evaluate-{}.json", std::process::id()));
+    std::fs::write(&path, to_json(&study)).expect("write study");
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["evaluate", path.to_str().unwrap(), "--x", "1e6,1e6,1e6,0.5", "--json"]).output().expect("run railopt");
+    let _ = std::fs::remove_file(&path);
+    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let evaluation: serde_json::Value = serde_json::from_slice(&output.stdout).expect("evaluation JSON");
+    assert_eq!(evaluation["derailed"], serde_json::json!(false));
+    let rows = evaluation["cv_table"]["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 16);
+    let (dp, p, c, f, nca) = (evaluation["dp"].as_f64().unwrap(), evaluation["penalty"].as_f64().unwrap(), evaluation["penalty_weight"].as_f64().unwrap(), evaluation["f"].as_f64().unwrap(), evaluation["nca"].as_f64().unwrap());
+    println!("DP {dp} P {p} C {c} f {f}");
+    // eq. (6), (17): C = V(NCA 1) / V(NCA 0.5) = 43.15 / 36.88 on R = 1000 m, cant 5°
+    let speed = |a: f64| (1000.0 * (a + 9.81 * CANT_5_DEG.sin()) / CANT_5_DEG.cos()).sqrt();
+    assert!((c - speed(1.0) / speed(0.5)).abs() < 1e-9, "C {c}, expected {}", speed(1.0) / speed(0.5));
+    // eq. (15) with μ = 0.5
+    assert!((f - (0.5 * dp - 0.5 * nca + p * c)).abs() < 1e-9 * f.abs().max(1.0), "f {f} vs eq. 15");
 }

@@ -159,8 +159,13 @@ impl RailPlacement {
 
 impl WheelFrame {
     pub fn new(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry) -> WheelFrame {
-        let (sy, cy) = (libm::sin(pose.yaw), libm::cos(pose.yaw));
-        let (sr, cr) = (libm::sin(pose.roll), libm::cos(pose.roll));
+        let trig = (libm::sin(pose.yaw), libm::cos(pose.yaw), libm::sin(pose.roll), libm::cos(pose.roll));
+        WheelFrame::with_trig(pose, placement, geometry, trig)
+    }
+
+    /// As [`Self::new`] with (sin ψ, cos ψ, sin φ, cos φ) of the pose given.
+    pub fn with_trig(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry, trig: (f64, f64, f64, f64)) -> WheelFrame {
+        let (sy, cy, sr, cr) = trig;
         // Rz(ψ) Rx(φ)
         let rotation = [[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]];
         // c = Rᵀ e_x = first row of R
@@ -282,25 +287,99 @@ pub(crate) const GLOBAL_STEP: f64 = 2.0e-3;
 /// local minimum inside: the contact, if any, belongs to the neighbouring region) unless
 /// `allow_boundary`.
 pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> Option<Minimum> {
-    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).max(2);
+    global_minimum_with_margin(frame, wheel, rail, lo, hi, allow_boundary).0
+}
+
+/// Most samples of one global search.
+const MAXIMUM_SAMPLES: usize = 128;
+
+/// How close the competition of a global search is.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Competition {
+    /// Smallest gap difference (m) between the chosen minimum and another sampled local minimum
+    /// of the region (infinite when there is none).
+    pub margin: f64,
+    /// Relative lateral motion (m) that could close that margin: margin / |slope difference|
+    /// (a lateral shift Δy changes a gap by about −slope·Δy in the rail frame), the slope
+    /// difference taken at least 0.1.
+    pub lateral_allowance: f64,
+    /// The lowest sampled gap of the region (m), also when it lies on the boundary: a minimum
+    /// born later inside the region cannot start below it.
+    pub lowest_gap: f64,
+}
+
+/// As [`global_minimum`], also telling how close a competing contact is. Every sampled local
+/// minimum is refined (a sharp, conformal basin — the throat on the gauge corner — may hide
+/// its bottom between samples), and the lowest refined gap wins.
+pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, Competition) {
+    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
     let step = (hi - lo) / count as f64;
-    let mut best_index = 0;
-    let mut best_gap = f64::INFINITY;
+    let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
+    let mut lowest_gap = f64::INFINITY;
+    for (i, slot) in gaps.iter_mut().enumerate().take(count + 1) {
+        *slot = frame.silhouette(wheel, rail, lo + step * i as f64).gap;
+        lowest_gap = lowest_gap.min(*slot);
+    }
+    // refine each sampled local minimum (boundaries included: an interior minimum may lie
+    // within the first step)
+    let mut found: [Option<Minimum>; 8] = [None; 8];
+    let mut n = 0;
     for i in 0..=count {
-        let s = lo + step * i as f64;
-        let gap = frame.silhouette(wheel, rail, s).gap;
-        if gap < best_gap {
-            best_gap = gap;
-            best_index = i;
+        let left_ok = i == 0 || gaps[i] <= gaps[i - 1];
+        let right_ok = i == count || gaps[i] <= gaps[i + 1];
+        if left_ok && right_ok && n < found.len() {
+            if let Some(m) = global_refine(frame, wheel, rail, lo, step, count, i, allow_boundary) {
+                // the same minimum reached from two neighbouring samples counts once
+                if !found[..n].iter().flatten().any(|other| (other.s - m.s).abs() < 1e-7) {
+                    found[n] = Some(m);
+                    n += 1;
+                }
+            }
         }
     }
+    let mut best: Option<Minimum> = None;
+    for m in found[..n].iter().flatten() {
+        if best.map_or(true, |b| m.point.gap < b.point.gap) {
+            best = Some(*m);
+        }
+    }
+    let mut margin = f64::INFINITY;
+    let mut lateral_allowance = f64::INFINITY;
+    if let Some(b) = best {
+        for m in found[..n].iter().flatten() {
+            if (m.s - b.s).abs() >= 1e-7 {
+                let difference = (m.point.gap - b.point.gap).max(0.0);
+                margin = margin.min(difference);
+                lateral_allowance = lateral_allowance.min(difference / (m.point.rail.slope - b.point.rail.slope).abs().max(0.1));
+            }
+        }
+    }
+    (best, Competition { margin, lateral_allowance, lowest_gap })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, step: f64, count: usize, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
     let at = |i: usize| lo + step * i as f64;
     if best_index == 0 || best_index == count {
         let s = at(best_index);
         let p = frame.silhouette(wheel, rail, s);
+        // the smallest sample on the boundary may still have an interior minimum within the
+        // first step: the gap falls into the region there (mismatch < 0 at lo, > 0 at hi)
+        let inner = if best_index == 0 { at(1) } else { at(count - 1) };
+        let q = frame.silhouette(wheel, rail, inner);
+        if best_index == 0 && p.mismatch < 0.0 && q.mismatch > 0.0 {
+            return Some(refine(frame, wheel, rail, s, p.mismatch, inner, q.mismatch));
+        }
+        if best_index == count && p.mismatch > 0.0 && q.mismatch < 0.0 {
+            return Some(refine(frame, wheel, rail, inner, q.mismatch, s, p.mismatch));
+        }
         return if allow_boundary { Some(Minimum { s, point: p }) } else { None };
     }
     let (a, b) = (at(best_index - 1), at(best_index + 1));
+    // Newton from the best sample, kept if it stays in the sampled bracket
+    if let Some(found) = local_minimum(frame, wheel, rail, a, b, at(best_index)) {
+        return Some(found);
+    }
     let (pa, pb) = (frame.silhouette(wheel, rail, a), frame.silhouette(wheel, rail, b));
     if pa.mismatch < 0.0 && pb.mismatch > 0.0 {
         Some(refine(frame, wheel, rail, a, pa.mismatch, b, pb.mismatch))
@@ -333,21 +412,29 @@ fn mismatch_derivative(frame: &WheelFrame, p: &SilhouettePoint) -> f64 {
     wheel_term - p.rail.second_derivative * rail_y_rate
 }
 
-/// Warm start: Newton iterations on the slope mismatch from the previous contact coordinate
-/// (derivative of [`mismatch_derivative`]), steps limited to 2 mm, converged at 1 nm. Fails
-/// (None) when the step leaves the region, the mismatch is not increasing (not a minimum) or
-/// eight steps do not converge — the caller then searches globally.
+/// Warm start: from the previous contact coordinate, a Newton step on the slope mismatch with
+/// the derivative of [`mismatch_derivative`], then secant steps (superlinear), steps limited to
+/// 2 mm, converged at 1 nm. Fails (None) when a step leaves the region, the mismatch is not
+/// increasing (not a minimum) or ten steps do not converge — the caller then searches globally.
 pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, start: f64) -> Option<Minimum> {
     let mut s = start;
-    for _ in 0..8 {
+    let mut previous: Option<(f64, f64)> = None;
+    for _ in 0..10 {
         if !(s > lo && s < hi) {
             return None;
         }
         let p = frame.silhouette(wheel, rail, s);
-        let slope = mismatch_derivative(frame, &p);
-        if !(slope > 0.0) {
+        let model_slope = mismatch_derivative(frame, &p);
+        if !(model_slope > 0.0) {
             return None;
         }
+        let slope = match previous {
+            Some((s0, h0)) if s != s0 => {
+                let secant = (p.mismatch - h0) / (s - s0);
+                if secant > 0.0 && secant.is_finite() { secant } else { model_slope }
+            }
+            _ => model_slope,
+        };
         let step = -p.mismatch / slope;
         if step.abs() > 2e-3 {
             return None;
@@ -355,6 +442,7 @@ pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Rai
         if step.abs() < ROOT_TOLERANCE {
             return Some(Minimum { s, point: p });
         }
+        previous = Some((s, p.mismatch));
         s += step;
     }
     None

@@ -6,9 +6,9 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::geometry::{global_minimum, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
-use super::hertz::{combined_modulus, hertz_shape_from, normal_force};
-use super::kalker::kalker_coefficients;
+use super::geometry::{global_minimum_with_margin, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
+use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
 use super::ContactError;
 use crate::profile::{RailProfile, WheelProfile};
@@ -17,7 +17,7 @@ use crate::profile::{RailProfile, WheelProfile};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CreepModel {
-    /// Polach with spin, saturating at μN (the paper's, reference [29]).
+    /// Polach with spin, saturating at μN (the paper's, reference \[29\]).
     Polach,
     /// Kalker's linear theory (no saturation; valid for small creepages only).
     KalkerLinear,
@@ -227,13 +227,15 @@ pub struct WheelsetContact {
 #[derive(Debug, Clone, Copy, Default)]
 struct CandidateCache {
     s: Option<f64>,
-    axis_ratio: Option<f64>,
+    hertz: Option<HertzMemory>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
 struct WheelCache {
     candidates: [CandidateCache; 2],
     searched_at: Option<SidePose>,
+    /// Pose changes after which the regions are searched again (see [`is_stale`]).
+    limits: StaleLimits,
 }
 
 /// Warm-start memory of one wheelset (keep one per wheelset between evaluations). It only
@@ -246,13 +248,37 @@ pub struct WheelsetContactCache {
     pub global_searches: u64,
 }
 
-/// Pose changes beyond which a wheel's regions are searched globally again (a new local gap
-/// minimum — the flange — may have appeared): m, m, rad, rad, m, m.
-const STALE_LIMITS: [f64; 6] = [2.0e-4, 2.0e-4, 5.0e-4, 2.0e-3, 2.0e-4, 2.0e-4];
+/// Changes of the wheel's pose relative to its rail beyond which its regions are searched
+/// globally again (a new local gap minimum — the flange — may have appeared): lateral and
+/// vertical (m, wheel relative to rail), roll and yaw (rad). Near a competing minimum the
+/// limits shrink so that the competitor cannot overtake the tracked minimum unseen: the gap
+/// margin G between them allows a lateral motion G/|slope difference| (see
+/// [`super::geometry::Competition`]), a roll G / 0.05 m (two points of one wheel lie at most
+/// 50 mm apart laterally) and a yaw G / 1.3 m (flange lead r·tan γ ≤ 0.47 m × 2.7); a region
+/// without a minimum, whose lowest gap lies G above the contact, allows G/3 laterally (a born
+/// minimum's slope is unknown; 3 bounds the tangent of a flange angle). Lower limits 5 µm and
+/// 5 µrad: near a jump the search is global at every step.
+const STALE_LIMITS: StaleLimits = StaleLimits { lateral: 2.5e-4, vertical: 2.5e-4, roll: 5.0e-4, yaw: 2.0e-3 };
 
-fn is_stale(now: &SidePose, then: &SidePose) -> bool {
-    let d = [now.lateral - then.lateral, now.vertical - then.vertical, now.roll - then.roll, now.yaw - then.yaw, now.rail_lateral - then.rail_lateral, now.rail_vertical - then.rail_vertical];
-    d.iter().zip(STALE_LIMITS.iter()).any(|(delta, limit)| delta.abs() > *limit)
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StaleLimits {
+    lateral: f64,
+    vertical: f64,
+    roll: f64,
+    yaw: f64,
+}
+
+impl Default for StaleLimits {
+    fn default() -> Self {
+        STALE_LIMITS
+    }
+}
+
+fn is_stale(now: &SidePose, then: &SidePose, limits: &StaleLimits) -> bool {
+    ((now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral)).abs() > limits.lateral
+        || ((now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical)).abs() > limits.vertical
+        || (now.roll - then.roll).abs() > limits.roll
+        || (now.yaw - then.yaw).abs() > limits.yaw
 }
 
 /// Wheel and rail profiles, wheelset geometry and material: everything the contact needs.
@@ -265,6 +291,7 @@ pub struct ContactModel {
     placement: RailPlacement,
     e_star: f64,
     shear_modulus: f64,
+    kalker: KalkerTable,
 }
 
 #[inline]
@@ -297,6 +324,7 @@ impl ContactModel {
         Ok(ContactModel {
             e_star: combined_modulus(settings.youngs_modulus, settings.poisson_ratio),
             shear_modulus: settings.shear_modulus(),
+            kalker: KalkerTable::for_poisson(settings.poisson_ratio),
             wheel,
             rail,
             geometry,
@@ -311,6 +339,11 @@ impl ContactModel {
         self.placement.origin
     }
 
+    /// Side coordinates of a rail profile point for a rail whose origin is at `origin`.
+    pub(crate) fn placement_to_side(&self, origin: (f64, f64), y: f64, z: f64) -> (f64, f64) {
+        self.placement.to_side(origin, y, z)
+    }
+
     pub(crate) fn side_pose(state: &WheelsetState, right: bool) -> SidePose {
         if right {
             SidePose { lateral: -state.lateral, vertical: state.vertical, roll: -state.roll, yaw: -state.yaw, rail_lateral: -state.right_rail.lateral, rail_vertical: state.right_rail.vertical }
@@ -321,6 +354,11 @@ impl ContactModel {
 
     pub(crate) fn frame(&self, pose: &SidePose) -> WheelFrame {
         WheelFrame::new(pose, &self.placement, &self.geometry)
+    }
+
+    /// As [`Self::frame`] with sin/cos of the side pose's yaw and roll already known.
+    fn frame_with_trig(&self, pose: &SidePose, trig: (f64, f64, f64, f64)) -> WheelFrame {
+        WheelFrame::with_trig(pose, &self.placement, &self.geometry, trig)
     }
 
     /// The regions (s ranges) of the tread and flange candidates.
@@ -352,11 +390,13 @@ impl ContactModel {
         let mut wheels = [WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) }; 2];
         for (index, right) in [false, true].into_iter().enumerate() {
             let pose = Self::side_pose(state, right);
-            let frame = self.frame(&pose);
+            // mirrored side: yaw and roll change sign, so their sines do
+            let sign = if right { -1.0 } else { 1.0 };
+            let frame = self.frame_with_trig(&pose, (sign * sy, cy, sign * sr, cr));
             let wheel_cache = &mut cache.wheels[index];
             let stale = match &wheel_cache.searched_at {
                 None => true,
-                Some(then) => is_stale(&pose, then),
+                Some(then) => is_stale(&pose, then, &wheel_cache.limits),
             };
             let rail_state = if right { &state.right_rail } else { &state.left_rail };
             let regions = self.regions();
@@ -371,9 +411,32 @@ impl ContactModel {
                 }
             }
             if need_global {
+                // competitors inside a region, and regions without a minimum whose lowest
+                // (boundary) gap is near the wheel's contact — where one may be born
+                let mut margin = f64::INFINITY;
+                let mut lateral = f64::INFINITY;
+                let mut lowest = [f64::INFINITY; 2];
                 for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    results[k] = global_minimum(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    let (found, competition) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    results[k] = found;
+                    lowest[k] = competition.lowest_gap;
+                    margin = margin.min(competition.margin);
+                    lateral = lateral.min(competition.lateral_allowance);
                 }
+                let contact_gap = results.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
+                for k in 0..2 {
+                    if results[k].is_none() && contact_gap.is_finite() {
+                        let birth = (lowest[k] - contact_gap).max(0.0);
+                        margin = margin.min(birth);
+                        lateral = lateral.min(birth / 3.0);
+                    }
+                }
+                wheel_cache.limits = StaleLimits {
+                    lateral: lateral.clamp(5e-6, STALE_LIMITS.lateral),
+                    vertical: STALE_LIMITS.vertical,
+                    roll: (margin / 0.05).clamp(5e-6, STALE_LIMITS.roll),
+                    yaw: (margin / 1.3).clamp(5e-6, STALE_LIMITS.yaw),
+                };
                 wheel_cache.searched_at = Some(pose);
                 cache.global_searches += 1;
             }
@@ -384,9 +447,9 @@ impl ContactModel {
             let mut points = [ContactPoint::empty(Candidate::Tread), ContactPoint::empty(Candidate::Flange)];
             for k in 0..2 {
                 if let Some(minimum) = results[k] {
-                    let guess = wheel_cache.candidates[k].axis_ratio;
-                    let (point, ratio) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, guess);
-                    wheel_cache.candidates[k].axis_ratio = ratio;
+                    let previous = wheel_cache.candidates[k].hertz;
+                    let (point, memory) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, previous);
+                    wheel_cache.candidates[k].hertz = memory;
                     points[k] = point;
                 }
             }
@@ -404,7 +467,7 @@ impl ContactModel {
     }
 
     /// Geometry, normal and creep forces at one located gap minimum.
-    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, guess: Option<f64>) -> (ContactPoint, Option<f64>) {
+    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> (ContactPoint, Option<HertzMemory>) {
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
         let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
@@ -461,13 +524,13 @@ impl ContactModel {
             ..ContactPoint::empty(candidate)
         };
         if indentation <= 0.0 {
-            return (point, guess);
+            return (point, previous);
         }
-        let shape = hertz_shape_from(curvature_longitudinal, curvature_lateral, self.e_star, guess);
+        let (shape, memory) = hertz_shape_predicted(curvature_longitudinal, curvature_lateral, self.e_star, previous.as_ref());
         let elastic = shape.stiffness * indentation * indentation.sqrt();
         let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
         let (a, b) = shape.semi_axes(elastic);
-        let coefficients = kalker_coefficients(a, b, self.settings.poisson_ratio);
+        let coefficients = self.kalker.coefficients(a, b);
         let input = CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus };
         let creep = match self.settings.creep_model {
             CreepModel::Polach => polach_forces(&input, &coefficients),
@@ -487,8 +550,7 @@ impl ContactModel {
         point.creep_forces = creep;
         point.force = Vector3::from(force);
         point.moment = Vector3::from(moment);
-        let ratio = if a < b { a / b } else { b / a };
-        (point, Some(ratio))
+        (point, Some(memory))
     }
 }
 

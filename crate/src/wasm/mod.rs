@@ -4,6 +4,7 @@
 //! each declared below.
 
 pub mod glods;
+mod contact;
 
 use wasm_bindgen::prelude::*;
 
