@@ -250,7 +250,13 @@ fn track_length_series_and_settling_follow_the_known_sections() {
         assert!((found - wanted).abs() < 1e-5, "qst mean ratios {ratio:?}");
     }
     assert_eq!(qst.settling_sections, Some(2), "{:?}", qst.values);
-    assert!(result.safety_settling_length_m.is_some() && result.ride_settling_length_m.is_some());
+    // Every series settled before n = 6? Then the group's length is the longest of them.
+    for (group, length) in [(crate::homologation::Group::Safety, result.safety_settling_length_m), (crate::homologation::Group::Ride, result.ride_settling_length_m)] {
+        let members: Vec<&track_length::CvSeries> = result.series.iter().filter(|s| s.group == group).collect();
+        let expected = if members.iter().all(|s| s.settled) { members.iter().filter_map(|s| s.settling_length_m).reduce(f64::max) } else { None };
+        assert_eq!(length, expected, "{group:?}");
+    }
+    assert!(result.series.iter().all(|s| s.settled == (s.settling_sections.unwrap() < 6)));
 }
 
 // The band rule on hand-made sequences.

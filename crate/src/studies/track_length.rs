@@ -72,9 +72,10 @@ pub struct TrackLengthResult {
     pub length_m: Vec<f64>,
     /// Every CV_ij, i = 1..16, tangent then curve; empty when the run derailed.
     pub series: Vec<CvSeries>,
-    /// Longest settling length of the running-safety CVs (Figures 14, 15), m.
+    /// Longest settling length of the running-safety CVs (Figures 14, 15), m; None when one
+    /// of them had not settled before the end of the run.
     pub safety_settling_length_m: Option<f64>,
-    /// Longest settling length of the ride CVs (Figures 16, 17), m.
+    /// Longest settling length of the ride CVs (Figures 16, 17), m; None as above.
     pub ride_settling_length_m: Option<f64>,
     /// The full run.
     pub cv: CaseCv,
@@ -133,12 +134,13 @@ pub fn track_length(study: &Study, sections: u32, band: f64, runner: &dyn RunCas
             }
         }
     }
+    // None unless every CV of the group settled before the end of the run.
     let longest = |group: Group| -> Option<f64> {
-        let lengths: Vec<Option<f64>> = series.iter().filter(|s| s.group == group).map(|s| s.settling_length_m).collect();
-        if lengths.is_empty() || lengths.iter().any(Option::is_none) {
+        let members: Vec<&CvSeries> = series.iter().filter(|s| s.group == group).collect();
+        if members.is_empty() || members.iter().any(|s| !s.settled) {
             return None;
         }
-        lengths.into_iter().flatten().reduce(f64::max)
+        members.iter().filter_map(|s| s.settling_length_m).reduce(f64::max)
     };
     Ok(TrackLengthResult {
         sections,
@@ -180,7 +182,7 @@ impl TrackLengthResult {
             }
             out.push('\n');
         }
-        let show = |v: Option<f64>| v.map(|l| format!("{l:.0} m")).unwrap_or_else(|| "-".into());
+        let show = |v: Option<f64>| v.map(|l| format!("{l:.0} m")).unwrap_or_else(|| "- (not all settled within the run)".into());
         let _ = writeln!(out, "running safety CVs settled after {}, ride CVs after {}", show(self.safety_settling_length_m), show(self.ride_settling_length_m));
         out
     }
