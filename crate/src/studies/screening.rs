@@ -75,7 +75,7 @@ pub fn scenario_case(study: &Study, name: &str) -> Result<Study, StudiesError> {
 /// Runs the scenarios (all six of Table 4 when `scenarios` is None) with `workers` threads.
 pub fn screening(study: &Study, scenarios: Option<&[String]>, runner: &dyn RunCase, workers: usize) -> Result<ScreeningResult, StudiesError> {
     let names: Vec<String> = match scenarios {
-        Some(list) if list.is_empty() => return Err(StudiesError::NoScenarios),
+        Some([]) => return Err(StudiesError::NoScenarios),
         Some(list) => list.iter().map(|n| n.trim().to_ascii_uppercase()).collect(),
         None => SCENARIOS.iter().map(|(n, _)| n.to_string()).collect(),
     };
