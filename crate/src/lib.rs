@@ -20,6 +20,7 @@ pub mod objective;
 pub mod profile;
 pub mod recording;
 pub mod simulate;
+pub mod studies;
 pub mod study;
 pub mod track;
 pub mod vehicle;
