@@ -16,7 +16,7 @@ use railopt::objective::{self, ObjectiveSettings, RunCost, RunOutcome, Weights};
 use railopt::simulate::{current_design_point, Simulation};
 use railopt::study::{self, Study};
 
-use super::cmd_cv::settings_from_study;
+
 use super::cmd_simulate::{load_study, run_simulation};
 
 #[derive(Args)]
@@ -73,7 +73,7 @@ fn weights_of(study: &Study, base: &std::path::Path, settings: &Settings) -> Res
 
 fn execute(args: &EvaluateArgs) -> Result<(), String> {
     let (study, base) = load_study(&args.study, args.scenario.as_deref(), None)?;
-    let settings = settings_from_study(&study.homologation)?;
+    let settings = railopt::studies::homologation_settings(&study).map_err(|e| e.to_string())?;
     let x = args.x.clone().unwrap_or_else(|| current_design_point(&study));
     let (simulation, wall) = run_simulation(&study, &base, Some(&x))?;
     let outcome = outcome_of(&simulation, &settings)?;

@@ -1,0 +1,74 @@
+//! What the study commands (`screening`, `track-length`, `sensitivity`, `weights`) share:
+//! reading the study, parsing number lists, printing JSON, and the runner of the vehicle
+//! simulation behind `railopt::studies::RunCase` (with the wall time of each run measured here,
+//! since the library has no clock).
+
+use railopt::studies::{CaseError, CaseOutcome, RunCase, SimulatedRun};
+use railopt::study::{self, Study};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// A command's failure: exit code (2 invalid input, 1 other) and message.
+pub type Failure = (u8, String);
+
+/// Prints the error and returns the exit code.
+pub fn finish(result: Result<(), Failure>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// Reads and validates a study file.
+pub fn read_study(path: &Path) -> Result<Study, Failure> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| (2, format!("{name}: {e}")))?;
+    study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))
+}
+
+/// "a,b,c" as numbers; errors name the argument and the item.
+pub fn parse_list(argument: &str, text: &str) -> Result<Vec<f64>, Failure> {
+    text.split(',')
+        .enumerate()
+        .map(|(index, item)| match item.trim().parse::<f64>() {
+            Ok(value) if value.is_finite() => Ok(value),
+            _ => Err((2, format!("{argument}: item {} (\"{}\") is not a finite number", index + 1, item.trim()))),
+        })
+        .collect()
+}
+
+/// Pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
+    let json = serde_json::to_string_pretty(value).map_err(|e| (1, format!("cannot write JSON: {e}")))?;
+    println!("{json}");
+    Ok(())
+}
+
+/// The vehicle simulation with the study's directory for measured-irregularity files, each run
+/// timed.
+pub struct CliRunner {
+    base: PathBuf,
+}
+
+impl CliRunner {
+    pub fn for_study(study_path: &Path) -> CliRunner {
+        CliRunner { base: study_path.parent().map(Path::to_path_buf).unwrap_or_default() }
+    }
+}
+
+impl RunCase for CliRunner {
+    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
+        let read_file = |name: &str| -> Result<String, String> {
+            let path = self.base.join(name);
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+        };
+        let start = Instant::now();
+        let mut outcome = SimulatedRun::new(&read_file).run(study)?;
+        outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
+        Ok(outcome)
+    }
+}
