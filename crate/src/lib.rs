@@ -22,6 +22,7 @@ pub mod recording;
 pub mod simulate;
 pub mod studies;
 pub mod study;
+pub mod study_optimization;
 pub mod track;
 pub mod vehicle;
 

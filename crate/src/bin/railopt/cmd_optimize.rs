@@ -10,7 +10,8 @@
 //! variable RAILOPT_WORKER tells each copy its worker index. `--state FILE` stores the
 //! optimiser after every batch, `--resume FILE` continues a stored run.
 //!
-//! Study mode (`railopt optimize STUDY`) needs the vehicle simulation and is not available yet.
+//! Study mode (`railopt optimize STUDY`): the vehicle study's design variables, each
+//! evaluation a run of the simulation scored with f (eq. 15–18); see [`cmd_optimize_study`].
 
 use std::io::{BufRead, BufReader, IsTerminal, Write};
 use std::os::unix::process::CommandExt;
@@ -26,9 +27,12 @@ use railopt::glods::{
     SearchStrategy,
 };
 
+#[path = "cmd_optimize_study.rs"]
+mod cmd_optimize_study;
+
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
-    /// A study document (vehicle-study mode; not available yet).
+    /// A study document: optimise its design variables with the vehicle simulation.
     pub study: Option<PathBuf>,
     /// Black-box bounds "l1:u1,l2:u2,...", one pair per variable (may start with a minus).
     #[arg(long, allow_hyphen_values = true)]
@@ -345,14 +349,7 @@ fn resume_from(path: &std::path::Path, config: &GlodsConfig, budget: Option<usiz
 
 pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
     match (&args.study, &args.objective_cmd) {
-        (Some(study), None) => {
-            eprintln!(
-                "railopt optimize {}: the vehicle-study mode is not available yet (the simulation it needs is \
-                 still being built); optimise a black-box objective with --bounds and --objective-cmd",
-                study.display()
-            );
-            return ExitCode::from(1);
-        }
+        (Some(study), None) => return cmd_optimize_study::run(&args, study),
         (Some(_), Some(_)) => {
             eprintln!("railopt optimize: give either a STUDY or --objective-cmd, not both");
             return ExitCode::from(2);

@@ -1,0 +1,237 @@
+//! The paper's optimisation (§5, eq. 19, Tables 7–8): GLODS ([`crate::glods`]) over a study's
+//! design variables, each evaluation a vehicle run scored with the objective f of eq. (15)–(18)
+//! (f = +∞ on derailment).
+//!
+//! - [`glods_config`]: the study's design variables (their bounds, Table 7) and `optimiser`
+//!   section (budget, seed, search) as a [`GlodsConfig`]; everything the study does not carry
+//!   keeps railopt's GLODS defaults ([`GlodsConfig::new`]).
+//! - [`StudyObjective`]: the study's homologation and objective settings and its weights
+//!   (`objective.weights` fixed, or eq. (11) from a reference run of the study's original
+//!   design, made once when the objective is set up), and [`StudyObjective::evaluate`]: design
+//!   point x → run ([`RunCase`]) → CV table (EN 14363, §3.1) → [`Evaluation`] (x, f, DP, NCA,
+//!   speed, P, C, derailed, CV table, cost).
+//! - [`Table8`]: the paper's Table 8 layout — initial design (the centre of the domain, the
+//!   first point of the 2^n-centres search), optimal and original designs with their speed and
+//!   f, and the active points (the local minimisers GLODS kept).
+//!
+//! Decisions where the paper is silent: an evaluation that cannot be run or post-processed
+//! (an error, not a derailment) is a failed evaluation for GLODS (NaN: logged, never merged);
+//! the reference run for the weights and the evaluations of the initial and original designs
+//! that GLODS did not make itself are not counted against the budget. The search strategy
+//! `2n_centres` of the study is the paper's; its first batch holds the centre of the domain, so
+//! Table 8's initial design costs no extra run.
+
+use crate::glods::{ActivePoint, GlodsConfig, SearchStrategy};
+use crate::homologation::Settings;
+use crate::objective::{Evaluation, ObjectiveSettings, Weights};
+use crate::studies::{self, evaluation_of, homologation_settings, objective_settings, run_cv, study_weights, RunCase, StudiesError};
+use crate::study::{self, Study};
+
+/// Errors of setting up or running a study optimisation; each names the study field or the
+/// design point concerned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyOptimizationError {
+    #[error("{path}: {message}")]
+    BadStudy { path: String, message: String },
+    #[error("reference weights (eq. 11) from the original design: {source}")]
+    ReferenceWeights { source: StudiesError },
+    #[error("evaluation at x = {x:?}: {source}")]
+    Evaluation { x: Vec<f64>, source: StudiesError },
+}
+
+fn search_of(search: study::SearchStrategy) -> SearchStrategy {
+    match search {
+        study::SearchStrategy::TwoNCentres => SearchStrategy::TwoNCentres,
+        study::SearchStrategy::Random => SearchStrategy::Random,
+        study::SearchStrategy::LatinHypercube => SearchStrategy::LatinHypercube,
+        study::SearchStrategy::Halton => SearchStrategy::Halton,
+        study::SearchStrategy::Sobol => SearchStrategy::Sobol,
+    }
+}
+
+/// The GLODS configuration of a study: bounds of its design variables (SI units, in order),
+/// `optimiser.budget`, `optimiser.seed` and `optimiser.search`; the other settings are
+/// [`GlodsConfig::new`]'s.
+pub fn glods_config(study: &Study) -> Result<GlodsConfig, StudyOptimizationError> {
+    let errors = study::validate(study);
+    if let Some(first) = errors.first() {
+        return Err(StudyOptimizationError::BadStudy { path: first.path.clone(), message: first.message.clone() });
+    }
+    let bounds = study.design_bounds().map_err(|e| match e {
+        study::StudyError::Invalid { errors } if !errors.is_empty() => {
+            StudyOptimizationError::BadStudy { path: errors[0].path.clone(), message: errors[0].message.clone() }
+        }
+        other => StudyOptimizationError::BadStudy { path: "design_variables".into(), message: other.to_string() },
+    })?;
+    let (lower, upper): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
+    let mut config = GlodsConfig::new(lower, upper);
+    config.budget = study.optimiser.budget as usize;
+    config.seed = study.optimiser.seed;
+    config.search = search_of(study.optimiser.search);
+    config.validate().map_err(|e| StudyOptimizationError::BadStudy { path: "optimiser".into(), message: e.to_string() })?;
+    Ok(config)
+}
+
+fn bad_study(error: StudiesError) -> StudyOptimizationError {
+    match error {
+        StudiesError::BadStudy { path, message } => StudyOptimizationError::BadStudy { path, message },
+        other => StudyOptimizationError::BadStudy { path: "study".into(), message: other.to_string() },
+    }
+}
+
+/// f(x) of a study: the settings of the post-processing and of the objective, and the weights.
+#[derive(Debug, Clone)]
+pub struct StudyObjective {
+    pub study: Study,
+    pub homologation: Settings,
+    pub objective: ObjectiveSettings,
+    pub weights: Weights,
+    /// The reference run of the original design when the weights came from it (eq. 11).
+    pub reference: Option<studies::ReferenceWeightsResult>,
+}
+
+impl StudyObjective {
+    /// Reads the study's settings; with `objective.weights = {kind: reference_design}` runs the
+    /// original design first and takes eq. (11)'s weights from its CV table.
+    pub fn new(study: &Study, runner: &dyn RunCase) -> Result<StudyObjective, StudyOptimizationError> {
+        let homologation = homologation_settings(study).map_err(bad_study)?;
+        let objective = objective_settings(study).map_err(bad_study)?;
+        let (weights, reference) = match study_weights(study).map_err(bad_study)? {
+            Some(weights) => (weights, None),
+            None => {
+                let result = studies::reference_weights(study, None, runner)
+                    .map_err(|source| StudyOptimizationError::ReferenceWeights { source })?;
+                (result.weights.clone(), Some(result))
+            }
+        };
+        Ok(StudyObjective { study: study.clone(), homologation, objective, weights, reference })
+    }
+
+    /// One evaluation: the study with x applied, run, post-processed and scored (eq. 15–18).
+    pub fn evaluate(&self, x: &[f64], runner: &dyn RunCase) -> Result<Evaluation, StudyOptimizationError> {
+        let failed = |source: StudiesError| StudyOptimizationError::Evaluation { x: x.to_vec(), source };
+        let case = self
+            .study
+            .with_design_point(x)
+            .map_err(|source| failed(StudiesError::Study { context: "design point".into(), source }))?;
+        let name = format!("x = {x:?}");
+        let (cv, cost) = run_cv(runner, &case, &name).map_err(failed)?;
+        evaluation_of(&case, x.to_vec(), &cv, cost, &self.weights, &self.objective, &name).map_err(failed)
+    }
+}
+
+/// One design of Table 8: x in the design variables' units, speed V(NCA) and f.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignRow {
+    pub x: Vec<f64>,
+    /// V(NCA), m/s (eq. 6).
+    pub speed: f64,
+    #[serde(with = "crate::json_f64::non_finite")]
+    pub f: f64,
+    /// The evaluation's id in the GLODS log, None when it was evaluated outside the budget.
+    pub evaluation: Option<u64>,
+}
+
+impl DesignRow {
+    pub fn of(evaluation: &Evaluation, id: Option<u64>) -> DesignRow {
+        DesignRow { x: evaluation.x.clone(), speed: evaluation.speed, f: evaluation.f, evaluation: id }
+    }
+
+    /// The row of design x with value f, its speed V(NCA) from the study (the NCA variable of
+    /// x, or run.nca when the study has none; NaN when no speed results).
+    pub fn at(study: &Study, x: &[f64], f: f64, id: Option<u64>) -> DesignRow {
+        let nca_index = study.design_variables.iter().position(|v| v.kind == study::DesignVariableKind::Nca);
+        let nca = nca_index.and_then(|i| x.get(i).copied()).unwrap_or(study.run.nca);
+        DesignRow { x: x.to_vec(), speed: study.speed_for_nca(nca).unwrap_or(f64::NAN), f, evaluation: id }
+    }
+}
+
+/// The paper's Table 8: initial, optimal and original designs, and the active points.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Table8 {
+    /// Labels of the design variables (`k_ps_long`, …, `nca`).
+    pub variables: Vec<String>,
+    pub initial: DesignRow,
+    pub optimal: Option<DesignRow>,
+    pub original: DesignRow,
+    /// The local minimisers found (GLODS' active points), best first, with their speed.
+    pub active: Vec<DesignRow>,
+}
+
+/// The centre of the study's domain (Table 8's initial design).
+pub fn domain_centre(config: &GlodsConfig) -> Vec<f64> {
+    config.to_physical(&vec![0.5; config.dimension()])
+}
+
+impl Table8 {
+    /// Active points with their speed V(NCA) from the study (NaN when the study has no NCA
+    /// variable and its speed reference gives none).
+    pub fn active_rows(study: &Study, active: &[ActivePoint]) -> Vec<DesignRow> {
+        active.iter().map(|a| DesignRow::at(study, &a.x, a.f, Some(a.evaluation))).collect()
+    }
+
+    /// The table as text: one column per design, one row per variable, then speed and f.
+    pub fn to_text(&self) -> String {
+        let mut columns: Vec<(String, &DesignRow)> =
+            vec![("Initial".into(), &self.initial)];
+        if let Some(optimal) = &self.optimal {
+            columns.push(("Optimal".into(), optimal));
+        }
+        columns.push(("Original".into(), &self.original));
+        for (k, row) in self.active.iter().enumerate() {
+            columns.push((format!("Active {}", k + 1), row));
+        }
+        let mut out = String::from("Table 8 layout (paper §5.3): designs, operating speed and objective\n");
+        out.push_str(&format!("{:<12}", "variable"));
+        for (name, _) in &columns {
+            out.push_str(&format!("{name:>14}"));
+        }
+        out.push('\n');
+        for (i, label) in self.variables.iter().enumerate() {
+            out.push_str(&format!("{label:<12}"));
+            for (_, row) in &columns {
+                let value = row.x.get(i).map_or("-".to_string(), |v| if v.abs() >= 1e4 { format!("{v:.4e}") } else { format!("{v:.4}") });
+                out.push_str(&format!("{value:>14}"));
+            }
+            out.push('\n');
+        }
+        out.push_str(&format!("{:<12}", "speed m/s"));
+        for (_, row) in &columns {
+            out.push_str(&format!("{:>14.3}", row.speed));
+        }
+        out.push('\n');
+        out.push_str(&format!("{:<12}", "f"));
+        for (_, row) in &columns {
+            out.push_str(&format!("{:>14}", if row.f.is_finite() { format!("{:.4}", row.f) } else { "inf".into() }));
+        }
+        out.push('\n');
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::default_study;
+
+    /// Table 7: three stiffnesses in 0.1…1.9 MN/m and the NCA in 0…1 m/s²; the study's
+    /// optimiser section (paper §5.3: 431 evaluations, 2^n-centres search).
+    #[test]
+    fn default_study_configures_glods_with_table_7() {
+        let config = glods_config(&default_study()).expect("valid");
+        assert_eq!(config.lower, vec![0.1e6, 0.1e6, 0.1e6, 0.0], "lower bounds");
+        assert_eq!(config.upper, vec![1.9e6, 1.9e6, 1.9e6, 1.0], "upper bounds");
+        assert_eq!(config.budget, 431);
+        assert_eq!(config.search, SearchStrategy::TwoNCentres);
+        // The centre of the domain is the paper's original design (1 MN/m, NCA 0.5, Table 8).
+        assert_eq!(domain_centre(&config), vec![1e6, 1e6, 1e6, 0.5]);
+    }
+
+    #[test]
+    fn invalid_bounds_are_refused_with_their_path() {
+        let mut study = default_study();
+        study.design_variables[1].upper = Some(0.05e6);
+        let error = glods_config(&study).expect_err("upper below lower");
+        assert!(error.to_string().starts_with("design_variables[1]"), "{error}");
+    }
+}
