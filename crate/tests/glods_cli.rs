@@ -99,11 +99,12 @@ fn all_failed_evaluations_end_at_the_budget_with_a_clear_message() {
 }
 
 #[test]
-fn study_mode_is_not_available_yet_and_bad_bounds_name_the_item() {
-    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["optimize", "study.json"]).output().expect("runs");
+fn missing_study_and_bad_bounds_are_named() {
+    // Study mode (tests/optimize_study_cli.rs): a study file that does not exist is bad input.
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(["optimize", "no-such-study.json"]).output().expect("runs");
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1));
-    assert!(stderr.contains("not available yet"), "stderr: {stderr}");
+    assert_eq!(output.status.code(), Some(2), "stderr: {stderr}");
+    assert!(stderr.contains("no-such-study.json"), "stderr: {stderr}");
     let output = Command::new(env!("CARGO_BIN_EXE_railopt"))
         .args(["optimize", "--bounds", "0:1,5:2", "--objective-cmd", "cat"])
         .output()
