@@ -4,9 +4,10 @@
 //! f of eq. (15)–(18) ([`railopt::study_optimization`]).
 //!
 //! - The study gives the bounds (design variables), the budget, seed and search (`optimiser`);
-//!   `--budget` and `--search` override them, `--workers` (default 1) sets W. `--seed`,
-//!   `--reference`, `--tolerance`, `--poll-chunk` and `--min-poll-batch` apply as in
-//!   black-box mode only when given with a non-default value (`--seed` is always the study's).
+//!   `--budget` and `--search` override them; `--tolerance`, `--poll-chunk` and
+//!   `--min-poll-batch` apply as in black-box mode; `--workers` (default 1) sets W (the study's
+//!   `optimiser.workers` is not read). `--seed`, `--reference`, `--timeout` and `--bounds` are
+//!   black-box options and are not used here: the seed is always the study's.
 //! - Weights: the study's fixed weights, or eq. (11) from a reference run of the original
 //!   design made first (not counted in the budget).
 //! - Progress on stderr (evaluations, best f, active points, elapsed, remaining); every
