@@ -215,3 +215,123 @@ fn creepages_follow_rigid_body_kinematics() {
     assert!((left.creepages.lateral / expected - 1.0).abs() < 0.01, "η {} vs −ψ cos γ {expected}", left.creepages.lateral);
     assert!(left.creep_forces.lateral > 0.0 && contact.force.y > 0.0, "lateral creep force {} / ΣFy {}", left.creep_forces.lateral, contact.force.y);
 }
+
+/// Linear lateral stability of the paper's vehicle (Wickens; Iwnicki, Handbook of Railway
+/// Vehicle Dynamics, ch. 7) with the wheelset's lateral force and yaw moment linearised from
+/// this contact model itself (S1002/54E1 at 1:40, 36.8 kN: Kalker creep, spin and
+/// gravitational stiffness, central differences in y, ψ, ẏ, ψ̇ at 20 m/s; the rate terms
+/// scale with 1/V). Lateral and yaw of 4 wheelsets, 2 bogie frames 10 m apart with wheelsets
+/// at ±1 m, and the carbody (Table 1: 1000 kg / 1000 kg·m², 3000 kg / 3000 kg·m², 20 000 kg
+/// / 200 000 kg·m²; carbody roll left out), on the Table 2 suspension: per axlebox 1 MN/m
+/// longitudinal and lateral, 10 kN·s/m, the longitudinal springs at ±0.5275 m (wheelset yaw
+/// stiffness 2·k_x·b² = 0.556 MN·m/rad); per bogie side 1 MN/m lateral with 50 kN·s/m, and
+/// 1 MN/m with 500 kN·s/m longitudinal at ±0.5275 m.
+///
+/// Finding (issue: the simulated vehicle's lateral motion grows at 20 m/s and hunts at
+/// 36.88 m/s): the linear critical speed of the whole vehicle is about 14 m/s, a carbody
+/// lateral mode (≈ 1.7 Hz at 20 m/s, bogies and wheelsets in phase) driven by the wheelsets'
+/// kinematic motion through the very soft primary yaw stiffness; a single bogie under a
+/// carbody held fixed is stable to about 43 m/s, and ten times the primary stiffness
+/// (10 MN/m) lifts the vehicle's critical speed far above 36.88 m/s. So the instability the
+/// simulation shows is the genuine behaviour of these parameters, not a sign error.
+#[test]
+fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
+    use nalgebra::{DMatrix, SMatrix};
+    let model = s1002_on_54e1(40.0);
+    let speed = 20.0;
+    let indentation = 61e-6; // gives ≈ 36.8 kN per wheel (checked below)
+    let centred = loaded_state(&model, 0.0, 0.0, indentation, speed);
+    let radius = model.evaluate(&centred, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    let spin = speed / radius;
+    let load = |s: &WheelsetState| {
+        let c = model.evaluate(s, &mut WheelsetContactCache::default());
+        (c.force.y, c.moment.z, total_normal_force(&c.left))
+    };
+    let (_, _, q) = load(&WheelsetState { spin, ..centred });
+    assert!((q / 36.8e3 - 1.0).abs() < 0.05, "wheel load {q} N vs 36.8 kN");
+    // Jacobian of −(Fy, Mz) with respect to (y, ψ) and, times V, to (ẏ, ψ̇)
+    let h = 1e-5;
+    let mut stiffness = SMatrix::<f64, 2, 2>::zeros();
+    let mut damping_times_speed = SMatrix::<f64, 2, 2>::zeros();
+    for column in 0..2 {
+        let pose = |sign: f64| {
+            let (y, psi) = if column == 0 { (sign * h, 0.0) } else { (0.0, sign * h) };
+            WheelsetState { spin, ..loaded_state(&model, y, psi, indentation, speed) }
+        };
+        let rate = |sign: f64| {
+            let base = WheelsetState { spin, ..centred };
+            if column == 0 { WheelsetState { lateral_rate: sign * h, ..base } } else { WheelsetState { yaw_rate: sign * h, ..base } }
+        };
+        let ((fp, mp, _), (fm, mm, _)) = (load(&pose(1.0)), load(&pose(-1.0)));
+        stiffness[(0, column)] = -(fp - fm) / (2.0 * h);
+        stiffness[(1, column)] = -(mp - mm) / (2.0 * h);
+        let ((fp, mp, _), (fm, mm, _)) = (load(&rate(1.0)), load(&rate(-1.0)));
+        damping_times_speed[(0, column)] = -(fp - fm) / (2.0 * h) * speed;
+        damping_times_speed[(1, column)] = -(mp - mm) / (2.0 * h) * speed;
+    }
+    // Wickens' signs: Fy = −2f22 (ẏ/V − ψ) → K_yψ < 0 < C_yy; Mz = −2f11 b0 (λ y / r0 + b0 ψ̇ / V)
+    // → K_ψy > 0 < C_ψψ; and 2f22 from ψ equals 2f22 from ẏ/V (same creepage η)
+    assert!(stiffness[(0, 1)] < 0.0 && stiffness[(1, 0)] > 0.0 && damping_times_speed[(0, 0)] > 0.0 && damping_times_speed[(1, 1)] > 0.0, "K {stiffness} C·V {damping_times_speed}");
+    assert!((stiffness[(0, 1)] + damping_times_speed[(0, 0)]).abs() < 0.02 * damping_times_speed[(0, 0)], "2f22 from ψ {} vs from ẏ/V {}", -stiffness[(0, 1)], damping_times_speed[(0, 0)]);
+
+    struct Suspension { primary_stiffness: f64, carbody_free: bool }
+    let max_growth_rate = |velocity: f64, suspension: &Suspension| -> f64 {
+        let (m_w, i_w, m_b, i_b, m_c, i_c) = (1000.0, 1000.0, 3000.0, 3000.0, 20000.0, 200000.0);
+        let b = 0.5275;
+        let k_p = suspension.primary_stiffness;
+        let (k_py, k_ppsi, c_py, c_ppsi) = (2.0 * k_p, 2.0 * k_p * b * b, 2.0 * 10e3, 2.0 * 10e3 * b * b);
+        let (k_sy, k_spsi, c_sy, c_spsi) = (2.0 * 1e6, 2.0 * 1e6 * b * b, 2.0 * 50e3, 2.0 * 500e3 * b * b);
+        // y, ψ of wheelsets 0..3 (0..8), bogies 0..1 (8..12), carbody (12, 13)
+        let n = if suspension.carbody_free { 14 } else { 12 };
+        let mut mk = DMatrix::<f64>::zeros(n, n);
+        let mut mc = DMatrix::<f64>::zeros(n, n);
+        let mut mass = vec![m_w, i_w, m_w, i_w, m_w, i_w, m_w, i_w, m_b, i_b, m_b, i_b];
+        if suspension.carbody_free { mass.extend([m_c, i_c]); }
+        let couple = |k: &mut DMatrix<f64>, d: &[(usize, f64)], value: f64| {
+            for &(i, di) in d { for &(j, dj) in d { if i < n && j < n { k[(i, j)] += value * di * dj; } } }
+        };
+        for (bogie, xb) in [(0usize, 5.0), (1, -5.0)] {
+            let (yb, pb) = (8 + 2 * bogie, 9 + 2 * bogie);
+            for (j, x) in [(0usize, 1.0), (1, -1.0)] {
+                let (iy, ip) = (4 * bogie + 2 * j, 4 * bogie + 2 * j + 1);
+                for r in 0..2 { for c in 0..2 {
+                    mk[(iy + r, iy + c)] += stiffness[(r, c)];
+                    mc[(iy + r, iy + c)] += damping_times_speed[(r, c)] / velocity;
+                } }
+                couple(&mut mk, &[(iy, 1.0), (yb, -1.0), (pb, -x)], k_py);
+                couple(&mut mc, &[(iy, 1.0), (yb, -1.0), (pb, -x)], c_py);
+                couple(&mut mk, &[(ip, 1.0), (pb, -1.0)], k_ppsi);
+                couple(&mut mc, &[(ip, 1.0), (pb, -1.0)], c_ppsi);
+            }
+            couple(&mut mk, &[(yb, 1.0), (12, -1.0), (13, -xb)], k_sy);
+            couple(&mut mc, &[(yb, 1.0), (12, -1.0), (13, -xb)], c_sy);
+            couple(&mut mk, &[(pb, 1.0), (13, -1.0)], k_spsi);
+            couple(&mut mc, &[(pb, 1.0), (13, -1.0)], c_spsi);
+        }
+        let mut system = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            system[(i, n + i)] = 1.0;
+            for j in 0..n {
+                system[(n + i, j)] = -mk[(i, j)] / mass[i];
+                system[(n + i, n + j)] = -mc[(i, j)] / mass[i];
+            }
+        }
+        // time in units of 0.01 s keeps the matrix entries near 1 for the QR iteration
+        let system = system * 0.01;
+        match nalgebra::linalg::Schur::try_new(system, 1e-12, 100_000) {
+            Some(schur) => schur.complex_eigenvalues().iter().map(|e| e.re / 0.01).fold(f64::NEG_INFINITY, f64::max),
+            None => f64::NAN,
+        }
+    };
+    let critical_speed = |suspension: Suspension| (16..=400).map(|i| f64::from(i) * 0.25).find(|&v| !(max_growth_rate(v, &suspension) <= 0.0));
+    let vehicle = critical_speed(Suspension { primary_stiffness: 1e6, carbody_free: true });
+    let bogie_under_fixed_carbody = critical_speed(Suspension { primary_stiffness: 1e6, carbody_free: false });
+    let stiff_primary = critical_speed(Suspension { primary_stiffness: 10e6, carbody_free: true });
+    println!("linearised contact K {stiffness} C·V {damping_times_speed}");
+    println!("linear critical speed: vehicle {vehicle:?} m/s, bogie under a fixed carbody {bogie_under_fixed_carbody:?} m/s, vehicle with a 10 MN/m primary {stiff_primary:?} m/s");
+    // the simulation's lateral motion grows at 20 m/s (simulate module docs)
+    assert!(vehicle.is_some_and(|v| v < 20.0), "vehicle linear critical speed {vehicle:?} m/s vs 20 m/s where the simulation grows");
+    let nca_speed = 36.88;
+    assert!(bogie_under_fixed_carbody.is_some_and(|v| v > nca_speed), "bogie under a fixed carbody: {bogie_under_fixed_carbody:?} m/s vs {nca_speed} m/s");
+    assert!(stiff_primary.is_none_or(|v| v > nca_speed), "10 MN/m primary: {stiff_primary:?} m/s vs {nca_speed} m/s");
+}
