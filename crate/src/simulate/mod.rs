@@ -85,6 +85,19 @@
 //!   contact, and the lateral motion also grows at 20 and 27 m/s (S1002 on 54E1 at 1:40,
 //!   Table 2 suspension). Lateral trajectories therefore diverge exponentially from round-off
 //!   differences (a tolerance change moves them; the vertical dynamics converge).
+//!   This is the genuine behaviour of the Table 2 suspension, not a sign error (test
+//!   `contact::tests::paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second`):
+//!   a linear lateral/yaw model of the 4 wheelsets, 2 bogie frames and the carbody, with the
+//!   wheelset forces linearised from this contact model (2f22 = 11.4 MN, 2f11·b0² = 6.5 MN·m²,
+//!   effective conicity ≈ 0.12 at zero amplitude, gravitational minus spin stiffness
+//!   0.15 MN/m), is unstable above 13.75 m/s — a carbody lateral mode (≈ 1.7 Hz at 20 m/s, bogies
+//!   and wheelsets in phase) fed by the wheelsets' kinematic motion through the very soft
+//!   primary yaw stiffness 2·k_x·b² = 0.556 MN·m/rad (1 MN/m springs at ±0.5275 m). A bogie
+//!   under a carbody held fixed is stable to 42.75 m/s; a 10 MN/m primary lifts the vehicle's
+//!   critical speed to 78.25 m/s. The larger conicity at larger amplitude (0.20 at 3 mm, the
+//!   tread → throat jump at 4.5 mm) makes the 36.88 m/s case settle into the flange-contact
+//!   limit cycle. At 10 m/s the linear model is only weakly damped (−0.16 1/s), so small
+//!   differences between runs decay slowly.
 //! - Its carbody roll is soft (secondary springs ±0.53 m apart, centre of gravity 0.65 m above
 //!   the lateral springs): at NCA 0.5 on R = 1000 m it rolls 108 mrad outward and the
 //!   quasi-static ÿ* is 1.54 m/s² = 0.5 + 1.06 (g·φ) — the paper's Table 5 gives 1.33.
