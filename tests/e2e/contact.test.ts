@@ -5,77 +5,19 @@
 // amplitude field shows its message beside the field and leaves the drawing alone; no console or
 // worker errors. Screenshots (laptop and phone widths) go to test-results/.
 
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
-import type { Server } from 'node:http';
-import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { chromium, type BrowserContext, type Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { serveStatic } from '../../scripts/serve.mjs';
+import type { Page } from 'playwright-core';
+import { describe, expect, it } from 'vitest';
+import { SHOTS, ink, useBrowser } from './harness';
 
-const ROOT = path.resolve(import.meta.dirname, '../..');
-const SHOTS = path.join(ROOT, 'test-results');
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+const browser = useBrowser();
 
-let server: Server;
-let base: string;
-let context: BrowserContext;
-let profile: string;
-
-beforeAll(async () => {
-  ({ server, url: base } = (await serveStatic(path.join(ROOT, 'dist'), 0)) as { server: Server; url: string });
-  profile = mkdtempSync(path.join(tmpdir(), 'railopt-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1280, height: 900 },
-  });
-  mkdirSync(SHOTS, { recursive: true });
-});
-
-afterAll(async () => {
-  await context?.close();
-  await new Promise((resolve) => server?.close(resolve));
-  if (profile) rmSync(profile, { recursive: true, force: true });
-});
-
+/** Opens the page and waits until the contact view has drawn for the default study. */
 async function open(): Promise<{ page: Page; problems: string[] }> {
-  const page = await context.newPage();
-  const problems: string[] = [];
-  page.on('console', (message) => {
-    if (message.type() === 'error') problems.push(`console: ${message.text()}`);
-  });
-  page.on('pageerror', (error) => problems.push(`page: ${error.message}`));
-  page.on('worker', (worker) =>
-    worker.on('console', (message) => {
-      if (message.type() === 'error') problems.push(`worker console: ${message.text()}`);
-    }),
-  );
-  page.on('requestfailed', (request) => problems.push(`request failed: ${request.url()}`));
-  await page.goto(base);
-  await page.waitForSelector('body[data-state="ready"], body[data-state="failed"]', { timeout: 45_000 });
-  await page.waitForSelector('body[data-contact-shift="0"] #contact-drawing svg.zoom-left', { timeout: 30_000 });
-  await page.waitForSelector('#plot-conicity canvas', { timeout: 30_000 });
-  return { page, problems };
-}
-
-/** Inked pixels and distinct colours of the canvas in `selector`. */
-async function ink(page: Page, selector: string): Promise<{ width: number; inked: number; colours: number }> {
-  return page.evaluate((sel) => {
-    const canvas = document.querySelector<HTMLCanvasElement>(`${sel} canvas`);
-    if (!canvas) return { width: 0, inked: 0, colours: 0 };
-    const { data } = canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height);
-    let inked = 0;
-    const colours = new Set<number>();
-    for (let i = 0; i < data.length; i += 4) {
-      if (data[i + 3]! > 0) {
-        inked += 1;
-        colours.add((data[i]! << 16) | (data[i + 1]! << 8) | data[i + 2]!);
-      }
-    }
-    return { width: canvas.width, inked, colours: colours.size };
-  }, selector);
+  const opened = await browser.open();
+  await opened.page.waitForSelector('body[data-contact-shift="0"] #contact-drawing svg.zoom-left', { timeout: 30_000 });
+  await opened.page.waitForSelector('#plot-conicity canvas', { timeout: 30_000 });
+  return opened;
 }
 
 /** What the drawing holds: profile shapes with many points, and the contact markers. */

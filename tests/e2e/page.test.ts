@@ -3,77 +3,15 @@
 // damaged, foreign or invalid links show a clear message while the default study stays.
 // Screenshots (laptop and phone widths) go to test-results/.
 
-import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import type { Server } from 'node:http';
-import { tmpdir } from 'node:os';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { chromium, type BrowserContext, type Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { serveStatic } from '../../scripts/serve.mjs';
+import type { Page } from 'playwright-core';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { prettyJson } from '../../web/json-text';
 import { LINK_PREFIX, encodeStudy } from '../../web/share';
+import { SHOTS, ink, useBrowser } from './harness';
 
-const ROOT = path.resolve(import.meta.dirname, '../..');
-const SHOTS = path.join(ROOT, 'test-results');
-const CHROMIUM_ARGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-quic',
-  '--no-first-run',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-];
-
-let server: Server;
-let base: string;
-let context: BrowserContext;
-let profile: string;
-
-beforeAll(async () => {
-  ({ server, url: base } = (await serveStatic(path.join(ROOT, 'dist'), 0)) as { server: Server; url: string });
-  profile = mkdtempSync(path.join(tmpdir(), 'railopt-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: CHROMIUM_ARGS,
-    acceptDownloads: true,
-    viewport: { width: 1280, height: 900 },
-  });
-  mkdirSync(SHOTS, { recursive: true });
-});
-
-afterAll(async () => {
-  await context?.close();
-  await new Promise((resolve) => server?.close(resolve));
-  if (profile) rmSync(profile, { recursive: true, force: true });
-});
-
-interface Opened {
-  page: Page;
-  /** Console errors, uncaught exceptions and worker errors seen so far. */
-  problems: string[];
-}
-
-/** Opens the page at `fragment` and waits until it is ready (or has failed to start). */
-async function open(fragment = ''): Promise<Opened> {
-  const page = await context.newPage();
-  const problems: string[] = [];
-  page.on('console', (message) => {
-    if (message.type() === 'error') problems.push(`console: ${message.text()}`);
-  });
-  page.on('pageerror', (error) => problems.push(`page: ${error.message}`));
-  page.on('worker', (worker) =>
-    worker.on('console', (message) => {
-      if (message.type() === 'error') problems.push(`worker console: ${message.text()}`);
-    }),
-  );
-  page.on('requestfailed', (request) => problems.push(`request failed: ${request.url()}`));
-  await page.goto(base + fragment);
-  await page.waitForSelector('body[data-state="ready"], body[data-state="failed"]', { timeout: 45_000 });
-  return { page, problems };
-}
+const { open } = useBrowser({ acceptDownloads: true });
 
 async function message(page: Page): Promise<string | null> {
   return page.evaluate(() => {
@@ -86,24 +24,6 @@ async function message(page: Page): Promise<string | null> {
 async function exported(page: Page): Promise<string> {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
   return readFileSync(await download.path(), 'utf8');
-}
-
-/** Pixels of the plot's canvas that are not background, and the number of distinct colours. */
-async function ink(page: Page, container: string): Promise<{ width: number; inked: number; colours: number }> {
-  return page.evaluate((selector) => {
-    const canvas = document.querySelector<HTMLCanvasElement>(`${selector} canvas`);
-    if (!canvas) return { width: 0, inked: 0, colours: 0 };
-    const { data } = canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height);
-    let inked = 0;
-    const colours = new Set<number>();
-    for (let i = 0; i < data.length; i += 4) {
-      if (data[i + 3]! > 0) {
-        inked += 1;
-        colours.add((data[i]! << 16) | (data[i + 1]! << 8) | data[i + 2]!);
-      }
-    }
-    return { width: canvas.width, inked, colours: colours.size };
-  }, container);
 }
 
 /** The default study, as the page exports it. */
