@@ -2,7 +2,7 @@
 // result or reject with a SolverError carrying the worker's message. A worker that dies or sends
 // something unreadable rejects every pending call, so no promise is left hanging.
 
-import type { Method, Params, Request, Response, Result } from '../worker/protocol';
+import { isProgress, type Method, type Params, type Request, type Response, type Result } from '../worker/protocol';
 
 /** The part of a Worker the client uses (a real Worker, or a stand-in in unit tests). */
 export interface WorkerPort {
@@ -17,6 +17,8 @@ export class SolverError extends Error {
   constructor(
     readonly method: string,
     message: string,
+    /** The worker itself failed (crashed, could not load, was stopped), not the request. */
+    readonly workerFailed = false,
   ) {
     super(message);
     this.name = 'SolverError';
@@ -25,6 +27,7 @@ export class SolverError extends Error {
 
 interface Pending {
   method: string;
+  onProgress?: (fraction: number) => void;
   resolve: (value: unknown) => void;
   reject: (error: SolverError) => void;
 }
@@ -50,12 +53,13 @@ export class SolverClient {
     return { client, version };
   }
 
-  call<M extends Method>(method: M, params: Params<M>): Promise<Result<M>> {
+  /** Sends one request; `onProgress` receives the worker's progress messages for it (0..1). */
+  call<M extends Method>(method: M, params: Params<M>, onProgress?: (fraction: number) => void): Promise<Result<M>> {
     if (this.broken) return Promise.reject(this.broken);
     const id = this.nextId;
     this.nextId += 1;
     return new Promise<Result<M>>((resolve, reject) => {
-      this.pending.set(id, { method, resolve: resolve as (value: unknown) => void, reject });
+      this.pending.set(id, { method, onProgress, resolve: resolve as (value: unknown) => void, reject });
       const request: Request<M> = { id, method, params };
       this.worker.postMessage(request);
     });
@@ -67,6 +71,10 @@ export class SolverClient {
   }
 
   private receive(data: unknown): void {
+    if (isProgress(data)) {
+      this.pending.get(data.id)?.onProgress?.(data.progress);
+      return;
+    }
     const response = data as Response;
     const entry = typeof response?.id === 'number' ? this.pending.get(response.id) : undefined;
     if (!entry) {
@@ -79,8 +87,8 @@ export class SolverClient {
   }
 
   private breakAll(message: string): void {
-    this.broken ??= new SolverError('worker', message);
-    for (const entry of this.pending.values()) entry.reject(new SolverError(entry.method, message));
+    this.broken ??= new SolverError('worker', message, true);
+    for (const entry of this.pending.values()) entry.reject(new SolverError(entry.method, message, true));
     this.pending.clear();
   }
 }

@@ -4,6 +4,13 @@
 
 import {
   isMethod,
+  type CaseCv,
+  type ChannelsResult,
+  type DecimatedChannels,
+  type EvaluateResult,
+  type Evaluation,
+  type RunSummary,
+  type StudyDesign,
   type ContactGeometry,
   type FieldError,
   type Method,
@@ -23,7 +30,32 @@ export interface SolverApi {
   track_samples(json: string, step_m: number): TrackSamples;
   contact_geometry(json: string, lateral_shift_m: number): ContactGeometry;
   rolling_radius_difference(json: string, amplitude_m: number): RollingRadiusCurve;
+  study_design(json: string): StudyDesign;
+  speed_for_nca(json: string, nca: number): number;
+  weights_from_case_cv(caseCv: CaseCv): string;
+  SimulationRun: new (json: string, x: Float64Array | undefined) => SimulationRunApi;
 }
+
+/** crate/src/wasm/simulate.rs + evaluate.rs: one run advanced in chunks. */
+export interface SimulationRunApi {
+  advance(maxSteps: number): number;
+  isFinished(): boolean;
+  summary(): RunSummary;
+  channels_decimated(n: number): DecimatedChannels;
+  channels_csv(): string;
+  case_cv(): CaseCv;
+  evaluation(weights: string | undefined): Evaluation;
+  free(): void;
+}
+
+/** Integrator steps per `advance` call between progress messages (≈ 50 ms of wasm). */
+export const STEPS_PER_CHUNK = 500;
+
+/** Where the dispatcher sends progress of a long request. */
+export type ProgressSink = (id: number, progress: number) => void;
+
+/** A clock for the wall time of runs (performance.now in the worker). */
+const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
 /** Instantiates the wasm from a compiled module and returns its functions. */
 export type SolverLoader = (module: WebAssembly.Module) => Promise<SolverApi>;
@@ -56,6 +88,22 @@ function positive(params: Record<string, unknown>, key: string): number {
   return value;
 }
 
+function designPoint(params: Record<string, unknown>, key: string): Float64Array | undefined {
+  const value = params[key];
+  if (value === null || value === undefined) return undefined;
+  if (!Array.isArray(value) || !value.every((v) => typeof v === 'number' && Number.isFinite(v))) {
+    throw new Error(`params.${key}: must be null or an array of finite numbers`);
+  }
+  return Float64Array.from(value as number[]);
+}
+
+function optionalText(params: Record<string, unknown>, key: string): string | null {
+  const value = params[key];
+  if (value === null || value === undefined) return null;
+  if (typeof value !== 'string') throw new Error(`params.${key}: must be null or a string`);
+  return value;
+}
+
 function finite(params: Record<string, unknown>, key: string): number {
   const value = params[key];
   if (typeof value !== 'number' || !Number.isFinite(value)) throw new Error(`params.${key}: must be a finite number`);
@@ -68,7 +116,7 @@ export class Dispatcher {
 
   constructor(private readonly load: SolverLoader) {}
 
-  async handle(message: unknown): Promise<Response> {
+  async handle(message: unknown, progress: ProgressSink = () => {}): Promise<Response> {
     const request = record(message);
     const id = typeof request?.id === 'number' ? request.id : -1;
     const method = request?.method;
@@ -77,13 +125,13 @@ export class Dispatcher {
     }
     try {
       const params = record(request.params) ?? {};
-      return { id, ok: true, result: await this.call(method, params) };
+      return { id, ok: true, result: await this.call(method, params, (p) => progress(id, p)) };
     } catch (error) {
       return { id, ok: false, error: { method, message: messageOf(error) } };
     }
   }
 
-  private async call(method: Method, params: Record<string, unknown>): Promise<unknown> {
+  private async call(method: Method, params: Record<string, unknown>, progress: (p: number) => void): Promise<unknown> {
     if (method === 'init') {
       const module = params.module;
       if (!(module instanceof WebAssembly.Module)) throw new Error('params.module: must be a WebAssembly.Module');
@@ -110,6 +158,52 @@ export class Dispatcher {
         return solver.contact_geometry(text(params, 'study'), finite(params, 'lateral_shift_m'));
       case 'rolling_radius_difference':
         return solver.rolling_radius_difference(text(params, 'study'), positive(params, 'amplitude_m'));
+      case 'study_design':
+        return solver.study_design(text(params, 'study'));
+      case 'speed_for_nca':
+        return solver.speed_for_nca(text(params, 'study'), finite(params, 'nca'));
+      case 'evaluate':
+        return evaluate(solver, params, progress);
+      case 'simulate_channels':
+        return simulateChannels(solver, params, progress);
     }
+  }
+}
+
+/** Runs a SimulationRun to the end of its track in chunks, reporting progress; frees it on failure. */
+function runToEnd(solver: SolverApi, params: Record<string, unknown>, progress: (p: number) => void): { run: SimulationRunApi; wall_ms: number } {
+  const start = now();
+  const run = new solver.SimulationRun(text(params, 'study'), designPoint(params, 'x'));
+  try {
+    while (!run.isFinished()) progress(run.advance(STEPS_PER_CHUNK));
+  } catch (error) {
+    run.free();
+    throw error;
+  }
+  return { run, wall_ms: now() - start };
+}
+
+function evaluate(solver: SolverApi, params: Record<string, unknown>, progress: (p: number) => void): EvaluateResult {
+  const given = optionalText(params, 'weights');
+  const derive = params.derive_weights === true;
+  const { run, wall_ms } = runToEnd(solver, params, progress);
+  try {
+    const case_cv = run.case_cv();
+    const weights = derive ? solver.weights_from_case_cv(case_cv) : given;
+    const evaluation = run.evaluation(weights ?? undefined);
+    evaluation.cost.wall_time_s = wall_ms / 1000;
+    return { evaluation, case_cv, weights, summary: run.summary(), wall_ms };
+  } finally {
+    run.free();
+  }
+}
+
+function simulateChannels(solver: SolverApi, params: Record<string, unknown>, progress: (p: number) => void): ChannelsResult {
+  const decimate = positive(params, 'decimate');
+  const { run, wall_ms } = runToEnd(solver, params, progress);
+  try {
+    return { summary: run.summary(), channels: run.channels_decimated(Math.round(decimate)), csv: run.channels_csv(), wall_ms };
+  } finally {
+    run.free();
   }
 }

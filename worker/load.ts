@@ -14,6 +14,10 @@ const REQUIRED: (keyof SolverApi)[] = [
   'track_samples',
   'contact_geometry',
   'rolling_radius_difference',
+  'study_design',
+  'speed_for_nca',
+  'weights_from_case_cv',
+  'SimulationRun',
 ];
 
 export async function loadSolver(module: WebAssembly.Module): Promise<SolverApi> {

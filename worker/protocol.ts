@@ -7,7 +7,8 @@
 // The first request is always `init`, which hands the worker the compiled WebAssembly.Module
 // (compiled once by the page and shared by every worker it starts). Requests are answered
 // one at a time in order; each carries an id so the page can have several in flight.
-// Later issues add methods (simulate, evaluate …) by extending `Methods`.
+// Long requests (evaluate, simulate_channels) also send `{ id, progress }` messages before their
+// reply, so the page can show the share of the track simulated.
 
 /** One validation error of a study: the field path (`vehicle.bodies[2].mass`) and what is wrong. */
 export interface FieldError {
@@ -99,6 +100,115 @@ export interface RollingRadiusCurve {
   right_candidate: ('tread' | 'flange')[];
 }
 
+/** One design variable (crate/src/wasm/evaluate.rs `study_design`). */
+export interface DesignVariableView {
+  label: string;
+  unit: string;
+  lower: number;
+  upper: number;
+  original: number;
+}
+
+/** `study_design`: the design variables, x⁰, the GLODS configuration and fixed weights. */
+export interface StudyDesign {
+  variables: DesignVariableView[];
+  original_x: number[];
+  nca_index: number | null;
+  /** GlodsOptimizer's configuration object (pass JSON.stringify of it to its constructor). */
+  glods_config: Record<string, unknown> & { lower: number[]; upper: number[]; budget: number; seed: number };
+  weights: Weights | null;
+}
+
+/** w_ij of eq. (11): values[i-1] = [w_i1, w_i2]. */
+export interface Weights {
+  values: [number, number][];
+  groups: string[];
+}
+
+/** One zone's cell of the CV table (crate homologation::CvCell). */
+export interface CvCell {
+  value: number;
+  limit: number;
+  ratio: number;
+  pass: boolean;
+  [key: string]: unknown;
+}
+
+/** One row of the CV table, i = 1..16 as Table 5. */
+export interface CvRow {
+  i: number;
+  quantity: { name: string; [key: string]: unknown };
+  tangent: CvCell;
+  curve: CvCell;
+}
+
+export interface CvTable {
+  rows: CvRow[];
+  sections: { zone: ZoneName; start_m: number; end_m: number }[];
+}
+
+export interface Derailment {
+  reason: string;
+  distance_m: number;
+  time_s: number;
+}
+
+/** A finished run post-processed: its CV table, or where it derailed. */
+export type CaseCv = { kind: 'completed'; table: CvTable } | { kind: 'derailed'; derailment: Derailment };
+
+/** crate objective::Evaluation. Infinite values arrive as the strings "inf" / "-inf" / "nan" (json_f64). */
+export interface Evaluation {
+  x: number[];
+  f: number | string;
+  dp: number | string;
+  nca: number;
+  speed: number;
+  penalty: number | string;
+  penalty_weight: number;
+  performance: { sums: unknown; safety: number; ride: number; dp: number } | null;
+  cv_table: CvTable | null;
+  derailed: boolean;
+  derailment_reason: string | null;
+  cost: { steps: number; rhs_evaluations: number; simulated_time_s: number; wall_time_s: number | null };
+}
+
+/** The run summary (`railopt simulate --json` without the wall time). */
+export type RunSummary = Record<string, unknown> & {
+  speed_mps: number;
+  nca_mps2: number;
+  track_length_m: number;
+  derailed: boolean;
+};
+
+/** Every n-th sample of every recorded channel. */
+export interface DecimatedChannels {
+  step: number;
+  s_m: number[];
+  t_s: number[];
+  zone: ZoneName[];
+  names: string[];
+  values: number[][];
+}
+
+/** `evaluate`: one design point run and scored in the worker (progress messages on the way). */
+export interface EvaluateResult {
+  evaluation: Evaluation;
+  case_cv: CaseCv;
+  /** The weights used (JSON text): derived from this run when `derive_weights`, else as given. */
+  weights: string | null;
+  summary: RunSummary;
+  /** Wall time of the run in the worker, ms. */
+  wall_ms: number;
+}
+
+/** `simulate_channels`: one run's time histories, decimated for drawing and full as CSV. */
+export interface ChannelsResult {
+  summary: RunSummary;
+  channels: DecimatedChannels;
+  csv: string;
+  wall_ms: number;
+}
+
 export interface Methods {
   init: { params: { module: WebAssembly.Module }; result: { version: string } };
   version: { params: Record<string, never>; result: string };
@@ -109,6 +219,19 @@ export interface Methods {
   track_samples: { params: { study: string; step_m: number }; result: TrackSamples };
   contact_geometry: { params: { study: string; lateral_shift_m: number }; result: ContactGeometry };
   rolling_radius_difference: { params: { study: string; amplitude_m: number }; result: RollingRadiusCurve };
+  study_design: { params: { study: string }; result: StudyDesign };
+  speed_for_nca: { params: { study: string; nca: number }; result: number };
+  /**
+   * Runs the study at x (null: the study as it stands) to the end of the track and scores it.
+   * `weights`: JSON text of eq. (11)'s weights, or null for the study's fixed weights;
+   * `derive_weights`: take them from this run's CVs (the reference run). Sends progress.
+   */
+  evaluate: {
+    params: { study: string; x: number[] | null; weights: string | null; derive_weights: boolean };
+    result: EvaluateResult;
+  };
+  /** Runs the study at x and returns its channels (every `decimate`-th sample, and the CSV). */
+  simulate_channels: { params: { study: string; x: number[] | null; decimate: number }; result: ChannelsResult };
 }
 
 export type Method = keyof Methods;
@@ -130,6 +253,17 @@ export type Response =
   | { id: number; ok: true; result: unknown }
   | { id: number; ok: false; error: ErrorReply };
 
+/** Sent by the worker while a long request runs: the share of the track simulated, 0..1. */
+export interface Progress {
+  id: number;
+  progress: number;
+}
+
+export function isProgress(value: unknown): value is Progress {
+  const v = value as Progress | null;
+  return typeof v === 'object' && v !== null && typeof v.id === 'number' && typeof v.progress === 'number' && !('ok' in v);
+}
+
 export const METHODS: readonly Method[] = [
   'init',
   'version',
@@ -140,6 +274,10 @@ export const METHODS: readonly Method[] = [
   'track_samples',
   'contact_geometry',
   'rolling_radius_difference',
+  'study_design',
+  'speed_for_nca',
+  'evaluate',
+  'simulate_channels',
 ];
 
 export function isMethod(value: unknown): value is Method {

@@ -10,5 +10,7 @@ const scope = self as unknown as DedicatedWorkerGlobalScope;
 let queue: Promise<void> = Promise.resolve();
 
 scope.onmessage = (event: MessageEvent<unknown>) => {
-  queue = queue.then(async () => scope.postMessage(await dispatcher.handle(event.data)));
+  queue = queue.then(async () =>
+    scope.postMessage(await dispatcher.handle(event.data, (id, progress) => scope.postMessage({ id, progress }))),
+  );
 };

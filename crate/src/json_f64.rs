@@ -58,7 +58,9 @@ pub mod optional {
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<f64>, D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Option<f64>, D::Error> {
         Ok(Option::<Wrapped>::deserialize(deserializer)?.map(|w| w.0))
     }
 }
@@ -80,7 +82,10 @@ mod tests {
         let nan: Value = serde_json::from_str("\"nan\"").expect("parse nan");
         assert!(nan.0.is_nan());
         let null: Value = serde_json::from_str("null").expect("parse null");
-        assert!(null.0.is_nan(), "JavaScript writes NaN and Infinity as null");
+        assert!(
+            null.0.is_nan(),
+            "JavaScript writes NaN and Infinity as null"
+        );
         let error = serde_json::from_str::<Value>("\"lots\"").expect_err("garbage refused");
         assert!(error.to_string().contains("got \"lots\""), "{error}");
     }

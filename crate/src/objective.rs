@@ -38,18 +38,31 @@ pub struct ObjectiveSettings {
 impl ObjectiveSettings {
     /// The paper's α = 0.7, β = 0.3, μ = 0.5, V_max at NCA = 1 m/s² (§4.3, §5.1).
     pub fn paper() -> ObjectiveSettings {
-        ObjectiveSettings { alpha: 0.7, beta: 0.3, mu: 0.5, nca_of_max_speed_mps2: 1.0 }
+        ObjectiveSettings {
+            alpha: 0.7,
+            beta: 0.3,
+            mu: 0.5,
+            nca_of_max_speed_mps2: 1.0,
+        }
     }
 
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<(), ObjectiveError> {
         for (field, value) in [("alpha", self.alpha), ("beta", self.beta), ("mu", self.mu)] {
             if !(0.0..=1.0).contains(&value) {
-                return Err(ObjectiveError::BadSetting { field, value, message: "must be within [0, 1]" });
+                return Err(ObjectiveError::BadSetting {
+                    field,
+                    value,
+                    message: "must be within [0, 1]",
+                });
             }
         }
         if !self.nca_of_max_speed_mps2.is_finite() {
-            return Err(ObjectiveError::BadSetting { field: "nca_of_max_speed_mps2", value: self.nca_of_max_speed_mps2, message: "must be finite" });
+            return Err(ObjectiveError::BadSetting {
+                field: "nca_of_max_speed_mps2",
+                value: self.nca_of_max_speed_mps2,
+                message: "must be finite",
+            });
         }
         Ok(())
     }
@@ -59,9 +72,17 @@ impl ObjectiveSettings {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectiveError {
     #[error("{field} = {value}: {message}")]
-    BadSetting { field: &'static str, value: f64, message: &'static str },
+    BadSetting {
+        field: &'static str,
+        value: f64,
+        message: &'static str,
+    },
     #[error("reference CV table: the {group:?} group on {zone} track has CV/limit sum {sum}, so its weights are undefined (eq. 11 needs a sum > 0)")]
-    DegenerateReference { group: Group, zone: &'static str, sum: f64 },
+    DegenerateReference {
+        group: Group,
+        zone: &'static str,
+        sum: f64,
+    },
     #[error("reference CV table: CV_{i},{j} = {value} is not a finite number >= 0")]
     BadReferenceValue { i: usize, j: usize, value: f64 },
     #[error("the CV table has {table} quantities but the weights have {weights}")]
@@ -82,30 +103,67 @@ pub struct Weights {
 impl Weights {
     /// w_ij (i = 1..n, j = 1, 2).
     pub fn get(&self, i: usize, j: usize) -> Option<f64> {
-        self.values.get(i.checked_sub(1)?)?.get(j.checked_sub(1)?).copied()
+        self.values
+            .get(i.checked_sub(1)?)?
+            .get(j.checked_sub(1)?)
+            .copied()
     }
 }
 
 /// Weights of eq. (11) from a reference design's CV table.
 pub fn weights_from_reference(reference: &CvTable) -> Result<Weights, ObjectiveError> {
     let mut values = vec![[0.0; 2]; reference.rows.len()];
-    let groups: Vec<Group> = reference.rows.iter().map(|row| row.quantity.group).collect();
+    let groups: Vec<Group> = reference
+        .rows
+        .iter()
+        .map(|row| row.quantity.group)
+        .collect();
     for (j, zone) in ZONES.iter().enumerate() {
         for row in &reference.rows {
-            let cell = if *zone == Zone::Curve { &row.curve } else { &row.tangent };
+            let cell = if *zone == Zone::Curve {
+                &row.curve
+            } else {
+                &row.tangent
+            };
             if !(cell.ratio.is_finite() && cell.ratio >= 0.0) {
-                return Err(ObjectiveError::BadReferenceValue { i: row.i, j: j + 1, value: cell.value });
+                return Err(ObjectiveError::BadReferenceValue {
+                    i: row.i,
+                    j: j + 1,
+                    value: cell.value,
+                });
             }
         }
         for group in [Group::Safety, Group::Ride] {
-            let members = || reference.rows.iter().enumerate().filter(move |(_, row)| row.quantity.group == group);
-            let ratio = |index: usize| reference.rows.get(index).map(|row| if *zone == Zone::Curve { row.curve.ratio } else { row.tangent.ratio }).unwrap_or(0.0);
+            let members = || {
+                reference
+                    .rows
+                    .iter()
+                    .enumerate()
+                    .filter(move |(_, row)| row.quantity.group == group)
+            };
+            let ratio = |index: usize| {
+                reference
+                    .rows
+                    .get(index)
+                    .map(|row| {
+                        if *zone == Zone::Curve {
+                            row.curve.ratio
+                        } else {
+                            row.tangent.ratio
+                        }
+                    })
+                    .unwrap_or(0.0)
+            };
             let sum: f64 = members().map(|(index, _)| ratio(index)).sum();
             if members().next().is_none() {
                 continue;
             }
             if !(sum > 0.0 && sum.is_finite()) {
-                return Err(ObjectiveError::DegenerateReference { group, zone: zone.as_str(), sum });
+                return Err(ObjectiveError::DegenerateReference {
+                    group,
+                    zone: zone.as_str(),
+                    sum,
+                });
             }
             for (index, _) in members() {
                 if let Some(slot) = values.get_mut(index).and_then(|w| w.get_mut(j)) {
@@ -145,9 +203,17 @@ pub struct PerformanceIndex {
 /// Eq. (10).
 pub fn weighted_sums(table: &CvTable, weights: &Weights) -> Result<WeightedSums, ObjectiveError> {
     if table.rows.len() != weights.values.len() {
-        return Err(ObjectiveError::SizeMismatch { table: table.rows.len(), weights: weights.values.len() });
+        return Err(ObjectiveError::SizeMismatch {
+            table: table.rows.len(),
+            weights: weights.values.len(),
+        });
     }
-    let mut sums = WeightedSums { safety_tangent: 0.0, safety_curve: 0.0, ride_tangent: 0.0, ride_curve: 0.0 };
+    let mut sums = WeightedSums {
+        safety_tangent: 0.0,
+        safety_curve: 0.0,
+        ride_tangent: 0.0,
+        ride_curve: 0.0,
+    };
     for (row, [w_tangent, w_curve]) in table.rows.iter().zip(&weights.values) {
         let (tangent, curve) = (w_tangent * row.tangent.value, w_curve * row.curve.value);
         match row.quantity.group {
@@ -165,18 +231,32 @@ pub fn weighted_sums(table: &CvTable, weights: &Weights) -> Result<WeightedSums,
 }
 
 /// DP of eq. (7)–(10).
-pub fn dynamic_performance(table: &CvTable, weights: &Weights, settings: &ObjectiveSettings) -> Result<PerformanceIndex, ObjectiveError> {
+pub fn dynamic_performance(
+    table: &CvTable,
+    weights: &Weights,
+    settings: &ObjectiveSettings,
+) -> Result<PerformanceIndex, ObjectiveError> {
     settings.validate()?;
     let sums = weighted_sums(table, weights)?;
     let safety = settings.beta * sums.safety_tangent + (1.0 - settings.beta) * sums.safety_curve;
     let ride = settings.beta * sums.ride_tangent + (1.0 - settings.beta) * sums.ride_curve;
     let dp = settings.alpha * safety + (1.0 - settings.alpha) * ride;
-    Ok(PerformanceIndex { sums, safety, ride, dp })
+    Ok(PerformanceIndex {
+        sums,
+        safety,
+        ride,
+        dp,
+    })
 }
 
 /// P of eq. (16): the squared sum of the relative exceedances of the limits.
 pub fn penalty(table: &CvTable) -> f64 {
-    let excess: f64 = table.rows.iter().flat_map(|row| [row.tangent.ratio, row.curve.ratio]).map(|ratio| (ratio - 1.0).max(0.0)).sum();
+    let excess: f64 = table
+        .rows
+        .iter()
+        .flat_map(|row| [row.tangent.ratio, row.curve.ratio])
+        .map(|ratio| (ratio - 1.0).max(0.0))
+        .sum();
     excess * excess
 }
 

@@ -62,11 +62,23 @@ pub enum RecordingError {
     #[error("line {line} (header): empty column name at position {position}")]
     EmptyColumnName { line: usize, position: usize },
     #[error("line {line}: {found} fields, expected {expected} (one per header column)")]
-    FieldCount { line: usize, found: usize, expected: usize },
+    FieldCount {
+        line: usize,
+        found: usize,
+        expected: usize,
+    },
     #[error("line {line}, column \"{column}\": not a number: \"{text}\"")]
-    NotANumber { line: usize, column: String, text: String },
+    NotANumber {
+        line: usize,
+        column: String,
+        text: String,
+    },
     #[error("line {line}, column \"{column}\": not a finite number: \"{text}\"")]
-    NotFinite { line: usize, column: String, text: String },
+    NotFinite {
+        line: usize,
+        column: String,
+        text: String,
+    },
     #[error("line {line}, column \"zone\": unknown zone \"{text}\" (expected tangent, transition or curve)")]
     UnknownZone { line: usize, text: String },
     #[error("line {line}: comment `# {RATE_COMMENT_KEY}=...` has a bad rate \"{text}\": must be a finite number > 0")]
@@ -74,7 +86,13 @@ pub enum RecordingError {
     #[error("too short: {samples} sample(s), at least 2 are needed to establish the sample rate")]
     TooShort { samples: usize },
     #[error("line {line}, column \"t\": time step {step} s is not uniform: expected {expected} s (rate {rate_hz} Hz) within a relative {tolerance}")]
-    NonUniformTime { line: usize, step: f64, expected: f64, rate_hz: f64, tolerance: f64 },
+    NonUniformTime {
+        line: usize,
+        step: f64,
+        expected: f64,
+        rate_hz: f64,
+        tolerance: f64,
+    },
     #[error("column \"t\": time goes from {first} s to {last} s; it must increase to establish the sample rate")]
     TimeDoesNotAdvance { first: f64, last: f64 },
     #[error("line {line}, column \"s\": distance {s} m is below the previous sample's {previous} m (s must not decrease)")]
@@ -84,9 +102,17 @@ pub enum RecordingError {
     #[error("sample rate {rate_hz} Hz: must be finite and > 0")]
     BadRate { rate_hz: f64 },
     #[error("column \"{column}\": {found} samples, expected {expected} (as many as t)")]
-    LengthMismatch { column: String, found: usize, expected: usize },
+    LengthMismatch {
+        column: String,
+        found: usize,
+        expected: usize,
+    },
     #[error("sample {index}, column \"{column}\": not a finite number ({value})")]
-    NonFiniteSample { index: usize, column: String, value: f64 },
+    NonFiniteSample {
+        index: usize,
+        column: String,
+        value: f64,
+    },
     #[error("column \"{column}\" is required")]
     MissingChannel { column: String },
     #[error("channel name \"{name}\": must be non-empty, without commas, quotes, line breaks or surrounding spaces, and not s, t or zone")]
@@ -108,7 +134,12 @@ pub struct ReadOptions<'a> {
 
 impl Default for ReadOptions<'_> {
     fn default() -> Self {
-        ReadOptions { expected_rate_hz: None, required_channels: Vec::new(), zone_of_distance: None, rate_tolerance: DEFAULT_RATE_TOLERANCE }
+        ReadOptions {
+            expected_rate_hz: None,
+            required_channels: Vec::new(),
+            zone_of_distance: None,
+            rate_tolerance: DEFAULT_RATE_TOLERANCE,
+        }
     }
 }
 
@@ -121,21 +152,40 @@ fn valid_channel_name(name: &str) -> bool {
 
 fn parse_number(text: &str, line: usize, column: &str) -> Result<f64, RecordingError> {
     let trimmed = text.trim();
-    let value: f64 = trimmed.parse().map_err(|_| RecordingError::NotANumber { line, column: column.to_string(), text: trimmed.to_string() })?;
+    let value: f64 = trimmed.parse().map_err(|_| RecordingError::NotANumber {
+        line,
+        column: column.to_string(),
+        text: trimmed.to_string(),
+    })?;
     if !value.is_finite() {
-        return Err(RecordingError::NotFinite { line, column: column.to_string(), text: trimmed.to_string() });
+        return Err(RecordingError::NotFinite {
+            line,
+            column: column.to_string(),
+            text: trimmed.to_string(),
+        });
     }
     Ok(value)
 }
 
 /// Checks that every step of `t` is 1 / rate within `tolerance`; `lines[k]` is sample k's line.
-fn check_uniform_time(t: &[f64], rate_hz: f64, tolerance: f64, lines: Option<&[usize]>) -> Result<(), RecordingError> {
+fn check_uniform_time(
+    t: &[f64],
+    rate_hz: f64,
+    tolerance: f64,
+    lines: Option<&[usize]>,
+) -> Result<(), RecordingError> {
     let expected = 1.0 / rate_hz;
     for k in 1..t.len() {
         let step = t[k] - t[k - 1];
         if !((step * rate_hz - 1.0).abs() <= tolerance) {
             let line = lines.and_then(|l| l.get(k).copied()).unwrap_or(k + 1);
-            return Err(RecordingError::NonUniformTime { line, step, expected, rate_hz, tolerance });
+            return Err(RecordingError::NonUniformTime {
+                line,
+                step,
+                expected,
+                rate_hz,
+                tolerance,
+            });
         }
     }
     Ok(())
@@ -143,8 +193,21 @@ fn check_uniform_time(t: &[f64], rate_hz: f64, tolerance: f64, lines: Option<&[u
 
 impl Recording {
     /// Builds a recording, checking lengths, finite values, uniform time and non-decreasing s.
-    pub fn new(sample_rate_hz: f64, s: Vec<f64>, t: Vec<f64>, zone: Vec<Zone>, channels: Vec<Channel>) -> Result<Recording, RecordingError> {
-        let recording = Recording { sample_rate_hz, s, t, zone, channels, comments: Vec::new() };
+    pub fn new(
+        sample_rate_hz: f64,
+        s: Vec<f64>,
+        t: Vec<f64>,
+        zone: Vec<Zone>,
+        channels: Vec<Channel>,
+    ) -> Result<Recording, RecordingError> {
+        let recording = Recording {
+            sample_rate_hz,
+            s,
+            t,
+            zone,
+            channels,
+            comments: Vec::new(),
+        };
         recording.validate()?;
         Ok(recording)
     }
@@ -163,30 +226,55 @@ impl Recording {
         }
         for (column, len) in [("s", self.s.len()), ("zone", self.zone.len())] {
             if len != n {
-                return Err(RecordingError::LengthMismatch { column: column.to_string(), found: len, expected: n });
+                return Err(RecordingError::LengthMismatch {
+                    column: column.to_string(),
+                    found: len,
+                    expected: n,
+                });
             }
         }
         for (position, channel) in self.channels.iter().enumerate() {
             if !valid_channel_name(&channel.name) {
-                return Err(RecordingError::BadChannelName { name: channel.name.clone() });
+                return Err(RecordingError::BadChannelName {
+                    name: channel.name.clone(),
+                });
             }
             if channel.values.len() != n {
-                return Err(RecordingError::LengthMismatch { column: channel.name.clone(), found: channel.values.len(), expected: n });
+                return Err(RecordingError::LengthMismatch {
+                    column: channel.name.clone(),
+                    found: channel.values.len(),
+                    expected: n,
+                });
             }
-            if self.channels[..position].iter().any(|other| other.name == channel.name) {
-                return Err(RecordingError::DuplicateChannel { name: channel.name.clone() });
+            if self.channels[..position]
+                .iter()
+                .any(|other| other.name == channel.name)
+            {
+                return Err(RecordingError::DuplicateChannel {
+                    name: channel.name.clone(),
+                });
             }
         }
-        let columns = [("s", &self.s), ("t", &self.t)].into_iter().chain(self.channels.iter().map(|c| (c.name.as_str(), &c.values)));
+        let columns = [("s", &self.s), ("t", &self.t)]
+            .into_iter()
+            .chain(self.channels.iter().map(|c| (c.name.as_str(), &c.values)));
         for (column, values) in columns {
             if let Some((index, value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(RecordingError::NonFiniteSample { index, column: column.to_string(), value: *value });
+                return Err(RecordingError::NonFiniteSample {
+                    index,
+                    column: column.to_string(),
+                    value: *value,
+                });
             }
         }
         check_uniform_time(&self.t, rate_hz, DEFAULT_RATE_TOLERANCE, None)?;
         for k in 1..n {
             if self.s[k] < self.s[k - 1] {
-                return Err(RecordingError::DecreasingDistance { line: k + 1, s: self.s[k], previous: self.s[k - 1] });
+                return Err(RecordingError::DecreasingDistance {
+                    line: k + 1,
+                    s: self.s[k],
+                    previous: self.s[k - 1],
+                });
             }
         }
         Ok(())
@@ -204,7 +292,10 @@ impl Recording {
 
     /// The samples of channel `name`, if recorded.
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
-        self.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
+        self.channels
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.values.as_slice())
     }
 
     /// Writes the CSV file (CONTRACTS.md format).
@@ -223,7 +314,10 @@ impl Recording {
         }
         out.push('\n');
         for k in 0..self.len() {
-            let (Some(s), Some(t), Some(zone)) = (self.s.get(k), self.t.get(k), self.zone.get(k)) else { break };
+            let (Some(s), Some(t), Some(zone)) = (self.s.get(k), self.t.get(k), self.zone.get(k))
+            else {
+                break;
+            };
             let _ = write!(out, "{s:?},{t:?},{}", zone.as_str());
             for channel in &self.channels {
                 let value = channel.values.get(k).copied().unwrap_or(f64::NAN);
@@ -252,11 +346,20 @@ impl Recording {
             let content = raw.trim_end_matches('\r');
             if let Some(comment) = content.strip_prefix('#') {
                 let comment = comment.strip_prefix(' ').unwrap_or(comment);
-                if let Some(rate_text) = comment.trim().strip_prefix(RATE_COMMENT_KEY).and_then(|r| r.trim_start().strip_prefix('=')) {
+                if let Some(rate_text) = comment
+                    .trim()
+                    .strip_prefix(RATE_COMMENT_KEY)
+                    .and_then(|r| r.trim_start().strip_prefix('='))
+                {
                     let rate_text = rate_text.trim();
                     match rate_text.parse::<f64>() {
                         Ok(rate) if rate.is_finite() && rate > 0.0 => declared_rate = Some(rate),
-                        _ => return Err(RecordingError::BadRateComment { line, text: rate_text.to_string() }),
+                        _ => {
+                            return Err(RecordingError::BadRateComment {
+                                line,
+                                text: rate_text.to_string(),
+                            })
+                        }
                     }
                 } else {
                     comments.push(comment.to_string());
@@ -272,32 +375,56 @@ impl Recording {
                     let names: Vec<String> = fields.iter().map(|f| f.trim().to_string()).collect();
                     for (position, name) in names.iter().enumerate() {
                         if name.is_empty() {
-                            return Err(RecordingError::EmptyColumnName { line, position: position + 1 });
+                            return Err(RecordingError::EmptyColumnName {
+                                line,
+                                position: position + 1,
+                            });
                         }
                         if names[..position].contains(name) {
-                            return Err(RecordingError::DuplicateColumn { line, column: name.clone() });
+                            return Err(RecordingError::DuplicateColumn {
+                                line,
+                                column: name.clone(),
+                            });
                         }
                     }
                     let find = |wanted: &str| names.iter().position(|n| n == wanted);
-                    let s_at = find("s").ok_or(RecordingError::MissingColumn { line, column: "s".into() })?;
-                    let t_at = find("t").ok_or(RecordingError::MissingColumn { line, column: "t".into() })?;
+                    let s_at = find("s").ok_or(RecordingError::MissingColumn {
+                        line,
+                        column: "s".into(),
+                    })?;
+                    let t_at = find("t").ok_or(RecordingError::MissingColumn {
+                        line,
+                        column: "t".into(),
+                    })?;
                     let zone_at = find("zone");
                     if zone_at.is_none() && options.zone_of_distance.is_none() {
-                        return Err(RecordingError::MissingColumn { line, column: "zone".into() });
+                        return Err(RecordingError::MissingColumn {
+                            line,
+                            column: "zone".into(),
+                        });
                     }
                     for required in &options.required_channels {
                         if find(required).is_none() {
-                            return Err(RecordingError::MissingColumn { line, column: required.clone() });
+                            return Err(RecordingError::MissingColumn {
+                                line,
+                                column: required.clone(),
+                            });
                         }
                     }
                     columns = (s_at, t_at, zone_at);
-                    channel_positions = (0..names.len()).filter(|p| *p != s_at && *p != t_at && Some(*p) != zone_at).collect();
+                    channel_positions = (0..names.len())
+                        .filter(|p| *p != s_at && *p != t_at && Some(*p) != zone_at)
+                        .collect();
                     channel_values = vec![Vec::new(); channel_positions.len()];
                     header = Some((line, names));
                 }
                 Some((_, names)) => {
                     if fields.len() != names.len() {
-                        return Err(RecordingError::FieldCount { line, found: fields.len(), expected: names.len() });
+                        return Err(RecordingError::FieldCount {
+                            line,
+                            found: fields.len(),
+                            expected: names.len(),
+                        });
                     }
                     let field = |p: usize| fields.get(p).copied().unwrap_or("");
                     let name = |p: usize| names.get(p).map(String::as_str).unwrap_or("");
@@ -306,11 +433,19 @@ impl Recording {
                     let sample_zone = match columns.2 {
                         Some(p) => {
                             let text = field(p).trim();
-                            Zone::parse(text).ok_or(RecordingError::UnknownZone { line, text: text.to_string() })?
+                            Zone::parse(text).ok_or(RecordingError::UnknownZone {
+                                line,
+                                text: text.to_string(),
+                            })?
                         }
                         None => match options.zone_of_distance {
                             Some(zone_of) => zone_of(distance),
-                            None => return Err(RecordingError::MissingColumn { line, column: "zone".into() }),
+                            None => {
+                                return Err(RecordingError::MissingColumn {
+                                    line,
+                                    column: "zone".into(),
+                                })
+                            }
                         },
                     };
                     for (values, &position) in channel_values.iter_mut().zip(&channel_positions) {
@@ -318,7 +453,11 @@ impl Recording {
                     }
                     if let Some(&previous) = s.last() {
                         if distance < previous {
-                            return Err(RecordingError::DecreasingDistance { line, s: distance, previous });
+                            return Err(RecordingError::DecreasingDistance {
+                                line,
+                                s: distance,
+                                previous,
+                            });
                         }
                     }
                     s.push(distance);
@@ -328,7 +467,9 @@ impl Recording {
                 }
             }
         }
-        let Some((_, names)) = header else { return Err(RecordingError::Empty) };
+        let Some((_, names)) = header else {
+            return Err(RecordingError::Empty);
+        };
         let n = t.len();
         if n < 2 {
             return Err(RecordingError::TooShort { samples: n });
@@ -341,20 +482,36 @@ impl Recording {
             }
         };
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(RecordingError::TimeDoesNotAdvance { first: t[0], last: t[n - 1] });
+            return Err(RecordingError::TimeDoesNotAdvance {
+                first: t[0],
+                last: t[n - 1],
+            });
         }
         check_uniform_time(&t, rate_hz, options.rate_tolerance, Some(&sample_lines))?;
         if let Some(expected_hz) = options.expected_rate_hz {
             if !((rate_hz / expected_hz - 1.0).abs() <= options.rate_tolerance) {
-                return Err(RecordingError::WrongRate { found_hz: rate_hz, expected_hz });
+                return Err(RecordingError::WrongRate {
+                    found_hz: rate_hz,
+                    expected_hz,
+                });
             }
         }
         let channels = channel_positions
             .iter()
             .zip(channel_values)
-            .map(|(&p, values)| Channel { name: names.get(p).cloned().unwrap_or_default(), values })
+            .map(|(&p, values)| Channel {
+                name: names.get(p).cloned().unwrap_or_default(),
+                values,
+            })
             .collect();
-        Ok(Recording { sample_rate_hz: rate_hz, s, t, zone, channels, comments })
+        Ok(Recording {
+            sample_rate_hz: rate_hz,
+            s,
+            t,
+            zone,
+            channels,
+            comments,
+        })
     }
 }
 
@@ -367,10 +524,28 @@ mod tests {
         let rate = 200.0;
         let t: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
         let s: Vec<f64> = t.iter().map(|t| 29.3 * t).collect();
-        let zone = (0..n).map(|k| if k < 20 { Zone::Tangent } else if k < 30 { Zone::Transition } else { Zone::Curve }).collect();
+        let zone = (0..n)
+            .map(|k| {
+                if k < 20 {
+                    Zone::Tangent
+                } else if k < 30 {
+                    Zone::Transition
+                } else {
+                    Zone::Curve
+                }
+            })
+            .collect();
         let channels = vec![
-            Channel { name: "ay_bogie_w1".into(), values: (0..n).map(|k| libm::sin(k as f64 * 0.37) * 1.234_567_891_234e-3).collect() },
-            Channel { name: "az_carbody_front".into(), values: (0..n).map(|k| (k as f64).powi(3) * 1e-7 - 0.1).collect() },
+            Channel {
+                name: "ay_bogie_w1".into(),
+                values: (0..n)
+                    .map(|k| libm::sin(k as f64 * 0.37) * 1.234_567_891_234e-3)
+                    .collect(),
+            },
+            Channel {
+                name: "az_carbody_front".into(),
+                values: (0..n).map(|k| (k as f64).powi(3) * 1e-7 - 0.1).collect(),
+            },
         ];
         let mut recording = Recording::new(rate, s, t, zone, channels).unwrap();
         recording.comments.push("study: paper default".into());
@@ -384,8 +559,15 @@ mod tests {
         let recording = sample_recording();
         let text = recording.to_csv_string();
         let back = Recording::from_csv_str(&text, &ReadOptions::default()).unwrap();
-        assert_eq!(back, recording, "round trip changed the recording; file:\n{text}");
-        assert!(text.lines().any(|l| l == "s,t,zone,ay_bogie_w1,az_carbody_front"), "header missing in:\n{text}");
+        assert_eq!(
+            back, recording,
+            "round trip changed the recording; file:\n{text}"
+        );
+        assert!(
+            text.lines()
+                .any(|l| l == "s,t,zone,ay_bogie_w1,az_carbody_front"),
+            "header missing in:\n{text}"
+        );
     }
 
     fn read(text: &str) -> Result<Recording, RecordingError> {
@@ -418,14 +600,24 @@ mod tests {
             match read(text) {
                 Err(error) => {
                     // Compare the variant and its fields; floats in NonUniformTime are checked by message.
-                    if let (RecordingError::NonUniformTime { line, rate_hz, .. }, RecordingError::NonUniformTime { line: l2, rate_hz: r2, .. }) = (&error, &expected) {
+                    if let (
+                        RecordingError::NonUniformTime { line, rate_hz, .. },
+                        RecordingError::NonUniformTime {
+                            line: l2,
+                            rate_hz: r2,
+                            ..
+                        },
+                    ) = (&error, &expected)
+                    {
                         assert_eq!((line, rate_hz), (l2, r2), "file:\n{text}");
                     } else {
                         assert_eq!(error, expected, "file:\n{text}");
                     }
                     assert!(!error.to_string().is_empty());
                 }
-                Ok(recording) => panic!("accepted a malformed file:\n{text}\nas {recording:?}; expected {expected}"),
+                Ok(recording) => panic!(
+                    "accepted a malformed file:\n{text}\nas {recording:?}; expected {expected}"
+                ),
             }
         }
     }
@@ -433,9 +625,15 @@ mod tests {
     #[test]
     fn messages_name_line_and_column() {
         let error = read("s,t,zone,ay\n0,0,tangent,0.1\n0.1,0.005,tangent,x1\n").unwrap_err();
-        assert_eq!(error.to_string(), "line 3, column \"ay\": not a number: \"x1\"");
+        assert_eq!(
+            error.to_string(),
+            "line 3, column \"ay\": not a number: \"x1\""
+        );
         let error = read("s,t,zone\n0,0,tangent\n").unwrap_err();
-        assert_eq!(error.to_string(), "too short: 1 sample(s), at least 2 are needed to establish the sample rate");
+        assert_eq!(
+            error.to_string(),
+            "too short: 1 sample(s), at least 2 are needed to establish the sample rate"
+        );
     }
 
     #[test]
@@ -447,9 +645,18 @@ mod tests {
             other => panic!("expected a non-uniform time error on line 4, got {other:?}"),
         }
         let text = "s,t,zone,ay\n0,0,tangent,0\n1,0.01,tangent,0\n2,0.02,tangent,0\n";
-        let options = ReadOptions { expected_rate_hz: Some(200.0), ..ReadOptions::default() };
+        let options = ReadOptions {
+            expected_rate_hz: Some(200.0),
+            ..ReadOptions::default()
+        };
         match Recording::from_csv_str(text, &options) {
-            Err(RecordingError::WrongRate { found_hz, expected_hz }) => assert!((found_hz - 100.0).abs() < 1e-9 && expected_hz == 200.0, "{found_hz} {expected_hz}"),
+            Err(RecordingError::WrongRate {
+                found_hz,
+                expected_hz,
+            }) => assert!(
+                (found_hz - 100.0).abs() < 1e-9 && expected_hz == 200.0,
+                "{found_hz} {expected_hz}"
+            ),
             other => panic!("expected a wrong-rate error, got {other:?}"),
         }
     }
@@ -457,15 +664,33 @@ mod tests {
     #[test]
     fn required_channels_are_checked_on_the_header() {
         let text = "s,t,zone,ay_bogie_w1\n0,0,tangent,0\n1,0.005,tangent,0\n";
-        let options = ReadOptions { required_channels: vec!["ay_bogie_w1".into(), "ay_carbody_front".into()], ..ReadOptions::default() };
-        assert_eq!(Recording::from_csv_str(text, &options), Err(RecordingError::MissingColumn { line: 1, column: "ay_carbody_front".into() }));
+        let options = ReadOptions {
+            required_channels: vec!["ay_bogie_w1".into(), "ay_carbody_front".into()],
+            ..ReadOptions::default()
+        };
+        assert_eq!(
+            Recording::from_csv_str(text, &options),
+            Err(RecordingError::MissingColumn {
+                line: 1,
+                column: "ay_carbody_front".into()
+            })
+        );
     }
 
     #[test]
     fn zones_can_come_from_the_track() {
         let text = "s,t,ay\n0,0,0.5\n60,0.005,0.25\n";
-        let zone_of = |s: f64| if s < 50.0 { Zone::Tangent } else { Zone::Transition };
-        let options = ReadOptions { zone_of_distance: Some(&zone_of), ..ReadOptions::default() };
+        let zone_of = |s: f64| {
+            if s < 50.0 {
+                Zone::Tangent
+            } else {
+                Zone::Transition
+            }
+        };
+        let options = ReadOptions {
+            zone_of_distance: Some(&zone_of),
+            ..ReadOptions::default()
+        };
         let recording = Recording::from_csv_str(text, &options).unwrap();
         assert_eq!(recording.zone, vec![Zone::Tangent, Zone::Transition]);
         assert_eq!(recording.channel("ay"), Some(&[0.5, 0.25][..]));
@@ -476,11 +701,30 @@ mod tests {
         let t = vec![0.0, 0.005, 0.01];
         let s = vec![0.0, 1.0, 2.0];
         let zone = vec![Zone::Tangent; 3];
-        let short = vec![Channel { name: "ay".into(), values: vec![0.0, 1.0] }];
-        assert_eq!(Recording::new(200.0, s.clone(), t.clone(), zone.clone(), short), Err(RecordingError::LengthMismatch { column: "ay".into(), found: 2, expected: 3 }));
-        let bad_name = vec![Channel { name: "a,y".into(), values: vec![0.0; 3] }];
-        assert_eq!(Recording::new(200.0, s.clone(), t.clone(), zone.clone(), bad_name), Err(RecordingError::BadChannelName { name: "a,y".into() }));
-        assert!(matches!(Recording::new(100.0, s, t, zone, vec![]), Err(RecordingError::NonUniformTime { .. })));
+        let short = vec![Channel {
+            name: "ay".into(),
+            values: vec![0.0, 1.0],
+        }];
+        assert_eq!(
+            Recording::new(200.0, s.clone(), t.clone(), zone.clone(), short),
+            Err(RecordingError::LengthMismatch {
+                column: "ay".into(),
+                found: 2,
+                expected: 3
+            })
+        );
+        let bad_name = vec![Channel {
+            name: "a,y".into(),
+            values: vec![0.0; 3],
+        }];
+        assert_eq!(
+            Recording::new(200.0, s.clone(), t.clone(), zone.clone(), bad_name),
+            Err(RecordingError::BadChannelName { name: "a,y".into() })
+        );
+        assert!(matches!(
+            Recording::new(100.0, s, t, zone, vec![]),
+            Err(RecordingError::NonUniformTime { .. })
+        ));
     }
 }
 

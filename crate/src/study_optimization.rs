@@ -24,7 +24,10 @@
 use crate::glods::{ActivePoint, GlodsConfig, SearchStrategy};
 use crate::homologation::Settings;
 use crate::objective::{Evaluation, ObjectiveSettings, Weights};
-use crate::studies::{self, evaluation_of, homologation_settings, objective_settings, run_cv, study_weights, RunCase, StudiesError};
+use crate::studies::{
+    self, evaluation_of, homologation_settings, objective_settings, run_cv, study_weights, RunCase,
+    StudiesError,
+};
 use crate::study::{self, Study};
 
 /// Errors of setting up or running a study optimisation; each names the study field or the
@@ -55,27 +58,46 @@ fn search_of(search: study::SearchStrategy) -> SearchStrategy {
 pub fn glods_config(study: &Study) -> Result<GlodsConfig, StudyOptimizationError> {
     let errors = study::validate(study);
     if let Some(first) = errors.first() {
-        return Err(StudyOptimizationError::BadStudy { path: first.path.clone(), message: first.message.clone() });
+        return Err(StudyOptimizationError::BadStudy {
+            path: first.path.clone(),
+            message: first.message.clone(),
+        });
     }
     let bounds = study.design_bounds().map_err(|e| match e {
         study::StudyError::Invalid { errors } if !errors.is_empty() => {
-            StudyOptimizationError::BadStudy { path: errors[0].path.clone(), message: errors[0].message.clone() }
+            StudyOptimizationError::BadStudy {
+                path: errors[0].path.clone(),
+                message: errors[0].message.clone(),
+            }
         }
-        other => StudyOptimizationError::BadStudy { path: "design_variables".into(), message: other.to_string() },
+        other => StudyOptimizationError::BadStudy {
+            path: "design_variables".into(),
+            message: other.to_string(),
+        },
     })?;
     let (lower, upper): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
     let mut config = GlodsConfig::new(lower, upper);
     config.budget = study.optimiser.budget as usize;
     config.seed = study.optimiser.seed;
     config.search = search_of(study.optimiser.search);
-    config.validate().map_err(|e| StudyOptimizationError::BadStudy { path: "optimiser".into(), message: e.to_string() })?;
+    config
+        .validate()
+        .map_err(|e| StudyOptimizationError::BadStudy {
+            path: "optimiser".into(),
+            message: e.to_string(),
+        })?;
     Ok(config)
 }
 
 fn bad_study(error: StudiesError) -> StudyOptimizationError {
     match error {
-        StudiesError::BadStudy { path, message } => StudyOptimizationError::BadStudy { path, message },
-        other => StudyOptimizationError::BadStudy { path: "study".into(), message: other.to_string() },
+        StudiesError::BadStudy { path, message } => {
+            StudyOptimizationError::BadStudy { path, message }
+        }
+        other => StudyOptimizationError::BadStudy {
+            path: "study".into(),
+            message: other.to_string(),
+        },
     }
 }
 
@@ -93,7 +115,10 @@ pub struct StudyObjective {
 impl StudyObjective {
     /// Reads the study's settings; with `objective.weights = {kind: reference_design}` runs the
     /// original design first and takes eq. (11)'s weights from its CV table.
-    pub fn new(study: &Study, runner: &dyn RunCase) -> Result<StudyObjective, StudyOptimizationError> {
+    pub fn new(
+        study: &Study,
+        runner: &dyn RunCase,
+    ) -> Result<StudyObjective, StudyOptimizationError> {
         let homologation = homologation_settings(study).map_err(bad_study)?;
         let objective = objective_settings(study).map_err(bad_study)?;
         let (weights, reference) = match study_weights(study).map_err(bad_study)? {
@@ -104,19 +129,43 @@ impl StudyObjective {
                 (result.weights.clone(), Some(result))
             }
         };
-        Ok(StudyObjective { study: study.clone(), homologation, objective, weights, reference })
+        Ok(StudyObjective {
+            study: study.clone(),
+            homologation,
+            objective,
+            weights,
+            reference,
+        })
     }
 
     /// One evaluation: the study with x applied, run, post-processed and scored (eq. 15–18).
-    pub fn evaluate(&self, x: &[f64], runner: &dyn RunCase) -> Result<Evaluation, StudyOptimizationError> {
-        let failed = |source: StudiesError| StudyOptimizationError::Evaluation { x: x.to_vec(), source };
-        let case = self
-            .study
-            .with_design_point(x)
-            .map_err(|source| failed(StudiesError::Study { context: "design point".into(), source }))?;
+    pub fn evaluate(
+        &self,
+        x: &[f64],
+        runner: &dyn RunCase,
+    ) -> Result<Evaluation, StudyOptimizationError> {
+        let failed = |source: StudiesError| StudyOptimizationError::Evaluation {
+            x: x.to_vec(),
+            source,
+        };
+        let case = self.study.with_design_point(x).map_err(|source| {
+            failed(StudiesError::Study {
+                context: "design point".into(),
+                source,
+            })
+        })?;
         let name = format!("x = {x:?}");
         let (cv, cost) = run_cv(runner, &case, &name).map_err(failed)?;
-        evaluation_of(&case, x.to_vec(), &cv, cost, &self.weights, &self.objective, &name).map_err(failed)
+        evaluation_of(
+            &case,
+            x.to_vec(),
+            &cv,
+            cost,
+            &self.weights,
+            &self.objective,
+            &name,
+        )
+        .map_err(failed)
     }
 }
 
@@ -134,15 +183,30 @@ pub struct DesignRow {
 
 impl DesignRow {
     pub fn of(evaluation: &Evaluation, id: Option<u64>) -> DesignRow {
-        DesignRow { x: evaluation.x.clone(), speed: evaluation.speed, f: evaluation.f, evaluation: id }
+        DesignRow {
+            x: evaluation.x.clone(),
+            speed: evaluation.speed,
+            f: evaluation.f,
+            evaluation: id,
+        }
     }
 
     /// The row of design x with value f, its speed V(NCA) from the study (the NCA variable of
     /// x, or run.nca when the study has none; NaN when no speed results).
     pub fn at(study: &Study, x: &[f64], f: f64, id: Option<u64>) -> DesignRow {
-        let nca_index = study.design_variables.iter().position(|v| v.kind == study::DesignVariableKind::Nca);
-        let nca = nca_index.and_then(|i| x.get(i).copied()).unwrap_or(study.run.nca);
-        DesignRow { x: x.to_vec(), speed: study.speed_for_nca(nca).unwrap_or(f64::NAN), f, evaluation: id }
+        let nca_index = study
+            .design_variables
+            .iter()
+            .position(|v| v.kind == study::DesignVariableKind::Nca);
+        let nca = nca_index
+            .and_then(|i| x.get(i).copied())
+            .unwrap_or(study.run.nca);
+        DesignRow {
+            x: x.to_vec(),
+            speed: study.speed_for_nca(nca).unwrap_or(f64::NAN),
+            f,
+            evaluation: id,
+        }
     }
 }
 
@@ -167,13 +231,15 @@ impl Table8 {
     /// Active points with their speed V(NCA) from the study (NaN when the study has no NCA
     /// variable and its speed reference gives none).
     pub fn active_rows(study: &Study, active: &[ActivePoint]) -> Vec<DesignRow> {
-        active.iter().map(|a| DesignRow::at(study, &a.x, a.f, Some(a.evaluation))).collect()
+        active
+            .iter()
+            .map(|a| DesignRow::at(study, &a.x, a.f, Some(a.evaluation)))
+            .collect()
     }
 
     /// The table as text: one column per design, one row per variable, then speed and f.
     pub fn to_text(&self) -> String {
-        let mut columns: Vec<(String, &DesignRow)> =
-            vec![("Initial".into(), &self.initial)];
+        let mut columns: Vec<(String, &DesignRow)> = vec![("Initial".into(), &self.initial)];
         if let Some(optimal) = &self.optimal {
             columns.push(("Optimal".into(), optimal));
         }
@@ -181,7 +247,8 @@ impl Table8 {
         for (k, row) in self.active.iter().enumerate() {
             columns.push((format!("Active {}", k + 1), row));
         }
-        let mut out = String::from("Table 8 layout (paper §5.3): designs, operating speed and objective\n");
+        let mut out =
+            String::from("Table 8 layout (paper §5.3): designs, operating speed and objective\n");
         out.push_str(&format!("{:<12}", "variable"));
         for (name, _) in &columns {
             out.push_str(&format!("{name:>14}"));
@@ -190,7 +257,13 @@ impl Table8 {
         for (i, label) in self.variables.iter().enumerate() {
             out.push_str(&format!("{label:<12}"));
             for (_, row) in &columns {
-                let value = row.x.get(i).map_or("-".to_string(), |v| if v.abs() >= 1e4 { format!("{v:.4e}") } else { format!("{v:.4}") });
+                let value = row.x.get(i).map_or("-".to_string(), |v| {
+                    if v.abs() >= 1e4 {
+                        format!("{v:.4e}")
+                    } else {
+                        format!("{v:.4}")
+                    }
+                });
                 out.push_str(&format!("{value:>14}"));
             }
             out.push('\n');
@@ -202,7 +275,14 @@ impl Table8 {
         out.push('\n');
         out.push_str(&format!("{:<12}", "f"));
         for (_, row) in &columns {
-            out.push_str(&format!("{:>14}", if row.f.is_finite() { format!("{:.4}", row.f) } else { "inf".into() }));
+            out.push_str(&format!(
+                "{:>14}",
+                if row.f.is_finite() {
+                    format!("{:.4}", row.f)
+                } else {
+                    "inf".into()
+                }
+            ));
         }
         out.push('\n');
         out
@@ -232,6 +312,9 @@ mod tests {
         let mut study = default_study();
         study.design_variables[1].upper = Some(0.05e6);
         let error = glods_config(&study).expect_err("upper below lower");
-        assert!(error.to_string().starts_with("design_variables[1]"), "{error}");
+        assert!(
+            error.to_string().starts_with("design_variables[1]"),
+            "{error}"
+        );
     }
 }

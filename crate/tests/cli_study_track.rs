@@ -5,7 +5,10 @@
 use std::process::Command;
 
 fn railopt(args: &[&str]) -> (i32, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_railopt")).args(args).output().unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_railopt"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         output.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&output.stdout).into_owned(),
@@ -36,7 +39,10 @@ fn study_default_validates_and_a_broken_one_exits_2_with_paths() {
     let (code, _, err) = railopt(&["study", "validate", bad.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("vehicle.bodies[2].mass: must be > 0"), "{err}");
-    assert!(err.contains("homologation.alpha: must be > 0 and < 1"), "{err}");
+    assert!(
+        err.contains("homologation.alpha: must be > 0 and < 1"),
+        "{err}"
+    );
 
     let (code, list, _) = railopt(&["study", "scenarios"]);
     assert_eq!(code, 0);
@@ -64,11 +70,18 @@ fn track_json_summary_of_the_default_study() {
     let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(summary["length_m"], 2000.0);
     let speed = summary["speed_mps"].as_f64().unwrap();
-    assert!((speed - 36.88).abs() < 0.005, "speed {speed} vs Table 8 36.88 m/s");
+    assert!(
+        (speed - 36.88).abs() < 0.005,
+        "speed {speed} vs Table 8 36.88 m/s"
+    );
     assert_eq!(summary["irregularity_std_d1_mm"]["left_vertical"], 0.0);
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
-    assert!(rows[0].starts_with("s,x,y,heading,curvature,cant,zone"), "{}", rows[0]);
+    assert!(
+        rows[0].starts_with("s,x,y,heading,curvature,cant,zone"),
+        "{}",
+        rows[0]
+    );
     assert_eq!(rows.len(), 1 + 401, "header and 401 samples every 5 m");
 
     let (code, _, err) = railopt(&["track", "/nonexistent/study.json"]);
@@ -86,7 +99,9 @@ fn track_reads_a_measured_file_relative_to_the_study() {
         serde_json::json!({"kind": "measured", "file": "measured.csv", "blend_length": 5.0});
     let study = temp_file("measured_study.json", &value.to_string());
     // A 10 m wavelength of 1 mm amplitude on the left rail's vertical, sampled every 0.5 m.
-    let mut csv = String::from("# synthetic record\ns,left_lateral,left_vertical,right_lateral,right_vertical\n");
+    let mut csv = String::from(
+        "# synthetic record\ns,left_lateral,left_vertical,right_lateral,right_vertical\n",
+    );
     for i in 0..=520 {
         let s = 0.5 * i as f64;
         csv.push_str(&format!(
@@ -98,9 +113,14 @@ fn track_reads_a_measured_file_relative_to_the_study() {
     let (code, out, err) = railopt(&["track", study.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{err}");
     let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let std = summary["irregularity_std_d1_mm"]["left_vertical"].as_f64().unwrap();
+    let std = summary["irregularity_std_d1_mm"]["left_vertical"]
+        .as_f64()
+        .unwrap();
     // A sine of amplitude 1 mm has standard deviation 1/√2 mm; its 10 m wavelength is in D1.
-    assert!((std - 0.5f64.sqrt()).abs() < 0.02, "D1 std {std} mm vs 0.7071 mm");
+    assert!(
+        (std - 0.5f64.sqrt()).abs() < 0.02,
+        "D1 std {std} mm vs 0.7071 mm"
+    );
     assert_eq!(summary["irregularity_std_d1_mm"]["right_vertical"], 0.0);
 
     temp_file(
@@ -109,5 +129,8 @@ fn track_reads_a_measured_file_relative_to_the_study() {
     );
     let (code, _, err) = railopt(&["track", study.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("line 3, column \"left_vertical\": not a number"), "{err}");
+    assert!(
+        err.contains("line 3, column \"left_vertical\": not a number"),
+        "{err}"
+    );
 }

@@ -13,15 +13,27 @@ use railopt::profile::{RailProfile, WheelProfile};
 const GOLDEN: &str = include_str!("golden/contact_workload.txt");
 
 fn figures() -> Vec<(&'static str, f64)> {
-    let model = ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model");
+    let model = ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        ContactSettings::default(),
+    )
+    .expect("model");
     let conicity = equivalent_conicity(&model, 0.003, RollMode::Free).expect("conicity");
     let mut workload = ContactWorkload::new(model).expect("workload");
     let checksum = workload.run(300);
-    vec![("checksum", checksum), ("equivalent_conicity_3mm", conicity)]
+    vec![
+        ("checksum", checksum),
+        ("equivalent_conicity_3mm", conicity),
+    ]
 }
 
 fn render(figures: &[(&str, f64)]) -> String {
-    figures.iter().map(|(name, value)| format!("{name}:{:016x} # {value:e}\n", value.to_bits())).collect()
+    figures
+        .iter()
+        .map(|(name, value)| format!("{name}:{:016x} # {value:e}\n", value.to_bits()))
+        .collect()
 }
 
 fn check() {
@@ -31,11 +43,18 @@ fn check() {
     assert!(conicity > 0.1 && conicity < 0.3, "γe {conicity}");
     #[cfg(not(target_arch = "wasm32"))]
     if std::env::var_os("RAILOPT_UPDATE_GOLDEN").is_some() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/contact_workload.txt");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/contact_workload.txt"
+        );
         std::fs::write(path, render(&figures)).expect("writes golden");
         return;
     }
-    assert_eq!(render(&figures), GOLDEN, "contact figures differ from the golden bit patterns");
+    assert_eq!(
+        render(&figures),
+        GOLDEN,
+        "contact figures differ from the golden bit patterns"
+    );
 }
 
 #[cfg(not(target_arch = "wasm32"))]

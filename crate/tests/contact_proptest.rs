@@ -6,20 +6,46 @@
 
 use proptest::prelude::*;
 use railopt::contact::conicity::{rigid_rest_position, RollMode};
-use railopt::contact::{ContactModel, ContactSettings, RailState, WheelsetContact, WheelsetContactCache, WheelsetGeometry, WheelsetState};
+use railopt::contact::{
+    ContactModel, ContactSettings, RailState, WheelsetContact, WheelsetContactCache,
+    WheelsetGeometry, WheelsetState,
+};
 use railopt::profile::{RailProfile, WheelProfile};
 
 fn model() -> ContactModel {
-    ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
+    ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        ContactSettings::default(),
+    )
+    .expect("model")
 }
 
 fn assert_same(a: &WheelsetContact, b: &WheelsetContact) -> Result<(), TestCaseError> {
     for (wa, wb) in [(&a.left, &b.left), (&a.right, &b.right)] {
         for (pa, pb) in [(&wa.tread, &wb.tread), (&wa.flange, &wb.flange)] {
-            prop_assert_eq!(pa.found, pb.found, "{:?}: warm found {} cold found {}", pa.candidate, pa.found, pb.found);
+            prop_assert_eq!(
+                pa.found,
+                pb.found,
+                "{:?}: warm found {} cold found {}",
+                pa.candidate,
+                pa.found,
+                pb.found
+            );
             if pa.found {
-                prop_assert!((pa.wheel_profile_coordinate - pb.wheel_profile_coordinate).abs() < 1e-7, "s warm {} cold {}", pa.wheel_profile_coordinate, pb.wheel_profile_coordinate);
-                prop_assert!((pa.normal_force - pb.normal_force).abs() <= 1e-4 * (1.0 + pb.normal_force), "N warm {} cold {}", pa.normal_force, pb.normal_force);
+                prop_assert!(
+                    (pa.wheel_profile_coordinate - pb.wheel_profile_coordinate).abs() < 1e-7,
+                    "s warm {} cold {}",
+                    pa.wheel_profile_coordinate,
+                    pb.wheel_profile_coordinate
+                );
+                prop_assert!(
+                    (pa.normal_force - pb.normal_force).abs() <= 1e-4 * (1.0 + pb.normal_force),
+                    "N warm {} cold {}",
+                    pa.normal_force,
+                    pb.normal_force
+                );
             }
         }
     }

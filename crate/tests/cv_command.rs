@@ -21,7 +21,12 @@ fn synthetic_run() -> Recording {
     let speed = 36.88;
     let mut layout = vec![(Zone::Tangent, 50.0)];
     for _ in 0..3 {
-        layout.extend([(Zone::Transition, 25.0), (Zone::Curve, 100.0), (Zone::Transition, 25.0), (Zone::Tangent, 100.0)]);
+        layout.extend([
+            (Zone::Transition, 25.0),
+            (Zone::Curve, 100.0),
+            (Zone::Transition, 25.0),
+            (Zone::Tangent, 100.0),
+        ]);
     }
     let length: f64 = layout.iter().map(|l| l.1).sum();
     let n = (length / speed * rate) as usize;
@@ -55,7 +60,17 @@ fn synthetic_run() -> Recording {
     };
     let mut channel = |name: &str, sigma: f64, quasi_static: bool| Channel {
         name: name.to_string(),
-        values: s.iter().map(|&d| gaussian(sigma) + if quasi_static { zone_and_level(d).1 } else { 0.0 }).collect(),
+        values: s
+            .iter()
+            .map(|&d| {
+                gaussian(sigma)
+                    + if quasi_static {
+                        zone_and_level(d).1
+                    } else {
+                        0.0
+                    }
+            })
+            .collect(),
     };
     let channels = vec![
         channel("ay_bogie_w1", 0.4, false),
@@ -67,7 +82,9 @@ fn synthetic_run() -> Recording {
         channel("Q_w1_left", 1000.0, false),
     ];
     let mut recording = Recording::new(rate, s, t, zone, channels).unwrap();
-    recording.comments.push("synthetic run for tests/cv_command.rs".into());
+    recording
+        .comments
+        .push("synthetic run for tests/cv_command.rs".into());
     recording
 }
 
@@ -75,7 +92,8 @@ struct TempFile(PathBuf);
 
 impl TempFile {
     fn new(name: &str, contents: &str) -> TempFile {
-        let path = std::env::temp_dir().join(format!("railopt-cv-test-{}-{name}", std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("railopt-cv-test-{}-{name}", std::process::id()));
         std::fs::write(&path, contents).unwrap();
         TempFile(path)
     }
@@ -88,7 +106,10 @@ impl Drop for TempFile {
 }
 
 fn railopt(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_railopt")).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_railopt"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 #[test]
@@ -97,13 +118,23 @@ fn cv_json_equals_the_in_memory_evaluation() {
     let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
     let file = TempFile::new("run.csv", &recording.to_csv_string());
     let output = railopt(&["cv", file.0.to_str().unwrap(), "--json"]);
-    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let table: CvTable = serde_json::from_slice(&output.stdout).unwrap();
-    assert_eq!(table, expected, "CV table from the file differs from the in-memory one");
+    assert_eq!(
+        table, expected,
+        "CV table from the file differs from the in-memory one"
+    );
     // 3 tangent and 3 curve sections; quasi-static 0.5 m/s² in curves → CV_15,2 ≈ 0.5
     assert_eq!(table.sections.len(), 6);
     let qst = table.value(15, 2).unwrap();
-    assert!((qst - 0.5).abs() < 0.02, "CV_15,2 {qst}, expected about 0.5");
+    assert!(
+        (qst - 0.5).abs() < 0.02,
+        "CV_15,2 {qst}, expected about 0.5"
+    );
 }
 
 #[test]
@@ -112,13 +143,31 @@ fn cv_text_is_the_table5_layout() {
     let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
     let file = TempFile::new("text.csv", &recording.to_csv_string());
     let output = railopt(&["cv", file.0.to_str().unwrap()]);
-    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let stdout = String::from_utf8(output.stdout).unwrap();
-    let rows: Vec<&str> = stdout.lines().filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<usize>().is_ok())).collect();
+    let rows: Vec<&str> = stdout
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<usize>().is_ok())
+        })
+        .collect();
     assert_eq!(rows.len(), 16, "{stdout}");
     let first = format!("{:.3}", expected.value(1, 1).unwrap());
-    assert!(rows[0].contains(&first), "row 1 {:?} lacks CV_1,1 = {first}", rows[0]);
-    assert!(stdout.contains("sections: 3 tangent (j=1), 3 curve (j=2)"), "{stdout}");
+    assert!(
+        rows[0].contains(&first),
+        "row 1 {:?} lacks CV_1,1 = {first}",
+        rows[0]
+    );
+    assert!(
+        stdout.contains("sections: 3 tangent (j=1), 3 curve (j=2)"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -135,7 +184,10 @@ fn malformed_files_exit_2_with_the_line_and_column() {
     let output = railopt(&["cv", bad.0.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("line 13, column \"ay_bogie_w4\": not a number: \"1.2.3\""), "stderr: {stderr}");
+    assert!(
+        stderr.contains("line 13, column \"ay_bogie_w4\": not a number: \"1.2.3\""),
+        "stderr: {stderr}"
+    );
 
     // a required channel missing from the header
     let mut reduced = recording.clone();
@@ -144,7 +196,10 @@ fn malformed_files_exit_2_with_the_line_and_column() {
     let output = railopt(&["cv", missing.0.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("line 3 (header): missing column \"az_carbody_rear\""), "stderr: {stderr}");
+    assert!(
+        stderr.contains("line 3 (header): missing column \"az_carbody_rear\""),
+        "stderr: {stderr}"
+    );
 
     // too short for one section: only the settling tangent
     let short = "s,t,zone,ay_bogie_w1,ay_bogie_w4,ay_carbody_front,ay_carbody_rear,az_carbody_front,az_carbody_rear\n0,0,tangent,0,0,0,0,0,0\n0.18,0.005,tangent,0,0,0,0,0,0\n";
@@ -152,7 +207,10 @@ fn malformed_files_exit_2_with_the_line_and_column() {
     let output = railopt(&["cv", short.0.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("too short for one section"), "stderr: {stderr}");
+    assert!(
+        stderr.contains("too short for one section"),
+        "stderr: {stderr}"
+    );
 
     let output = railopt(&["cv", "/nonexistent/channels.csv"]);
     assert_eq!(output.status.code(), Some(2));
@@ -164,7 +222,8 @@ fn malformed_files_exit_2_with_the_line_and_column() {
 #[test]
 fn cv_with_study_takes_zones_from_the_track() {
     let default = study::default_study();
-    let track = report::build_track(&default, &|name: &str| Err(format!("no file {name}"))).unwrap();
+    let track =
+        report::build_track(&default, &|name: &str| Err(format!("no file {name}"))).unwrap();
     let rate = 200.0;
     let speed = default.speed_for_nca(default.run.nca).unwrap();
     let n = (track.length() / speed * rate) as usize;
@@ -172,16 +231,36 @@ fn cv_with_study_takes_zones_from_the_track() {
     let s: Vec<f64> = t.iter().map(|t| speed * t).collect();
     let zone: Vec<Zone> = s.iter().map(|&d| track.at(d).zone).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(14363);
-    let channels = ["ay_bogie_w1", "ay_bogie_w4", "ay_carbody_front", "ay_carbody_rear", "az_carbody_front", "az_carbody_rear"]
-        .iter()
-        .map(|name| Channel {
-            name: name.to_string(),
-            values: s.iter().map(|&d| 0.3 * track.at(d).curvature * 1000.0 + ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.4).collect(),
-        })
-        .collect();
+    let channels = [
+        "ay_bogie_w1",
+        "ay_bogie_w4",
+        "ay_carbody_front",
+        "ay_carbody_rear",
+        "az_carbody_front",
+        "az_carbody_rear",
+    ]
+    .iter()
+    .map(|name| Channel {
+        name: name.to_string(),
+        values: s
+            .iter()
+            .map(|&d| {
+                0.3 * track.at(d).curvature * 1000.0
+                    + ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.4
+            })
+            .collect(),
+    })
+    .collect();
     let recording = Recording::new(rate, s, t, zone, channels).unwrap();
     let expected = evaluate(&recording, &Settings::paper_table3()).unwrap();
-    assert_eq!(expected.sections.iter().filter(|x| x.zone == Zone::Curve).count(), 8);
+    assert_eq!(
+        expected
+            .sections
+            .iter()
+            .filter(|x| x.zone == Zone::Curve)
+            .count(),
+        8
+    );
 
     // the same file without its zone column
     let without_zone: String = recording
@@ -192,15 +271,32 @@ fn cv_with_study_takes_zones_from_the_track() {
                 return format!("{line}\n");
             }
             let fields: Vec<&str> = line.split(',').collect();
-            let kept: Vec<&str> = fields.iter().enumerate().filter(|(i, _)| *i != 2).map(|(_, f)| *f).collect();
+            let kept: Vec<&str> = fields
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != 2)
+                .map(|(_, f)| *f)
+                .collect();
             format!("{}\n", kept.join(","))
         })
         .collect();
-    assert!(without_zone.lines().any(|l| l.starts_with("s,t,ay_bogie_w1")));
+    assert!(without_zone
+        .lines()
+        .any(|l| l.starts_with("s,t,ay_bogie_w1")));
     let channels_file = TempFile::new("nozone.csv", &without_zone);
     let study_file = TempFile::new("study.json", &study::to_json(&default));
-    let output = railopt(&["cv", channels_file.0.to_str().unwrap(), "--study", study_file.0.to_str().unwrap(), "--json"]);
-    assert!(output.status.success(), "stderr: {}", String::from_utf8_lossy(&output.stderr));
+    let output = railopt(&[
+        "cv",
+        channels_file.0.to_str().unwrap(),
+        "--study",
+        study_file.0.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        output.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let table: CvTable = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(table, expected);
 

@@ -7,8 +7,8 @@
 
 use nalgebra::Vector3;
 use railopt::dynamics::{
-    solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings, ExternalForces, MultibodySystem,
-    StateTolerances,
+    solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings,
+    ExternalForces, MultibodySystem, StateTolerances,
 };
 use railopt::integrate::{Dopri5, Dopri5Settings, Integrator, NoOutput, Progress};
 use railopt::study::default_study;
@@ -29,7 +29,12 @@ const AXLE_ENDS: [Vector3<f64>; 2] = [Vector3::new(0.0, 0.75, 0.0), Vector3::new
 
 impl ExternalForces for AxleSupport {
     type Error = Infallible;
-    fn add_loads(&mut self, _t: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), Infallible> {
+    fn add_loads(
+        &mut self,
+        _t: f64,
+        bodies: &[BodyState],
+        loads: &mut [BodyLoad],
+    ) -> Result<(), Infallible> {
         let stiffness = Vector3::new(1e8, 1e8, 1e9);
         for (index, &w) in self.wheelsets.iter().enumerate() {
             for side in 0..2 {
@@ -64,8 +69,15 @@ fn report(message: &str) {
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 fn vehicle_on_axle_support_settles_and_hashes_identically() {
     let model = vehicle_from_study(&default_study().vehicle).unwrap();
-    let nominal = model.wheelsets.iter().map(|&w| [0, 1].map(|side| model.initial_point(Anchor::Body(w), &AXLE_ENDS[side]))).collect();
-    let support = AxleSupport { wheelsets: model.wheelsets.clone(), nominal };
+    let nominal = model
+        .wheelsets
+        .iter()
+        .map(|&w| [0, 1].map(|side| model.initial_point(Anchor::Body(w), &AXLE_ENDS[side])))
+        .collect();
+    let support = AxleSupport {
+        wheelsets: model.wheelsets.clone(),
+        nominal,
+    };
     let wheelsets = model.wheelsets.clone();
     let weight = model.total_mass() * model.gravity;
     let mut system = MultibodySystem::new(model, support).unwrap();
@@ -74,32 +86,45 @@ fn vehicle_on_axle_support_settles_and_hashes_identically() {
     for &w in &wheelsets {
         selection.fix(w, 4);
     }
-    solve_static_equilibrium(&mut system, 0.0, &mut state, &selection, &EquilibriumSettings::for_weight(weight)).unwrap();
+    solve_static_equilibrium(
+        &mut system,
+        0.0,
+        &mut state,
+        &selection,
+        &EquilibriumSettings::for_weight(weight),
+    )
+    .unwrap();
     let equilibrium = state.clone();
     // Carbody 5 mm to the left: the secondary suspension's lateral modes are excited and
     // damped (secondary lateral dampers, Table 2).
     state[1] += 0.005;
     let settings = Dopri5Settings::new(StateTolerances::default().tolerances(7));
     let mut integrator = Dopri5::new(&system, 0.0, &state, 1.5, settings, None).unwrap();
-    while !matches!(integrator.advance(&mut system, 500, &mut NoOutput).unwrap(), Progress::Finished { .. }) {}
+    while !matches!(
+        integrator.advance(&mut system, 500, &mut NoOutput).unwrap(),
+        Progress::Finished { .. }
+    ) {}
     let end = integrator.state();
     // The damped lateral motion returns towards the equilibrium.
     assert!(end.iter().all(|v| v.is_finite()));
     let lateral_left = (end[1] - equilibrium[1]).abs();
-    assert!(lateral_left < 0.2 * 0.005, "carbody lateral offset {lateral_left} m after 1.5 s (started at 5 mm)");
+    assert!(
+        lateral_left < 0.2 * 0.005,
+        "carbody lateral offset {lateral_left} m after 1.5 s (started at 5 mm)"
+    );
     let stats = integrator.stats();
     let hash = fnv1a(end);
     report(&format!(
         "dynamics determinism: final-state hash {:016x}, {} steps, {} rejected, {} rhs",
-        hash,
-        stats.steps,
-        stats.rejected_steps,
-        stats.rhs_evaluations
+        hash, stats.steps, stats.rejected_steps, stats.rhs_evaluations
     ));
     // The same bits on both targets: this constant was measured natively (x86_64) and the
     // same test asserts it under wasm-bindgen-test-runner. A change to the dynamics or the
     // integrator that moves it must update it here, on purpose.
-    assert_eq!(hash, FINAL_STATE_HASH, "final-state hash {hash:016x}, expected {FINAL_STATE_HASH:016x}");
+    assert_eq!(
+        hash, FINAL_STATE_HASH,
+        "final-state hash {hash:016x}, expected {FINAL_STATE_HASH:016x}"
+    );
 }
 
 /// FNV-1a hash of the final state's bits, measured 2026-12-14 (935 steps, 6200 right-hand sides).

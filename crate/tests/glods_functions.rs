@@ -29,8 +29,11 @@ fn budget_for(name: &str) -> usize {
 }
 
 fn settings(name: &str, lower: Vec<f64>, upper: Vec<f64>, budget: usize) -> GlodsConfig {
-    let mut config =
-        if name == "goldstein_price" { GlodsConfig::reference(lower, upper) } else { GlodsConfig::new(lower, upper) };
+    let mut config = if name == "goldstein_price" {
+        GlodsConfig::reference(lower, upper)
+    } else {
+        GlodsConfig::new(lower, upper)
+    };
     config.budget = budget;
     config.step_tolerance = 1e-6;
     config
@@ -41,9 +44,15 @@ fn best_value_within_1e4_of_global_minimum() {
     let mut failures = Vec::new();
     for problem in problems::issue_problems() {
         let budget = budget_for(&problem.name);
-        let config = settings(&problem.name, problem.lower.clone(), problem.upper.clone(), budget);
+        let config = settings(
+            &problem.name,
+            problem.lower.clone(),
+            problem.upper.clone(),
+            budget,
+        );
         let objective = problem.objective;
-        let result = run(config, &move |x: &[f64]| objective(x), 1, &mut NoObserver).expect("valid settings");
+        let result = run(config, &move |x: &[f64]| objective(x), 1, &mut NoObserver)
+            .expect("valid settings");
         let minimum = problem.global_minimum.expect("known minimum");
         let (x, best) = result.best.clone().expect("finite values");
         let tolerance = 1e-4 * minimum.abs().max(1.0);
@@ -61,7 +70,11 @@ fn best_value_within_1e4_of_global_minimum() {
             failures.push(line);
         }
     }
-    assert!(failures.is_empty(), "not within 1e-4:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "not within 1e-4:\n{}",
+        failures.join("\n")
+    );
 }
 
 /// Six-hump camel has two global minimisers ±(0.0898, −0.7126) and four more local ones;
@@ -72,17 +85,39 @@ fn several_local_minimisers_stay_active() {
         if !(problem.name == "six_hump_camel" || problem.name.starts_with("shekel")) {
             continue;
         }
-        let config = settings(&problem.name, problem.lower.clone(), problem.upper.clone(), budget_for(&problem.name));
+        let config = settings(
+            &problem.name,
+            problem.lower.clone(),
+            problem.upper.clone(),
+            budget_for(&problem.name),
+        );
         let objective = problem.objective;
-        let result = run(config, &move |x: &[f64]| objective(x), 1, &mut NoObserver).expect("valid settings");
+        let result = run(config, &move |x: &[f64]| objective(x), 1, &mut NoObserver)
+            .expect("valid settings");
         let active = &result.active_points;
-        assert!(active.len() > 1, "{}: only {} active point(s): {active:?}", problem.name, active.len());
+        assert!(
+            active.len() > 1,
+            "{}: only {} active point(s): {active:?}",
+            problem.name,
+            active.len()
+        );
         // The active points are distinct points of the box.
         for (i, a) in active.iter().enumerate() {
             for b in &active[i + 1..] {
-                assert!(a.x != b.x, "{}: duplicate active point {:?}", problem.name, a.x);
+                assert!(
+                    a.x != b.x,
+                    "{}: duplicate active point {:?}",
+                    problem.name,
+                    a.x
+                );
             }
         }
-        println!("{}: {} active, best two f = {:.4}, {:.4}", problem.name, active.len(), active[0].f, active[1].f);
+        println!(
+            "{}: {} active, best two f = {:.4}, {:.4}",
+            problem.name,
+            active.len(),
+            active[0].f,
+            active[1].f
+        );
     }
 }

@@ -11,11 +11,18 @@ mod simulate_fingerprint;
 #[test]
 fn short_run_matches_the_committed_fingerprint() {
     let fingerprint = simulate_fingerprint::fingerprint();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/simulate_short.txt");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/golden/simulate_short.txt"
+    );
     if std::env::var_os("RAILOPT_BLESS").is_some() {
         std::fs::write(path, format!("{fingerprint}\n")).expect("write golden");
     }
     let golden = std::fs::read_to_string(path).expect("golden file");
     println!("native: {fingerprint}");
-    assert_eq!(golden.trim(), fingerprint, "native fingerprint differs from the committed golden");
+    assert_eq!(
+        golden.trim(),
+        fingerprint,
+        "native fingerprint differs from the committed golden"
+    );
 }

@@ -10,7 +10,10 @@ use railopt::study::*;
 
 fn number() -> impl Strategy<Value = f64> {
     prop_oneof![
-        prop::num::f64::POSITIVE | prop::num::f64::NEGATIVE | prop::num::f64::ZERO | prop::num::f64::SUBNORMAL,
+        prop::num::f64::POSITIVE
+            | prop::num::f64::NEGATIVE
+            | prop::num::f64::ZERO
+            | prop::num::f64::SUBNORMAL,
         -10.0..10.0f64,
         0.0..2.0e6f64,
     ]
@@ -95,18 +98,20 @@ fn section() -> impl Strategy<Value = TrackSection> {
                 end_cant,
             }
         }),
-        (number(), number(), -0.2..0.2f64, any::<bool>()).prop_map(|(radius, length, cant, left)| {
-            TrackSection::Curve {
-                radius,
-                length,
-                cant,
-                direction: if left {
-                    CurveDirection::Left
-                } else {
-                    CurveDirection::Right
-                },
+        (number(), number(), -0.2..0.2f64, any::<bool>()).prop_map(
+            |(radius, length, cant, left)| {
+                TrackSection::Curve {
+                    radius,
+                    length,
+                    cant,
+                    direction: if left {
+                        CurveDirection::Left
+                    } else {
+                        CurveDirection::Right
+                    },
+                }
             }
-        }),
+        ),
     ]
 }
 
@@ -123,7 +128,8 @@ fn irregularities() -> impl Strategy<Value = Irregularities> {
     ]);
     prop_oneof![
         Just(Irregularities::None),
-        (name(), number()).prop_map(|(file, blend_length)| Irregularities::Measured { file, blend_length }),
+        (name(), number())
+            .prop_map(|(file, blend_length)| Irregularities::Measured { file, blend_length }),
         (
             prop::collection::vec(number(), 0..5),
             prop::collection::vec(number(), 0..5),
@@ -157,7 +163,10 @@ fn design_variable() -> impl Strategy<Value = DesignVariable> {
     (
         any::<bool>(),
         prop::option::of(group()),
-        prop::option::of(prop_oneof![Just(SuspensionProperty::K), Just(SuspensionProperty::C)]),
+        prop::option::of(prop_oneof![
+            Just(SuspensionProperty::K),
+            Just(SuspensionProperty::C)
+        ]),
         prop::option::of(number()),
         prop::option::of(number()),
         prop::option::of(number()),

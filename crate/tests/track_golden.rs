@@ -58,14 +58,20 @@ fn track_samples_match_the_golden_bits() {
             .unwrap()
             .replace("\\n", "\n")
     };
-    let track = report::build_track(&study::parse_study(&json).unwrap(), &|_| Err("no files".into())).unwrap();
+    let track = report::build_track(&study::parse_study(&json).unwrap(), &|_| {
+        Err("no files".into())
+    })
+    .unwrap();
     let samples = report::track_samples(&track, 1.0).unwrap();
     let mut lines = vec![format!("study:{}", json.replace('\n', "\\n"))];
     lines.extend(golden_lines(&samples));
     let text = lines.join("\n") + "\n";
     if updating {
         std::fs::write(
-            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/track_t4_samples.txt"),
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/golden/track_t4_samples.txt"
+            ),
             &text,
         )
         .unwrap();
@@ -78,7 +84,11 @@ fn track_samples_match_the_golden_bits() {
     for (expected, found) in GOLDEN.lines().zip(text.lines()) {
         let (name, expected_values) = expected.split_once(':').unwrap();
         let (_, found_values) = found.split_once(':').unwrap();
-        for (index, (e, f)) in expected_values.split(',').zip(found_values.split(',')).enumerate() {
+        for (index, (e, f)) in expected_values
+            .split(',')
+            .zip(found_values.split(','))
+            .enumerate()
+        {
             assert_eq!(e, f, "{name}[{index}]: golden {e}, native {f}");
         }
         assert_eq!(
@@ -87,5 +97,9 @@ fn track_samples_match_the_golden_bits() {
             "{name}: length"
         );
     }
-    assert_eq!(GOLDEN.lines().count(), text.lines().count(), "number of golden lines");
+    assert_eq!(
+        GOLDEN.lines().count(),
+        text.lines().count(),
+        "number of golden lines"
+    );
 }

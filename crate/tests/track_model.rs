@@ -4,8 +4,8 @@
 use railopt::study::{self, report};
 use railopt::track::irregularity::{self, parse_measured_csv, Component};
 use railopt::track::{
-    non_compensated_acceleration, speed_from_nca, IrregularitySpec, Section, Spectrum, Track, TrackDefinition,
-    TrackError, Zone,
+    non_compensated_acceleration, speed_from_nca, IrregularitySpec, Section, Spectrum, Track,
+    TrackDefinition, TrackError, Zone,
 };
 use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
@@ -30,7 +30,10 @@ fn speed_from_nca_reproduces_table_8() {
             "NCA {nca}: {speed:.4} m/s vs Table 8 {published} m/s"
         );
         let back = non_compensated_acceleration(speed, 1000.0, CANT_5_DEG);
-        assert!((back - nca).abs() < 1e-12, "eq. 5 of eq. 6: {back} vs {nca}");
+        assert!(
+            (back - nca).abs() < 1e-12,
+            "eq. 5 of eq. 6: {back} vs {nca}"
+        );
     }
     // Reference §8 balance speeds for 5° cant.
     for (radius, published) in [(500.0, 20.7), (200.0, 13.1)] {
@@ -75,7 +78,10 @@ fn curvature_and_cant_are_continuous_and_linear_in_transitions() {
             "position jumps at {boundary}"
         );
     }
-    for (start, k0, k1, c0, c1) in [(50.0, 0.0, 1e-3, 0.0, CANT_5_DEG), (175.0, 1e-3, 0.0, CANT_5_DEG, 0.0)] {
+    for (start, k0, k1, c0, c1) in [
+        (50.0, 0.0, 1e-3, 0.0, CANT_5_DEG),
+        (175.0, 1e-3, 0.0, CANT_5_DEG, 0.0),
+    ] {
         for i in 0..=100 {
             let u = 25.0 * i as f64 / 100.0;
             let point = track.at(start + u);
@@ -112,7 +118,8 @@ fn heading_after_one_t1_section_is_the_integral_of_curvature() {
     let h = 250.0 / steps as f64;
     let mut integral = 0.0;
     for i in 0..steps {
-        integral += 0.5 * h * (track.at(h * i as f64).curvature + track.at(h * (i + 1) as f64).curvature);
+        integral +=
+            0.5 * h * (track.at(h * i as f64).curvature + track.at(h * (i + 1) as f64).curvature);
     }
     let heading = track.at(250.0).heading;
     assert!(
@@ -146,7 +153,10 @@ fn position_on_a_full_curve_is_the_circle() {
     for i in 0..=64 {
         let s = circumference * i as f64 / 64.0;
         let point = track.at(s);
-        let (x, y) = (radius * (s / radius).sin(), radius * (1.0 - (s / radius).cos()));
+        let (x, y) = (
+            radius * (s / radius).sin(),
+            radius * (1.0 - (s / radius).cos()),
+        );
         assert!(
             (point.x - x).abs() < 1e-9 && (point.y - y).abs() < 1e-9,
             "s {s}: ({}, {}) vs circle ({x}, {y})",
@@ -197,7 +207,8 @@ fn clothoid_position_matches_independent_integration() {
 #[test]
 fn psd_synthesis_reproduces_the_band_variance() {
     let (wavelength_min, wavelength_max) = (3.0, 25.0);
-    let (period, points) = irregularity::grid_size_for(2000.0, wavelength_min, wavelength_max).unwrap();
+    let (period, points) =
+        irregularity::grid_size_for(2000.0, wavelength_min, wavelength_max).unwrap();
     for spectrum in [
         Spectrum::ErriB176Low,
         Spectrum::ErriB176High,
@@ -302,11 +313,23 @@ fn malformed_csv_names_line_and_column() {
     let header = "s,left_lateral,left_vertical,right_lateral,right_vertical\n";
     let cases = [
         ("s,left,right\n0,1,2\n", 1, ""),
-        (&format!("{header}0,0,0,0,0\n1,0,x,0,0\n") as &str, 3, "left_vertical"),
-        (&format!("# measured\n{header}0,0,0,0,0\n0,0,0,0,0\n"), 4, "s"),
+        (
+            &format!("{header}0,0,0,0,0\n1,0,x,0,0\n") as &str,
+            3,
+            "left_vertical",
+        ),
+        (
+            &format!("# measured\n{header}0,0,0,0,0\n0,0,0,0,0\n"),
+            4,
+            "s",
+        ),
         (&format!("{header}0,0,0,0\n"), 2, ""),
         (&format!("{header}0,0,0,0,0\n"), 2, ""),
-        (&format!("{header}0,0,0,0,0\n1,0,0,5000,0\n"), 3, "right_lateral"),
+        (
+            &format!("{header}0,0,0,0,0\n1,0,0,5000,0\n"),
+            3,
+            "right_lateral",
+        ),
     ];
     for (text, line, column) in cases {
         match parse_measured_csv(text) {
@@ -320,9 +343,14 @@ fn malformed_csv_names_line_and_column() {
             other => panic!("{text:?} gave {other:?}"),
         }
     }
-    let good = parse_measured_csv(&format!("# Lisbon\n{header}0,1,2,3,4\n10,-1,-2,-3,-4\n")).unwrap();
+    let good =
+        parse_measured_csv(&format!("# Lisbon\n{header}0,1,2,3,4\n10,-1,-2,-3,-4\n")).unwrap();
     assert_eq!(good.s, vec![0.0, 10.0]);
-    assert_eq!(good.right_vertical, vec![0.004, -0.004], "mm are converted to m");
+    assert_eq!(
+        good.right_vertical,
+        vec![0.004, -0.004],
+        "mm are converted to m"
+    );
     let error = parse_measured_csv(&format!("{header}0,0,0,0,0\n1,0,x,0,0\n")).unwrap_err();
     assert_eq!(
         error.to_string(),
@@ -366,15 +394,13 @@ fn measured_samples_are_interpolated_and_checked_for_coverage() {
     };
     let errors = study::validate(&study);
     assert!(
-        errors
-            .iter()
-            .any(|e| e.path == "track.irregularities.s[0]" && e.message.contains("after the end of the first tangent")),
+        errors.iter().any(|e| e.path == "track.irregularities.s[0]"
+            && e.message.contains("after the end of the first tangent")),
         "{errors:?}"
     );
     assert!(
-        errors
-            .iter()
-            .any(|e| e.path == "track.irregularities.s[1]" && e.message.contains("before the end of the track")),
+        errors.iter().any(|e| e.path == "track.irregularities.s[1]"
+            && e.message.contains("before the end of the track")),
         "{errors:?}"
     );
     let error = report::build_track(&study, &|_| Err("no files".into())).unwrap_err();
@@ -391,7 +417,11 @@ fn summary_reports_speed_zones_and_d1_statistics() {
     let track = report::build_track(&study, &|_| Err("no files".into())).unwrap();
     let summary = report::track_summary(&study, &track).unwrap();
     assert_eq!(summary.length_m, 2000.0);
-    assert!((summary.speed_mps - 36.88).abs() < 0.005, "speed {}", summary.speed_mps);
+    assert!(
+        (summary.speed_mps - 36.88).abs() < 0.005,
+        "speed {}",
+        summary.speed_mps
+    );
     assert_eq!(
         summary.zones.first().map(|z| (z.zone, z.end_m)),
         Some(("tangent", 50.0))
@@ -461,7 +491,10 @@ fn track_frame_carries_the_cant() {
         t[2] * l[0] - t[0] * l[2],
         t[0] * l[1] - t[1] * l[0],
     ];
-    assert!((dot(cross, frame.normal) - 1.0).abs() < 1e-15, "not right-handed");
+    assert!(
+        (dot(cross, frame.normal) - 1.0).abs() < 1e-15,
+        "not right-handed"
+    );
     let (left, right) = (
         track.point_in_track_frame(125.0, 0.75, 0.0),
         track.point_in_track_frame(125.0, -0.75, 0.0),

@@ -36,19 +36,35 @@ fn native_run_matches_the_pinned_fingerprint() {
         if batch.points.is_empty() {
             break;
         }
-        let results: Vec<EvaluationResult> =
-            batch.points.iter().map(|p| EvaluationResult { id: p.id, f: objective(&p.x) }).collect();
+        let results: Vec<EvaluationResult> = batch
+            .points
+            .iter()
+            .map(|p| EvaluationResult {
+                id: p.id,
+                f: objective(&p.x),
+            })
+            .collect();
         glods.tell(&results).expect("tell");
         batches += 1;
         if batches == 10 {
             glods = Glods::from_state_json(&glods.state_json()).expect("resume");
         }
     }
-    let fingerprint = format!("{:016x}", railopt::glods::optimizer::fingerprint(glods.evaluations()));
+    let fingerprint = format!(
+        "{:016x}",
+        railopt::glods::optimizer::fingerprint(glods.evaluations())
+    );
     assert_eq!(glods.evaluations_used(), 150);
-    let failed = glods.evaluations().iter().filter(|r| r.f == Some(f64::INFINITY)).count();
+    let failed = glods
+        .evaluations()
+        .iter()
+        .filter(|r| r.f == Some(f64::INFINITY))
+        .count();
     assert!(failed > 0, "the run must exercise failed evaluations");
-    assert_eq!(fingerprint, NATIVE_FINGERPRINT, "native fingerprint {fingerprint}, pinned {NATIVE_FINGERPRINT}");
+    assert_eq!(
+        fingerprint, NATIVE_FINGERPRINT,
+        "native fingerprint {fingerprint}, pinned {NATIVE_FINGERPRINT}"
+    );
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -78,11 +94,15 @@ mod wasm {
 
     #[wasm_bindgen_test]
     fn facade_reproduces_the_native_evaluations() {
-        let mut optimizer = GlodsOptimizer::new(CONFIG).map_err(JsValue::from).expect("config");
+        let mut optimizer = GlodsOptimizer::new(CONFIG)
+            .map_err(JsValue::from)
+            .expect("config");
         let mut batches = 0;
         loop {
-            let asked: AskedBatch = serde_wasm_bindgen::from_value(optimizer.ask().map_err(JsValue::from).expect("ask"))
-                .expect("batch shape");
+            let asked: AskedBatch = serde_wasm_bindgen::from_value(
+                optimizer.ask().map_err(JsValue::from).expect("ask"),
+            )
+            .expect("batch shape");
             if asked.points.is_empty() {
                 break;
             }
@@ -92,26 +112,41 @@ mod wasm {
                 .iter()
                 .map(|p| {
                     let f = objective(&p.x);
-                    Told { id: p.id, f: if f.is_finite() { Some(f) } else { None } }
+                    Told {
+                        id: p.id,
+                        f: if f.is_finite() { Some(f) } else { None },
+                    }
                 })
                 .collect();
             told.reverse();
-            optimizer.tell(serde_wasm_bindgen::to_value(&told).expect("values")).map_err(JsValue::from).expect("tell");
+            optimizer
+                .tell(serde_wasm_bindgen::to_value(&told).expect("values"))
+                .map_err(JsValue::from)
+                .expect("tell");
             batches += 1;
             if batches == 10 {
-                optimizer = GlodsOptimizer::from_state_json(&optimizer.state_json()).map_err(JsValue::from).expect("resume");
+                optimizer = GlodsOptimizer::from_state_json(&optimizer.state_json())
+                    .map_err(JsValue::from)
+                    .expect("resume");
             }
         }
         assert!(optimizer.is_finished());
         assert_eq!(optimizer.evaluations_used(), 150);
-        assert!(optimizer.finish_message().is_some_and(|m| m.contains("150")));
+        assert!(optimizer
+            .finish_message()
+            .is_some_and(|m| m.contains("150")));
         let fingerprint = optimizer.fingerprint();
-        assert_eq!(fingerprint, NATIVE_FINGERPRINT, "wasm fingerprint {fingerprint}, native {NATIVE_FINGERPRINT}");
+        assert_eq!(
+            fingerprint, NATIVE_FINGERPRINT,
+            "wasm fingerprint {fingerprint}, native {NATIVE_FINGERPRINT}"
+        );
     }
 
     #[wasm_bindgen_test]
     fn bad_config_names_the_field() {
-        let error = GlodsOptimizer::new(r#"{"lower": [0.0], "upper": [1.0], "budget": 0}"#).err().expect("budget 0");
+        let error = GlodsOptimizer::new(r#"{"lower": [0.0], "upper": [1.0], "budget": 0}"#)
+            .err()
+            .expect("budget 0");
         let message: String = js_sys::Error::from(JsValue::from(error)).message().into();
         assert!(message.contains("budget"), "{message}");
     }

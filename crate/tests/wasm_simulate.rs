@@ -25,14 +25,23 @@ fn simulation_run_facade_advances_in_chunks_and_exports_channels() {
     let mut study = railopt::study::default_study();
     study.track.repeats = 1;
     let json = railopt::study::to_json(&study);
-    assert!(SimulationRun::new(&json, Some(vec![1e6])).is_err(), "x with 1 value for 4 design variables");
+    assert!(
+        SimulationRun::new(&json, Some(vec![1e6])).is_err(),
+        "x with 1 value for 4 design variables"
+    );
     let mut run = SimulationRun::new(&json, Some(vec![1e6, 1e6, 1e6, 0.5])).expect("run");
     let first = run.advance(20);
     let second = run.advance(20);
-    assert!(first > 0.0 && second > first && second < 1.0, "progress {first} then {second}");
+    assert!(
+        first > 0.0 && second > first && second < 1.0,
+        "progress {first} then {second}"
+    );
     assert_eq!(run.progress(), second);
     let csv = run.channels_csv().expect("csv");
     let header = csv.lines().find(|l| !l.starts_with('#')).expect("header");
-    assert!(header.starts_with("s,t,zone,ay_bogie_w1,az_bogie_w1,"), "{header}");
+    assert!(
+        header.starts_with("s,t,zone,ay_bogie_w1,az_bogie_w1,"),
+        "{header}"
+    );
     assert!(csv.lines().count() > 3);
 }

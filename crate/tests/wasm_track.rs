@@ -28,7 +28,10 @@ struct Samples {
 fn golden_field(name: &str) -> Vec<String> {
     GOLDEN
         .lines()
-        .find_map(|line| line.strip_prefix(name).and_then(|rest| rest.strip_prefix(':')))
+        .find_map(|line| {
+            line.strip_prefix(name)
+                .and_then(|rest| rest.strip_prefix(':'))
+        })
         .unwrap_or_else(|| panic!("golden file has no line {name}"))
         .split(',')
         .map(str::to_string)
@@ -58,7 +61,8 @@ fn compare(name: &str, values: &[f64]) {
 #[wasm_bindgen_test]
 fn wasm_track_samples_equal_native_bit_for_bit() {
     let study = golden_field("study").join(",").replace("\\n", "\n");
-    let value = railopt::wasm::track::track_samples(&study, 1.0).unwrap_or_else(|_| panic!("track_samples failed"));
+    let value = railopt::wasm::track::track_samples(&study, 1.0)
+        .unwrap_or_else(|_| panic!("track_samples failed"));
     let samples: Samples = serde_wasm_bindgen::from_value(value).unwrap();
     compare("s_m", &samples.s_m);
     compare("x_m", &samples.x_m);
@@ -80,10 +84,16 @@ fn wasm_track_samples_equal_native_bit_for_bit() {
 #[wasm_bindgen_test]
 fn wasm_validation_reports_paths_and_never_throws() {
     let errors = railopt::wasm::study::validate_study("{\"schema\": 1, ");
-    let entries: Vec<std::collections::HashMap<String, String>> = serde_wasm_bindgen::from_value(errors).unwrap();
+    let entries: Vec<std::collections::HashMap<String, String>> =
+        serde_wasm_bindgen::from_value(errors).unwrap();
     assert_eq!(entries.len(), 1);
     assert_eq!(entries[0]["path"], "");
     let valid = railopt::wasm::study::validate_study(&railopt::wasm::study::default_study());
-    let entries: Vec<std::collections::HashMap<String, String>> = serde_wasm_bindgen::from_value(valid).unwrap();
-    assert!(entries.is_empty(), "default study invalid in wasm: {:?}", entries);
+    let entries: Vec<std::collections::HashMap<String, String>> =
+        serde_wasm_bindgen::from_value(valid).unwrap();
+    assert!(
+        entries.is_empty(),
+        "default study invalid in wasm: {:?}",
+        entries
+    );
 }

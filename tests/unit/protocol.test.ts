@@ -3,58 +3,10 @@
 // nothing is answered before init, and a dying worker rejects every pending call.
 
 import { describe, expect, it } from 'vitest';
-import { Dispatcher, type SolverApi } from '../../worker/dispatch';
+import type { SolverApi } from '../../worker/dispatch';
 import type { Response } from '../../worker/protocol';
-import { SolverClient, SolverError, type WorkerPort } from '../../web/solver';
-
-/** The smallest valid WebAssembly module (magic number and version only). */
-const EMPTY_MODULE = new WebAssembly.Module(new Uint8Array([0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00]));
-
-const standIn: SolverApi = {
-  solver_version: () => '9.9.9',
-  default_study: () => '{"schema":1}',
-  scenario_study: (name) => {
-    if (name !== 'T2') throw new Error(`scenario: unknown name "${name}" (expected T1..T6)`);
-    return '{"schema":1,"name":"T2"}';
-  },
-  validate_study: (json) => (json.includes('"mass":-1') ? [{ path: 'vehicle.bodies[0].mass', message: 'must be > 0' }] : []),
-  track_summary: () => {
-    throw new Error('track.sections: must not be empty');
-  },
-  track_samples: (_json, step) => ({
-    s_m: [0, step], x_m: [0, step], y_m: [0, 0], heading_rad: [0, 0], curvature_per_m: [0, 0], cant_rad: [0, 0],
-    zone: ['tangent', 'tangent'], left_lateral_mm: [0, 0], left_vertical_mm: [0, 0], right_lateral_mm: [0, 0], right_vertical_mm: [0, 0],
-  }),
-  contact_geometry: (_json, shift) => {
-    throw new Error(`lateral_shift_m: ${shift} is outside ±0.02 m`);
-  },
-  rolling_radius_difference: () => {
-    throw new Error('wheel.profile: too few points');
-  },
-};
-
-type Listener = (event: never) => void;
-
-/** A WorkerPort whose other end is a Dispatcher in the same thread. */
-class LoopbackWorker implements WorkerPort {
-  private readonly listeners = new Map<string, Listener[]>();
-  readonly dispatcher: Dispatcher;
-  sent: unknown[] = [];
-  constructor(api: SolverApi | (() => Promise<SolverApi>)) {
-    this.dispatcher = new Dispatcher(typeof api === 'function' ? api : async () => api);
-  }
-  addEventListener(type: string, listener: Listener): void {
-    this.listeners.set(type, [...(this.listeners.get(type) ?? []), listener]);
-  }
-  emit(type: string, event: unknown): void {
-    for (const listener of this.listeners.get(type) ?? []) (listener as (e: unknown) => void)(event);
-  }
-  postMessage(message: unknown): void {
-    this.sent.push(message);
-    void this.dispatcher.handle(structuredClone(message)).then((reply) => this.emit('message', { data: structuredClone(reply) }));
-  }
-  terminate(): void {}
-}
+import { SolverClient, SolverError } from '../../web/solver';
+import { EMPTY_MODULE, LoopbackWorker, standIn } from './loopback';
 
 describe('solver protocol', () => {
   it('answers each request by id after init, results and errors alike', async () => {

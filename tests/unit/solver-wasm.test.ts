@@ -84,4 +84,53 @@ describe('the real solver behind the worker protocol', () => {
     expect(summary.nca_mps2).toBe(0.5);
     expect(Math.abs(summary.speed_mps - 36.88), `speed ${summary.speed_mps} m/s, Table 8: 36.88`).toBeLessThan(0.005);
   });
+
+  it('evaluates a design point in the worker exactly as `railopt evaluate` does natively', async () => {
+    // One T1 section (250 m) of the default study at the Table 8 "Initial" point. Native figures
+    // from `railopt evaluate STUDY --x 1e6,1e6,1e6,0.5 --json` on the same document (release
+    // build, this commit): the same code on both targets, libm for the transcendental
+    // functions, so the values agree to the last bit.
+    const study = JSON.parse(await call('default_study', {})) as { track: { repeats: number } };
+    study.track.repeats = 1;
+    const text = JSON.stringify(study);
+    const design = await call('study_design', { study: text });
+    expect(design.variables.map((v) => v.label)).toEqual(['k_PS,long', 'k_PS,lat', 'k_SS,lat', 'NCA']);
+    expect(design.original_x).toEqual([1e6, 1e6, 1e6, 0.5]);
+    expect(design.nca_index).toBe(3);
+    expect(design.glods_config.lower).toEqual([0.1e6, 0.1e6, 0.1e6, 0]);
+    expect(design.glods_config.upper).toEqual([1.9e6, 1.9e6, 1.9e6, 1]);
+    expect(design.weights?.values[0]).toEqual([0.104, 0.093]); // Table 5, w_1,1 and w_1,2
+    const progress: number[] = [];
+    const worker = new Dispatcher(loadSolver);
+    await worker.handle({ id: 1, method: 'init', params: { module: await WebAssembly.compile(readFileSync(WASM)) } });
+    const reply = await worker.handle(
+      { id: 2, method: 'evaluate', params: { study: text, x: [1e6, 1e6, 1e6, 0.5], weights: null, derive_weights: false } },
+      (_id, p) => progress.push(p),
+    );
+    if (!reply.ok) throw new Error(reply.error.message);
+    const { evaluation, case_cv, summary } = reply.result as Result<'evaluate'>;
+    expect(progress.length).toBeGreaterThan(3);
+    expect(progress.at(-1)).toBe(1);
+    expect(progress.every((p, k) => k === 0 || p >= progress[k - 1]!)).toBe(true);
+    expect(case_cv.kind).toBe('completed');
+    expect(summary.track_length_m).toBe(250);
+    expect(evaluation.cv_table?.rows).toHaveLength(16);
+    expect(evaluation.cost.steps).toBe(4424);
+    expect(evaluation.f).toBe(154.14032171398293);
+    expect(evaluation.dp).toBe(2.8753332375482716);
+    expect(evaluation.penalty).toBe(130.72378603367346);
+    expect(evaluation.speed).toBe(36.88053291319132);
+    // The reference run: weights derived from this run's own CVs make every group sum to 1 (eq. 11).
+    const derived = await worker.handle({ id: 3, method: 'evaluate', params: { study: text, x: null, weights: null, derive_weights: true } });
+    if (!derived.ok) throw new Error(derived.error.message);
+    const weights = JSON.parse((derived.result as Result<'evaluate'>).weights!) as { values: [number, number][]; groups: string[] };
+    for (const j of [0, 1]) {
+      for (const group of new Set(weights.groups)) {
+        const sum = weights.values.filter((_, i) => weights.groups[i] === group).reduce((a, w) => a + w[j]!, 0);
+        expect(Math.abs(sum - 1), `group ${group}, zone ${j + 1}: Σw = ${sum}`).toBeLessThan(1e-12);
+      }
+    }
+    const bad = await worker.handle({ id: 4, method: 'evaluate', params: { study: text, x: [1e6, 1e6, 1e6, 2], weights: null, derive_weights: false } });
+    expect(bad).toMatchObject({ ok: false, error: { message: expect.stringMatching(/x\[3\].*NCA = 2 is outside its bounds/) } });
+  }, 60_000);
 });

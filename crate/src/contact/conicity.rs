@@ -50,19 +50,34 @@ pub struct RollingRadiusPoint {
     pub radius_difference: f64,
 }
 
-fn rigid_contact(model: &ContactModel, pose: &SidePose, right: bool, lateral_shift: f64) -> Result<(f64, RigidContact), ContactError> {
+fn rigid_contact(
+    model: &ContactModel,
+    pose: &SidePose,
+    right: bool,
+    lateral_shift: f64,
+) -> Result<(f64, RigidContact), ContactError> {
     let frame = model.frame(pose);
     let (lo, hi) = model.wheel.search_range;
-    let minimum = global_minimum(&frame, &model.wheel, &model.rail, lo, hi, true).ok_or(ContactError::NoContact { lateral_shift_mm: lateral_shift * 1e3 })?;
+    let minimum = global_minimum(&frame, &model.wheel, &model.rail, lo, hi, true).ok_or(
+        ContactError::NoContact {
+            lateral_shift_mm: lateral_shift * 1e3,
+        },
+    )?;
     let p = minimum.point;
     if !p.gap.is_finite() {
-        return Err(ContactError::NoContact { lateral_shift_mm: lateral_shift * 1e3 });
+        return Err(ContactError::NoContact {
+            lateral_shift_mm: lateral_shift * 1e3,
+        });
     }
     let mirror = if right { -1.0 } else { 1.0 };
     let normal_y = -p.wheel_normal[1];
     let normal_z = -p.wheel_normal[2];
     let contact = RigidContact {
-        candidate: if minimum.s >= model.wheel.flange_split { Candidate::Tread } else { Candidate::Flange },
+        candidate: if minimum.s >= model.wheel.flange_split {
+            Candidate::Tread
+        } else {
+            Candidate::Flange
+        },
         wheel_profile_coordinate: minimum.s,
         rail_profile_coordinate: p.rail_y,
         rolling_radius: p.radius,
@@ -74,7 +89,11 @@ fn rigid_contact(model: &ContactModel, pose: &SidePose, right: bool, lateral_shi
 }
 
 /// The rest position and rolling radii at lateral shift `lateral_shift` (m, + left).
-pub fn rolling_radius_point(model: &ContactModel, lateral_shift: f64, mode: RollMode) -> Result<RollingRadiusPoint, ContactError> {
+pub fn rolling_radius_point(
+    model: &ContactModel,
+    lateral_shift: f64,
+    mode: RollMode,
+) -> Result<RollingRadiusPoint, ContactError> {
     rigid_rest_position(model, lateral_shift, 0.0, mode)
 }
 
@@ -85,8 +104,17 @@ pub fn rolling_radius_point(model: &ContactModel, lateral_shift: f64, mode: Roll
 /// is only piecewise smooth: for a roll φ, each wheel's touching height z_i(φ) is the root of
 /// its (monotone) gap in z; the roll is the root of z_left(φ) − z_right(φ), bracketed and
 /// refined by the Illinois method.
-pub fn rigid_rest_position(model: &ContactModel, lateral_shift: f64, yaw: f64, mode: RollMode) -> Result<RollingRadiusPoint, ContactError> {
-    let state = WheelsetState { lateral: lateral_shift, yaw, ..WheelsetState::default() };
+pub fn rigid_rest_position(
+    model: &ContactModel,
+    lateral_shift: f64,
+    yaw: f64,
+    mode: RollMode,
+) -> Result<RollingRadiusPoint, ContactError> {
+    let state = WheelsetState {
+        lateral: lateral_shift,
+        yaw,
+        ..WheelsetState::default()
+    };
     let pose = |vertical: f64, roll: f64, right: bool| {
         let mut s = state;
         s.vertical = vertical;
@@ -97,7 +125,8 @@ pub fn rigid_rest_position(model: &ContactModel, lateral_shift: f64, yaw: f64, m
     // height at which one wheel touches, for a given roll
     let touch = |roll: f64, right: bool| -> Result<(f64, RigidContact), ContactError> {
         let mut z = 0.0;
-        let (mut gap, mut contact) = rigid_contact(model, &pose(z, roll, right), right, lateral_shift)?;
+        let (mut gap, mut contact) =
+            rigid_contact(model, &pose(z, roll, right), right, lateral_shift)?;
         for _ in 0..40 {
             if gap.abs() < 1e-12 {
                 break;
@@ -109,7 +138,11 @@ pub fn rigid_rest_position(model: &ContactModel, lateral_shift: f64, yaw: f64, m
             contact = next.1;
         }
         if gap.abs() > 1e-10 {
-            return Err(ContactError::RestPositionNotConverged { lateral_shift_mm: lateral_shift * 1e3, left_gap_m: if right { f64::NAN } else { gap }, right_gap_m: if right { gap } else { f64::NAN } });
+            return Err(ContactError::RestPositionNotConverged {
+                lateral_shift_mm: lateral_shift * 1e3,
+                left_gap_m: if right { f64::NAN } else { gap },
+                right_gap_m: if right { gap } else { f64::NAN },
+            });
         }
         Ok((z, contact))
     };
@@ -146,7 +179,11 @@ pub fn rigid_rest_position(model: &ContactModel, lateral_shift: f64, yaw: f64, m
             while (fa > 0.0) == (fb > 0.0) {
                 expansions += 1;
                 if expansions > 30 {
-                    return Err(ContactError::RestPositionNotConverged { lateral_shift_mm: lateral_shift * 1e3, left_gap_m: fa, right_gap_m: fb });
+                    return Err(ContactError::RestPositionNotConverged {
+                        lateral_shift_mm: lateral_shift * 1e3,
+                        left_gap_m: fa,
+                        right_gap_m: fb,
+                    });
                 }
                 a = b;
                 pa = pb;
@@ -187,23 +224,41 @@ pub fn rigid_rest_position(model: &ContactModel, lateral_shift: f64, yaw: f64, m
                     return Ok(finish(c, pc));
                 }
             }
-            Ok(if fa.abs() < fb.abs() { finish(a, pa) } else { finish(b, pb) })
+            Ok(if fa.abs() < fb.abs() {
+                finish(a, pa)
+            } else {
+                finish(b, pb)
+            })
         }
     }
 }
 
 /// Δr(y) at each of `lateral_shifts` (m).
-pub fn rolling_radius_difference(model: &ContactModel, lateral_shifts: &[f64], mode: RollMode) -> Result<Vec<RollingRadiusPoint>, ContactError> {
-    lateral_shifts.iter().map(|&y| rolling_radius_point(model, y, mode)).collect()
+pub fn rolling_radius_difference(
+    model: &ContactModel,
+    lateral_shifts: &[f64],
+    mode: RollMode,
+) -> Result<Vec<RollingRadiusPoint>, ContactError> {
+    lateral_shifts
+        .iter()
+        .map(|&y| rolling_radius_point(model, y, mode))
+        .collect()
 }
 
 /// Number of points of the harmonic integral over one period (a multiple of 4).
 const HARMONIC_POINTS: usize = 128;
 
 /// Equivalent conicity γe at amplitude `amplitude` (m) by harmonic linearisation of Δr.
-pub fn equivalent_conicity(model: &ContactModel, amplitude: f64, mode: RollMode) -> Result<f64, ContactError> {
+pub fn equivalent_conicity(
+    model: &ContactModel,
+    amplitude: f64,
+    mode: RollMode,
+) -> Result<f64, ContactError> {
     if !(amplitude > 0.0 && amplitude < 0.05) {
-        return Err(ContactError::OutOfRange { field: "amplitude", value: amplitude });
+        return Err(ContactError::OutOfRange {
+            field: "amplitude",
+            value: amplitude,
+        });
     }
     // ψ_k = 2π(k + ½)/N; sin ψ is the same for k and N/2 − 1 − k, so one quarter of each
     // half-period suffices (weight 2)

@@ -148,36 +148,68 @@ impl RailPlacement {
         }
         let gauge_y = 0.5 * (inner + outer_y);
         let gauge_lateral = cant_cos * gauge_y - cant_sin * rail.curve.eval(gauge_y).z;
-        RailPlacement { origin: (0.5 * geometry.track_gauge - gauge_lateral, -top), cant_cos, cant_sin }
+        RailPlacement {
+            origin: (0.5 * geometry.track_gauge - gauge_lateral, -top),
+            cant_cos,
+            cant_sin,
+        }
     }
 
     /// Side coordinates (y, z) of a rail profile point.
     pub fn to_side(&self, origin: (f64, f64), y: f64, z: f64) -> (f64, f64) {
-        (origin.0 + self.cant_cos * y - self.cant_sin * z, origin.1 + self.cant_sin * y + self.cant_cos * z)
+        (
+            origin.0 + self.cant_cos * y - self.cant_sin * z,
+            origin.1 + self.cant_sin * y + self.cant_cos * z,
+        )
     }
 }
 
 impl WheelFrame {
-    pub fn new(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry) -> WheelFrame {
-        let trig = (libm::sin(pose.yaw), libm::cos(pose.yaw), libm::sin(pose.roll), libm::cos(pose.roll));
+    pub fn new(
+        pose: &SidePose,
+        placement: &RailPlacement,
+        geometry: &WheelsetGeometry,
+    ) -> WheelFrame {
+        let trig = (
+            libm::sin(pose.yaw),
+            libm::cos(pose.yaw),
+            libm::sin(pose.roll),
+            libm::cos(pose.roll),
+        );
         WheelFrame::with_trig(pose, placement, geometry, trig)
     }
 
     /// As [`Self::new`] with (sin ψ, cos ψ, sin φ, cos φ) of the pose given.
-    pub fn with_trig(pose: &SidePose, placement: &RailPlacement, geometry: &WheelsetGeometry, trig: (f64, f64, f64, f64)) -> WheelFrame {
+    pub fn with_trig(
+        pose: &SidePose,
+        placement: &RailPlacement,
+        geometry: &WheelsetGeometry,
+        trig: (f64, f64, f64, f64),
+    ) -> WheelFrame {
         let (sy, cy, sr, cr) = trig;
         // Rz(ψ) Rx(φ)
-        let rotation = [[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]];
+        let rotation = [
+            [cy, -sy * cr, sy * sr],
+            [sy, cy * cr, -cy * sr],
+            [0.0, sr, cr],
+        ];
         // c = Rᵀ e_x = first row of R
         let (c1, c2, c3) = (rotation[0][0], rotation[0][1], rotation[0][2]);
         WheelFrame {
             rotation,
-            centre: [0.0, pose.lateral, geometry.nominal_rolling_radius + pose.vertical],
+            centre: [
+                0.0,
+                pose.lateral,
+                geometry.nominal_rolling_radius + pose.vertical,
+            ],
             c1,
             c2,
             c3,
             c_norm: (c1 * c1 + c3 * c3).sqrt(),
-            rail_origin: (placement.origin.0 + pose.rail_lateral, placement.origin.1 + pose.rail_vertical),
+            rail_origin: (
+                placement.origin.0 + pose.rail_lateral,
+                placement.origin.1 + pose.rail_vertical,
+            ),
             cant_cos: placement.cant_cos,
             cant_sin: placement.cant_sin,
             tape_circle: geometry.tape_circle_lateral(),
@@ -209,7 +241,11 @@ impl WheelFrame {
         let inv = 1.0 / (1.0 + radius_slope * radius_slope).sqrt();
         let normal_local = [sin_t * inv, -radius_slope * inv, -cos_t * inv];
         let offset = self.rotate(local);
-        let point = [self.centre[0] + offset[0], self.centre[1] + offset[1], self.centre[2] + offset[2]];
+        let point = [
+            self.centre[0] + offset[0],
+            self.centre[1] + offset[1],
+            self.centre[2] + offset[2],
+        ];
         let wheel_normal = self.rotate(normal_local);
         let dy = point[1] - self.rail_origin.0;
         let dz = point[2] - self.rail_origin.1;
@@ -242,7 +278,15 @@ pub(crate) struct Minimum {
 const ROOT_TOLERANCE: f64 = 1e-9;
 
 /// Solves mismatch(s) = 0 on a bracket with mismatch(lo) < 0 < mismatch(hi) (Illinois).
-fn refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, mut lo: f64, mut f_lo: f64, mut hi: f64, mut f_hi: f64) -> Minimum {
+fn refine(
+    frame: &WheelFrame,
+    wheel: &WheelProfile,
+    rail: &RailProfile,
+    mut lo: f64,
+    mut f_lo: f64,
+    mut hi: f64,
+    mut f_hi: f64,
+) -> Minimum {
     let mut side = 0i8;
     let mut best = frame.silhouette(wheel, rail, if -f_lo < f_hi { lo } else { hi });
     let mut best_s = if -f_lo < f_hi { lo } else { hi };
@@ -276,7 +320,10 @@ fn refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, mut lo: 
             side = 1;
         }
     }
-    Minimum { s: best_s, point: best }
+    Minimum {
+        s: best_s,
+        point: best,
+    }
 }
 
 /// Sampling step of the global search (m).
@@ -286,7 +333,14 @@ pub(crate) const GLOBAL_STEP: f64 = 2.0e-3;
 /// smallest sample. Returns `None` when the smallest gap lies on the region's boundary (no
 /// local minimum inside: the contact, if any, belongs to the neighbouring region) unless
 /// `allow_boundary`.
-pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> Option<Minimum> {
+pub(crate) fn global_minimum(
+    frame: &WheelFrame,
+    wheel: &WheelProfile,
+    rail: &RailProfile,
+    lo: f64,
+    hi: f64,
+    allow_boundary: bool,
+) -> Option<Minimum> {
     global_minimum_with_margin(frame, wheel, rail, lo, hi, allow_boundary).0
 }
 
@@ -311,7 +365,14 @@ pub(crate) struct Competition {
 /// As [`global_minimum`], also telling how close a competing contact is. Every sampled local
 /// minimum is refined (a sharp, conformal basin — the throat on the gauge corner — may hide
 /// its bottom between samples), and the lowest refined gap wins.
-pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, Competition) {
+pub(crate) fn global_minimum_with_margin(
+    frame: &WheelFrame,
+    wheel: &WheelProfile,
+    rail: &RailProfile,
+    lo: f64,
+    hi: f64,
+    allow_boundary: bool,
+) -> (Option<Minimum>, Competition) {
     let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
     let step = (hi - lo) / count as f64;
     let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
@@ -330,7 +391,11 @@ pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfil
         if left_ok && right_ok && n < found.len() {
             if let Some(m) = global_refine(frame, wheel, rail, lo, step, count, i, allow_boundary) {
                 // the same minimum reached from two neighbouring samples counts once
-                if !found[..n].iter().flatten().any(|other| (other.s - m.s).abs() < 1e-7) {
+                if !found[..n]
+                    .iter()
+                    .flatten()
+                    .any(|other| (other.s - m.s).abs() < 1e-7)
+                {
                     found[n] = Some(m);
                     n += 1;
                 }
@@ -350,22 +415,43 @@ pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfil
             if (m.s - b.s).abs() >= 1e-7 {
                 let difference = (m.point.gap - b.point.gap).max(0.0);
                 margin = margin.min(difference);
-                lateral_allowance = lateral_allowance.min(difference / (m.point.rail.slope - b.point.rail.slope).abs().max(0.1));
+                lateral_allowance = lateral_allowance
+                    .min(difference / (m.point.rail.slope - b.point.rail.slope).abs().max(0.1));
             }
         }
     }
-    (best, Competition { margin, lateral_allowance, lowest_gap })
+    (
+        best,
+        Competition {
+            margin,
+            lateral_allowance,
+            lowest_gap,
+        },
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
-fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, step: f64, count: usize, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
+fn global_refine(
+    frame: &WheelFrame,
+    wheel: &WheelProfile,
+    rail: &RailProfile,
+    lo: f64,
+    step: f64,
+    count: usize,
+    best_index: usize,
+    allow_boundary: bool,
+) -> Option<Minimum> {
     let at = |i: usize| lo + step * i as f64;
     if best_index == 0 || best_index == count {
         let s = at(best_index);
         let p = frame.silhouette(wheel, rail, s);
         // the smallest sample on the boundary may still have an interior minimum within the
         // first step: the gap falls into the region there (mismatch < 0 at lo, > 0 at hi)
-        let inner = if best_index == 0 { at(1) } else { at(count - 1) };
+        let inner = if best_index == 0 {
+            at(1)
+        } else {
+            at(count - 1)
+        };
         let q = frame.silhouette(wheel, rail, inner);
         if best_index == 0 && p.mismatch < 0.0 && q.mismatch > 0.0 {
             return Some(refine(frame, wheel, rail, s, p.mismatch, inner, q.mismatch));
@@ -373,14 +459,21 @@ fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, l
         if best_index == count && p.mismatch > 0.0 && q.mismatch < 0.0 {
             return Some(refine(frame, wheel, rail, inner, q.mismatch, s, p.mismatch));
         }
-        return if allow_boundary { Some(Minimum { s, point: p }) } else { None };
+        return if allow_boundary {
+            Some(Minimum { s, point: p })
+        } else {
+            None
+        };
     }
     let (a, b) = (at(best_index - 1), at(best_index + 1));
     // Newton from the best sample, kept if it stays in the sampled bracket
     if let Some(found) = local_minimum(frame, wheel, rail, a, b, at(best_index)) {
         return Some(found);
     }
-    let (pa, pb) = (frame.silhouette(wheel, rail, a), frame.silhouette(wheel, rail, b));
+    let (pa, pb) = (
+        frame.silhouette(wheel, rail, a),
+        frame.silhouette(wheel, rail, b),
+    );
     if pa.mismatch < 0.0 && pb.mismatch > 0.0 {
         Some(refine(frame, wheel, rail, a, pa.mismatch, b, pb.mismatch))
     } else {
@@ -397,7 +490,10 @@ fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, l
             }
         }
         let s = 0.5 * (x0 + x1);
-        Some(Minimum { s, point: frame.silhouette(wheel, rail, s) })
+        Some(Minimum {
+            s,
+            point: frame.silhouette(wheel, rail, s),
+        })
     }
 }
 
@@ -407,7 +503,8 @@ fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, l
 fn mismatch_derivative(frame: &WheelFrame, p: &SilhouettePoint) -> f64 {
     let wheel_slope = p.mismatch + p.rail.slope;
     let df = p.wheel.slope;
-    let wheel_term = (1.0 + wheel_slope * wheel_slope) * (-p.wheel.second_derivative) / (1.0 + df * df);
+    let wheel_term =
+        (1.0 + wheel_slope * wheel_slope) * (-p.wheel.second_derivative) / (1.0 + df * df);
     let rail_y_rate = frame.cant_cos - frame.cant_sin * df;
     wheel_term - p.rail.second_derivative * rail_y_rate
 }
@@ -416,7 +513,14 @@ fn mismatch_derivative(frame: &WheelFrame, p: &SilhouettePoint) -> f64 {
 /// the derivative of [`mismatch_derivative`], then secant steps (superlinear), steps limited to
 /// 2 mm, converged at 1 nm. Fails (None) when a step leaves the region, the mismatch is not
 /// increasing (not a minimum) or ten steps do not converge — the caller then searches globally.
-pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, start: f64) -> Option<Minimum> {
+pub(crate) fn local_minimum(
+    frame: &WheelFrame,
+    wheel: &WheelProfile,
+    rail: &RailProfile,
+    lo: f64,
+    hi: f64,
+    start: f64,
+) -> Option<Minimum> {
     let mut s = start;
     let mut previous: Option<(f64, f64)> = None;
     for _ in 0..10 {
@@ -431,7 +535,11 @@ pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Rai
         let slope = match previous {
             Some((s0, h0)) if s != s0 => {
                 let secant = (p.mismatch - h0) / (s - s0);
-                if secant > 0.0 && secant.is_finite() { secant } else { model_slope }
+                if secant > 0.0 && secant.is_finite() {
+                    secant
+                } else {
+                    model_slope
+                }
             }
             _ => model_slope,
         };

@@ -50,7 +50,10 @@ impl HertzShape {
     #[inline]
     pub fn semi_axes(&self, normal_force: f64) -> (f64, f64) {
         let scale = libm::cbrt(normal_force.max(0.0));
-        (self.semi_axis_longitudinal_per_load * scale, self.semi_axis_lateral_per_load * scale)
+        (
+            self.semi_axis_longitudinal_per_load * scale,
+            self.semi_axis_lateral_per_load * scale,
+        )
     }
 }
 
@@ -127,15 +130,28 @@ fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
 /// Johnson's approximation u ≈ (A/B)^(2/3), until the step is below 1e-5 u (then quadratic
 /// convergence and the Taylor update of K and E leave errors ~1e-10).
 pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
-    let memory = guess.map(|g| HertzMemory { curvature_ratio: 1.0 / (g * g.sqrt()), axis_ratio: g, derivative: f64::INFINITY });
+    let memory = guess.map(|g| HertzMemory {
+        curvature_ratio: 1.0 / (g * g.sqrt()),
+        axis_ratio: g,
+        derivative: f64::INFINITY,
+    });
     hertz_shape_predicted(a_curv, b_curv, e_star, memory.as_ref()).0
 }
 
 /// As [`hertz_shape`], predicted from the previous solve of the same contact: Newton's method
 /// starts from the first-order prediction u + ΔR / (dR/du), which during a simulation is close
 /// enough for one evaluation of K and E and the final step of `final_step`.
-pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Option<&HertzMemory>) -> (HertzShape, HertzMemory) {
-    let (small, large) = if a_curv <= b_curv { (a_curv, b_curv) } else { (b_curv, a_curv) };
+pub fn hertz_shape_predicted(
+    a_curv: f64,
+    b_curv: f64,
+    e_star: f64,
+    previous: Option<&HertzMemory>,
+) -> (HertzShape, HertzMemory) {
+    let (small, large) = if a_curv <= b_curv {
+        (a_curv, b_curv)
+    } else {
+        (b_curv, a_curv)
+    };
     let target = large / small;
     let (axis_ratio, k, ek, derivative) = if target < 1.0 + 1e-9 {
         (1.0, PI / 2.0, PI / 2.0, f64::NEG_INFINITY)
@@ -150,16 +166,35 @@ pub fn hertz_shape_predicted(a_curv: f64, b_curv: f64, e_star: f64, previous: Op
             None => solve_axis_ratio(target, libm::pow(target, -2.0 / 3.0)),
         }
     };
-    let memory = HertzMemory { curvature_ratio: target, axis_ratio, derivative };
-    let m = if axis_ratio >= 1.0 { 1.0 } else { libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio)) };
+    let memory = HertzMemory {
+        curvature_ratio: target,
+        axis_ratio,
+        derivative,
+    };
+    let m = if axis_ratio >= 1.0 {
+        1.0
+    } else {
+        libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio))
+    };
     let n = m * axis_ratio;
     let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
     let long = m * c0; // semi-major axis, along the smaller curvature
     let short = n * c0;
     let approach_per_load = 3.0 * k / (2.0 * PI * e_star * long);
     let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
-    let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
-    (HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }, memory)
+    let (along_rolling, lateral) = if a_curv <= b_curv {
+        (long, short)
+    } else {
+        (short, long)
+    };
+    (
+        HertzShape {
+            stiffness,
+            semi_axis_longitudinal_per_load: along_rolling,
+            semi_axis_lateral_per_load: lateral,
+        },
+        memory,
+    )
 }
 
 /// Combined modulus E* for two bodies of the same material.
@@ -170,7 +205,13 @@ pub fn combined_modulus(youngs_modulus: f64, poisson_ratio: f64) -> f64 {
 /// Normal force of eq. (4): `N = K δ^1.5 (1 + 3(1 − e²)/4 · δ̇/δ̇⁻)`, clamped at zero (the
 /// surfaces cannot pull). `reference_rate` is δ̇⁻ (see the module doc of `contact`).
 #[inline]
-pub fn normal_force(stiffness: f64, indentation: f64, indentation_rate: f64, restitution: f64, reference_rate: f64) -> f64 {
+pub fn normal_force(
+    stiffness: f64,
+    indentation: f64,
+    indentation_rate: f64,
+    restitution: f64,
+    reference_rate: f64,
+) -> f64 {
     if indentation <= 0.0 {
         return 0.0;
     }
@@ -190,7 +231,10 @@ mod tests {
     #[test]
     fn elliptic_integrals_match_abramowitz_stegun() {
         let (k, e) = complete_elliptic_integrals(core::f64::consts::FRAC_1_SQRT_2);
-        assert!((k - 1.854074677).abs() < 1e-9 && (e - 1.350643881).abs() < 1e-9, "K {k} E {e}");
+        assert!(
+            (k - 1.854074677).abs() < 1e-9 && (e - 1.350643881).abs() < 1e-9,
+            "K {k} E {e}"
+        );
         let (k0, e0) = complete_elliptic_integrals(0.0);
         assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
     }
@@ -206,13 +250,22 @@ mod tests {
         assert!((a - b).abs() < 1e-12 * a, "a {a} b {b}");
         let effective_radius = 1.0 / (2.0 * a_curv);
         let expected = 4.0 / 3.0 * combined_modulus(E, NU) * effective_radius.sqrt();
-        assert!((shape.stiffness - expected).abs() < 1e-9 * expected, "K_H {} expected {expected}", shape.stiffness);
+        assert!(
+            (shape.stiffness - expected).abs() < 1e-9 * expected,
+            "K_H {} expected {expected}",
+            shape.stiffness
+        );
     }
 
     /// The m, n table of reference §4 (computed there from complete elliptic integrals).
     #[test]
     fn semi_axis_coefficients_match_reference_table() {
-        for (theta_deg, m_ref, n_ref) in [(10.0, 6.611, 0.311), (30.0, 2.731, 0.493), (45.0, 1.926, 0.604), (70.0, 1.285, 0.800)] {
+        for (theta_deg, m_ref, n_ref) in [
+            (10.0, 6.611, 0.311),
+            (30.0, 2.731, 0.493),
+            (45.0, 1.926, 0.604),
+            (70.0, 1.285, 0.800),
+        ] {
             let cos_theta: f64 = libm::cos(theta_deg * PI / 180.0);
             // A + B = 2 → c0 = (3/(8 E*))^(1/3) for N = 1
             let a_curv = 1.0 - cos_theta; // A < B
@@ -222,7 +275,10 @@ mod tests {
             let c0 = libm::cbrt(3.0 / (4.0 * e_star * 2.0));
             let m = shape.semi_axis_longitudinal_per_load / c0;
             let n = shape.semi_axis_lateral_per_load / c0;
-            assert!((m - m_ref).abs() < 1e-3 * m_ref.max(1.0) && (n - n_ref).abs() < 1.5e-3, "θ {theta_deg}: m {m} ({m_ref}), n {n} ({n_ref})");
+            assert!(
+                (m - m_ref).abs() < 1e-3 * m_ref.max(1.0) && (n - n_ref).abs() < 1.5e-3,
+                "θ {theta_deg}: m {m} ({m_ref}), n {n} ({n_ref})"
+            );
         }
     }
 
@@ -234,15 +290,33 @@ mod tests {
     fn stiffness_matches_reference_cases() {
         let e_star = combined_modulus(E, NU);
         let tread = hertz_shape(0.5 / 0.46, 0.5 / 0.300, e_star);
-        assert!((tread.stiffness / 9.4e10 - 1.0).abs() < 0.01, "tread on R300: K_H {:.4e}, reference 9.4e10", tread.stiffness);
+        assert!(
+            (tread.stiffness / 9.4e10 - 1.0).abs() < 0.01,
+            "tread on R300: K_H {:.4e}, reference 9.4e10",
+            tread.stiffness
+        );
         let indentation = libm::pow(50e3 / tread.stiffness, 2.0 / 3.0);
-        assert!((indentation - 66e-6).abs() < 1e-6, "δ at 50 kN {indentation}, reference 66 µm");
+        assert!(
+            (indentation - 66e-6).abs() < 1e-6,
+            "δ at 50 kN {indentation}, reference 66 µm"
+        );
         let corner = hertz_shape(0.5 / 0.46, 0.5 / 0.013, e_star);
-        assert!((corner.stiffness / 5.4e10 - 1.0).abs() < 0.01, "r 0.46 m on R13: K_H {:.4e}, reference 5.4e10", corner.stiffness);
+        assert!(
+            (corner.stiffness / 5.4e10 - 1.0).abs() < 0.01,
+            "r 0.46 m on R13: K_H {:.4e}, reference 5.4e10",
+            corner.stiffness
+        );
         let corner_indentation = libm::pow(50e3 / corner.stiffness, 2.0 / 3.0);
-        assert!(corner_indentation > 95e-6 && corner_indentation < 100e-6, "δ on R13 at 50 kN {corner_indentation}");
+        assert!(
+            corner_indentation > 95e-6 && corner_indentation < 100e-6,
+            "δ on R13 at 50 kN {corner_indentation}"
+        );
         let middle = hertz_shape(0.5 / 0.46, 0.5 / 0.080, e_star);
-        assert!((middle.stiffness / 7.2e10 - 1.0).abs() < 0.01, "tread on R80: K_H {:.4e}, reference 7.2e10", middle.stiffness);
+        assert!(
+            (middle.stiffness / 7.2e10 - 1.0).abs() < 0.01,
+            "tread on R80: K_H {:.4e}, reference 7.2e10",
+            middle.stiffness
+        );
     }
 
     /// The solved axis ratio satisfies the exact ratio equation: against a 200-step bisection.
@@ -250,14 +324,26 @@ mod tests {
     fn axis_ratio_solves_the_exact_equation() {
         for ratio in [1.01, 2.0, 7.5, 40.0, 900.0] {
             let shape = hertz_shape(1.0, ratio, 1e11);
-            let u = shape.semi_axis_longitudinal_per_load.min(shape.semi_axis_lateral_per_load) / shape.semi_axis_longitudinal_per_load.max(shape.semi_axis_lateral_per_load);
+            let u = shape
+                .semi_axis_longitudinal_per_load
+                .min(shape.semi_axis_lateral_per_load)
+                / shape
+                    .semi_axis_longitudinal_per_load
+                    .max(shape.semi_axis_lateral_per_load);
             let (mut lo, mut hi) = (1e-9f64, 1.0 - 1e-15);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                if curvature_ratio(mid).0 > ratio { lo = mid } else { hi = mid }
+                if curvature_ratio(mid).0 > ratio {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             let exact = 0.5 * (lo + hi);
-            assert!((u / exact - 1.0).abs() < 1e-9, "B/A {ratio}: u {u} exact {exact}");
+            assert!(
+                (u / exact - 1.0).abs() < 1e-9,
+                "B/A {ratio}: u {u} exact {exact}"
+            );
         }
     }
 
@@ -268,8 +354,16 @@ mod tests {
             let cold = hertz_shape(1.0, ratio, 1e11);
             for guess in [0.02, 0.3, 0.7, 0.999] {
                 let warm = hertz_shape_from(1.0, ratio, 1e11, Some(guess));
-                assert!((warm.stiffness / cold.stiffness - 1.0).abs() < 1e-10, "B/A {ratio}, guess {guess}: {} vs {}", warm.stiffness, cold.stiffness);
-                assert!((warm.semi_axis_lateral_per_load / cold.semi_axis_lateral_per_load - 1.0).abs() < 1e-10);
+                assert!(
+                    (warm.stiffness / cold.stiffness - 1.0).abs() < 1e-10,
+                    "B/A {ratio}, guess {guess}: {} vs {}",
+                    warm.stiffness,
+                    cold.stiffness
+                );
+                assert!(
+                    (warm.semi_axis_lateral_per_load / cold.semi_axis_lateral_per_load - 1.0).abs()
+                        < 1e-10
+                );
             }
         }
     }
@@ -279,7 +373,10 @@ mod tests {
         let (k, d): (f64, f64) = (1e10, 1e-4);
         let elastic = k * d * d.sqrt();
         let loading = normal_force(k, d, 0.05, 0.5, 0.1);
-        assert!((loading - elastic * (1.0 + 0.75 * 0.75 * 0.5)).abs() < 1e-9 * elastic, "{loading}");
+        assert!(
+            (loading - elastic * (1.0 + 0.75 * 0.75 * 0.5)).abs() < 1e-9 * elastic,
+            "{loading}"
+        );
         assert_eq!(normal_force(k, d, -10.0, 0.5, 0.1), 0.0);
         assert_eq!(normal_force(k, -1e-6, 0.0, 0.5, 0.1), 0.0);
     }

@@ -96,7 +96,10 @@ pub mod workload;
 
 pub use geometry::WheelsetGeometry;
 pub use polach::CreepForces;
-pub use wheelset::{Candidate, ContactModel, ContactPoint, ContactSettings, CreepModel, Creepages, RailState, WheelContact, WheelsetContact, WheelsetContactCache, WheelsetState};
+pub use wheelset::{
+    Candidate, ContactModel, ContactPoint, ContactSettings, CreepModel, Creepages, RailState,
+    WheelContact, WheelsetContact, WheelsetContactCache, WheelsetState,
+};
 
 use thiserror::Error;
 
@@ -109,7 +112,11 @@ pub enum ContactError {
     #[error("no contact found between wheel and rail at lateral shift {lateral_shift_mm} mm (the wheel is off the rail)")]
     NoContact { lateral_shift_mm: f64 },
     #[error("wheelset rest position did not converge at lateral shift {lateral_shift_mm} mm (gap left {left_gap_m} m, right {right_gap_m} m)")]
-    RestPositionNotConverged { lateral_shift_mm: f64, left_gap_m: f64, right_gap_m: f64 },
+    RestPositionNotConverged {
+        lateral_shift_mm: f64,
+        left_gap_m: f64,
+        right_gap_m: f64,
+    },
 }
 
 #[cfg(test)]

@@ -48,10 +48,18 @@ pub fn polach_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> C
         return CreepForces::default();
     }
     let (a, b, g) = (input.a, input.b, input.shear_modulus);
-    let (sx, sy, phi) = (input.longitudinal_creepage, input.lateral_creepage, input.spin_creepage);
+    let (sx, sy, phi) = (
+        input.longitudinal_creepage,
+        input.lateral_creepage,
+        input.spin_creepage,
+    );
     let s = (sx * sx + sy * sy).sqrt();
     let corrected = sy + phi * a;
-    let syc = if corrected.abs() > sy.abs() { corrected } else { sy };
+    let syc = if corrected.abs() > sy.abs() {
+        corrected
+    } else {
+        sy
+    };
     let sc = (sx * sx + syc * syc).sqrt();
     if sc == 0.0 {
         return CreepForces::default();
@@ -96,7 +104,8 @@ pub fn kalker_linear_forces(input: &CreepInput, coefficients: &KalkerCoefficient
     let g = input.shear_modulus;
     CreepForces {
         longitudinal: -g * ab * coefficients.c11 * input.longitudinal_creepage,
-        lateral: -g * ab * coefficients.c22 * input.lateral_creepage - g * ab * ab.sqrt() * coefficients.c23 * input.spin_creepage,
+        lateral: -g * ab * coefficients.c22 * input.lateral_creepage
+            - g * ab * ab.sqrt() * coefficients.c23 * input.spin_creepage,
         spin_moment: g * ab * ab.sqrt() * coefficients.c23 * input.lateral_creepage,
     }
 }
@@ -111,7 +120,16 @@ mod tests {
 
     fn contact(sx: f64, sy: f64, phi: f64) -> (CreepInput, KalkerCoefficients) {
         // a typical tread contact: Q = 36.8 kN, a = 6 mm, b = 4.5 mm
-        let input = CreepInput { normal_force: 36.8e3, a: 6.0e-3, b: 4.5e-3, longitudinal_creepage: sx, lateral_creepage: sy, spin_creepage: phi, friction: 0.3, shear_modulus: G };
+        let input = CreepInput {
+            normal_force: 36.8e3,
+            a: 6.0e-3,
+            b: 4.5e-3,
+            longitudinal_creepage: sx,
+            lateral_creepage: sy,
+            spin_creepage: phi,
+            friction: 0.3,
+            shear_modulus: G,
+        };
         (input, kalker_coefficients(6.0e-3, 4.5e-3, NU))
     }
 
@@ -121,20 +139,37 @@ mod tests {
         // pure spin against the linear-theory function too
         let (input, c) = contact(0.0, 0.0, 2e-3);
         let (polach, linear) = (polach_forces(&input, &c), kalker_linear_forces(&input, &c));
-        assert!((polach.lateral / linear.lateral - 1.0).abs() < 0.01, "Fy Polach {} linear {}", polach.lateral, linear.lateral);
+        assert!(
+            (polach.lateral / linear.lateral - 1.0).abs() < 0.01,
+            "Fy Polach {} linear {}",
+            polach.lateral,
+            linear.lateral
+        );
         let ab = 6.0e-3 * 4.5e-3;
         let (input, c) = contact(1e-5, 0.0, 0.0);
         let f = polach_forces(&input, &c);
         let kalker = -G * ab * c.c11 * 1e-5;
-        assert!((f.longitudinal / kalker - 1.0).abs() < 0.01, "Fx {} Kalker {kalker}", f.longitudinal);
+        assert!(
+            (f.longitudinal / kalker - 1.0).abs() < 0.01,
+            "Fx {} Kalker {kalker}",
+            f.longitudinal
+        );
         let (input, c) = contact(0.0, -2e-5, 0.0);
         let f = polach_forces(&input, &c);
         let kalker = G * ab * c.c22 * 2e-5;
-        assert!((f.lateral / kalker - 1.0).abs() < 0.01, "Fy {} Kalker {kalker}", f.lateral);
+        assert!(
+            (f.lateral / kalker - 1.0).abs() < 0.01,
+            "Fy {} Kalker {kalker}",
+            f.lateral
+        );
         let (input, c) = contact(0.0, 0.0, 1e-3);
         let f = polach_forces(&input, &c);
         let kalker = -G * ab * ab.sqrt() * c.c23 * 1e-3;
-        assert!((f.lateral / kalker - 1.0).abs() < 0.01, "Fy from spin {} Kalker {kalker}", f.lateral);
+        assert!(
+            (f.lateral / kalker - 1.0).abs() < 0.01,
+            "Fy from spin {} Kalker {kalker}",
+            f.lateral
+        );
     }
 
     /// Large creepage saturates at μQ (Coulomb), reference §5.
@@ -144,7 +179,10 @@ mod tests {
         let f = polach_forces(&input, &c);
         let total = f.longitudinal.hypot(f.lateral);
         let limit = 0.3 * 36.8e3;
-        assert!((total / limit - 1.0).abs() < 0.01 && total <= limit * (1.0 + 1e-12), "|F| {total} μQ {limit}");
+        assert!(
+            (total / limit - 1.0).abs() < 0.01 && total <= limit * (1.0 + 1e-12),
+            "|F| {total} μQ {limit}"
+        );
         // direction opposes the creepage
         assert!((f.lateral / f.longitudinal - (-0.04 / 0.03)).abs() < 1e-9 && f.longitudinal < 0.0);
     }
@@ -158,14 +196,23 @@ mod tests {
         let positive = polach_forces(&input, &c);
         let (input, c) = contact(0.0, 0.0, -0.5);
         let negative = polach_forces(&input, &c);
-        assert!(positive.lateral < 0.0 && negative.lateral > 0.0, "Fy(+φ) {} Fy(−φ) {}", positive.lateral, negative.lateral);
+        assert!(
+            positive.lateral < 0.0 && negative.lateral > 0.0,
+            "Fy(+φ) {} Fy(−φ) {}",
+            positive.lateral,
+            negative.lateral
+        );
         assert!((positive.lateral + negative.lateral).abs() < 1e-9 * positive.lateral.abs());
         // bounded by μQ at every spin; at full sliding pure spin the tractions circle the
         // patch centre and their resultant falls back towards zero (Polach 1999, Fig. 3)
         for phi in [0.1, 1.0, 5.0, 20.0, 100.0] {
             let (input, c) = contact(0.0, 0.0, phi);
             let f = polach_forces(&input, &c);
-            assert!(f.lateral < 0.0 && f.lateral.abs() <= 0.3 * 36.8e3, "φ {phi}: Fy {}", f.lateral);
+            assert!(
+                f.lateral < 0.0 && f.lateral.abs() <= 0.3 * 36.8e3,
+                "φ {phi}: Fy {}",
+                f.lateral
+            );
         }
     }
 }

@@ -5,7 +5,13 @@ use super::*;
 use crate::profile::{RailProfile, WheelProfile};
 
 fn s1002_on_54e1(cant_ratio: f64) -> ContactModel {
-    ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, cant_ratio), ContactSettings::default()).expect("valid model")
+    ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, cant_ratio),
+        ContactSettings::default(),
+    )
+    .expect("valid model")
 }
 
 #[test]
@@ -13,15 +19,32 @@ fn rails_are_placed_on_the_gauge() {
     let model = s1002_on_54e1(40.0);
     let (y, z) = model.rail_origin();
     // the crown centre sits ~ half a head width outside the gauge point, the top of rail at z = 0
-    assert!(y > 0.7175 + 0.030 && y < 0.7175 + 0.036, "rail origin y {y}");
+    assert!(
+        y > 0.7175 + 0.030 && y < 0.7175 + 0.036,
+        "rail origin y {y}"
+    );
     assert!(z.abs() < 2e-4, "rail origin z {z}");
 }
 
 /// Wheelset state at rest on the rigid contact with the vertical position lowered by
 /// `extra_indentation` (m); rolling at `speed` with Ω = V / r0.
-fn loaded_state(model: &ContactModel, lateral: f64, yaw: f64, extra_indentation: f64, speed: f64) -> WheelsetState {
+fn loaded_state(
+    model: &ContactModel,
+    lateral: f64,
+    yaw: f64,
+    extra_indentation: f64,
+    speed: f64,
+) -> WheelsetState {
     let rest = rigid_rest_position(model, lateral, yaw, RollMode::Free).expect("rest position");
-    WheelsetState { lateral, vertical: rest.vertical - extra_indentation, roll: rest.roll, yaw, forward_speed: speed, spin: speed / model.geometry.nominal_rolling_radius, ..WheelsetState::default() }
+    WheelsetState {
+        lateral,
+        vertical: rest.vertical - extra_indentation,
+        roll: rest.roll,
+        yaw,
+        forward_speed: speed,
+        spin: speed / model.geometry.nominal_rolling_radius,
+        ..WheelsetState::default()
+    }
 }
 
 fn total_normal_force(wheel: &WheelContact) -> f64 {
@@ -46,17 +69,41 @@ fn static_wheel_load_gives_tens_of_micrometres() {
             hi = mid;
         }
     }
-    let contact = model.evaluate(&loaded_state(&model, 0.0, 0.0, 0.5 * (lo + hi), 0.0), &mut cache);
+    let contact = model.evaluate(
+        &loaded_state(&model, 0.0, 0.0, 0.5 * (lo + hi), 0.0),
+        &mut cache,
+    );
     let tread = contact.left.tread;
     assert!((total_normal_force(&contact.left) / wheel_load - 1.0).abs() < 1e-6);
     let predicted = libm::pow(wheel_load / tread.hertz_stiffness, 2.0 / 3.0);
-    assert!(tread.indentation > 20e-6 && tread.indentation < 80e-6, "δ = {} µm", tread.indentation * 1e6);
-    assert!((tread.indentation / predicted - 1.0).abs() < 1e-6, "δ {} vs (Q/K_H)^(2/3) {}", tread.indentation, predicted);
-    assert!(!contact.left.flange.in_contact && !contact.right.flange.in_contact, "centred wheelset touches only on the treads");
+    assert!(
+        tread.indentation > 20e-6 && tread.indentation < 80e-6,
+        "δ = {} µm",
+        tread.indentation * 1e6
+    );
+    assert!(
+        (tread.indentation / predicted - 1.0).abs() < 1e-6,
+        "δ {} vs (Q/K_H)^(2/3) {}",
+        tread.indentation,
+        predicted
+    );
+    assert!(
+        !contact.left.flange.in_contact && !contact.right.flange.in_contact,
+        "centred wheelset touches only on the treads"
+    );
     // the resultant is vertical and sums both wheels; symmetric wheels: no lateral force
-    let vertical = 2.0 * wheel_load * libm::cos(tread.contact_angle) + 2.0 * tread.creep_forces.lateral * libm::sin(tread.contact_angle);
-    assert!((contact.force.z / vertical - 1.0).abs() < 1e-9, "ΣFz {} vs 2 N cos γ {vertical}", contact.force.z);
-    assert!(contact.force.y.abs() < 1e-6 * wheel_load, "ΣFy {}", contact.force.y);
+    let vertical = 2.0 * wheel_load * libm::cos(tread.contact_angle)
+        + 2.0 * tread.creep_forces.lateral * libm::sin(tread.contact_angle);
+    assert!(
+        (contact.force.z / vertical - 1.0).abs() < 1e-9,
+        "ΣFz {} vs 2 N cos γ {vertical}",
+        contact.force.z
+    );
+    assert!(
+        contact.force.y.abs() < 1e-6 * wheel_load,
+        "ΣFy {}",
+        contact.force.y
+    );
     println!("static load {wheel_load:.0} N: δ = {:.1} µm, K_H = {:.3e}, a = {:.2} mm, b = {:.2} mm, γ = {:.4}", tread.indentation * 1e6, tread.hertz_stiffness, tread.semi_axis_longitudinal * 1e3, tread.semi_axis_lateral * 1e3, tread.contact_angle);
 }
 
@@ -76,20 +123,45 @@ fn search_works_from_centred_to_hard_flange_contact() {
             let b = model.evaluate(&state, &mut WheelsetContactCache::default());
             for (wa, wb) in [(&a.left, &b.left), (&a.right, &b.right)] {
                 for (pa, pb) in [(&wa.tread, &wb.tread), (&wa.flange, &wb.flange)] {
-                    assert_eq!(pa.found, pb.found, "y {lateral} ψ {yaw}: warm/global disagree on {:?}", pa.candidate);
+                    assert_eq!(
+                        pa.found, pb.found,
+                        "y {lateral} ψ {yaw}: warm/global disagree on {:?}",
+                        pa.candidate
+                    );
                     if pa.found {
-                        assert!((pa.wheel_profile_coordinate - pb.wheel_profile_coordinate).abs() < 1e-7, "y {lateral} ψ {yaw}: s {} vs {}", pa.wheel_profile_coordinate, pb.wheel_profile_coordinate);
-                        assert!((pa.normal_force - pb.normal_force).abs() < 1e-3 * (1.0 + pb.normal_force), "N {} vs {}", pa.normal_force, pb.normal_force);
+                        assert!(
+                            (pa.wheel_profile_coordinate - pb.wheel_profile_coordinate).abs()
+                                < 1e-7,
+                            "y {lateral} ψ {yaw}: s {} vs {}",
+                            pa.wheel_profile_coordinate,
+                            pb.wheel_profile_coordinate
+                        );
+                        assert!(
+                            (pa.normal_force - pb.normal_force).abs()
+                                < 1e-3 * (1.0 + pb.normal_force),
+                            "N {} vs {}",
+                            pa.normal_force,
+                            pb.normal_force
+                        );
                     }
                 }
-                assert!(total_normal_force(wa) > 0.0, "y {lateral} ψ {yaw}: a wheel without load");
+                assert!(
+                    total_normal_force(wa) > 0.0,
+                    "y {lateral} ψ {yaw}: a wheel without load"
+                );
             }
             let leading = if lateral > 0.0 { &a.left } else { &a.right };
             // beyond the jump (~6.3 mm) the rigid wheelset rides on its flange; further out it
             // climbs (contact moves towards the flange tip, the angle falls from ~1.08 rad)
             if lateral.abs() >= 0.0075 {
                 let inward = if lateral > 0.0 { -1.0 } else { 1.0 };
-                assert!(leading.flange.in_contact && leading.flange.contact_angle > 0.5 && inward * leading.flange.force.y > 0.0, "y {lateral}: flange contact expected, got {:?}", leading.flange);
+                assert!(
+                    leading.flange.in_contact
+                        && leading.flange.contact_angle > 0.5
+                        && inward * leading.flange.force.y > 0.0,
+                    "y {lateral}: flange contact expected, got {:?}",
+                    leading.flange
+                );
                 flange_seen = true;
             }
             lateral += 0.0005;
@@ -104,12 +176,27 @@ fn search_works_from_centred_to_hard_flange_contact() {
 #[test]
 fn creep_and_flange_forces_restore_a_shifted_wheelset() {
     let model = s1002_on_54e1(40.0);
-    let contact = model.evaluate(&loaded_state(&model, 0.004, 0.0, 40e-6, 20.0), &mut WheelsetContactCache::default());
+    let contact = model.evaluate(
+        &loaded_state(&model, 0.004, 0.0, 40e-6, 20.0),
+        &mut WheelsetContactCache::default(),
+    );
     assert!(contact.left.tread.rolling_radius > contact.right.tread.rolling_radius);
-    assert!(contact.left.tread.creepages.longitudinal < 0.0 && contact.left.tread.creep_forces.longitudinal > 0.0, "{:?}", contact.left.tread.creepages);
+    assert!(
+        contact.left.tread.creepages.longitudinal < 0.0
+            && contact.left.tread.creep_forces.longitudinal > 0.0,
+        "{:?}",
+        contact.left.tread.creepages
+    );
     assert!(contact.moment.z < 0.0, "yaw moment {}", contact.moment.z);
-    let flange = model.evaluate(&loaded_state(&model, 0.010, 0.0, 40e-6, 20.0), &mut WheelsetContactCache::default());
-    assert!(flange.left.flange.in_contact && flange.left.flange.force.y < 0.0, "flange force {:?}", flange.left.flange.force);
+    let flange = model.evaluate(
+        &loaded_state(&model, 0.010, 0.0, 40e-6, 20.0),
+        &mut WheelsetContactCache::default(),
+    );
+    assert!(
+        flange.left.flange.in_contact && flange.left.flange.force.y < 0.0,
+        "flange force {:?}",
+        flange.left.flange.force
+    );
     // spin on the left flange (γ > 0, Ω about +y): φ = −Ω sin γ / V < 0, so the spin creep
     // force on the wheel points along +y_c (Kalker Fy = −C23 φ > 0), towards the flange side
     let f = flange.left.flange;
@@ -121,18 +208,32 @@ fn creep_and_flange_forces_restore_a_shifted_wheelset() {
 /// 54E1 crown at 1:40 → γe = γ / (1 − γ (R_rail + r0)/e) = 0.05 / (1 − 0.05·0.75/0.75) ≈ 0.0526.
 #[test]
 fn conical_wheel_gives_rigid_geometry_conicity() {
-    let points: Vec<(f64, f64)> = (0..=120).map(|i| {
-        let y = -60.0 + i as f64;
-        (y, -y / 20.0)
-    }).collect();
+    let points: Vec<(f64, f64)> = (0..=120)
+        .map(|i| {
+            let y = -60.0 + i as f64;
+            (y, -y / 20.0)
+        })
+        .collect();
     let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
-    let model = ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model");
+    let model = ContactModel::new(
+        cone,
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        ContactSettings::default(),
+    )
+    .expect("model");
     let neglected = equivalent_conicity(&model, 0.003, RollMode::Neglected).expect("conicity");
-    assert!((neglected / 0.05 - 1.0).abs() < 0.01, "roll neglected: γe {neglected}, rigid geometry 0.05");
+    assert!(
+        (neglected / 0.05 - 1.0).abs() < 0.01,
+        "roll neglected: γe {neglected}, rigid geometry 0.05"
+    );
     let free = equivalent_conicity(&model, 0.003, RollMode::Free).expect("conicity");
     let e = model.geometry.tape_circle_lateral();
     let expected = 0.05 / (1.0 - 0.05 * (0.300 + 0.45) / e);
-    assert!((free / expected - 1.0).abs() < 0.01, "roll free: γe {free}, formula {expected}");
+    assert!(
+        (free / expected - 1.0).abs() < 0.01,
+        "roll free: γe {free}, formula {expected}"
+    );
     println!("cone 1:20 on 54E1 1:40 at 3 mm: γe {neglected:.5} (roll neglected), {free:.5} (roll free; formula {expected:.5})");
 }
 
@@ -143,12 +244,17 @@ fn conical_wheel_gives_rigid_geometry_conicity() {
 fn s1002_on_54e1_jumps_from_tread_to_flange() {
     let model = s1002_on_54e1(40.0);
     let mut previous = rolling_radius_point(&model, 0.0, RollMode::Free).expect("Δr(0)");
-    assert!(previous.radius_difference.abs() < 1e-9, "Δr(0) {}", previous.radius_difference);
+    assert!(
+        previous.radius_difference.abs() < 1e-9,
+        "Δr(0) {}",
+        previous.radius_difference
+    );
     let mut jump_at = None;
     for i in 1..=100 {
         let y = i as f64 * 1e-4;
         let point = rolling_radius_point(&model, y, RollMode::Free).expect("Δr");
-        if previous.left.candidate == Candidate::Tread && point.left.candidate == Candidate::Flange {
+        if previous.left.candidate == Candidate::Tread && point.left.candidate == Candidate::Flange
+        {
             jump_at = Some((y, previous, point));
             break;
         }
@@ -158,21 +264,52 @@ fn s1002_on_54e1_jumps_from_tread_to_flange() {
     assert!(y > 0.003 && y < 0.009, "tread → flange at y = {y} m");
     let jump = after.radius_difference - before.radius_difference;
     assert!(jump > 5e-3, "Δr jumps by {jump} m at y = {y}");
-    assert!(after.left.contact_angle > 1.0, "flange contact angle {}", after.left.contact_angle);
-    println!("S1002/54E1 1:40: tread → flange at y = {:.1} mm, Δr {:.2} → {:.2} mm, s {:.1} → {:.1} mm", y * 1e3, before.radius_difference * 1e3, after.radius_difference * 1e3, before.left.wheel_profile_coordinate * 1e3, after.left.wheel_profile_coordinate * 1e3);
+    assert!(
+        after.left.contact_angle > 1.0,
+        "flange contact angle {}",
+        after.left.contact_angle
+    );
+    println!(
+        "S1002/54E1 1:40: tread → flange at y = {:.1} mm, Δr {:.2} → {:.2} mm, s {:.1} → {:.1} mm",
+        y * 1e3,
+        before.radius_difference * 1e3,
+        after.radius_difference * 1e3,
+        before.left.wheel_profile_coordinate * 1e3,
+        after.left.wheel_profile_coordinate * 1e3
+    );
 }
 
 #[test]
 fn bad_contact_parameters_are_refused() {
     let mut geometry = WheelsetGeometry::standard(0.45, 40.0);
     geometry.track_gauge = 1.2;
-    let error = ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), geometry, ContactSettings::default()).unwrap_err();
-    assert_eq!(error, ContactError::OutOfRange { field: "track_gauge", value: 1.2 });
-    let settings = ContactSettings { poisson_ratio: 0.7, ..ContactSettings::default() };
-    let error = ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), settings).unwrap_err();
+    let error = ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        geometry,
+        ContactSettings::default(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        error,
+        ContactError::OutOfRange {
+            field: "track_gauge",
+            value: 1.2
+        }
+    );
+    let settings = ContactSettings {
+        poisson_ratio: 0.7,
+        ..ContactSettings::default()
+    };
+    let error = ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        settings,
+    )
+    .unwrap_err();
     assert_eq!(error.to_string(), "poisson_ratio: 0.7 is out of range");
 }
-
 
 /// The drawn view puts each wheel on its rail: at the rest position the touching candidate's
 /// gap is zero and its point lies on both drawn polylines' neighbourhoods.
@@ -180,11 +317,22 @@ fn bad_contact_parameters_are_refused() {
 fn geometry_view_places_wheels_on_rails() {
     let model = s1002_on_54e1(40.0);
     let view = super::view::contact_geometry_view(&model, 0.007).expect("view");
-    assert!(view.left_flange.found && view.left_flange.gap.abs() < 1e-9, "left flange gap {}", view.left_flange.gap);
-    let near = |line: &Vec<[f64; 2]>, y: f64, z: f64| line.iter().any(|p| (p[0] - y).hypot(p[1] - z) < 1e-3);
+    assert!(
+        view.left_flange.found && view.left_flange.gap.abs() < 1e-9,
+        "left flange gap {}",
+        view.left_flange.gap
+    );
+    let near = |line: &Vec<[f64; 2]>, y: f64, z: f64| {
+        line.iter().any(|p| (p[0] - y).hypot(p[1] - z) < 1e-3)
+    };
     let p = view.left_flange.wheel_point;
-    assert!(near(&view.left_wheel, p.y, p.z) && near(&view.left_rail, p.y, p.z), "contact point {p:?} not on the drawn profiles");
-    assert!(view.right_wheel.iter().all(|p| p[0] < 0.0) && view.left_rail.iter().all(|p| p[0] > 0.0));
+    assert!(
+        near(&view.left_wheel, p.y, p.z) && near(&view.left_rail, p.y, p.z),
+        "contact point {p:?} not on the drawn profiles"
+    );
+    assert!(
+        view.right_wheel.iter().all(|p| p[0] < 0.0) && view.left_rail.iter().all(|p| p[0] > 0.0)
+    );
     assert!(super::view::contact_geometry_view(&model, 0.5).is_err());
 }
 
@@ -199,21 +347,45 @@ fn creepages_follow_rigid_body_kinematics() {
     let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
     let first = model.evaluate(&base, &mut WheelsetContactCache::default());
     let radius = first.left.tread.rolling_radius;
-    let rolling = WheelsetState { spin: speed / radius, ..base };
+    let rolling = WheelsetState {
+        spin: speed / radius,
+        ..base
+    };
     let contact = model.evaluate(&rolling, &mut WheelsetContactCache::default());
     let (left, right) = (contact.left.tread, contact.right.tread);
-    assert!(left.creepages.longitudinal.abs() < 1e-4 && left.creepages.lateral.abs() < 1e-9, "{:?}", left.creepages);
+    assert!(
+        left.creepages.longitudinal.abs() < 1e-4 && left.creepages.lateral.abs() < 1e-9,
+        "{:?}",
+        left.creepages
+    );
     let expected_spin = -libm::sin(left.contact_angle) / radius;
-    assert!((left.creepages.spin / expected_spin - 1.0).abs() < 1e-3, "spin {} vs −sin γ / r {expected_spin}", left.creepages.spin);
-    assert!((right.creepages.spin + left.creepages.spin).abs() < 1e-9, "right spin {}", right.creepages.spin);
+    assert!(
+        (left.creepages.spin / expected_spin - 1.0).abs() < 1e-3,
+        "spin {} vs −sin γ / r {expected_spin}",
+        left.creepages.spin
+    );
+    assert!(
+        (right.creepages.spin + left.creepages.spin).abs() < 1e-9,
+        "right spin {}",
+        right.creepages.spin
+    );
 
     let yaw = 2e-3;
     let yawed = WheelsetState { yaw, ..rolling };
     let contact = model.evaluate(&yawed, &mut WheelsetContactCache::default());
     let left = contact.left.tread;
     let expected = -yaw * libm::cos(left.contact_angle);
-    assert!((left.creepages.lateral / expected - 1.0).abs() < 0.01, "η {} vs −ψ cos γ {expected}", left.creepages.lateral);
-    assert!(left.creep_forces.lateral > 0.0 && contact.force.y > 0.0, "lateral creep force {} / ΣFy {}", left.creep_forces.lateral, contact.force.y);
+    assert!(
+        (left.creepages.lateral / expected - 1.0).abs() < 0.01,
+        "η {} vs −ψ cos γ {expected}",
+        left.creepages.lateral
+    );
+    assert!(
+        left.creep_forces.lateral > 0.0 && contact.force.y > 0.0,
+        "lateral creep force {} / ΣFy {}",
+        left.creep_forces.lateral,
+        contact.force.y
+    );
 }
 
 /// Linear lateral stability of the paper's vehicle (Wickens; Iwnicki, Handbook of Railway
@@ -241,26 +413,50 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
     let speed = 20.0;
     let indentation = 61e-6; // gives ≈ 36.8 kN per wheel (checked below)
     let centred = loaded_state(&model, 0.0, 0.0, indentation, speed);
-    let radius = model.evaluate(&centred, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    let radius = model
+        .evaluate(&centred, &mut WheelsetContactCache::default())
+        .left
+        .tread
+        .rolling_radius;
     let spin = speed / radius;
     let load = |s: &WheelsetState| {
         let c = model.evaluate(s, &mut WheelsetContactCache::default());
         (c.force.y, c.moment.z, total_normal_force(&c.left))
     };
     let (_, _, q) = load(&WheelsetState { spin, ..centred });
-    assert!((q / 36.8e3 - 1.0).abs() < 0.05, "wheel load {q} N vs 36.8 kN");
+    assert!(
+        (q / 36.8e3 - 1.0).abs() < 0.05,
+        "wheel load {q} N vs 36.8 kN"
+    );
     // Jacobian of −(Fy, Mz) with respect to (y, ψ) and, times V, to (ẏ, ψ̇)
     let h = 1e-5;
     let mut stiffness = SMatrix::<f64, 2, 2>::zeros();
     let mut damping_times_speed = SMatrix::<f64, 2, 2>::zeros();
     for column in 0..2 {
         let pose = |sign: f64| {
-            let (y, psi) = if column == 0 { (sign * h, 0.0) } else { (0.0, sign * h) };
-            WheelsetState { spin, ..loaded_state(&model, y, psi, indentation, speed) }
+            let (y, psi) = if column == 0 {
+                (sign * h, 0.0)
+            } else {
+                (0.0, sign * h)
+            };
+            WheelsetState {
+                spin,
+                ..loaded_state(&model, y, psi, indentation, speed)
+            }
         };
         let rate = |sign: f64| {
             let base = WheelsetState { spin, ..centred };
-            if column == 0 { WheelsetState { lateral_rate: sign * h, ..base } } else { WheelsetState { yaw_rate: sign * h, ..base } }
+            if column == 0 {
+                WheelsetState {
+                    lateral_rate: sign * h,
+                    ..base
+                }
+            } else {
+                WheelsetState {
+                    yaw_rate: sign * h,
+                    ..base
+                }
+            }
         };
         let ((fp, mp, _), (fm, mm, _)) = (load(&pose(1.0)), load(&pose(-1.0)));
         stiffness[(0, column)] = -(fp - fm) / (2.0 * h);
@@ -271,33 +467,64 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
     }
     // Wickens' signs: Fy = −2f22 (ẏ/V − ψ) → K_yψ < 0 < C_yy; Mz = −2f11 b0 (λ y / r0 + b0 ψ̇ / V)
     // → K_ψy > 0 < C_ψψ; and 2f22 from ψ equals 2f22 from ẏ/V (same creepage η)
-    assert!(stiffness[(0, 1)] < 0.0 && stiffness[(1, 0)] > 0.0 && damping_times_speed[(0, 0)] > 0.0 && damping_times_speed[(1, 1)] > 0.0, "K {stiffness} C·V {damping_times_speed}");
-    assert!((stiffness[(0, 1)] + damping_times_speed[(0, 0)]).abs() < 0.02 * damping_times_speed[(0, 0)], "2f22 from ψ {} vs from ẏ/V {}", -stiffness[(0, 1)], damping_times_speed[(0, 0)]);
+    assert!(
+        stiffness[(0, 1)] < 0.0
+            && stiffness[(1, 0)] > 0.0
+            && damping_times_speed[(0, 0)] > 0.0
+            && damping_times_speed[(1, 1)] > 0.0,
+        "K {stiffness} C·V {damping_times_speed}"
+    );
+    assert!(
+        (stiffness[(0, 1)] + damping_times_speed[(0, 0)]).abs()
+            < 0.02 * damping_times_speed[(0, 0)],
+        "2f22 from ψ {} vs from ẏ/V {}",
+        -stiffness[(0, 1)],
+        damping_times_speed[(0, 0)]
+    );
 
-    struct Suspension { primary_stiffness: f64, carbody_free: bool }
+    struct Suspension {
+        primary_stiffness: f64,
+        carbody_free: bool,
+    }
     let max_growth_rate = |velocity: f64, suspension: &Suspension| -> f64 {
         let (m_w, i_w, m_b, i_b, m_c, i_c) = (1000.0, 1000.0, 3000.0, 3000.0, 20000.0, 200000.0);
         let b = 0.5275;
         let k_p = suspension.primary_stiffness;
-        let (k_py, k_ppsi, c_py, c_ppsi) = (2.0 * k_p, 2.0 * k_p * b * b, 2.0 * 10e3, 2.0 * 10e3 * b * b);
-        let (k_sy, k_spsi, c_sy, c_spsi) = (2.0 * 1e6, 2.0 * 1e6 * b * b, 2.0 * 50e3, 2.0 * 500e3 * b * b);
+        let (k_py, k_ppsi, c_py, c_ppsi) =
+            (2.0 * k_p, 2.0 * k_p * b * b, 2.0 * 10e3, 2.0 * 10e3 * b * b);
+        let (k_sy, k_spsi, c_sy, c_spsi) = (
+            2.0 * 1e6,
+            2.0 * 1e6 * b * b,
+            2.0 * 50e3,
+            2.0 * 500e3 * b * b,
+        );
         // y, ψ of wheelsets 0..3 (0..8), bogies 0..1 (8..12), carbody (12, 13)
         let n = if suspension.carbody_free { 14 } else { 12 };
         let mut mk = DMatrix::<f64>::zeros(n, n);
         let mut mc = DMatrix::<f64>::zeros(n, n);
         let mut mass = vec![m_w, i_w, m_w, i_w, m_w, i_w, m_w, i_w, m_b, i_b, m_b, i_b];
-        if suspension.carbody_free { mass.extend([m_c, i_c]); }
+        if suspension.carbody_free {
+            mass.extend([m_c, i_c]);
+        }
         let couple = |k: &mut DMatrix<f64>, d: &[(usize, f64)], value: f64| {
-            for &(i, di) in d { for &(j, dj) in d { if i < n && j < n { k[(i, j)] += value * di * dj; } } }
+            for &(i, di) in d {
+                for &(j, dj) in d {
+                    if i < n && j < n {
+                        k[(i, j)] += value * di * dj;
+                    }
+                }
+            }
         };
         for (bogie, xb) in [(0usize, 5.0), (1, -5.0)] {
             let (yb, pb) = (8 + 2 * bogie, 9 + 2 * bogie);
             for (j, x) in [(0usize, 1.0), (1, -1.0)] {
                 let (iy, ip) = (4 * bogie + 2 * j, 4 * bogie + 2 * j + 1);
-                for r in 0..2 { for c in 0..2 {
-                    mk[(iy + r, iy + c)] += stiffness[(r, c)];
-                    mc[(iy + r, iy + c)] += damping_times_speed[(r, c)] / velocity;
-                } }
+                for r in 0..2 {
+                    for c in 0..2 {
+                        mk[(iy + r, iy + c)] += stiffness[(r, c)];
+                        mc[(iy + r, iy + c)] += damping_times_speed[(r, c)] / velocity;
+                    }
+                }
                 couple(&mut mk, &[(iy, 1.0), (yb, -1.0), (pb, -x)], k_py);
                 couple(&mut mc, &[(iy, 1.0), (yb, -1.0), (pb, -x)], c_py);
                 couple(&mut mk, &[(ip, 1.0), (pb, -1.0)], k_ppsi);
@@ -319,19 +546,45 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
         // time in units of 0.01 s keeps the matrix entries near 1 for the QR iteration
         let system = system * 0.01;
         match nalgebra::linalg::Schur::try_new(system, 1e-12, 100_000) {
-            Some(schur) => schur.complex_eigenvalues().iter().map(|e| e.re / 0.01).fold(f64::NEG_INFINITY, f64::max),
+            Some(schur) => schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|e| e.re / 0.01)
+                .fold(f64::NEG_INFINITY, f64::max),
             None => f64::NAN,
         }
     };
-    let critical_speed = |suspension: Suspension| (16..=400).map(|i| f64::from(i) * 0.25).find(|&v| !(max_growth_rate(v, &suspension) <= 0.0));
-    let vehicle = critical_speed(Suspension { primary_stiffness: 1e6, carbody_free: true });
-    let bogie_under_fixed_carbody = critical_speed(Suspension { primary_stiffness: 1e6, carbody_free: false });
-    let stiff_primary = critical_speed(Suspension { primary_stiffness: 10e6, carbody_free: true });
+    let critical_speed = |suspension: Suspension| {
+        (16..=400)
+            .map(|i| f64::from(i) * 0.25)
+            .find(|&v| !(max_growth_rate(v, &suspension) <= 0.0))
+    };
+    let vehicle = critical_speed(Suspension {
+        primary_stiffness: 1e6,
+        carbody_free: true,
+    });
+    let bogie_under_fixed_carbody = critical_speed(Suspension {
+        primary_stiffness: 1e6,
+        carbody_free: false,
+    });
+    let stiff_primary = critical_speed(Suspension {
+        primary_stiffness: 10e6,
+        carbody_free: true,
+    });
     println!("linearised contact K {stiffness} C·V {damping_times_speed}");
     println!("linear critical speed: vehicle {vehicle:?} m/s, bogie under a fixed carbody {bogie_under_fixed_carbody:?} m/s, vehicle with a 10 MN/m primary {stiff_primary:?} m/s");
     // the simulation's lateral motion grows at 20 m/s (simulate module docs)
-    assert!(vehicle.is_some_and(|v| v < 20.0), "vehicle linear critical speed {vehicle:?} m/s vs 20 m/s where the simulation grows");
+    assert!(
+        vehicle.is_some_and(|v| v < 20.0),
+        "vehicle linear critical speed {vehicle:?} m/s vs 20 m/s where the simulation grows"
+    );
     let nca_speed = 36.88;
-    assert!(bogie_under_fixed_carbody.is_some_and(|v| v > nca_speed), "bogie under a fixed carbody: {bogie_under_fixed_carbody:?} m/s vs {nca_speed} m/s");
-    assert!(stiff_primary.is_none_or(|v| v > nca_speed), "10 MN/m primary: {stiff_primary:?} m/s vs {nca_speed} m/s");
+    assert!(
+        bogie_under_fixed_carbody.is_some_and(|v| v > nca_speed),
+        "bogie under a fixed carbody: {bogie_under_fixed_carbody:?} m/s vs {nca_speed} m/s"
+    );
+    assert!(
+        stiff_primary.is_none_or(|v| v > nca_speed),
+        "10 MN/m primary: {stiff_primary:?} m/s vs {nca_speed} m/s"
+    );
 }

@@ -30,12 +30,23 @@ pub struct ContactGeometryView {
 const DRAW_STEP: f64 = 0.5e-3;
 
 /// The view at lateral shift `lateral_shift` (m, + left).
-pub fn contact_geometry_view(model: &ContactModel, lateral_shift: f64) -> Result<ContactGeometryView, ContactError> {
+pub fn contact_geometry_view(
+    model: &ContactModel,
+    lateral_shift: f64,
+) -> Result<ContactGeometryView, ContactError> {
     if !(lateral_shift.abs() <= 0.02) {
-        return Err(ContactError::OutOfRange { field: "lateral_shift", value: lateral_shift });
+        return Err(ContactError::OutOfRange {
+            field: "lateral_shift",
+            value: lateral_shift,
+        });
     }
     let rest = rigid_rest_position(model, lateral_shift, 0.0, RollMode::Free)?;
-    let state = WheelsetState { lateral: lateral_shift, vertical: rest.vertical, roll: rest.roll, ..WheelsetState::default() };
+    let state = WheelsetState {
+        lateral: lateral_shift,
+        vertical: rest.vertical,
+        roll: rest.roll,
+        ..WheelsetState::default()
+    };
     let contact = model.evaluate(&state, &mut WheelsetContactCache::default());
     let mut wheels = [Vec::new(), Vec::new()];
     let mut rails = [Vec::new(), Vec::new()];
@@ -54,7 +65,8 @@ pub fn contact_geometry_view(model: &ContactModel, lateral_shift: f64) -> Result
         let count = ((rail_hi - rail_lo) / DRAW_STEP).floor() as usize;
         for i in 0..=count {
             let y = rail_lo + i as f64 * DRAW_STEP;
-            let (ys, zs) = model.placement_to_side(frame.rail_origin, y, model.rail.curve.eval(y).z);
+            let (ys, zs) =
+                model.placement_to_side(frame.rail_origin, y, model.rail.curve.eval(y).z);
             rails[index].push([mirror * ys, zs]);
         }
     }

@@ -6,7 +6,10 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::geometry::{global_minimum_with_margin, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::geometry::{
+    global_minimum_with_margin, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint,
+    WheelFrame, WheelsetGeometry,
+};
 use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
 use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
@@ -45,7 +48,15 @@ pub struct ContactSettings {
 impl Default for ContactSettings {
     /// Dry steel: μ = 0.3, E = 210 GPa, ν = 0.3, e = 0.5, δ̇⁻ = 0.1 m/s, 1 m/s speed floor.
     fn default() -> Self {
-        ContactSettings { friction: 0.3, youngs_modulus: 210e9, poisson_ratio: 0.3, restitution: 0.5, reference_indentation_rate: 0.1, minimum_rolling_speed: 1.0, creep_model: CreepModel::Polach }
+        ContactSettings {
+            friction: 0.3,
+            youngs_modulus: 210e9,
+            poisson_ratio: 0.3,
+            restitution: 0.5,
+            reference_indentation_rate: 0.1,
+            minimum_rolling_speed: 1.0,
+            creep_model: CreepModel::Polach,
+        }
     }
 }
 
@@ -57,12 +68,36 @@ impl ContactSettings {
 
     fn validate(&self) -> Result<(), ContactError> {
         let checks: [(&'static str, f64, bool); 6] = [
-            ("friction", self.friction, self.friction >= 0.0 && self.friction <= 2.0),
-            ("youngs_modulus", self.youngs_modulus, self.youngs_modulus > 1e9 && self.youngs_modulus < 1e13),
-            ("poisson_ratio", self.poisson_ratio, self.poisson_ratio >= 0.0 && self.poisson_ratio <= 0.5),
-            ("restitution", self.restitution, self.restitution >= 0.0 && self.restitution <= 1.0),
-            ("reference_indentation_rate", self.reference_indentation_rate, self.reference_indentation_rate > 0.0),
-            ("minimum_rolling_speed", self.minimum_rolling_speed, self.minimum_rolling_speed > 0.0),
+            (
+                "friction",
+                self.friction,
+                self.friction >= 0.0 && self.friction <= 2.0,
+            ),
+            (
+                "youngs_modulus",
+                self.youngs_modulus,
+                self.youngs_modulus > 1e9 && self.youngs_modulus < 1e13,
+            ),
+            (
+                "poisson_ratio",
+                self.poisson_ratio,
+                self.poisson_ratio >= 0.0 && self.poisson_ratio <= 0.5,
+            ),
+            (
+                "restitution",
+                self.restitution,
+                self.restitution >= 0.0 && self.restitution <= 1.0,
+            ),
+            (
+                "reference_indentation_rate",
+                self.reference_indentation_rate,
+                self.reference_indentation_rate > 0.0,
+            ),
+            (
+                "minimum_rolling_speed",
+                self.minimum_rolling_speed,
+                self.minimum_rolling_speed > 0.0,
+            ),
         ];
         for (field, value, ok) in checks {
             if !ok || !value.is_finite() {
@@ -258,7 +293,12 @@ pub struct WheelsetContactCache {
 /// without a minimum, whose lowest gap lies G above the contact, allows G/3 laterally (a born
 /// minimum's slope is unknown; 3 bounds the tangent of a flange angle). Lower limits 5 µm and
 /// 5 µrad: near a jump the search is global at every step.
-const STALE_LIMITS: StaleLimits = StaleLimits { lateral: 2.5e-4, vertical: 2.5e-4, roll: 5.0e-4, yaw: 2.0e-3 };
+const STALE_LIMITS: StaleLimits = StaleLimits {
+    lateral: 2.5e-4,
+    vertical: 2.5e-4,
+    roll: 5.0e-4,
+    yaw: 2.0e-3,
+};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct StaleLimits {
@@ -276,7 +316,8 @@ impl Default for StaleLimits {
 
 fn is_stale(now: &SidePose, then: &SidePose, limits: &StaleLimits) -> bool {
     ((now.lateral - now.rail_lateral) - (then.lateral - then.rail_lateral)).abs() > limits.lateral
-        || ((now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical)).abs() > limits.vertical
+        || ((now.vertical - now.rail_vertical) - (then.vertical - then.rail_vertical)).abs()
+            > limits.vertical
         || (now.roll - then.roll).abs() > limits.roll
         || (now.yaw - then.yaw).abs() > limits.yaw
 }
@@ -296,7 +337,11 @@ pub struct ContactModel {
 
 #[inline]
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline]
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -305,14 +350,43 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 impl ContactModel {
     /// Checks the geometry and material and places the rails.
-    pub fn new(wheel: WheelProfile, rail: RailProfile, geometry: WheelsetGeometry, settings: ContactSettings) -> Result<ContactModel, ContactError> {
+    pub fn new(
+        wheel: WheelProfile,
+        rail: RailProfile,
+        geometry: WheelsetGeometry,
+        settings: ContactSettings,
+    ) -> Result<ContactModel, ContactError> {
         let checks: [(&'static str, f64, bool); 6] = [
-            ("nominal_rolling_radius", geometry.nominal_rolling_radius, geometry.nominal_rolling_radius > 0.1 && geometry.nominal_rolling_radius < 1.5),
-            ("flange_back_spacing", geometry.flange_back_spacing, geometry.flange_back_spacing > 0.5 && geometry.flange_back_spacing < 2.0),
-            ("tape_circle_offset", geometry.tape_circle_offset, geometry.tape_circle_offset > 0.0 && geometry.tape_circle_offset < 0.2),
-            ("track_gauge", geometry.track_gauge, geometry.track_gauge > geometry.flange_back_spacing && geometry.track_gauge < 2.0),
-            ("gauge_measuring_depth", geometry.gauge_measuring_depth, geometry.gauge_measuring_depth > 0.0 && geometry.gauge_measuring_depth < 0.05),
-            ("rail_cant", geometry.rail_cant, geometry.rail_cant.abs() < 0.1),
+            (
+                "nominal_rolling_radius",
+                geometry.nominal_rolling_radius,
+                geometry.nominal_rolling_radius > 0.1 && geometry.nominal_rolling_radius < 1.5,
+            ),
+            (
+                "flange_back_spacing",
+                geometry.flange_back_spacing,
+                geometry.flange_back_spacing > 0.5 && geometry.flange_back_spacing < 2.0,
+            ),
+            (
+                "tape_circle_offset",
+                geometry.tape_circle_offset,
+                geometry.tape_circle_offset > 0.0 && geometry.tape_circle_offset < 0.2,
+            ),
+            (
+                "track_gauge",
+                geometry.track_gauge,
+                geometry.track_gauge > geometry.flange_back_spacing && geometry.track_gauge < 2.0,
+            ),
+            (
+                "gauge_measuring_depth",
+                geometry.gauge_measuring_depth,
+                geometry.gauge_measuring_depth > 0.0 && geometry.gauge_measuring_depth < 0.05,
+            ),
+            (
+                "rail_cant",
+                geometry.rail_cant,
+                geometry.rail_cant.abs() < 0.1,
+            ),
         ];
         for (field, value, ok) in checks {
             if !ok || !value.is_finite() {
@@ -346,9 +420,23 @@ impl ContactModel {
 
     pub(crate) fn side_pose(state: &WheelsetState, right: bool) -> SidePose {
         if right {
-            SidePose { lateral: -state.lateral, vertical: state.vertical, roll: -state.roll, yaw: -state.yaw, rail_lateral: -state.right_rail.lateral, rail_vertical: state.right_rail.vertical }
+            SidePose {
+                lateral: -state.lateral,
+                vertical: state.vertical,
+                roll: -state.roll,
+                yaw: -state.yaw,
+                rail_lateral: -state.right_rail.lateral,
+                rail_vertical: state.right_rail.vertical,
+            }
         } else {
-            SidePose { lateral: state.lateral, vertical: state.vertical, roll: state.roll, yaw: state.yaw, rail_lateral: state.left_rail.lateral, rail_vertical: state.left_rail.vertical }
+            SidePose {
+                lateral: state.lateral,
+                vertical: state.vertical,
+                roll: state.roll,
+                yaw: state.yaw,
+                rail_lateral: state.left_rail.lateral,
+                rail_vertical: state.left_rail.vertical,
+            }
         }
     }
 
@@ -368,11 +456,23 @@ impl ContactModel {
     }
 
     /// Evaluates both wheels of a wheelset. `cache` carries the previous solution (warm start).
-    pub fn evaluate(&self, state: &WheelsetState, cache: &mut WheelsetContactCache) -> WheelsetContact {
+    pub fn evaluate(
+        &self,
+        state: &WheelsetState,
+        cache: &mut WheelsetContactCache,
+    ) -> WheelsetContact {
         let velocity_centre = {
-            let centre = [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical];
+            let centre = [
+                0.0,
+                state.lateral,
+                self.geometry.nominal_rolling_radius + state.vertical,
+            ];
             let carried = cross(state.track_angular_velocity, centre);
-            [state.forward_speed + carried[0], state.lateral_rate + carried[1], state.vertical_rate + carried[2]]
+            [
+                state.forward_speed + carried[0],
+                state.lateral_rate + carried[1],
+                state.vertical_rate + carried[2],
+            ]
         };
         // absolute angular velocity: ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y (R = Rz Rx)
         let (sy, cy) = (libm::sin(state.yaw), libm::cos(state.yaw));
@@ -384,10 +484,24 @@ impl ContactModel {
             w[1] + state.roll_rate * sy + state.spin * axle[1],
             w[2] + state.yaw_rate + state.spin * axle[2],
         ];
-        let rolling_speed = velocity_centre[0].abs().max(self.settings.minimum_rolling_speed);
-        let kinematics = Kinematics { centre: [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical], velocity_centre, angular_velocity, rolling_speed };
+        let rolling_speed = velocity_centre[0]
+            .abs()
+            .max(self.settings.minimum_rolling_speed);
+        let kinematics = Kinematics {
+            centre: [
+                0.0,
+                state.lateral,
+                self.geometry.nominal_rolling_radius + state.vertical,
+            ],
+            velocity_centre,
+            angular_velocity,
+            rolling_speed,
+        };
 
-        let mut wheels = [WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) }; 2];
+        let mut wheels = [WheelContact {
+            tread: ContactPoint::empty(Candidate::Tread),
+            flange: ContactPoint::empty(Candidate::Flange),
+        }; 2];
         for (index, right) in [false, true].into_iter().enumerate() {
             let pose = Self::side_pose(state, right);
             // mirrored side: yaw and roll change sign, so their sines do
@@ -398,7 +512,11 @@ impl ContactModel {
                 None => true,
                 Some(then) => is_stale(&pose, then, &wheel_cache.limits),
             };
-            let rail_state = if right { &state.right_rail } else { &state.left_rail };
+            let rail_state = if right {
+                &state.right_rail
+            } else {
+                &state.left_rail
+            };
             let regions = self.regions();
             let mut results: [Option<Minimum>; 2] = [None, None];
             let mut need_global = stale;
@@ -417,13 +535,18 @@ impl ContactModel {
                 let mut lateral = f64::INFINITY;
                 let mut lowest = [f64::INFINITY; 2];
                 for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    let (found, competition) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
+                    let (found, competition) =
+                        global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
                     results[k] = found;
                     lowest[k] = competition.lowest_gap;
                     margin = margin.min(competition.margin);
                     lateral = lateral.min(competition.lateral_allowance);
                 }
-                let contact_gap = results.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
+                let contact_gap = results
+                    .iter()
+                    .flatten()
+                    .map(|m| m.point.gap)
+                    .fold(f64::INFINITY, f64::min);
                 for k in 0..2 {
                     if results[k].is_none() && contact_gap.is_finite() {
                         let birth = (lowest[k] - contact_gap).max(0.0);
@@ -444,16 +567,29 @@ impl ContactModel {
                 wheel_cache.candidates[k].s = results[k].map(|m| m.s);
             }
             let candidates = [Candidate::Tread, Candidate::Flange];
-            let mut points = [ContactPoint::empty(Candidate::Tread), ContactPoint::empty(Candidate::Flange)];
+            let mut points = [
+                ContactPoint::empty(Candidate::Tread),
+                ContactPoint::empty(Candidate::Flange),
+            ];
             for k in 0..2 {
                 if let Some(minimum) = results[k] {
                     let previous = wheel_cache.candidates[k].hertz;
-                    let (point, memory) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, previous);
+                    let (point, memory) = self.contact_point(
+                        candidates[k],
+                        &minimum,
+                        right,
+                        rail_state,
+                        &kinematics,
+                        previous,
+                    );
                     wheel_cache.candidates[k].hertz = memory;
                     points[k] = point;
                 }
             }
-            wheels[index] = WheelContact { tread: points[0], flange: points[1] };
+            wheels[index] = WheelContact {
+                tread: points[0],
+                flange: points[1],
+            };
         }
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
@@ -463,11 +599,24 @@ impl ContactModel {
                 moment += point.moment;
             }
         }
-        WheelsetContact { left: wheels[0], right: wheels[1], force, moment }
+        WheelsetContact {
+            left: wheels[0],
+            right: wheels[1],
+            force,
+            moment,
+        }
     }
 
     /// Geometry, normal and creep forces at one located gap minimum.
-    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> (ContactPoint, Option<HertzMemory>) {
+    fn contact_point(
+        &self,
+        candidate: Candidate,
+        minimum: &Minimum,
+        right: bool,
+        rail_state: &RailState,
+        kinematics: &Kinematics,
+        previous: Option<HertzMemory>,
+    ) -> (ContactPoint, Option<HertzMemory>) {
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
         let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
@@ -475,7 +624,14 @@ impl ContactModel {
         let normal_length = (normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
         let normal = [0.0, normal[1] / normal_length, normal[2] / normal_length];
         // rail surface point below the wheel point (along the canted rail's z axis)
-        let rail_side = self.placement.to_side((self.placement.origin.0 + mirror * rail_state.lateral, self.placement.origin.1 + rail_state.vertical), p.rail_y, p.rail.z);
+        let rail_side = self.placement.to_side(
+            (
+                self.placement.origin.0 + mirror * rail_state.lateral,
+                self.placement.origin.1 + rail_state.vertical,
+            ),
+            p.rail_y,
+            p.rail.z,
+        );
         let rail_point = [p.point[0], mirror * rail_side.0, rail_side.1];
         let slope_cos = 1.0 / (1.0 + p.rail.slope * p.rail.slope).sqrt();
         let indentation = -p.gap * slope_cos;
@@ -483,7 +639,11 @@ impl ContactModel {
         let contact_angle = libm::atan2(-mirror * normal[1], normal[2]);
 
         // kinematics at the wheel point
-        let r = [wheel_point[0] - kinematics.centre[0], wheel_point[1] - kinematics.centre[1], wheel_point[2] - kinematics.centre[2]];
+        let r = [
+            wheel_point[0] - kinematics.centre[0],
+            wheel_point[1] - kinematics.centre[1],
+            wheel_point[2] - kinematics.centre[2],
+        ];
         let rotation_part = cross(kinematics.angular_velocity, r);
         let relative = [
             kinematics.velocity_centre[0] + rotation_part[0],
@@ -493,7 +653,11 @@ impl ContactModel {
         let indentation_rate = -dot(relative, normal);
         let lateral_axis = [0.0, normal[2], -normal[1]]; // n × x_c
         let v = kinematics.rolling_speed;
-        let creepages = Creepages { longitudinal: relative[0] / v, lateral: dot(relative, lateral_axis) / v, spin: dot(kinematics.angular_velocity, normal) / v };
+        let creepages = Creepages {
+            longitudinal: relative[0] / v,
+            lateral: dot(relative, lateral_axis) / v,
+            spin: dot(kinematics.angular_velocity, normal) / v,
+        };
 
         // Hertz curvatures: wheel rolling-direction curvature cos(γw)/ρ, lateral profile
         // curvatures of wheel and rail (convex positive); the rail is straight along x.
@@ -526,12 +690,32 @@ impl ContactModel {
         if indentation <= 0.0 {
             return (point, previous);
         }
-        let (shape, memory) = hertz_shape_predicted(curvature_longitudinal, curvature_lateral, self.e_star, previous.as_ref());
+        let (shape, memory) = hertz_shape_predicted(
+            curvature_longitudinal,
+            curvature_lateral,
+            self.e_star,
+            previous.as_ref(),
+        );
         let elastic = shape.stiffness * indentation * indentation.sqrt();
-        let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
+        let normal_force = normal_force(
+            shape.stiffness,
+            indentation,
+            indentation_rate,
+            self.settings.restitution,
+            self.settings.reference_indentation_rate,
+        );
         let (a, b) = shape.semi_axes(elastic);
         let coefficients = self.kalker.coefficients(a, b);
-        let input = CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus };
+        let input = CreepInput {
+            normal_force,
+            a,
+            b,
+            longitudinal_creepage: creepages.longitudinal,
+            lateral_creepage: creepages.lateral,
+            spin_creepage: creepages.spin,
+            friction: self.settings.friction,
+            shear_modulus: self.shear_modulus,
+        };
         let creep = match self.settings.creep_model {
             CreepModel::Polach => polach_forces(&input, &coefficients),
             CreepModel::KalkerLinear => kalker_linear_forces(&input, &coefficients),
@@ -542,7 +726,11 @@ impl ContactModel {
             creep.lateral * lateral_axis[2] + normal_force * normal[2],
         ];
         let arm = cross(r, force);
-        let moment = [arm[0] + creep.spin_moment * normal[0], arm[1] + creep.spin_moment * normal[1], arm[2] + creep.spin_moment * normal[2]];
+        let moment = [
+            arm[0] + creep.spin_moment * normal[0],
+            arm[1] + creep.spin_moment * normal[1],
+            arm[2] + creep.spin_moment * normal[2],
+        ];
         point.semi_axis_longitudinal = a;
         point.semi_axis_lateral = b;
         point.hertz_stiffness = shape.stiffness;

@@ -32,7 +32,12 @@ impl ContactWorkload {
             let p = rigid_rest_position(&model, y, 0.0, RollMode::Free)?;
             rest.push((y, p.vertical, p.roll));
         }
-        Ok(ContactWorkload { model, rest, caches: [WheelsetContactCache::default(); 4], time: 0.0 })
+        Ok(ContactWorkload {
+            model,
+            rest,
+            caches: [WheelsetContactCache::default(); 4],
+            time: 0.0,
+        })
     }
 
     fn rest_at(&self, y: f64) -> (f64, f64) {
@@ -54,7 +59,10 @@ impl ContactWorkload {
             let s = SPEED * t + 2.5 * i as f64;
             let irregularity = |wavelength: f64, offset: f64| {
                 let k = 2.0 * core::f64::consts::PI / wavelength;
-                (1e-3 * libm::sin(k * s + offset), 1e-3 * k * SPEED * libm::cos(k * s + offset))
+                (
+                    1e-3 * libm::sin(k * s + offset),
+                    1e-3 * k * SPEED * libm::cos(k * s + offset),
+                )
             };
             let (left_lat, left_lat_rate) = irregularity(13.0, 0.0);
             let (left_vert, left_vert_rate) = irregularity(17.0, 1.0);
@@ -72,8 +80,18 @@ impl ContactWorkload {
                 forward_speed: SPEED,
                 spin: SPEED / self.model.geometry.nominal_rolling_radius,
                 track_angular_velocity: [0.0; 3],
-                left_rail: RailState { lateral: left_lat, vertical: left_vert, lateral_rate: left_lat_rate, vertical_rate: left_vert_rate },
-                right_rail: RailState { lateral: right_lat, vertical: right_vert, lateral_rate: right_lat_rate, vertical_rate: right_vert_rate },
+                left_rail: RailState {
+                    lateral: left_lat,
+                    vertical: left_vert,
+                    lateral_rate: left_lat_rate,
+                    vertical_rate: left_vert_rate,
+                },
+                right_rail: RailState {
+                    lateral: right_lat,
+                    vertical: right_vert,
+                    lateral_rate: right_lat_rate,
+                    vertical_rate: right_vert_rate,
+                },
             };
         }
         states

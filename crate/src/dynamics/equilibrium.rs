@@ -12,7 +12,10 @@
 //! m r̈ and A J' ω̇' from the right-hand side. Works with any [`ExternalForces`], so the
 //! contact forces can take part later.
 
-use super::state::{quaternion_from_rotation_vector, BodyState, ANGULAR_VELOCITY, BODY_STATE_LEN, ORIENTATION, POSITION, VELOCITY};
+use super::state::{
+    quaternion_from_rotation_vector, BodyState, ANGULAR_VELOCITY, BODY_STATE_LEN, ORIENTATION,
+    POSITION, VELOCITY,
+};
 use super::system::{ExternalForces, MultibodySystem};
 use crate::integrate::OdeSystem;
 use nalgebra::{DMatrix, DVector, Quaternion, UnitQuaternion, Vector3};
@@ -26,7 +29,9 @@ pub struct DofSelection {
 impl DofSelection {
     /// Every degree of freedom of `bodies` bodies free.
     pub fn all_free(bodies: usize) -> Self {
-        Self { free: vec![[true; 6]; bodies] }
+        Self {
+            free: vec![[true; 6]; bodies],
+        }
     }
 
     /// Holds all six degrees of freedom of `body`.
@@ -49,7 +54,12 @@ impl DofSelection {
         self.free
             .iter()
             .enumerate()
-            .flat_map(|(b, dofs)| dofs.iter().enumerate().filter(|(_, f)| **f).map(move |(d, _)| (b, d)))
+            .flat_map(|(b, dofs)| {
+                dofs.iter()
+                    .enumerate()
+                    .filter(|(_, f)| **f)
+                    .map(move |(d, _)| (b, d))
+            })
             .collect()
     }
 }
@@ -111,7 +121,11 @@ pub enum EquilibriumError<E: std::error::Error + 'static> {
         "equilibrium: singular Jacobian at iteration {iteration}: body {body} {dof} meets no \
          stiffness; hold it in the DOF selection"
     )]
-    SingularJacobian { iteration: usize, body: usize, dof: &'static str },
+    SingularJacobian {
+        iteration: usize,
+        body: usize,
+        dof: &'static str,
+    },
     #[error(
         "equilibrium: singular Jacobian at iteration {iteration}: a combination of the \
          {unknowns} free unknowns meets no stiffness; hold more degrees of freedom"
@@ -135,10 +149,21 @@ pub enum EquilibriumError<E: std::error::Error + 'static> {
         moment_tolerance: f64,
     },
     #[error("equilibrium: non-finite residual at iteration {iteration} (body {body} {dof})")]
-    NonFinite { iteration: usize, body: usize, dof: &'static str },
+    NonFinite {
+        iteration: usize,
+        body: usize,
+        dof: &'static str,
+    },
 }
 
-const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rotation about x", "rotation about y", "rotation about z"];
+const DOF_NAMES: [&str; 6] = [
+    "x",
+    "y",
+    "z",
+    "rotation about x",
+    "rotation about y",
+    "rotation about z",
+];
 
 struct Workspace {
     derivative: Vec<f64>,
@@ -163,7 +188,11 @@ fn residual<E: ExternalForces>(
             model.bodies[b].mass * d[VELOCITY + dof]
         } else {
             let body = BodyState::read(state, b);
-            let angular_acceleration = Vector3::new(d[ANGULAR_VELOCITY], d[ANGULAR_VELOCITY + 1], d[ANGULAR_VELOCITY + 2]);
+            let angular_acceleration = Vector3::new(
+                d[ANGULAR_VELOCITY],
+                d[ANGULAR_VELOCITY + 1],
+                d[ANGULAR_VELOCITY + 2],
+            );
             (body.rotation * (model.bodies[b].inertia * angular_acceleration))[dof - 3]
         };
     }
@@ -171,7 +200,13 @@ fn residual<E: ExternalForces>(
 }
 
 /// Applies the displacement `step · scale` of the free unknowns to `state` into `out`.
-fn displace(state: &[f64], unknowns: &[(usize, usize)], step: &DVector<f64>, scale: f64, out: &mut [f64]) {
+fn displace(
+    state: &[f64],
+    unknowns: &[(usize, usize)],
+    step: &DVector<f64>,
+    scale: f64,
+    out: &mut [f64],
+) {
     out.copy_from_slice(state);
     let bodies = state.len() / BODY_STATE_LEN;
     let mut rotations = vec![Vector3::zeros(); bodies];
@@ -185,7 +220,12 @@ fn displace(state: &[f64], unknowns: &[(usize, usize)], step: &DVector<f64>, sca
     for (b, rotation) in rotations.iter().enumerate() {
         if rotation.norm_squared() > 0.0 {
             let o = b * BODY_STATE_LEN + ORIENTATION;
-            let p = UnitQuaternion::new_normalize(Quaternion::new(out[o], out[o + 1], out[o + 2], out[o + 3]));
+            let p = UnitQuaternion::new_normalize(Quaternion::new(
+                out[o],
+                out[o + 1],
+                out[o + 2],
+                out[o + 3],
+            ));
             let q = (quaternion_from_rotation_vector(rotation) * p).into_inner();
             out[o] = q.w;
             out[o + 1] = q.i;
@@ -219,14 +259,23 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
 ) -> Result<EquilibriumReport, EquilibriumError<E::Error>> {
     let expected = system.dimension();
     if state.len() != expected {
-        return Err(EquilibriumError::StateLength { expected, actual: state.len() });
+        return Err(EquilibriumError::StateLength {
+            expected,
+            actual: state.len(),
+        });
     }
     if selection.free.len() != system.body_count() {
-        return Err(EquilibriumError::SelectionLength { expected: system.body_count(), actual: selection.free.len() });
+        return Err(EquilibriumError::SelectionLength {
+            expected: system.body_count(),
+            actual: selection.free.len(),
+        });
     }
     let unknowns = selection.unknowns();
     let n = unknowns.len();
-    let mut work = Workspace { derivative: vec![0.0; expected], evaluations: 0 };
+    let mut work = Workspace {
+        derivative: vec![0.0; expected],
+        evaluations: 0,
+    };
     let mut trial = vec![0.0; expected];
     let mut r = DVector::zeros(n);
     let mut r_plus = DVector::zeros(n);
@@ -235,16 +284,33 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
     // Merit scaled by the tolerances, so forces and moments weigh alike.
     let scale: Vec<f64> = unknowns
         .iter()
-        .map(|&(_, dof)| if dof < 3 { settings.force_tolerance } else { settings.moment_tolerance })
+        .map(|&(_, dof)| {
+            if dof < 3 {
+                settings.force_tolerance
+            } else {
+                settings.moment_tolerance
+            }
+        })
         .collect();
-    let merit = |r: &DVector<f64>| 0.5 * r.iter().zip(&scale).map(|(v, s)| (v / s) * (v / s)).sum::<f64>();
+    let merit = |r: &DVector<f64>| {
+        0.5 * r
+            .iter()
+            .zip(&scale)
+            .map(|(v, s)| (v / s) * (v / s))
+            .sum::<f64>()
+    };
 
-    residual(system, time, state, &unknowns, &mut work, &mut r).map_err(EquilibriumError::RightHandSide)?;
+    residual(system, time, state, &unknowns, &mut work, &mut r)
+        .map_err(EquilibriumError::RightHandSide)?;
     let mut iteration = 0;
     loop {
         if let Some(row) = r.iter().position(|v| !v.is_finite()) {
             let (body, dof) = unknowns[row];
-            return Err(EquilibriumError::NonFinite { iteration, body, dof: DOF_NAMES[dof] });
+            return Err(EquilibriumError::NonFinite {
+                iteration,
+                body,
+                dof: DOF_NAMES[dof],
+            });
         }
         let (max_force, max_moment) = max_residuals(&r, &unknowns);
         if max_force <= settings.force_tolerance && max_moment <= settings.moment_tolerance {
@@ -267,13 +333,19 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
         // Central-difference Jacobian, one column per free unknown.
         let mut jacobian = DMatrix::zeros(n, n);
         for (column, &(_, dof)) in unknowns.iter().enumerate() {
-            let h = if dof < 3 { settings.position_perturbation } else { settings.rotation_perturbation };
+            let h = if dof < 3 {
+                settings.position_perturbation
+            } else {
+                settings.rotation_perturbation
+            };
             let mut unit = DVector::zeros(n);
             unit[column] = 1.0;
             displace(state, &unknowns, &unit, h, &mut trial);
-            residual(system, time, &trial, &unknowns, &mut work, &mut r_plus).map_err(EquilibriumError::RightHandSide)?;
+            residual(system, time, &trial, &unknowns, &mut work, &mut r_plus)
+                .map_err(EquilibriumError::RightHandSide)?;
             displace(state, &unknowns, &unit, -h, &mut trial);
-            residual(system, time, &trial, &unknowns, &mut work, &mut r_minus).map_err(EquilibriumError::RightHandSide)?;
+            residual(system, time, &trial, &unknowns, &mut work, &mut r_minus)
+                .map_err(EquilibriumError::RightHandSide)?;
             let derivative = (&r_plus - &r_minus) / (2.0 * h);
             jacobian.set_column(column, &derivative);
         }
@@ -282,12 +354,21 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
         let largest = jacobian.amax();
         for (column, &(body, dof)) in unknowns.iter().enumerate() {
             if jacobian.column(column).amax() <= 1e-10 * largest {
-                return Err(EquilibriumError::SingularJacobian { iteration, body, dof: DOF_NAMES[dof] });
+                return Err(EquilibriumError::SingularJacobian {
+                    iteration,
+                    body,
+                    dof: DOF_NAMES[dof],
+                });
             }
         }
         let step = match jacobian.lu().solve(&(-&r)) {
             Some(step) if step.iter().all(|v| v.is_finite()) => step,
-            _ => return Err(EquilibriumError::SingularCombination { iteration, unknowns: n }),
+            _ => {
+                return Err(EquilibriumError::SingularCombination {
+                    iteration,
+                    unknowns: n,
+                })
+            }
         };
         // Backtracking line search with the Armijo condition (slope of ½‖r‖² along the
         // Newton direction is −‖r‖²).
@@ -296,7 +377,8 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
         let mut accepted = false;
         for _ in 0..=settings.max_halvings {
             displace(state, &unknowns, &step, alpha, &mut trial);
-            residual(system, time, &trial, &unknowns, &mut work, &mut r_trial).map_err(EquilibriumError::RightHandSide)?;
+            residual(system, time, &trial, &unknowns, &mut work, &mut r_trial)
+                .map_err(EquilibriumError::RightHandSide)?;
             let merit_trial = merit(&r_trial);
             if merit_trial.is_finite() && merit_trial <= (1.0 - 2e-4 * alpha) * merit_now {
                 state.copy_from_slice(&trial);
@@ -307,7 +389,10 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
             alpha *= 0.5;
         }
         if !accepted {
-            return Err(EquilibriumError::LineSearchFailed { iteration, residual: merit_now.sqrt() });
+            return Err(EquilibriumError::LineSearchFailed {
+                iteration,
+                residual: merit_now.sqrt(),
+            });
         }
         iteration += 1;
     }

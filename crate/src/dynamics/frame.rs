@@ -84,7 +84,8 @@ impl ReferenceFrame {
             origin: Vector3::new(point.x, point.y, 0.0),
             rotation,
             velocity: tangent * speed,
-            angular_velocity: Vector3::new(0.0, 0.0, speed * point.curvature) - tangent * (speed * point.cant_rate),
+            angular_velocity: Vector3::new(0.0, 0.0, speed * point.curvature)
+                - tangent * (speed * point.cant_rate),
         }
     }
 
@@ -92,7 +93,10 @@ impl ReferenceFrame {
     /// global [`BodyLoad`] (e.g. the contact's wheelset resultant).
     #[inline]
     pub fn load_to_global(&self, force: &Vector3<f64>, moment: &Vector3<f64>) -> BodyLoad {
-        BodyLoad { force: self.rotation * force, moment: self.rotation * moment }
+        BodyLoad {
+            force: self.rotation * force,
+            moment: self.rotation * moment,
+        }
     }
 
     /// A frame-axes vector in global axes.
@@ -129,7 +133,18 @@ impl ReferenceFrame {
         let angular_velocity = to_local * (body.angular_velocity_global() - self.angular_velocity);
         let (yaw, roll, pitch) = yaw_roll_pitch(&rotation);
         let (yaw_rate, roll_rate, pitch_rate) = yaw_roll_pitch_rates(yaw, roll, &angular_velocity);
-        RelativeMotion { position, velocity, rotation, angular_velocity, yaw, roll, pitch, yaw_rate, roll_rate, pitch_rate }
+        RelativeMotion {
+            position,
+            velocity,
+            rotation,
+            angular_velocity,
+            yaw,
+            roll,
+            pitch,
+            yaw_rate,
+            roll_rate,
+            pitch_rate,
+        }
     }
 }
 
@@ -143,7 +158,11 @@ pub fn yaw_roll_pitch(rotation: &Matrix3<f64>) -> (f64, f64, f64) {
 
 /// Angle rates (ψ̇, φ̇, β̇) from the relative angular velocity in frame axes (module docs);
 /// singular only at φ = ±π/2.
-pub fn yaw_roll_pitch_rates(yaw: f64, roll: f64, angular_velocity: &Vector3<f64>) -> (f64, f64, f64) {
+pub fn yaw_roll_pitch_rates(
+    yaw: f64,
+    roll: f64,
+    angular_velocity: &Vector3<f64>,
+) -> (f64, f64, f64) {
     let (sin_yaw, cos_yaw) = (libm::sin(yaw), libm::cos(yaw));
     let (sin_roll, cos_roll) = (libm::sin(roll), libm::cos(roll));
     let w = angular_velocity;

@@ -22,7 +22,10 @@ pub mod state;
 pub mod system;
 pub mod wheelset;
 
-pub use equilibrium::{solve_static_equilibrium, DofSelection, EquilibriumError, EquilibriumReport, EquilibriumSettings};
+pub use equilibrium::{
+    solve_static_equilibrium, DofSelection, EquilibriumError, EquilibriumReport,
+    EquilibriumSettings,
+};
 pub use frame::{ReferenceFrame, RelativeMotion};
 pub use state::{BodyState, StateTolerances, BODY_STATE_LEN};
 pub use system::{BodyLoad, ElementState, ExternalForces, MultibodySystem, NoExternalForces};

@@ -52,14 +52,23 @@ impl BodyState {
     #[inline]
     pub fn read(state: &[f64], body: usize) -> Self {
         let s = &state[body * BODY_STATE_LEN..(body + 1) * BODY_STATE_LEN];
-        let quaternion = Quaternion::new(s[ORIENTATION], s[ORIENTATION + 1], s[ORIENTATION + 2], s[ORIENTATION + 3]);
+        let quaternion = Quaternion::new(
+            s[ORIENTATION],
+            s[ORIENTATION + 1],
+            s[ORIENTATION + 2],
+            s[ORIENTATION + 3],
+        );
         let orientation = UnitQuaternion::new_normalize(quaternion);
         Self {
             position: Vector3::new(s[POSITION], s[POSITION + 1], s[POSITION + 2]),
             rotation: rotation_matrix(&orientation),
             orientation,
             velocity: Vector3::new(s[VELOCITY], s[VELOCITY + 1], s[VELOCITY + 2]),
-            angular_velocity: Vector3::new(s[ANGULAR_VELOCITY], s[ANGULAR_VELOCITY + 1], s[ANGULAR_VELOCITY + 2]),
+            angular_velocity: Vector3::new(
+                s[ANGULAR_VELOCITY],
+                s[ANGULAR_VELOCITY + 1],
+                s[ANGULAR_VELOCITY + 2],
+            ),
         }
     }
 
@@ -83,7 +92,13 @@ impl BodyState {
         velocity: Vector3<f64>,
         angular_velocity: Vector3<f64>,
     ) -> Self {
-        Self { position, rotation: rotation_matrix(&orientation), orientation, velocity, angular_velocity }
+        Self {
+            position,
+            rotation: rotation_matrix(&orientation),
+            orientation,
+            velocity,
+            angular_velocity,
+        }
     }
 
     /// Global position of a body-fixed point given in body coordinates.
@@ -114,9 +129,15 @@ pub fn rotation_matrix(orientation: &UnitQuaternion<f64>) -> Matrix3<f64> {
     let (xy, xz, yz) = (x * y, x * z, y * z);
     let (wx, wy, wz) = (w * x, w * y, w * z);
     Matrix3::new(
-        1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
-        2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
-        2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy),
+        1.0 - 2.0 * (yy + zz),
+        2.0 * (xy - wz),
+        2.0 * (xz + wy),
+        2.0 * (xy + wz),
+        1.0 - 2.0 * (xx + zz),
+        2.0 * (yz - wx),
+        2.0 * (xz - wy),
+        2.0 * (yz + wx),
+        1.0 - 2.0 * (xx + yy),
     )
 }
 
@@ -129,7 +150,12 @@ pub fn quaternion_from_rotation_vector(rotation: &Vector3<f64>) -> UnitQuaternio
     }
     let half = 0.5 * angle;
     let s = libm::sin(half) / angle;
-    UnitQuaternion::new_unchecked(Quaternion::new(libm::cos(half), rotation.x * s, rotation.y * s, rotation.z * s))
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        libm::cos(half),
+        rotation.x * s,
+        rotation.y * s,
+        rotation.z * s,
+    ))
 }
 
 /// Unit quaternion of the rotation Rz(yaw) · Rx(roll) · Ry(pitch) (yaw about the frame's
@@ -162,7 +188,13 @@ pub struct StateTolerances {
 
 impl Default for StateTolerances {
     fn default() -> Self {
-        Self { relative: 1e-6, position: 1e-7, orientation: 1e-7, velocity: 1e-5, angular_velocity: 1e-4 }
+        Self {
+            relative: 1e-6,
+            position: 1e-7,
+            orientation: 1e-7,
+            velocity: 1e-5,
+            angular_velocity: 1e-4,
+        }
     }
 }
 

@@ -40,7 +40,12 @@ pub struct BodyLoad {
 impl BodyLoad {
     /// Adds a force (global axes) applied at a global point of the body.
     #[inline]
-    pub fn add_force_at_point(&mut self, body: &BodyState, force: &Vector3<f64>, point: &Vector3<f64>) {
+    pub fn add_force_at_point(
+        &mut self,
+        body: &BodyState,
+        force: &Vector3<f64>,
+        point: &Vector3<f64>,
+    ) {
         self.force += force;
         self.moment += (point - body.position).cross(force);
     }
@@ -60,7 +65,12 @@ impl BodyLoad {
 /// recording, as of its last call.
 pub trait ExternalForces {
     type Error: std::error::Error + 'static;
-    fn add_loads(&mut self, time: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), Self::Error>;
+    fn add_loads(
+        &mut self,
+        time: f64,
+        bodies: &[BodyState],
+        loads: &mut [BodyLoad],
+    ) -> Result<(), Self::Error>;
 }
 
 /// No external loads: the vehicle under gravity and its own elements only.
@@ -69,7 +79,12 @@ pub struct NoExternalForces;
 
 impl ExternalForces for NoExternalForces {
     type Error = Infallible;
-    fn add_loads(&mut self, _time: f64, _bodies: &[BodyState], _loads: &mut [BodyLoad]) -> Result<(), Infallible> {
+    fn add_loads(
+        &mut self,
+        _time: f64,
+        _bodies: &[BodyState],
+        _loads: &mut [BodyLoad],
+    ) -> Result<(), Infallible> {
         Ok(())
     }
 }
@@ -122,10 +137,13 @@ impl<E: ExternalForces> MultibodySystem<E> {
         let n = model.bodies.len();
         let mut inverse_inertia = Vec::with_capacity(n);
         for (index, body) in model.bodies.iter().enumerate() {
-            let inverse = body.inertia.try_inverse().ok_or_else(|| VehicleError::Inertia {
-                field: format!("bodies[{index}].inertia"),
-                reason: "singular",
-            })?;
+            let inverse = body
+                .inertia
+                .try_inverse()
+                .ok_or_else(|| VehicleError::Inertia {
+                    field: format!("bodies[{index}].inertia"),
+                    reason: "singular",
+                })?;
             inverse_inertia.push(inverse);
         }
         let anchor = |a: Anchor| match a {
@@ -165,7 +183,11 @@ impl<E: ExternalForces> MultibodySystem<E> {
     /// Sets the rate λ (1/s, ≥ 0) of the Euler-parameter norm stabilisation; 0 switches it
     /// off. Default [`QUATERNION_STABILISATION`].
     pub fn set_quaternion_stabilisation(&mut self, rate: f64) {
-        self.quaternion_stabilisation = if rate.is_finite() && rate > 0.0 { rate } else { 0.0 };
+        self.quaternion_stabilisation = if rate.is_finite() && rate > 0.0 {
+            rate
+        } else {
+            0.0
+        };
     }
 
     pub fn model(&self) -> &VehicleModel {
@@ -198,7 +220,13 @@ impl<E: ExternalForces> MultibodySystem<E> {
     pub fn initial_state(&self) -> Vec<f64> {
         let mut state = vec![0.0; self.mass.len() * BODY_STATE_LEN];
         for (index, body) in self.model.bodies.iter().enumerate() {
-            BodyState::new(body.position, body.orientation, body.velocity, body.angular_velocity).write(&mut state, index);
+            BodyState::new(
+                body.position,
+                body.orientation,
+                body.velocity,
+                body.angular_velocity,
+            )
+            .write(&mut state, index);
         }
         state
     }
@@ -230,9 +258,13 @@ impl<E: ExternalForces> MultibodySystem<E> {
             self.angular_velocity_global[b] = body.rotation * body.angular_velocity;
             self.bodies[b] = body;
             self.external_loads[b] = BodyLoad::default();
-            self.loads[b] = BodyLoad { force: self.gravity * self.mass[b], moment: Vector3::zeros() };
+            self.loads[b] = BodyLoad {
+                force: self.gravity * self.mass[b],
+                moment: Vector3::zeros(),
+            };
         }
-        self.external.add_loads(time, &self.bodies, &mut self.external_loads)?;
+        self.external
+            .add_loads(time, &self.bodies, &mut self.external_loads)?;
         for (load, external) in self.loads.iter_mut().zip(&self.external_loads) {
             load.force += external.force;
             load.moment += external.moment;
@@ -241,24 +273,41 @@ impl<E: ExternalForces> MultibodySystem<E> {
             let (point_i, velocity_i, arm_i) = match element.body_i {
                 Some(b) => {
                     let arm = self.bodies[b].rotation * element.point_i;
-                    (self.bodies[b].position + arm, self.bodies[b].velocity + self.angular_velocity_global[b].cross(&arm), arm)
+                    (
+                        self.bodies[b].position + arm,
+                        self.bodies[b].velocity + self.angular_velocity_global[b].cross(&arm),
+                        arm,
+                    )
                 }
                 None => (element.point_i, Vector3::zeros(), Vector3::zeros()),
             };
             let (point_j, velocity_j, arm_j) = match element.body_j {
                 Some(b) => {
                     let arm = self.bodies[b].rotation * element.point_j;
-                    (self.bodies[b].position + arm, self.bodies[b].velocity + self.angular_velocity_global[b].cross(&arm), arm)
+                    (
+                        self.bodies[b].position + arm,
+                        self.bodies[b].velocity + self.angular_velocity_global[b].cross(&arm),
+                        arm,
+                    )
                 }
                 None => (element.point_j, Vector3::zeros(), Vector3::zeros()),
             };
             let separation = point_j - point_i;
             let length = separation.norm();
             // Coincident points (never in a valid model's motion) give no direction: no force.
-            let direction = if length > 0.0 { separation / length } else { Vector3::zeros() };
+            let direction = if length > 0.0 {
+                separation / length
+            } else {
+                Vector3::zeros()
+            };
             let rate = direction.dot(&(velocity_j - velocity_i));
-            let tension = element.stiffness * (length - element.free_length) + element.damping * rate;
-            *element_state = ElementState { length, rate, tension };
+            let tension =
+                element.stiffness * (length - element.free_length) + element.damping * rate;
+            *element_state = ElementState {
+                length,
+                rate,
+                tension,
+            };
             let force_on_i = direction * tension;
             if let Some(b) = element.body_i {
                 self.loads[b].force += force_on_i;
@@ -282,17 +331,32 @@ impl<E: ExternalForces> MultibodySystem<E> {
     /// axes: the point's acceleration minus gravity,
     /// a' = Aᵀ (r̈ − g) + ω̇' × s' + ω' × (ω' × s'). At rest it reads +g along the body's
     /// vertical axis. `derivative` must be f(t, state).
-    pub fn accelerometer(&self, state: &[f64], derivative: &[f64], index: usize) -> Option<Vector3<f64>> {
+    pub fn accelerometer(
+        &self,
+        state: &[f64],
+        derivative: &[f64],
+        index: usize,
+    ) -> Option<Vector3<f64>> {
         let point = self.model.measurement_points.get(index)?;
         Some(self.accelerometer_at(state, derivative, point.body, &point.point))
     }
 
     /// Accelerometer reading (body axes) at a body-fixed point `local` of body `body`.
-    pub fn accelerometer_at(&self, state: &[f64], derivative: &[f64], body: usize, local: &Vector3<f64>) -> Vector3<f64> {
+    pub fn accelerometer_at(
+        &self,
+        state: &[f64],
+        derivative: &[f64],
+        body: usize,
+        local: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let state_body = BodyState::read(state, body);
         let d = &derivative[body * BODY_STATE_LEN..(body + 1) * BODY_STATE_LEN];
         let acceleration = Vector3::new(d[VELOCITY], d[VELOCITY + 1], d[VELOCITY + 2]);
-        let angular_acceleration = Vector3::new(d[ANGULAR_VELOCITY], d[ANGULAR_VELOCITY + 1], d[ANGULAR_VELOCITY + 2]);
+        let angular_acceleration = Vector3::new(
+            d[ANGULAR_VELOCITY],
+            d[ANGULAR_VELOCITY + 1],
+            d[ANGULAR_VELOCITY + 2],
+        );
         let omega = state_body.angular_velocity;
         state_body.rotation.transpose() * (acceleration - self.gravity)
             + angular_acceleration.cross(local)
@@ -322,7 +386,12 @@ impl<E: ExternalForces> MultibodySystem<E> {
     /// [`Self::accelerometer_channel_names`]). `derivative` must be f(t, state).
     pub fn accelerometer_channels(&self, state: &[f64], derivative: &[f64], out: &mut [f64]) {
         let g = self.model.gravity;
-        for (point, pair) in self.model.measurement_points.iter().zip(out.chunks_exact_mut(2)) {
+        for (point, pair) in self
+            .model
+            .measurement_points
+            .iter()
+            .zip(out.chunks_exact_mut(2))
+        {
             let reading = self.accelerometer_at(state, derivative, point.body, &point.point);
             pair[0] = reading.y;
             pair[1] = reading.z - g;
@@ -335,15 +404,24 @@ impl<E: ExternalForces> MultibodySystem<E> {
             .map(|b| {
                 let body = BodyState::read(state, b);
                 0.5 * self.mass[b] * body.velocity.norm_squared()
-                    + 0.5 * body.angular_velocity.dot(&(self.inertia[b] * body.angular_velocity))
+                    + 0.5
+                        * body
+                            .angular_velocity
+                            .dot(&(self.inertia[b] * body.angular_velocity))
             })
             .sum()
     }
 
     /// Potential energy of gravity (zero at Z = 0) and of the springs, ½ k (L − L0)², J.
     pub fn potential_energy(&self, state: &[f64]) -> f64 {
-        let bodies: Vec<BodyState> = (0..self.mass.len()).map(|b| BodyState::read(state, b)).collect();
-        let gravity: f64 = bodies.iter().zip(&self.mass).map(|(body, m)| -m * self.gravity.dot(&body.position)).sum();
+        let bodies: Vec<BodyState> = (0..self.mass.len())
+            .map(|b| BodyState::read(state, b))
+            .collect();
+        let gravity: f64 = bodies
+            .iter()
+            .zip(&self.mass)
+            .map(|(body, m)| -m * self.gravity.dot(&body.position))
+            .sum();
         let point = |body: Option<usize>, local: &Vector3<f64>| match body {
             Some(b) => bodies[b].point_position(local),
             None => *local,
@@ -365,7 +443,8 @@ impl<E: ExternalForces> MultibodySystem<E> {
         (0..self.mass.len())
             .map(|b| {
                 let body = BodyState::read(state, b);
-                body.position.cross(&(body.velocity * self.mass[b])) + body.rotation * (self.inertia[b] * body.angular_velocity)
+                body.position.cross(&(body.velocity * self.mass[b]))
+                    + body.rotation * (self.inertia[b] * body.angular_velocity)
             })
             .sum()
     }
@@ -378,7 +457,12 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
         self.mass.len() * BODY_STATE_LEN
     }
 
-    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), E::Error> {
+    fn derivative(
+        &mut self,
+        time: f64,
+        state: &[f64],
+        derivative: &mut [f64],
+    ) -> Result<(), E::Error> {
         self.compute_loads(time, state)?;
         for b in 0..self.mass.len() {
             let body = &self.bodies[b];
@@ -388,9 +472,15 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
             // ṙ = v
             d[POSITION..POSITION + 3].copy_from_slice(&s[VELOCITY..VELOCITY + 3]);
             // Euler-parameter kinematics on the stored (unnormalised) p, with stabilisation.
-            let (e0, e1, e2, e3) = (s[ORIENTATION], s[ORIENTATION + 1], s[ORIENTATION + 2], s[ORIENTATION + 3]);
+            let (e0, e1, e2, e3) = (
+                s[ORIENTATION],
+                s[ORIENTATION + 1],
+                s[ORIENTATION + 2],
+                s[ORIENTATION + 3],
+            );
             let w = &body.angular_velocity;
-            let drift = self.quaternion_stabilisation * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
+            let drift =
+                self.quaternion_stabilisation * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3));
             d[ORIENTATION] = 0.5 * (-e1 * w.x - e2 * w.y - e3 * w.z) + drift * e0;
             d[ORIENTATION + 1] = 0.5 * (e0 * w.x + e2 * w.z - e3 * w.y) + drift * e1;
             d[ORIENTATION + 2] = 0.5 * (e0 * w.y + e3 * w.x - e1 * w.z) + drift * e2;
@@ -400,8 +490,10 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
             d[VELOCITY..VELOCITY + 3].copy_from_slice(acceleration.as_slice());
             // Euler: ω̇' = J'⁻¹ (n' − ω' × J' ω').
             let moment_body = body.rotation.transpose() * load.moment;
-            let angular_acceleration = self.inverse_inertia[b] * (moment_body - w.cross(&(self.inertia[b] * w)));
-            d[ANGULAR_VELOCITY..ANGULAR_VELOCITY + 3].copy_from_slice(angular_acceleration.as_slice());
+            let angular_acceleration =
+                self.inverse_inertia[b] * (moment_body - w.cross(&(self.inertia[b] * w)));
+            d[ANGULAR_VELOCITY..ANGULAR_VELOCITY + 3]
+                .copy_from_slice(angular_acceleration.as_slice());
         }
         Ok(())
     }

@@ -47,12 +47,21 @@ pub struct WheelsetForces<T, C> {
 impl<T: TrackFrames, C: WheelsetContactModel> ExternalForces for WheelsetForces<T, C> {
     type Error = C::Error;
 
-    fn add_loads(&mut self, time: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), C::Error> {
+    fn add_loads(
+        &mut self,
+        time: f64,
+        bodies: &[BodyState],
+        loads: &mut [BodyLoad],
+    ) -> Result<(), C::Error> {
         for (wheelset, &body_index) in self.wheelset_bodies.iter().enumerate() {
-            let (Some(body), Some(_)) = (bodies.get(body_index), loads.get(body_index)) else { continue };
+            let (Some(body), Some(_)) = (bodies.get(body_index), loads.get(body_index)) else {
+                continue;
+            };
             let frame = self.frames.frame_for(wheelset, body);
             let motion = frame.relative_motion(body);
-            let (force, moment) = self.contact.wheelset_load(time, wheelset, &frame, &motion, body)?;
+            let (force, moment) = self
+                .contact
+                .wheelset_load(time, wheelset, &frame, &motion, body)?;
             let load = frame.load_to_global(&force, &moment);
             if let Some(target) = loads.get_mut(body_index) {
                 target.force += load.force;

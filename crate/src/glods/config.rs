@@ -229,7 +229,10 @@ impl GlodsConfig {
     pub fn validate(&self) -> Result<(), GlodsError> {
         let n = self.lower.len();
         if n == 0 {
-            return Err(GlodsError::InvalidConfig { field: "lower".into(), message: "needs at least one variable".into() });
+            return Err(GlodsError::InvalidConfig {
+                field: "lower".into(),
+                message: "needs at least one variable".into(),
+            });
         }
         if self.upper.len() != n {
             return Err(GlodsError::InvalidConfig {
@@ -260,20 +263,32 @@ impl GlodsConfig {
         if self.search == SearchStrategy::Sobol && n > super::search::SOBOL_MAX_DIMENSION {
             return Err(GlodsError::InvalidConfig {
                 field: "search".into(),
-                message: format!("sobol supports at most {} variables, got {n}", super::search::SOBOL_MAX_DIMENSION),
+                message: format!(
+                    "sobol supports at most {} variables, got {n}",
+                    super::search::SOBOL_MAX_DIMENSION
+                ),
             });
         }
         if self.budget == 0 {
-            return Err(GlodsError::InvalidConfig { field: "budget".into(), message: "must be > 0".into() });
+            return Err(GlodsError::InvalidConfig {
+                field: "budget".into(),
+                message: "must be > 0".into(),
+            });
         }
         if self.search_points == Some(0) {
-            return Err(GlodsError::InvalidConfig { field: "search_points".into(), message: "must be > 0".into() });
+            return Err(GlodsError::InvalidConfig {
+                field: "search_points".into(),
+                message: "must be > 0".into(),
+            });
         }
         let positive = |field: &str, value: f64| -> Result<(), GlodsError> {
             if value.is_finite() && value > 0.0 {
                 Ok(())
             } else {
-                Err(GlodsError::InvalidConfig { field: field.into(), message: format!("must be > 0, got {value}") })
+                Err(GlodsError::InvalidConfig {
+                    field: field.into(),
+                    message: format!("must be > 0, got {value}"),
+                })
             }
         };
         positive("initial_step", self.initial_step)?;
@@ -292,10 +307,16 @@ impl GlodsConfig {
             });
         }
         if let SearchRule::AfterUnsuccessful { iterations: 0 } = self.search_rule {
-            return Err(GlodsError::InvalidConfig { field: "search_rule.iterations".into(), message: "must be >= 1".into() });
+            return Err(GlodsError::InvalidConfig {
+                field: "search_rule.iterations".into(),
+                message: "must be >= 1".into(),
+            });
         }
         if let Polling::Opportunistic { chunk: 0 } = self.polling {
-            return Err(GlodsError::InvalidConfig { field: "polling.chunk".into(), message: "must be >= 1".into() });
+            return Err(GlodsError::InvalidConfig {
+                field: "polling.chunk".into(),
+                message: "must be >= 1".into(),
+            });
         }
         Ok(())
     }

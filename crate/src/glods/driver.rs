@@ -113,7 +113,10 @@ pub fn run_from<E: Evaluator, O: Observer>(
     observer: &mut O,
 ) -> Result<RunResult, GlodsError> {
     if workers == 0 {
-        return Err(GlodsError::InvalidConfig { field: "workers".into(), message: "must be >= 1".into() });
+        return Err(GlodsError::InvalidConfig {
+            field: "workers".into(),
+            message: "must be >= 1".into(),
+        });
     }
     let mut batches = 0;
     let mut rounds = 0;
@@ -131,7 +134,8 @@ pub fn run_from<E: Evaluator, O: Observer>(
                 };
                 let Ok((id, x)) = job else { return };
                 let request = EvaluationRequest { id, worker, x: &x };
-                let f = catch_unwind(AssertUnwindSafe(|| evaluator.evaluate(&request))).unwrap_or(f64::NAN);
+                let f = catch_unwind(AssertUnwindSafe(|| evaluator.evaluate(&request)))
+                    .unwrap_or(f64::NAN);
                 if results.send(EvaluationResult { id, f }).is_err() {
                     return;
                 }
@@ -150,12 +154,16 @@ pub fn run_from<E: Evaluator, O: Observer>(
                 for point in &batch.points {
                     coordinates.insert(point.id, point.x.clone());
                     if job_sender.send((point.id, point.x.clone())).is_err() {
-                        return Err(GlodsError::InvalidState { message: "evaluator threads stopped".into() });
+                        return Err(GlodsError::InvalidState {
+                            message: "evaluator threads stopped".into(),
+                        });
                     }
                 }
                 for _ in 0..batch.points.len() {
                     let Ok(result) = result_receiver.recv() else {
-                        return Err(GlodsError::InvalidState { message: "evaluator threads stopped".into() });
+                        return Err(GlodsError::InvalidState {
+                            message: "evaluator threads stopped".into(),
+                        });
                     };
                     glods.tell(&[result])?;
                     let x = coordinates.get(&result.id).cloned().unwrap_or_default();
@@ -171,7 +179,9 @@ pub fn run_from<E: Evaluator, O: Observer>(
     let finish_reason = glods
         .finish_reason()
         .cloned()
-        .unwrap_or(FinishReason::Budget { evaluations: glods.evaluations_used() });
+        .unwrap_or(FinishReason::Budget {
+            evaluations: glods.evaluations_used(),
+        });
     Ok(RunResult {
         best: glods.best().map(|(x, f, _)| (x, f)),
         evaluations: glods.evaluations_used(),

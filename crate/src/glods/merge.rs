@@ -47,13 +47,22 @@ pub enum MergeOutcome {
 impl MergeOutcome {
     /// The merge is a success when x is stored active.
     pub fn is_success(&self) -> bool {
-        matches!(self, MergeOutcome::NewRegion { .. } | MergeOutcome::Improved { .. } | MergeOutcome::Undecided { .. })
+        matches!(
+            self,
+            MergeOutcome::NewRegion { .. }
+                | MergeOutcome::Improved { .. }
+                | MergeOutcome::Undecided { .. }
+        )
     }
 }
 
 /// Euclidean distance.
 pub fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q) * (p - q))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Merges the point (y, f) into `list` (glods.md step 3). `forcing` is ρ(α).
@@ -69,11 +78,23 @@ pub fn merge(
     if list.iter().any(|p| p.y.as_slice() == y) {
         return MergeOutcome::Duplicate;
     }
-    let in_range: Vec<usize> =
-        list.iter().enumerate().filter(|(_, p)| distance(&p.y, y) <= p.radius).map(|(i, _)| i).collect();
+    let in_range: Vec<usize> = list
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| distance(&p.y, y) <= p.radius)
+        .map(|(i, _)| i)
+        .collect();
     let index = list.len();
     if in_range.is_empty() {
-        list.push(StoredPoint { y: y.to_vec(), f, step: initial_step, radius: initial_radius, active: true, evaluation, direction: None });
+        list.push(StoredPoint {
+            y: y.to_vec(),
+            f,
+            step: initial_step,
+            radius: initial_radius,
+            active: true,
+            evaluation,
+            direction: None,
+        });
         return MergeOutcome::NewRegion { index };
     }
     let mut beaten = Vec::new();
@@ -113,7 +134,15 @@ pub fn merge(
         }
     }
     let (step, radius) = (list[donor].step, list[donor].radius);
-    list.push(StoredPoint { y: y.to_vec(), f, step, radius, active: !dominated, evaluation, direction: None });
+    list.push(StoredPoint {
+        y: y.to_vec(),
+        f,
+        step,
+        radius,
+        active: !dominated,
+        evaluation,
+        direction: None,
+    });
     if dominated {
         MergeOutcome::Dominated { index }
     } else if beaten.is_empty() {
@@ -136,7 +165,10 @@ mod tests {
     #[test]
     fn point_inside_better_points_radius_becomes_inactive() {
         let mut list = Vec::new();
-        assert_eq!(merge(&mut list, &[0.5, 0.5], 1.0, 0, 0.1, 0.2, simple), MergeOutcome::NewRegion { index: 0 });
+        assert_eq!(
+            merge(&mut list, &[0.5, 0.5], 1.0, 0, 0.1, 0.2, simple),
+            MergeOutcome::NewRegion { index: 0 }
+        );
         let outcome = merge(&mut list, &[0.6, 0.5], 2.0, 1, 0.1, 0.2, simple);
         assert_eq!(outcome, MergeOutcome::Dominated { index: 1 });
         assert!(list[0].active && !list[1].active, "{list:?}");
@@ -151,7 +183,13 @@ mod tests {
         list[0].step = 0.4;
         list[0].radius = 0.4;
         let outcome = merge(&mut list, &[0.5, 0.8], 0.5, 1, 0.1, 0.2, simple);
-        assert_eq!(outcome, MergeOutcome::Improved { index: 1, beaten: vec![0] });
+        assert_eq!(
+            outcome,
+            MergeOutcome::Improved {
+                index: 1,
+                beaten: vec![0]
+            }
+        );
         assert!(!list[0].active && list[1].active);
         assert_eq!((list[1].step, list[1].radius), (0.4, 0.4));
     }
@@ -180,7 +218,13 @@ mod tests {
         list[1].radius = 0.6;
         list[1].step = 0.05;
         let outcome = merge(&mut list, &[0.5, 0.0], 1.0, 2, 0.1, 0.2, simple);
-        assert_eq!(outcome, MergeOutcome::Improved { index: 2, beaten: vec![0, 1] });
+        assert_eq!(
+            outcome,
+            MergeOutcome::Improved {
+                index: 2,
+                beaten: vec![0, 1]
+            }
+        );
         assert_eq!(list[2].step, 0.3);
         assert!(!list[0].active && !list[1].active && list[2].active);
     }
@@ -192,9 +236,23 @@ mod tests {
         let mut list = Vec::new();
         merge(&mut list, &[0.5, 0.5], 2.0, 0, 0.1, 0.2, simple);
         list[0].active = false;
-        list.push(StoredPoint { y: vec![0.55, 0.5], f: 1.0, step: 0.025, radius: 0.2, active: true, evaluation: 1, direction: None });
+        list.push(StoredPoint {
+            y: vec![0.55, 0.5],
+            f: 1.0,
+            step: 0.025,
+            radius: 0.2,
+            active: true,
+            evaluation: 1,
+            direction: None,
+        });
         let outcome = merge(&mut list, &[0.56, 0.52], 0.5, 2, 0.1, 0.2, simple);
-        assert_eq!(outcome, MergeOutcome::Improved { index: 2, beaten: vec![0, 1] });
+        assert_eq!(
+            outcome,
+            MergeOutcome::Improved {
+                index: 2,
+                beaten: vec![0, 1]
+            }
+        );
         assert_eq!(list[2].step, 0.025, "inherited step");
     }
 
@@ -209,7 +267,10 @@ mod tests {
         assert_eq!(outcome, MergeOutcome::Undecided { index: 1 });
         assert!(list[0].active && list[1].active);
         let outcome = merge(&mut list, &[0.5, 0.7], 0.5, 2, 0.5, 0.6, |a| a * a);
-        assert!(matches!(outcome, MergeOutcome::Improved { .. }), "{outcome:?}");
+        assert!(
+            matches!(outcome, MergeOutcome::Improved { .. }),
+            "{outcome:?}"
+        );
     }
 
     #[test]
@@ -217,7 +278,10 @@ mod tests {
         let mut list = Vec::new();
         merge(&mut list, &[0.5], 1.0, 0, 0.1, 0.2, simple);
         let before = list.clone();
-        assert_eq!(merge(&mut list, &[0.5], 0.0, 1, 0.1, 0.2, simple), MergeOutcome::Duplicate);
+        assert_eq!(
+            merge(&mut list, &[0.5], 0.0, 1, 0.1, 0.2, simple),
+            MergeOutcome::Duplicate
+        );
         assert_eq!(list, before);
     }
 }

@@ -37,8 +37,12 @@ pub mod search;
 
 pub use config::{Decrease, GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy};
 #[cfg(not(target_arch = "wasm32"))]
-pub use driver::{run, run_from, EvaluationRequest, Evaluator, NoObserver, Observer, Progress, RunResult};
-pub use optimizer::{ActivePoint, AskedPoint, Batch, EvaluationRecord, EvaluationResult, FinishReason, Glods};
+pub use driver::{
+    run, run_from, EvaluationRequest, Evaluator, NoObserver, Observer, Progress, RunResult,
+};
+pub use optimizer::{
+    ActivePoint, AskedPoint, Batch, EvaluationRecord, EvaluationResult, FinishReason, Glods,
+};
 
 /// Errors of the optimiser: bad settings, results for points that were not asked, a state
 /// document that does not describe a run.

@@ -84,7 +84,10 @@ pub enum FinishReason {
     /// The budget is spent and every evaluation failed (all infinite or NaN).
     BudgetAllFailed { evaluations: usize },
     /// Every active point has α below the tolerance.
-    StepTolerance { tolerance: f64, active_points: usize },
+    StepTolerance {
+        tolerance: f64,
+        active_points: usize,
+    },
     /// Many iterations in a row produced no point to evaluate (every candidate cached or out
     /// of the box): nothing new can be learnt.
     NoNewPoints { iterations: usize },
@@ -115,9 +118,13 @@ enum BatchKind {
     Initial,
     Search,
     /// Complete poll of the listed centres (indices into the list).
-    Poll { centres: Vec<usize> },
+    Poll {
+        centres: Vec<usize>,
+    },
     /// One chunk of an opportunistic poll.
-    PollChunk { centre: usize },
+    PollChunk {
+        centre: usize,
+    },
     /// Minimisers of the diagonal quadratic models of failed polls.
     Model,
 }
@@ -209,16 +216,29 @@ impl TryFrom<GlodsState> for Glods {
         for (index, record) in state.evaluations.iter().enumerate() {
             if record.id != index as u64 || record.y.len() != n {
                 return Err(GlodsError::InvalidState {
-                    message: format!("evaluations[{index}]: id {} or dimension {} inconsistent", record.id, record.y.len()),
+                    message: format!(
+                        "evaluations[{index}]: id {} or dimension {} inconsistent",
+                        record.id,
+                        record.y.len()
+                    ),
                 });
             }
         }
         let count = state.evaluations.len() as u64;
-        let bad_point = state.points.iter().position(|p| p.y.len() != n || p.evaluation >= count);
+        let bad_point = state
+            .points
+            .iter()
+            .position(|p| p.y.len() != n || p.evaluation >= count);
         if let Some(index) = bad_point {
-            return Err(GlodsError::InvalidState { message: format!("points[{index}]: inconsistent with the evaluations") });
+            return Err(GlodsError::InvalidState {
+                message: format!("points[{index}]: inconsistent with the evaluations"),
+            });
         }
-        let cache = state.evaluations.iter().map(|r| (cache_key(&r.y), r.id)).collect();
+        let cache = state
+            .evaluations
+            .iter()
+            .map(|r| (cache_key(&r.y), r.id))
+            .collect();
         Ok(Glods { state, cache })
     }
 }
@@ -227,7 +247,15 @@ impl TryFrom<GlodsState> for Glods {
 const MAX_EMPTY_ITERATIONS: usize = 10_000;
 
 fn cache_key(y: &[f64]) -> Vec<u64> {
-    y.iter().map(|&c| if c == 0.0 { 0.0f64.to_bits() } else { c.to_bits() }).collect()
+    y.iter()
+        .map(|&c| {
+            if c == 0.0 {
+                0.0f64.to_bits()
+            } else {
+                c.to_bits()
+            }
+        })
+        .collect()
 }
 
 impl Glods {
@@ -251,12 +279,17 @@ impl Glods {
             best: None,
             finished: None,
         };
-        Ok(Glods { state, cache: HashMap::new() })
+        Ok(Glods {
+            state,
+            cache: HashMap::new(),
+        })
     }
 
     /// Restores a run from [`Glods::state_json`].
     pub fn from_state_json(text: &str) -> Result<Glods, GlodsError> {
-        serde_json::from_str(text).map_err(|e| GlodsError::InvalidState { message: e.to_string() })
+        serde_json::from_str(text).map_err(|e| GlodsError::InvalidState {
+            message: e.to_string(),
+        })
     }
 
     /// The complete state as JSON.
@@ -277,15 +310,22 @@ impl Glods {
         }
         loop {
             if self.state.finished.is_some() {
-                return Batch { batch: self.state.batches, points: Vec::new() };
+                return Batch {
+                    batch: self.state.batches,
+                    points: Vec::new(),
+                };
             }
             let pending = self.prepare_batch();
             if pending.waiting.is_empty() {
                 // Everything cached or nothing generated: process at once.
                 self.process(pending);
                 self.state.empty_iterations += 1;
-                if self.state.empty_iterations >= MAX_EMPTY_ITERATIONS && self.state.finished.is_none() {
-                    self.state.finished = Some(FinishReason::NoNewPoints { iterations: self.state.empty_iterations });
+                if self.state.empty_iterations >= MAX_EMPTY_ITERATIONS
+                    && self.state.finished.is_none()
+                {
+                    self.state.finished = Some(FinishReason::NoNewPoints {
+                        iterations: self.state.empty_iterations,
+                    });
                 }
                 continue;
             }
@@ -307,7 +347,9 @@ impl Glods {
         };
         // Check all before changing anything.
         for (k, result) in results.iter().enumerate() {
-            if !pending.waiting.contains(&result.id) || results[..k].iter().any(|r| r.id == result.id) {
+            if !pending.waiting.contains(&result.id)
+                || results[..k].iter().any(|r| r.id == result.id)
+            {
                 let known = (result.id as usize) < self.state.evaluations.len();
                 return Err(if known {
                     GlodsError::AlreadyTold { id: result.id }
@@ -318,7 +360,11 @@ impl Glods {
         }
         for result in results {
             pending.waiting.retain(|&id| id != result.id);
-            let value = if result.f.is_finite() { result.f } else { f64::INFINITY };
+            let value = if result.f.is_finite() {
+                result.f
+            } else {
+                f64::INFINITY
+            };
             if let Some(record) = self.state.evaluations.get_mut(result.id as usize) {
                 record.f = Some(value);
             }
@@ -326,7 +372,12 @@ impl Glods {
                 let better = match self.state.best {
                     None => true,
                     Some(best) => {
-                        let best_f = self.state.evaluations.get(best as usize).and_then(|r| r.f).unwrap_or(f64::INFINITY);
+                        let best_f = self
+                            .state
+                            .evaluations
+                            .get(best as usize)
+                            .and_then(|r| r.f)
+                            .unwrap_or(f64::INFINITY);
                         value < best_f || (value == best_f && result.id < best)
                     }
                 };
@@ -354,8 +405,10 @@ impl Glods {
             });
         }
         self.state.config.budget = budget;
-        let ended_on_budget =
-            matches!(self.state.finished, Some(FinishReason::Budget { .. } | FinishReason::BudgetAllFailed { .. }));
+        let ended_on_budget = matches!(
+            self.state.finished,
+            Some(FinishReason::Budget { .. } | FinishReason::BudgetAllFailed { .. })
+        );
         if ended_on_budget && budget > used {
             self.state.finished = None;
         }
@@ -421,9 +474,15 @@ impl Glods {
             .waiting
             .iter()
             .filter_map(|&id| self.state.evaluations.get(id as usize))
-            .map(|r| AskedPoint { id: r.id, x: r.x.clone() })
+            .map(|r| AskedPoint {
+                id: r.id,
+                x: r.x.clone(),
+            })
             .collect();
-        Batch { batch: pending.batch, points }
+        Batch {
+            batch: pending.batch,
+            points,
+        }
     }
 
     fn next_rng(&mut self) -> ChaCha8Rng {
@@ -435,9 +494,15 @@ impl Glods {
 
     fn pollable_centres(&self) -> Vec<usize> {
         let tolerance = self.state.config.step_tolerance;
-        let mut centres: Vec<usize> =
-            (0..self.state.points.len()).filter(|&i| self.state.points[i].active && self.state.points[i].step >= tolerance).collect();
-        centres.sort_by(|&a, &b| self.state.points[a].f.total_cmp(&self.state.points[b].f).then(a.cmp(&b)));
+        let mut centres: Vec<usize> = (0..self.state.points.len())
+            .filter(|&i| self.state.points[i].active && self.state.points[i].step >= tolerance)
+            .collect();
+        centres.sort_by(|&a, &b| {
+            self.state.points[a]
+                .f
+                .total_cmp(&self.state.points[b].f)
+                .then(a.cmp(&b))
+        });
         centres
     }
 
@@ -449,7 +514,9 @@ impl Glods {
             return false;
         }
         match self.state.config.search_rule {
-            SearchRule::AfterUnsuccessful { iterations } => self.state.unsuccessful_iterations >= iterations,
+            SearchRule::AfterUnsuccessful { iterations } => {
+                self.state.unsuccessful_iterations >= iterations
+            }
             SearchRule::WhenFewActive { min_active } => pollable <= min_active,
         }
     }
@@ -483,26 +550,50 @@ impl Glods {
         let mut groups: Vec<Vec<(Option<usize>, Vec<f64>)>> = Vec::new();
         let mut polls = Vec::new();
         let kind = if self.state.iteration == 0 {
-            groups.push(self.search_points(true).into_iter().map(|y| (None, y)).collect());
+            groups.push(
+                self.search_points(true)
+                    .into_iter()
+                    .map(|y| (None, y))
+                    .collect(),
+            );
             BatchKind::Initial
         } else if let Some(opportunistic) = self.state.opportunistic.as_mut() {
             let chunk = match self.state.config.polling {
                 Polling::Opportunistic { chunk } => chunk,
                 Polling::Complete => usize::MAX,
             };
-            let end = opportunistic.points.len().min(opportunistic.next.saturating_add(chunk));
-            let chunk_points = (opportunistic.next..end)
-                .map(|k| (opportunistic.directions.get(k).copied().flatten(), opportunistic.points[k].clone()));
+            let end = opportunistic
+                .points
+                .len()
+                .min(opportunistic.next.saturating_add(chunk));
+            let chunk_points = (opportunistic.next..end).map(|k| {
+                (
+                    opportunistic.directions.get(k).copied().flatten(),
+                    opportunistic.points[k].clone(),
+                )
+            });
             groups.push(chunk_points.collect());
             opportunistic.next = end;
-            BatchKind::PollChunk { centre: opportunistic.centre }
+            BatchKind::PollChunk {
+                centre: opportunistic.centre,
+            }
         } else if !self.state.model_points.is_empty() {
-            groups.push(std::mem::take(&mut self.state.model_points).into_iter().map(|y| (None, y)).collect());
+            groups.push(
+                std::mem::take(&mut self.state.model_points)
+                    .into_iter()
+                    .map(|y| (None, y))
+                    .collect(),
+            );
             BatchKind::Model
         } else {
             let pollable = self.pollable_centres();
             if self.search_due(pollable.len()) {
-                groups.push(self.search_points(false).into_iter().map(|y| (None, y)).collect());
+                groups.push(
+                    self.search_points(false)
+                        .into_iter()
+                        .map(|y| (None, y))
+                        .collect(),
+                );
                 BatchKind::Search
             } else {
                 let n = self.state.config.dimension();
@@ -519,8 +610,16 @@ impl Glods {
                             let directions = poll::directions(n, directions_kind, &mut rng);
                             let point = &self.state.points[centre];
                             let set = poll::poll_points(&point.y, point.step, &directions);
-                            polls.push(PollRecord { centre: point.y.clone(), value: point.f, step: point.step, directions: directions.clone() });
-                            size += set.iter().filter(|y| !self.cache.contains_key(&cache_key(y))).count();
+                            polls.push(PollRecord {
+                                centre: point.y.clone(),
+                                value: point.f,
+                                step: point.step,
+                                directions: directions.clone(),
+                            });
+                            size += set
+                                .iter()
+                                .filter(|y| !self.cache.contains_key(&cache_key(y)))
+                                .count();
                             groups.push(set.into_iter().map(|y| (None, y)).collect());
                             centres.push(centre);
                         }
@@ -533,10 +632,18 @@ impl Glods {
                         let point = &self.state.points[centre];
                         let coordinate = directions_kind == PollDirections::Coordinate;
                         let first = if coordinate { point.direction } else { None };
-                        let record = PollRecord { centre: point.y.clone(), value: point.f, step: point.step, directions: directions.clone() };
-                        let set = poll::indexed_poll_points(&point.y, point.step, &directions, first);
-                        let tagged: Vec<(Option<usize>, Vec<f64>)> =
-                            set.into_iter().map(|(k, y)| (coordinate.then_some(k), y)).collect();
+                        let record = PollRecord {
+                            centre: point.y.clone(),
+                            value: point.f,
+                            step: point.step,
+                            directions: directions.clone(),
+                        };
+                        let set =
+                            poll::indexed_poll_points(&point.y, point.step, &directions, first);
+                        let tagged: Vec<(Option<usize>, Vec<f64>)> = set
+                            .into_iter()
+                            .map(|(k, y)| (coordinate.then_some(k), y))
+                            .collect();
                         let end = tagged.len().min(chunk);
                         groups.push(tagged[..end].to_vec());
                         self.state.opportunistic = Some(OpportunisticPoll {
@@ -559,7 +666,12 @@ impl Glods {
             for (direction, y) in points {
                 let key = cache_key(&y);
                 if let Some(&evaluation) = self.cache.get(&key) {
-                    items.push(BatchItem { y, evaluation, group, direction });
+                    items.push(BatchItem {
+                        y,
+                        evaluation,
+                        group,
+                        direction,
+                    });
                     continue;
                 }
                 if self.state.evaluations.len() >= self.state.config.budget {
@@ -567,17 +679,38 @@ impl Glods {
                 }
                 let id = self.state.evaluations.len() as u64;
                 let x = self.state.config.to_physical(&y);
-                self.state.evaluations.push(EvaluationRecord { id, batch, y: y.clone(), x, f: None });
+                self.state.evaluations.push(EvaluationRecord {
+                    id,
+                    batch,
+                    y: y.clone(),
+                    x,
+                    f: None,
+                });
                 self.cache.insert(key, id);
                 waiting.push(id);
-                items.push(BatchItem { y, evaluation: id, group, direction });
+                items.push(BatchItem {
+                    y,
+                    evaluation: id,
+                    group,
+                    direction,
+                });
             }
         }
-        PendingBatch { batch, kind, items, waiting, polls }
+        PendingBatch {
+            batch,
+            kind,
+            items,
+            waiting,
+            polls,
+        }
     }
 
     fn value_of(&self, evaluation: u64) -> f64 {
-        self.state.evaluations.get(evaluation as usize).and_then(|r| r.f).unwrap_or(f64::INFINITY)
+        self.state
+            .evaluations
+            .get(evaluation as usize)
+            .and_then(|r| r.f)
+            .unwrap_or(f64::INFINITY)
     }
 
     /// Merges the points of `items` (in order); returns the new active points that inherited
@@ -641,7 +774,13 @@ impl Glods {
             return;
         }
         let lookup = |y: &[f64]| self.cache.get(&cache_key(y)).map(|&id| self.value_of(id));
-        if let Some(point) = poll::diagonal_model_point(&record.centre, record.value, record.step, &record.directions, lookup) {
+        if let Some(point) = poll::diagonal_model_point(
+            &record.centre,
+            record.value,
+            record.step,
+            &record.directions,
+            lookup,
+        ) {
             self.state.model_points.push(point);
         }
     }
@@ -678,7 +817,8 @@ impl Glods {
             BatchKind::Poll { centres } => {
                 let mut any_success = false;
                 for (group, &centre) in centres.iter().enumerate() {
-                    let items: Vec<&BatchItem> = pending.items.iter().filter(|i| i.group == group).collect();
+                    let items: Vec<&BatchItem> =
+                        pending.items.iter().filter(|i| i.group == group).collect();
                     let (inherited, success) = self.merge_items(&items);
                     if success {
                         self.expand(&inherited);
@@ -695,7 +835,11 @@ impl Glods {
             BatchKind::PollChunk { centre } => {
                 let items: Vec<&BatchItem> = pending.items.iter().collect();
                 let (inherited, success) = self.merge_items(&items);
-                let exhausted = self.state.opportunistic.as_ref().is_none_or(|o| o.next >= o.points.len());
+                let exhausted = self
+                    .state
+                    .opportunistic
+                    .as_ref()
+                    .is_none_or(|o| o.next >= o.points.len());
                 if success {
                     self.expand(&inherited);
                     self.state.opportunistic = None;
@@ -725,7 +869,11 @@ impl Glods {
         }
         let used = self.state.evaluations.len();
         if used >= self.state.config.budget && self.state.pending.is_none() {
-            let any_finite = self.state.evaluations.iter().any(|r| r.f.is_some_and(f64::is_finite));
+            let any_finite = self
+                .state
+                .evaluations
+                .iter()
+                .any(|r| r.f.is_some_and(f64::is_finite));
             self.state.finished = Some(if any_finite {
                 FinishReason::Budget { evaluations: used }
             } else {
@@ -735,8 +883,10 @@ impl Glods {
         }
         let active = self.state.points.iter().filter(|p| p.active).count();
         if active > 0 && self.state.opportunistic.is_none() && self.pollable_centres().is_empty() {
-            self.state.finished =
-                Some(FinishReason::StepTolerance { tolerance: self.state.config.step_tolerance, active_points: active });
+            self.state.finished = Some(FinishReason::StepTolerance {
+                tolerance: self.state.config.step_tolerance,
+                active_points: active,
+            });
         }
     }
 }
@@ -760,4 +910,3 @@ pub fn fingerprint(records: &[EvaluationRecord]) -> u64 {
     }
     hash
 }
-

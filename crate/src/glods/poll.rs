@@ -11,9 +11,13 @@ use super::search::uniform;
 /// The positive spanning set D, as 2n unit vectors in the order d_1 … d_n, −d_1 … −d_n.
 pub fn directions(dimension: usize, kind: PollDirections, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
     let basis: Vec<Vec<f64>> = match kind {
-        PollDirections::Coordinate => {
-            (0..dimension).map(|i| (0..dimension).map(|j| if i == j { 1.0 } else { 0.0 }).collect()).collect()
-        }
+        PollDirections::Coordinate => (0..dimension)
+            .map(|i| {
+                (0..dimension)
+                    .map(|j| if i == j { 1.0 } else { 0.0 })
+                    .collect()
+            })
+            .collect(),
         PollDirections::Rotated => {
             // v ~ N(0, I) by Box–Muller, normalised; H = I − 2 v vᵀ is orthogonal.
             let mut v: Vec<f64> = (0..dimension)
@@ -30,18 +34,29 @@ pub fn directions(dimension: usize, kind: PollDirections, rng: &mut ChaCha8Rng) 
                 v[0] = 1.0;
             }
             (0..dimension)
-                .map(|i| (0..dimension).map(|j| (if i == j { 1.0 } else { 0.0 }) - 2.0 * v[i] * v[j]).collect())
+                .map(|i| {
+                    (0..dimension)
+                        .map(|j| (if i == j { 1.0 } else { 0.0 }) - 2.0 * v[i] * v[j])
+                        .collect()
+                })
                 .collect()
         }
     };
     let mut set = basis.clone();
-    set.extend(basis.into_iter().map(|d| d.into_iter().map(|c| -c).collect::<Vec<f64>>()));
+    set.extend(
+        basis
+            .into_iter()
+            .map(|d| d.into_iter().map(|c| -c).collect::<Vec<f64>>()),
+    );
     set
 }
 
 /// The poll points y + α d that lie inside [0,1]^n, in the order of D.
 pub fn poll_points(centre: &[f64], step: f64, directions: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    indexed_poll_points(centre, step, directions, None).into_iter().map(|(_, p)| p).collect()
+    indexed_poll_points(centre, step, directions, None)
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect()
 }
 
 /// The poll points inside [0,1]^n with the index of their direction in D; with `first`, that
@@ -59,7 +74,16 @@ pub fn indexed_poll_points(
     }
     order
         .into_iter()
-        .map(|i| (i, centre.iter().zip(&directions[i]).map(|(c, di)| c + step * di).collect::<Vec<f64>>()))
+        .map(|i| {
+            (
+                i,
+                centre
+                    .iter()
+                    .zip(&directions[i])
+                    .map(|(c, di)| c + step * di)
+                    .collect::<Vec<f64>>(),
+            )
+        })
         .filter(|(_, p)| p.iter().all(|&c| (0.0..=1.0).contains(&c)))
         .collect()
 }
@@ -84,9 +108,19 @@ pub fn diagonal_model_point(
     let mut point = centre.to_vec();
     let mut moved = false;
     for i in 0..n {
-        let plus: Vec<f64> = centre.iter().zip(&directions[i]).map(|(c, di)| c + step * di).collect();
-        let minus: Vec<f64> = centre.iter().zip(&directions[i + n]).map(|(c, di)| c + step * di).collect();
-        let (Some(f_plus), Some(f_minus)) = (lookup(&plus), lookup(&minus)) else { continue };
+        let plus: Vec<f64> = centre
+            .iter()
+            .zip(&directions[i])
+            .map(|(c, di)| c + step * di)
+            .collect();
+        let minus: Vec<f64> = centre
+            .iter()
+            .zip(&directions[i + n])
+            .map(|(c, di)| c + step * di)
+            .collect();
+        let (Some(f_plus), Some(f_minus)) = (lookup(&plus), lookup(&minus)) else {
+            continue;
+        };
         let curvature = f_plus - 2.0 * value + f_minus;
         // Curvature lost in rounding is no curvature.
         let scale = f_plus.abs() + value.abs() + f_minus.abs();
@@ -124,7 +158,10 @@ mod tests {
         let expected = [[0.6, 0.5], [0.5, 0.6], [0.4, 0.5], [0.5, 0.4]];
         assert_eq!(points.len(), 4);
         for (p, e) in points.iter().zip(expected) {
-            assert!((p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15, "{p:?} vs {e:?}");
+            assert!(
+                (p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15,
+                "{p:?} vs {e:?}"
+            );
         }
     }
 
@@ -145,10 +182,17 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let d = directions(2, PollDirections::Coordinate, &mut rng);
         let centre = [0.5, 0.5];
-        let point = diagonal_model_point(&centre, f(&centre), 0.1, &d, |y| Some(f(y))).expect("model point");
-        assert!((point[0] - 0.53).abs() < 1e-12 && (point[1] - 0.46).abs() < 1e-12, "{point:?} vs (0.53, 0.46)");
+        let point = diagonal_model_point(&centre, f(&centre), 0.1, &d, |y| Some(f(y)))
+            .expect("model point");
+        assert!(
+            (point[0] - 0.53).abs() < 1e-12 && (point[1] - 0.46).abs() < 1e-12,
+            "{point:?} vs (0.53, 0.46)"
+        );
         // Without curvature (a plane) there is no model point.
-        assert_eq!(diagonal_model_point(&centre, 0.0, 0.1, &d, |y| Some(y[0] + y[1] - 1.0)), None);
+        assert_eq!(
+            diagonal_model_point(&centre, 0.0, 0.1, &d, |y| Some(y[0] + y[1] - 1.0)),
+            None
+        );
     }
 
     /// The rotated basis is orthonormal: HᵀH = I to rounding, and D = [H, −H].
@@ -161,7 +205,10 @@ mod tests {
             for j in 0..4 {
                 let dot: f64 = d[i].iter().zip(&d[j]).map(|(a, b)| a * b).sum();
                 let expected = if i == j { 1.0 } else { 0.0 };
-                assert!((dot - expected).abs() < 1e-12, "d{i}·d{j} = {dot}, expected {expected}");
+                assert!(
+                    (dot - expected).abs() < 1e-12,
+                    "d{i}·d{j} = {dot}, expected {expected}"
+                );
             }
             for k in 0..4 {
                 assert_eq!(d[i + 4][k], -d[i][k]);

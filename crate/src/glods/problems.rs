@@ -23,11 +23,30 @@ pub struct TestProblem {
 }
 
 impl TestProblem {
-    fn new(name: &str, lower: Vec<f64>, upper: Vec<f64>, global_minimum: f64, objective: fn(&[f64]) -> f64) -> TestProblem {
-        TestProblem { name: name.to_string(), lower, upper, global_minimum: Some(global_minimum), objective }
+    fn new(
+        name: &str,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        global_minimum: f64,
+        objective: fn(&[f64]) -> f64,
+    ) -> TestProblem {
+        TestProblem {
+            name: name.to_string(),
+            lower,
+            upper,
+            global_minimum: Some(global_minimum),
+            objective,
+        }
     }
 
-    fn cube(name: &str, n: usize, low: f64, high: f64, global_minimum: f64, objective: fn(&[f64]) -> f64) -> TestProblem {
+    fn cube(
+        name: &str,
+        n: usize,
+        low: f64,
+        high: f64,
+        global_minimum: f64,
+        objective: fn(&[f64]) -> f64,
+    ) -> TestProblem {
         TestProblem::new(name, vec![low; n], vec![high; n], global_minimum, objective)
     }
 
@@ -41,8 +60,19 @@ impl TestProblem {
 
     /// The same objective with upper bounds u − 0.35 (u − l) (Custódio & Madeira 2015, §5).
     pub fn shifted(&self) -> TestProblem {
-        let upper = self.lower.iter().zip(&self.upper).map(|(&l, &u)| u - 0.35 * (u - l)).collect();
-        TestProblem { name: self.name.clone(), lower: self.lower.clone(), upper, global_minimum: None, objective: self.objective }
+        let upper = self
+            .lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(&l, &u)| u - 0.35 * (u - l))
+            .collect();
+        TestProblem {
+            name: self.name.clone(),
+            lower: self.lower.clone(),
+            upper,
+            global_minimum: None,
+            objective: self.objective,
+        }
     }
 }
 
@@ -64,17 +94,29 @@ pub fn six_hump_camel(x: &[f64]) -> f64 {
 
 pub fn goldstein_price(x: &[f64]) -> f64 {
     let (a, b) = (x[0], x[1]);
-    let first = 1.0 + sq(a + b + 1.0) * (19.0 - 14.0 * a + 3.0 * a * a - 14.0 * b + 6.0 * a * b + 3.0 * b * b);
-    let second = 30.0 + sq(2.0 * a - 3.0 * b) * (18.0 - 32.0 * a + 12.0 * a * a + 48.0 * b - 36.0 * a * b + 27.0 * b * b);
+    let first = 1.0
+        + sq(a + b + 1.0) * (19.0 - 14.0 * a + 3.0 * a * a - 14.0 * b + 6.0 * a * b + 3.0 * b * b);
+    let second = 30.0
+        + sq(2.0 * a - 3.0 * b)
+            * (18.0 - 32.0 * a + 12.0 * a * a + 48.0 * b - 36.0 * a * b + 27.0 * b * b);
     first * second
 }
 
 const HARTMANN_ALPHA: [f64; 4] = [1.0, 1.2, 3.0, 3.2];
 
 pub fn hartmann3(x: &[f64]) -> f64 {
-    const A: [[f64; 3]; 4] = [[3.0, 10.0, 30.0], [0.1, 10.0, 35.0], [3.0, 10.0, 30.0], [0.1, 10.0, 35.0]];
-    const P: [[f64; 3]; 4] =
-        [[3689.0, 1170.0, 2673.0], [4699.0, 4387.0, 7470.0], [1091.0, 8732.0, 5547.0], [381.0, 5743.0, 8828.0]];
+    const A: [[f64; 3]; 4] = [
+        [3.0, 10.0, 30.0],
+        [0.1, 10.0, 35.0],
+        [3.0, 10.0, 30.0],
+        [0.1, 10.0, 35.0],
+    ];
+    const P: [[f64; 3]; 4] = [
+        [3689.0, 1170.0, 2673.0],
+        [4699.0, 4387.0, 7470.0],
+        [1091.0, 8732.0, 5547.0],
+        [381.0, 5743.0, 8828.0],
+    ];
     -(0..4)
         .map(|i| {
             let inner: f64 = (0..3).map(|j| A[i][j] * sq(x[j] - 1e-4 * P[i][j])).sum();
@@ -112,7 +154,9 @@ fn shekel(x: &[f64], m: usize) -> f64 {
         [4.0, 1.0, 8.0, 6.0, 3.0, 2.0, 5.0, 8.0, 6.0, 7.0],
         [4.0, 1.0, 8.0, 6.0, 7.0, 9.0, 3.0, 1.0, 2.0, 3.6],
     ];
-    -(0..m).map(|i| 1.0 / ((0..4).map(|j| sq(x[j] - C[j][i])).sum::<f64>() + 0.1 * BETA[i])).sum::<f64>()
+    -(0..m)
+        .map(|i| 1.0 / ((0..4).map(|j| sq(x[j] - C[j][i])).sum::<f64>() + 0.1 * BETA[i]))
+        .sum::<f64>()
 }
 
 pub fn shekel5(x: &[f64]) -> f64 {
@@ -128,12 +172,19 @@ pub fn shekel10(x: &[f64]) -> f64 {
 pub fn shubert(x: &[f64]) -> f64 {
     x.iter()
         .take(2)
-        .map(|&xi| (1..=5).map(|i| i as f64 * libm::cos((i as f64 + 1.0) * xi + i as f64)).sum::<f64>())
+        .map(|&xi| {
+            (1..=5)
+                .map(|i| i as f64 * libm::cos((i as f64 + 1.0) * xi + i as f64))
+                .sum::<f64>()
+        })
         .product()
 }
 
 pub fn rastrigin(x: &[f64]) -> f64 {
-    10.0 * x.len() as f64 + x.iter().map(|&v| v * v - 10.0 * libm::cos(2.0 * PI * v)).sum::<f64>()
+    10.0 * x.len() as f64
+        + x.iter()
+            .map(|&v| v * v - 10.0 * libm::cos(2.0 * PI * v))
+            .sum::<f64>()
 }
 
 pub fn levy(x: &[f64]) -> f64 {
@@ -154,33 +205,54 @@ pub fn ackley(x: &[f64]) -> f64 {
 }
 
 pub fn rosenbrock(x: &[f64]) -> f64 {
-    x.windows(2).map(|p| 100.0 * sq(p[1] - p[0] * p[0]) + sq(1.0 - p[0])).sum()
+    x.windows(2)
+        .map(|p| 100.0 * sq(p[1] - p[0] * p[0]) + sq(1.0 - p[0]))
+        .sum()
 }
 
 pub fn griewank(x: &[f64]) -> f64 {
     let sum = x.iter().map(|v| v * v).sum::<f64>() / 4000.0;
-    let product: f64 = x.iter().enumerate().map(|(i, &v)| libm::cos(v / ((i + 1) as f64).sqrt())).product();
+    let product: f64 = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| libm::cos(v / ((i + 1) as f64).sqrt()))
+        .product();
     sum - product + 1.0
 }
 
 pub fn zakharov(x: &[f64]) -> f64 {
     let squares: f64 = x.iter().map(|v| v * v).sum();
-    let weighted: f64 = x.iter().enumerate().map(|(i, &v)| 0.5 * (i + 1) as f64 * v).sum();
+    let weighted: f64 = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| 0.5 * (i + 1) as f64 * v)
+        .sum();
     squares + weighted * weighted + weighted.powi(4)
 }
 
 pub fn dixon_price(x: &[f64]) -> f64 {
-    sq(x[0] - 1.0) + (1..x.len()).map(|i| (i + 1) as f64 * sq(2.0 * x[i] * x[i] - x[i - 1])).sum::<f64>()
+    sq(x[0] - 1.0)
+        + (1..x.len())
+            .map(|i| (i + 1) as f64 * sq(2.0 * x[i] * x[i] - x[i - 1]))
+            .sum::<f64>()
 }
 
 pub fn powell(x: &[f64]) -> f64 {
     x.chunks_exact(4)
-        .map(|c| sq(c[0] + 10.0 * c[1]) + 5.0 * sq(c[2] - c[3]) + sq(c[1] - 2.0 * c[2]).powi(2) + 10.0 * sq(c[0] - c[3]).powi(2))
+        .map(|c| {
+            sq(c[0] + 10.0 * c[1])
+                + 5.0 * sq(c[2] - c[3])
+                + sq(c[1] - 2.0 * c[2]).powi(2)
+                + 10.0 * sq(c[0] - c[3]).powi(2)
+        })
         .sum()
 }
 
 pub fn styblinski_tang(x: &[f64]) -> f64 {
-    0.5 * x.iter().map(|&v| v.powi(4) - 16.0 * v * v + 5.0 * v).sum::<f64>()
+    0.5 * x
+        .iter()
+        .map(|&v| v.powi(4) - 16.0 * v * v + 5.0 * v)
+        .sum::<f64>()
 }
 
 pub fn sphere(x: &[f64]) -> f64 {
@@ -188,7 +260,10 @@ pub fn sphere(x: &[f64]) -> f64 {
 }
 
 pub fn sum_squares(x: &[f64]) -> f64 {
-    x.iter().enumerate().map(|(i, &v)| (i + 1) as f64 * v * v).sum()
+    x.iter()
+        .enumerate()
+        .map(|(i, &v)| (i + 1) as f64 * v * v)
+        .sum()
 }
 
 pub fn trid(x: &[f64]) -> f64 {
@@ -196,7 +271,10 @@ pub fn trid(x: &[f64]) -> f64 {
 }
 
 pub fn schwefel(x: &[f64]) -> f64 {
-    418.9829 * x.len() as f64 - x.iter().map(|&v| v * libm::sin(libm::sqrt(v.abs()))).sum::<f64>()
+    418.9829 * x.len() as f64
+        - x.iter()
+            .map(|&v| v * libm::sin(libm::sqrt(v.abs())))
+            .sum::<f64>()
 }
 
 pub fn rotated_hyper_ellipsoid(x: &[f64]) -> f64 {
@@ -239,7 +317,10 @@ pub fn easom(x: &[f64]) -> f64 {
 }
 
 pub fn bohachevsky(x: &[f64]) -> f64 {
-    x[0] * x[0] + 2.0 * x[1] * x[1] - 0.3 * libm::cos(3.0 * PI * x[0]) - 0.4 * libm::cos(4.0 * PI * x[1]) + 0.7
+    x[0] * x[0] + 2.0 * x[1] * x[1]
+        - 0.3 * libm::cos(3.0 * PI * x[0])
+        - 0.4 * libm::cos(4.0 * PI * x[1])
+        + 0.7
 }
 
 pub fn mccormick(x: &[f64]) -> f64 {
@@ -258,7 +339,13 @@ pub fn colville(x: &[f64]) -> f64 {
 /// The nine functions of issue 6 with the minima of `shared/reference/glods.md`.
 pub fn issue_problems() -> Vec<TestProblem> {
     vec![
-        TestProblem::new("branin", vec![-5.0, 0.0], vec![10.0, 15.0], 0.397887, branin),
+        TestProblem::new(
+            "branin",
+            vec![-5.0, 0.0],
+            vec![10.0, 15.0],
+            0.397887,
+            branin,
+        ),
         TestProblem::cube("six_hump_camel", 0, 0.0, 0.0, -1.031628, six_hump_camel)
             .with_bounds(vec![-3.0, -2.0], vec![3.0, 2.0]),
         TestProblem::cube("goldstein_price", 2, -2.0, 2.0, 3.0, goldstein_price),
@@ -292,7 +379,13 @@ pub fn benchmark_base() -> Vec<TestProblem> {
         TestProblem::cube("three_hump_camel", 2, -5.0, 5.0, 0.0, three_hump_camel),
         TestProblem::cube("easom", 2, -100.0, 100.0, -1.0, easom),
         TestProblem::cube("bohachevsky", 2, -100.0, 100.0, 0.0, bohachevsky),
-        TestProblem::new("mccormick", vec![-1.5, -3.0], vec![4.0, 4.0], -1.9133, mccormick),
+        TestProblem::new(
+            "mccormick",
+            vec![-1.5, -3.0],
+            vec![4.0, 4.0],
+            -1.9133,
+            mccormick,
+        ),
         TestProblem::cube("colville", 4, -10.0, 10.0, 0.0, colville),
         TestProblem::cube("powell_4", 4, -4.0, 5.0, 0.0, powell),
         TestProblem::cube("powell_8", 8, -4.0, 5.0, 0.0, powell),
@@ -306,22 +399,58 @@ pub fn benchmark_base() -> Vec<TestProblem> {
         ("griewank", -600.0, 600.0, |_| 0.0, griewank),
         ("zakharov", -5.0, 10.0, |_| 0.0, zakharov),
         ("dixon_price", -10.0, 10.0, |_| 0.0, dixon_price),
-        ("styblinski_tang", -5.0, 5.0, |n| -39.16599 * n as f64, styblinski_tang),
+        (
+            "styblinski_tang",
+            -5.0,
+            5.0,
+            |n| -39.16599 * n as f64,
+            styblinski_tang,
+        ),
         ("sphere", -5.12, 5.12, |_| 0.0, sphere),
         ("sum_squares", -10.0, 10.0, |_| 0.0, sum_squares),
         ("schwefel", -500.0, 500.0, |_| 0.0, schwefel),
-        ("rotated_hyper_ellipsoid", -65.536, 65.536, |_| 0.0, rotated_hyper_ellipsoid),
-        ("trid", 0.0, 0.0, |n| -((n * (n + 4) * (n - 1)) as f64) / 6.0, trid),
+        (
+            "rotated_hyper_ellipsoid",
+            -65.536,
+            65.536,
+            |_| 0.0,
+            rotated_hyper_ellipsoid,
+        ),
+        (
+            "trid",
+            0.0,
+            0.0,
+            |n| -((n * (n + 4) * (n - 1)) as f64) / 6.0,
+            trid,
+        ),
     ];
     for (name, low, high, minimum, objective) in scalable {
         for n in [2usize, 5, 10] {
-            let (low, high) = if name == "trid" { (-((n * n) as f64), (n * n) as f64) } else { (low, high) };
-            problems.push(TestProblem::cube(&format!("{name}_{n}"), n, low, high, minimum(n), objective));
+            let (low, high) = if name == "trid" {
+                (-((n * n) as f64), (n * n) as f64)
+            } else {
+                (low, high)
+            };
+            problems.push(TestProblem::cube(
+                &format!("{name}_{n}"),
+                n,
+                low,
+                high,
+                minimum(n),
+                objective,
+            ));
         }
     }
     let michalewicz_minima = [(2usize, -1.8013), (5, -4.687658), (10, -9.66015)];
     for (n, minimum) in michalewicz_minima {
-        problems.push(TestProblem::cube(&format!("michalewicz_{n}"), n, 0.0, PI, minimum, michalewicz));
+        problems.push(TestProblem::cube(
+            &format!("michalewicz_{n}"),
+            n,
+            0.0,
+            PI,
+            minimum,
+            michalewicz,
+        ));
     }
     problems
 }
@@ -341,22 +470,45 @@ mod tests {
     fn functions_at_published_minimisers() {
         let cases: [(&str, fn(&[f64]) -> f64, Vec<f64>, f64); 12] = [
             ("branin", branin, vec![PI, 2.275], 0.397887),
-            ("six_hump_camel", six_hump_camel, vec![0.0898, -0.7126], -1.031628),
+            (
+                "six_hump_camel",
+                six_hump_camel,
+                vec![0.0898, -0.7126],
+                -1.031628,
+            ),
             ("goldstein_price", goldstein_price, vec![0.0, -1.0], 3.0),
-            ("hartmann3", hartmann3, vec![0.114614, 0.555649, 0.852547], -3.86278),
-            ("hartmann6", hartmann6, vec![0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573], -3.32237),
+            (
+                "hartmann3",
+                hartmann3,
+                vec![0.114614, 0.555649, 0.852547],
+                -3.86278,
+            ),
+            (
+                "hartmann6",
+                hartmann6,
+                vec![0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573],
+                -3.32237,
+            ),
             ("shekel10", shekel10, vec![4.0, 4.0, 4.0, 4.0], -10.5364),
             ("rastrigin", rastrigin, vec![0.0; 3], 0.0),
             ("levy", levy, vec![1.0; 4], 0.0),
             ("ackley", ackley, vec![0.0; 5], 0.0),
-            ("styblinski_tang", styblinski_tang, vec![-2.903534; 2], -78.33198),
+            (
+                "styblinski_tang",
+                styblinski_tang,
+                vec![-2.903534; 2],
+                -78.33198,
+            ),
             ("trid", trid, vec![6.0, 10.0, 12.0, 12.0, 10.0, 6.0], -50.0),
             ("beale", beale, vec![3.0, 0.5], 0.0),
         ];
         for (name, f, x, expected) in cases {
             let value = f(&x);
             let tolerance = 1e-4 * expected.abs().max(1.0);
-            assert!((value - expected).abs() < tolerance, "{name}: f({x:?}) = {value}, published {expected}");
+            assert!(
+                (value - expected).abs() < tolerance,
+                "{name}: f({x:?}) = {value}, published {expected}"
+            );
         }
     }
 
@@ -368,7 +520,13 @@ mod tests {
         for (p, b) in suite.iter().zip(&base) {
             for i in 0..p.dimension() {
                 let expected = b.upper[i] - 0.35 * (b.upper[i] - b.lower[i]);
-                assert!((p.upper[i] - expected).abs() < 1e-12, "{}: upper {} vs {}", p.name, p.upper[i], expected);
+                assert!(
+                    (p.upper[i] - expected).abs() < 1e-12,
+                    "{}: upper {} vs {}",
+                    p.name,
+                    p.upper[i],
+                    expected
+                );
             }
         }
     }

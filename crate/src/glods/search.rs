@@ -121,7 +121,9 @@ pub fn two_n_centres(dimension: usize, progress: &mut SearchProgress) -> Vec<Vec
 
 /// `count` uniform random points.
 pub fn random_points(dimension: usize, count: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-    (0..count).map(|_| (0..dimension).map(|_| uniform(rng)).collect()).collect()
+    (0..count)
+        .map(|_| (0..dimension).map(|_| uniform(rng)).collect())
+        .collect()
 }
 
 /// A Latin hypercube of `count` points: each coordinate has exactly one point in each of the
@@ -147,7 +149,11 @@ fn first_primes(count: usize) -> Vec<u64> {
     let mut primes = Vec::with_capacity(count);
     let mut candidate = 2u64;
     while primes.len() < count {
-        if primes.iter().take_while(|&&p| p * p <= candidate).all(|&p| !candidate.is_multiple_of(p)) {
+        if primes
+            .iter()
+            .take_while(|&&p| p * p <= candidate)
+            .all(|&p| !candidate.is_multiple_of(p))
+        {
             primes.push(candidate);
         }
         candidate += 1;
@@ -190,7 +196,9 @@ fn sobol_directions(dimension: usize) -> Vec<[u32; SOBOL_BITS as usize]> {
         *v = 1u32 << (SOBOL_BITS - 1 - k as u32);
     }
     table.push(first);
-    for &(degree, coefficients, initial) in SOBOL_PRIMITIVES.iter().take(dimension.saturating_sub(1)) {
+    for &(degree, coefficients, initial) in
+        SOBOL_PRIMITIVES.iter().take(dimension.saturating_sub(1))
+    {
         let s = degree as usize;
         let mut v = [0u32; SOBOL_BITS as usize];
         for k in 0..SOBOL_BITS as usize {
@@ -227,7 +235,13 @@ pub fn sobol(dimension: usize, count: usize, progress: &mut SearchProgress) -> V
             *state ^= v[c];
         }
         progress.sobol_index += 1;
-        points.push(progress.sobol_state.iter().map(|&s| s as f64 * scale).collect());
+        points.push(
+            progress
+                .sobol_state
+                .iter()
+                .map(|&s| s as f64 * scale)
+                .collect(),
+        );
     }
     points
 }
@@ -243,24 +257,54 @@ mod tests {
     fn two_n_centres_for_two_variables_match_figure_20() {
         let mut progress = SearchProgress::default();
         let level0 = two_n_centres(2, &mut progress);
-        let expected0 = vec![vec![0.5, 0.5], vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0], vec![1.0, 1.0]];
+        let expected0 = vec![
+            vec![0.5, 0.5],
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![0.0, 1.0],
+            vec![1.0, 1.0],
+        ];
         assert_eq!(level0, expected0, "level 0: centre and vertices");
         let level1 = two_n_centres(2, &mut progress);
-        let expected1 = vec![vec![0.25, 0.25], vec![0.75, 0.25], vec![0.25, 0.75], vec![0.75, 0.75]];
+        let expected1 = vec![
+            vec![0.25, 0.25],
+            vec![0.75, 0.25],
+            vec![0.25, 0.75],
+            vec![0.75, 0.75],
+        ];
         assert_eq!(level1, expected1, "level 1: quadrant centres");
         let level2 = two_n_centres(2, &mut progress);
-        let expected2 = vec![vec![0.125, 0.125], vec![0.625, 0.125], vec![0.125, 0.625], vec![0.625, 0.625]];
-        assert_eq!(level2, expected2, "level 2, first call: one sub-box centre per quadrant");
+        let expected2 = vec![
+            vec![0.125, 0.125],
+            vec![0.625, 0.125],
+            vec![0.125, 0.625],
+            vec![0.625, 0.625],
+        ];
+        assert_eq!(
+            level2, expected2,
+            "level 2, first call: one sub-box centre per quadrant"
+        );
         // The four calls of level 2 together give all 16 centres (2k+1)/8, each once.
         let mut all: Vec<Vec<f64>> = level2;
         for _ in 0..3 {
             all.extend(two_n_centres(2, &mut progress));
         }
-        let mut keys: Vec<(u64, u64)> = all.iter().map(|p| ((p[0] * 8.0) as u64, (p[1] * 8.0) as u64)).collect();
+        let mut keys: Vec<(u64, u64)> = all
+            .iter()
+            .map(|p| ((p[0] * 8.0) as u64, (p[1] * 8.0) as u64))
+            .collect();
         keys.sort();
         keys.dedup();
-        assert_eq!(keys.len(), 16, "level 2 visits 16 distinct centres: {all:?}");
-        assert!(all.iter().all(|p| p.iter().all(|&c| ((c * 8.0) as u64) % 2 == 1)), "odd eighths only: {all:?}");
+        assert_eq!(
+            keys.len(),
+            16,
+            "level 2 visits 16 distinct centres: {all:?}"
+        );
+        assert!(
+            all.iter()
+                .all(|p| p.iter().all(|&c| ((c * 8.0) as u64) % 2 == 1)),
+            "odd eighths only: {all:?}"
+        );
         assert_eq!(progress.level, 3, "level 2 finished after four calls");
     }
 
@@ -292,7 +336,10 @@ mod tests {
         let points = halton(2, 3, &mut progress);
         let expected = [[0.5, 1.0 / 3.0], [0.25, 2.0 / 3.0], [0.75, 1.0 / 9.0]];
         for (p, e) in points.iter().zip(expected) {
-            assert!((p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15, "{p:?} vs {e:?}");
+            assert!(
+                (p[0] - e[0]).abs() < 1e-15 && (p[1] - e[1]).abs() < 1e-15,
+                "{p:?} vs {e:?}"
+            );
         }
     }
 
@@ -313,7 +360,11 @@ mod tests {
             [0.125, 0.625, 0.375],
         ];
         for (p, e) in points.iter().zip(expected) {
-            assert_eq!(p.as_slice(), e.as_slice(), "sobol point {p:?} vs scipy {e:?}");
+            assert_eq!(
+                p.as_slice(),
+                e.as_slice(),
+                "sobol point {p:?} vs scipy {e:?}"
+            );
         }
     }
 
@@ -323,12 +374,13 @@ mod tests {
     #[test]
     fn sobol_sixteen_dimensions_match_scipy() {
         let expected_100 = [
-            0.4140625, 0.2578125, 0.7734375, 0.7265625, 0.8828125, 0.7421875, 0.0234375, 0.4765625, 0.6328125,
-            0.6953125, 0.4609375, 0.6796875, 0.4765625, 0.8515625, 0.3203125, 0.4921875,
+            0.4140625, 0.2578125, 0.7734375, 0.7265625, 0.8828125, 0.7421875, 0.0234375, 0.4765625,
+            0.6328125, 0.6953125, 0.4609375, 0.6796875, 0.4765625, 0.8515625, 0.3203125, 0.4921875,
         ];
         let expected_255 = [
-            0.00390625, 0.99609375, 0.76953125, 0.57421875, 0.61328125, 0.98046875, 0.88671875, 0.17578125,
-            0.44140625, 0.35546875, 0.13671875, 0.16796875, 0.19921875, 0.63671875, 0.61328125, 0.51953125,
+            0.00390625, 0.99609375, 0.76953125, 0.57421875, 0.61328125, 0.98046875, 0.88671875,
+            0.17578125, 0.44140625, 0.35546875, 0.13671875, 0.16796875, 0.19921875, 0.63671875,
+            0.61328125, 0.51953125,
         ];
         let mut progress = SearchProgress::default();
         let points = sobol(16, 255, &mut progress);

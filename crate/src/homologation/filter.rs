@@ -123,13 +123,21 @@ fn prototype_quality_factors(poles: u32) -> Vec<f64> {
 fn check_corner(cutoff_hz: f64, sample_rate_hz: f64) -> Result<(), FilterError> {
     let nyquist_hz = sample_rate_hz / 2.0;
     if !(cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz) {
-        return Err(FilterError::BadCorner { cutoff_hz, nyquist_hz });
+        return Err(FilterError::BadCorner {
+            cutoff_hz,
+            nyquist_hz,
+        });
     }
     Ok(())
 }
 
 /// Bilinear-transformed sections of one edge (low-pass or high-pass), corner pre-warped.
-fn edge_sections(cutoff_hz: f64, sample_rate_hz: f64, poles: u32, high_pass: bool) -> Vec<SecondOrderSection> {
+fn edge_sections(
+    cutoff_hz: f64,
+    sample_rate_hz: f64,
+    poles: u32,
+    high_pass: bool,
+) -> Vec<SecondOrderSection> {
     let k = libm::tan(PI * cutoff_hz / sample_rate_hz);
     prototype_quality_factors(poles)
         .into_iter()
@@ -138,10 +146,22 @@ fn edge_sections(cutoff_hz: f64, sample_rate_hz: f64, poles: u32, high_pass: boo
             let a1 = 2.0 * (k * k - 1.0) * norm;
             let a2 = (1.0 - k / q + k * k) * norm;
             if high_pass {
-                SecondOrderSection { b0: norm, b1: -2.0 * norm, b2: norm, a1, a2 }
+                SecondOrderSection {
+                    b0: norm,
+                    b1: -2.0 * norm,
+                    b2: norm,
+                    a1,
+                    a2,
+                }
             } else {
                 let b0 = k * k * norm;
-                SecondOrderSection { b0, b1: 2.0 * b0, b2: b0, a1, a2 }
+                SecondOrderSection {
+                    b0,
+                    b1: 2.0 * b0,
+                    b2: b0,
+                    a1,
+                    a2,
+                }
             }
         })
         .collect()
@@ -149,12 +169,18 @@ fn edge_sections(cutoff_hz: f64, sample_rate_hz: f64, poles: u32, high_pass: boo
 
 impl Butterworth {
     /// Designs the filter; `poles_per_edge` is 4 for EN 14363.
-    pub fn design(band: FilterBand, poles_per_edge: u32, sample_rate_hz: f64) -> Result<Butterworth, FilterError> {
+    pub fn design(
+        band: FilterBand,
+        poles_per_edge: u32,
+        sample_rate_hz: f64,
+    ) -> Result<Butterworth, FilterError> {
         if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
             return Err(FilterError::BadSampleRate { sample_rate_hz });
         }
         if poles_per_edge < 2 || !poles_per_edge.is_multiple_of(2) {
-            return Err(FilterError::BadOrder { poles: poles_per_edge });
+            return Err(FilterError::BadOrder {
+                poles: poles_per_edge,
+            });
         }
         let sections = match band {
             FilterBand::LowPass { cutoff_hz } => {
@@ -172,17 +198,31 @@ impl Butterworth {
                     return Err(FilterError::InvertedBand { low_hz, high_hz });
                 }
                 let mut sections = edge_sections(low_hz, sample_rate_hz, poles_per_edge, true);
-                sections.extend(edge_sections(high_hz, sample_rate_hz, poles_per_edge, false));
+                sections.extend(edge_sections(
+                    high_hz,
+                    sample_rate_hz,
+                    poles_per_edge,
+                    false,
+                ));
                 sections
             }
         };
-        Ok(Butterworth { band, poles_per_edge, sample_rate_hz, sections })
+        Ok(Butterworth {
+            band,
+            poles_per_edge,
+            sample_rate_hz,
+            sections,
+        })
     }
 
     /// Magnitude of the implemented digital filter at `frequency_hz`, from its coefficients.
     pub fn magnitude(&self, frequency_hz: f64) -> f64 {
         let omega = 2.0 * PI * frequency_hz / self.sample_rate_hz;
-        self.sections.iter().map(|section| section.response(omega)).fold(Complex::new(1.0, 0.0), |acc, h| acc * h).norm()
+        self.sections
+            .iter()
+            .map(|section| section.response(omega))
+            .fold(Complex::new(1.0, 0.0), |acc, h| acc * h)
+            .norm()
     }
 
     /// Magnitude of the analog Butterworth filter the design implements:
@@ -203,7 +243,9 @@ impl Butterworth {
     pub fn apply(&self, input: &[f64]) -> Vec<f64> {
         let mut signal = input.to_vec();
         for section in &self.sections {
-            let Some(&first) = signal.first() else { return signal };
+            let Some(&first) = signal.first() else {
+                return signal;
+            };
             let steady = section.dc_gain() * first;
             let mut z1 = steady - section.b0 * first;
             let mut z2 = section.b2 * first - section.a2 * steady;
@@ -233,8 +275,14 @@ mod tests {
             FilterBand::LowPass { cutoff_hz: 10.0 },
             FilterBand::LowPass { cutoff_hz: 6.0 },
             FilterBand::LowPass { cutoff_hz: 20.0 },
-            FilterBand::BandPass { low_hz: 0.4, high_hz: 4.0 },
-            FilterBand::BandPass { low_hz: 0.4, high_hz: 10.0 },
+            FilterBand::BandPass {
+                low_hz: 0.4,
+                high_hz: 4.0,
+            },
+            FilterBand::BandPass {
+                low_hz: 0.4,
+                high_hz: 10.0,
+            },
         ]
         .into_iter()
         .map(|band| Butterworth::design(band, 4, 200.0).unwrap())
@@ -260,18 +308,33 @@ mod tests {
             for step in 0..=400 {
                 let f = low * libm::pow(high / low, f64::from(step) / 400.0);
                 let error = (db(filter.magnitude(f)) - db(filter.analog_magnitude(f))).abs();
-                assert!(error < 0.1, "{}: at {f} Hz digital {} dB, analog {} dB", filter.band.describe(), db(filter.magnitude(f)), db(filter.analog_magnitude(f)));
+                assert!(
+                    error < 0.1,
+                    "{}: at {f} Hz digital {} dB, analog {} dB",
+                    filter.band.describe(),
+                    db(filter.magnitude(f)),
+                    db(filter.analog_magnitude(f))
+                );
                 worst = worst.max(error);
             }
             let corners: Vec<f64> = match filter.band {
-                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => vec![cutoff_hz],
+                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => {
+                    vec![cutoff_hz]
+                }
                 FilterBand::BandPass { low_hz, high_hz } => vec![low_hz, high_hz],
             };
             for corner in corners {
                 let at_corner = db(filter.magnitude(corner));
-                assert!((at_corner - db(1.0 / 2f64.sqrt())).abs() < 0.01, "{}: {at_corner} dB at corner {corner} Hz, expected -3.01 dB", filter.band.describe());
+                assert!(
+                    (at_corner - db(1.0 / 2f64.sqrt())).abs() < 0.01,
+                    "{}: {at_corner} dB at corner {corner} Hz, expected -3.01 dB",
+                    filter.band.describe()
+                );
             }
-            println!("{}: worst pass-band deviation from analog {worst:.4} dB", filter.band.describe());
+            println!(
+                "{}: worst pass-band deviation from analog {worst:.4} dB",
+                filter.band.describe()
+            );
         }
     }
 
@@ -279,15 +342,22 @@ mod tests {
     // the bilinear transform only adds attenuation towards Nyquist.
     #[test]
     fn stop_band_attenuation_at_least_analog() {
-        let low_pass = Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 200.0).unwrap();
+        let low_pass =
+            Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 200.0).unwrap();
         for f in [20.0, 40.0, 80.0] {
             let digital = db(low_pass.magnitude(f));
             let analog = db(low_pass.analog_magnitude(f));
-            assert!(digital <= analog + 1e-9, "at {f} Hz digital {digital} dB, analog {analog} dB");
+            assert!(
+                digital <= analog + 1e-9,
+                "at {f} Hz digital {digital} dB, analog {analog} dB"
+            );
         }
         // One octave above the corner: analog 10·log10(1+2^8) = 24.1 dB.
         let octave = db(low_pass.analog_magnitude(20.0));
-        assert!((octave + 24.1).abs() < 0.05, "analog attenuation at one octave {octave} dB");
+        assert!(
+            (octave + 24.1).abs() < 0.05,
+            "analog attenuation at one octave {octave} dB"
+        );
     }
 
     /// Amplitude of the best-fitting sine of frequency f (least squares on a·sin + b·cos), exact
@@ -323,27 +393,46 @@ mod tests {
                 // as exp(-2π·0.4·0.38·t): below 1e-6 after 10 s).
                 let n = (60.0 * fs) as usize;
                 let tail_start = n - (20.0 * fs) as usize;
-                let input: Vec<f64> = (0..n).map(|k| amplitude * libm::sin(2.0 * PI * f * k as f64 / fs)).collect();
+                let input: Vec<f64> = (0..n)
+                    .map(|k| amplitude * libm::sin(2.0 * PI * f * k as f64 / fs))
+                    .collect();
                 let output = filter.apply(&input);
                 let tail = &output[tail_start..];
                 let expected = amplitude * filter.magnitude(f);
                 let fitted = fitted_amplitude(tail, f, fs, tail_start);
-                assert!(db(fitted / expected).abs() < 0.001, "{} at {f} Hz: amplitude {fitted}, expected {expected}", filter.band.describe());
+                assert!(
+                    db(fitted / expected).abs() < 0.001,
+                    "{} at {f} Hz: amplitude {fitted}, expected {expected}",
+                    filter.band.describe()
+                );
                 // rms of the stationary output: the sampled mean of sin² over the tail
                 let rms = (tail.iter().map(|y| y * y).sum::<f64>() / tail.len() as f64).sqrt();
                 let periods = 20.0 * f;
                 // over Θ = 2π·periods radians the mean of sin² is 1/2 − Δsin(2θ)/(4Θ): at most
                 // 1/Θ relative error in the mean square for a non-integer number of periods
                 let rms_bound = 1.0 / (2.0 * PI * periods) + 1e-6;
-                assert!((rms * rms / (expected * expected / 2.0) - 1.0).abs() < rms_bound, "{} at {f} Hz: rms {rms}, expected {}", filter.band.describe(), expected / 2f64.sqrt());
+                assert!(
+                    (rms * rms / (expected * expected / 2.0) - 1.0).abs() < rms_bound,
+                    "{} at {f} Hz: rms {rms}, expected {}",
+                    filter.band.describe(),
+                    expected / 2f64.sqrt()
+                );
                 // The sampled peak of a sine lies within cos(π f/fs) of its amplitude.
                 let peak = tail.iter().fold(0.0f64, |m, y| m.max(y.abs()));
                 let sampling_loss = libm::cos(PI * f / fs);
-                assert!(peak <= expected * 1.000_001 && peak >= expected * sampling_loss * 0.999_999, "{} at {f} Hz: peak {peak}, expected {expected}", filter.band.describe());
+                assert!(
+                    peak <= expected * 1.000_001 && peak >= expected * sampling_loss * 0.999_999,
+                    "{} at {f} Hz: peak {peak}, expected {expected}",
+                    filter.band.describe()
+                );
                 // and against the analog Butterworth, within 0.1 dB in the pass band and at the corners
                 if f <= high {
                     let analog = amplitude * filter.analog_magnitude(f);
-                    assert!(db(fitted / analog).abs() < 0.1, "{} at {f} Hz: amplitude {fitted} vs analog {analog}", filter.band.describe());
+                    assert!(
+                        db(fitted / analog).abs() < 0.1,
+                        "{} at {f} Hz: amplitude {fitted} vs analog {analog}",
+                        filter.band.describe()
+                    );
                 }
             }
         }
@@ -354,11 +443,20 @@ mod tests {
     #[test]
     fn constant_input_starts_in_steady_state() {
         let input = vec![9.81; 500];
-        let low_pass = Butterworth::design(FilterBand::LowPass { cutoff_hz: 6.0 }, 4, 200.0).unwrap();
+        let low_pass =
+            Butterworth::design(FilterBand::LowPass { cutoff_hz: 6.0 }, 4, 200.0).unwrap();
         for (k, y) in low_pass.apply(&input).iter().enumerate() {
             assert!((y - 9.81).abs() < 1e-9, "sample {k}: {y}, expected 9.81");
         }
-        let band_pass = Butterworth::design(FilterBand::BandPass { low_hz: 0.4, high_hz: 4.0 }, 4, 200.0).unwrap();
+        let band_pass = Butterworth::design(
+            FilterBand::BandPass {
+                low_hz: 0.4,
+                high_hz: 4.0,
+            },
+            4,
+            200.0,
+        )
+        .unwrap();
         for (k, y) in band_pass.apply(&input).iter().enumerate() {
             assert!(y.abs() < 1e-9, "sample {k}: {y}, expected 0");
         }
@@ -368,13 +466,34 @@ mod tests {
     fn impossible_designs_are_refused() {
         assert_eq!(
             Butterworth::design(FilterBand::LowPass { cutoff_hz: 120.0 }, 4, 200.0),
-            Err(FilterError::BadCorner { cutoff_hz: 120.0, nyquist_hz: 100.0 })
+            Err(FilterError::BadCorner {
+                cutoff_hz: 120.0,
+                nyquist_hz: 100.0
+            })
         );
         assert_eq!(
-            Butterworth::design(FilterBand::BandPass { low_hz: 4.0, high_hz: 0.4 }, 4, 200.0),
-            Err(FilterError::InvertedBand { low_hz: 4.0, high_hz: 0.4 })
+            Butterworth::design(
+                FilterBand::BandPass {
+                    low_hz: 4.0,
+                    high_hz: 0.4
+                },
+                4,
+                200.0
+            ),
+            Err(FilterError::InvertedBand {
+                low_hz: 4.0,
+                high_hz: 0.4
+            })
         );
-        assert_eq!(Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 3, 200.0), Err(FilterError::BadOrder { poles: 3 }));
-        assert_eq!(Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 0.0), Err(FilterError::BadSampleRate { sample_rate_hz: 0.0 }));
+        assert_eq!(
+            Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 3, 200.0),
+            Err(FilterError::BadOrder { poles: 3 })
+        );
+        assert_eq!(
+            Butterworth::design(FilterBand::LowPass { cutoff_hz: 10.0 }, 4, 0.0),
+            Err(FilterError::BadSampleRate {
+                sample_rate_hz: 0.0
+            })
+        );
     }
 }

@@ -67,7 +67,11 @@ pub struct Quantity {
 impl Quantity {
     /// The limit of zone `zone` (tangent or curve).
     pub fn limit(&self, zone: Zone) -> f64 {
-        if zone == Zone::Curve { self.limit_curve } else { self.limit_tangent }
+        if zone == Zone::Curve {
+            self.limit_curve
+        } else {
+            self.limit_tangent
+        }
     }
 }
 
@@ -89,7 +93,10 @@ pub struct Settings {
 }
 
 fn peak() -> Statistic {
-    Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }
+    Statistic::MaxAbsPercentiles {
+        low_percent: 0.15,
+        high_percent: 99.85,
+    }
 }
 
 impl Settings {
@@ -97,7 +104,14 @@ impl Settings {
     pub fn paper_table3() -> Settings {
         let low = |cutoff_hz: f64| FilterBand::LowPass { cutoff_hz };
         let band = |low_hz: f64, high_hz: f64| FilterBand::BandPass { low_hz, high_hz };
-        let q = |name: &str, channel: &str, filter: FilterBand, statistic: Statistic, k: f64, limit_tangent: f64, limit_curve: f64, group: Group| Quantity {
+        let q = |name: &str,
+                 channel: &str,
+                 filter: FilterBand,
+                 statistic: Statistic,
+                 k: f64,
+                 limit_tangent: f64,
+                 limit_curve: f64,
+                 group: Group| Quantity {
             name: name.to_string(),
             channel: channel.to_string(),
             filter,
@@ -110,22 +124,166 @@ impl Settings {
         };
         use Group::{Ride, Safety};
         let quantities = vec![
-            q("ÿ+s W1", "ay_bogie_w1", low(10.0), peak(), 3.0, 11.4, 11.4, Safety),
-            q("ÿ+s W4", "ay_bogie_w4", low(10.0), peak(), 3.0, 11.4, 11.4, Safety),
-            q("ÿ*s F", "ay_carbody_front", low(6.0), peak(), 3.0, 3.0, 2.6, Safety),
-            q("ÿ*s R", "ay_carbody_rear", low(6.0), peak(), 3.0, 3.0, 2.6, Safety),
-            q("z̈*s F", "az_carbody_front", band(0.4, 4.0), peak(), 3.0, 5.0, 5.0, Safety),
-            q("z̈*s R", "az_carbody_rear", band(0.4, 4.0), peak(), 3.0, 5.0, 5.0, Safety),
-            q("ÿ*q F", "ay_carbody_front", band(0.4, 10.0), peak(), 2.2, 2.5, 2.5, Ride),
-            q("ÿ*q R", "ay_carbody_rear", band(0.4, 10.0), peak(), 2.2, 2.5, 2.5, Ride),
-            q("z̈*q F", "az_carbody_front", band(0.4, 10.0), peak(), 2.2, 2.5, 2.5, Ride),
-            q("z̈*q R", "az_carbody_rear", band(0.4, 10.0), peak(), 2.2, 2.5, 2.5, Ride),
-            q("ÿ*rms F", "ay_carbody_front", band(0.4, 10.0), Statistic::Rms, 2.2, 0.5, 0.5, Ride),
-            q("ÿ*rms R", "ay_carbody_rear", band(0.4, 10.0), Statistic::Rms, 2.2, 0.5, 0.5, Ride),
-            q("z̈*rms F", "az_carbody_front", band(0.4, 10.0), Statistic::Rms, 2.2, 1.0, 1.0, Ride),
-            q("z̈*rms R", "az_carbody_rear", band(0.4, 10.0), Statistic::Rms, 2.2, 1.0, 1.0, Ride),
-            q("ÿ*qst F", "ay_carbody_front", low(20.0), Statistic::Percentile { percent: 50.0 }, 0.0, 1.5, 1.5, Ride),
-            q("ÿ*qst R", "ay_carbody_rear", low(20.0), Statistic::Percentile { percent: 50.0 }, 0.0, 1.5, 1.5, Ride),
+            q(
+                "ÿ+s W1",
+                "ay_bogie_w1",
+                low(10.0),
+                peak(),
+                3.0,
+                11.4,
+                11.4,
+                Safety,
+            ),
+            q(
+                "ÿ+s W4",
+                "ay_bogie_w4",
+                low(10.0),
+                peak(),
+                3.0,
+                11.4,
+                11.4,
+                Safety,
+            ),
+            q(
+                "ÿ*s F",
+                "ay_carbody_front",
+                low(6.0),
+                peak(),
+                3.0,
+                3.0,
+                2.6,
+                Safety,
+            ),
+            q(
+                "ÿ*s R",
+                "ay_carbody_rear",
+                low(6.0),
+                peak(),
+                3.0,
+                3.0,
+                2.6,
+                Safety,
+            ),
+            q(
+                "z̈*s F",
+                "az_carbody_front",
+                band(0.4, 4.0),
+                peak(),
+                3.0,
+                5.0,
+                5.0,
+                Safety,
+            ),
+            q(
+                "z̈*s R",
+                "az_carbody_rear",
+                band(0.4, 4.0),
+                peak(),
+                3.0,
+                5.0,
+                5.0,
+                Safety,
+            ),
+            q(
+                "ÿ*q F",
+                "ay_carbody_front",
+                band(0.4, 10.0),
+                peak(),
+                2.2,
+                2.5,
+                2.5,
+                Ride,
+            ),
+            q(
+                "ÿ*q R",
+                "ay_carbody_rear",
+                band(0.4, 10.0),
+                peak(),
+                2.2,
+                2.5,
+                2.5,
+                Ride,
+            ),
+            q(
+                "z̈*q F",
+                "az_carbody_front",
+                band(0.4, 10.0),
+                peak(),
+                2.2,
+                2.5,
+                2.5,
+                Ride,
+            ),
+            q(
+                "z̈*q R",
+                "az_carbody_rear",
+                band(0.4, 10.0),
+                peak(),
+                2.2,
+                2.5,
+                2.5,
+                Ride,
+            ),
+            q(
+                "ÿ*rms F",
+                "ay_carbody_front",
+                band(0.4, 10.0),
+                Statistic::Rms,
+                2.2,
+                0.5,
+                0.5,
+                Ride,
+            ),
+            q(
+                "ÿ*rms R",
+                "ay_carbody_rear",
+                band(0.4, 10.0),
+                Statistic::Rms,
+                2.2,
+                0.5,
+                0.5,
+                Ride,
+            ),
+            q(
+                "z̈*rms F",
+                "az_carbody_front",
+                band(0.4, 10.0),
+                Statistic::Rms,
+                2.2,
+                1.0,
+                1.0,
+                Ride,
+            ),
+            q(
+                "z̈*rms R",
+                "az_carbody_rear",
+                band(0.4, 10.0),
+                Statistic::Rms,
+                2.2,
+                1.0,
+                1.0,
+                Ride,
+            ),
+            q(
+                "ÿ*qst F",
+                "ay_carbody_front",
+                low(20.0),
+                Statistic::Percentile { percent: 50.0 },
+                0.0,
+                1.5,
+                1.5,
+                Ride,
+            ),
+            q(
+                "ÿ*qst R",
+                "ay_carbody_rear",
+                low(20.0),
+                Statistic::Percentile { percent: 50.0 },
+                0.0,
+                1.5,
+                1.5,
+                Ride,
+            ),
         ];
         Settings {
             quantities,
@@ -150,7 +308,12 @@ impl Settings {
 
     /// Checks every field; the error names it (`quantities[3].limit_curve: must be > 0`).
     pub fn validate(&self) -> Result<(), HomologationError> {
-        let bad = |field: String, message: &str| Err(HomologationError::BadSetting { field, message: message.to_string() });
+        let bad = |field: String, message: &str| {
+            Err(HomologationError::BadSetting {
+                field,
+                message: message.to_string(),
+            })
+        };
         if self.quantities.is_empty() {
             return bad("quantities".into(), "must list at least one quantity");
         }
@@ -181,7 +344,9 @@ impl Settings {
                 return bad(field("limit_curve"), "must be finite and > 0");
             }
             let corners: Vec<(&str, f64)> = match quantity.filter {
-                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => vec![("filter.cutoff_hz", cutoff_hz)],
+                FilterBand::LowPass { cutoff_hz } | FilterBand::HighPass { cutoff_hz } => {
+                    vec![("filter.cutoff_hz", cutoff_hz)]
+                }
                 FilterBand::BandPass { low_hz, high_hz } => {
                     if !(low_hz < high_hz) {
                         return bad(field("filter"), "low_hz must be below high_hz");
@@ -195,7 +360,13 @@ impl Settings {
                 }
             }
             let percents: Vec<(&str, f64)> = match quantity.statistic {
-                Statistic::MaxAbsPercentiles { low_percent, high_percent } => vec![("statistic.low_percent", low_percent), ("statistic.high_percent", high_percent)],
+                Statistic::MaxAbsPercentiles {
+                    low_percent,
+                    high_percent,
+                } => vec![
+                    ("statistic.low_percent", low_percent),
+                    ("statistic.high_percent", high_percent),
+                ],
                 Statistic::Percentile { percent } => vec![("statistic.percent", percent)],
                 Statistic::Rms => vec![],
             };
@@ -216,16 +387,32 @@ pub enum HomologationError {
     Recording(#[from] crate::recording::RecordingError),
     #[error("{field}: {message}")]
     BadSetting { field: String, message: String },
-    #[error("recording rate {rate_hz} Hz is below the minimum {min_hz} Hz accepted by the standards")]
+    #[error(
+        "recording rate {rate_hz} Hz is below the minimum {min_hz} Hz accepted by the standards"
+    )]
     RateTooLow { rate_hz: f64, min_hz: f64 },
     #[error("channel \"{channel}\" (quantity {i}, {name}) is not in the recording")]
-    MissingChannel { i: usize, name: String, channel: String },
+    MissingChannel {
+        i: usize,
+        name: String,
+        channel: String,
+    },
     #[error("zone {zone}: the recording has no {zone} section (after leaving out the settling tangent and the transitions); too short for one section")]
     NoSection { zone: &'static str },
     #[error("{zone} section from s = {start_m} m to {end_m} m: {duration_s} s, shorter than the minimum {min_s} s")]
-    SectionTooShort { zone: &'static str, start_m: f64, end_m: f64, duration_s: f64, min_s: f64 },
+    SectionTooShort {
+        zone: &'static str,
+        start_m: f64,
+        end_m: f64,
+        duration_s: f64,
+        min_s: f64,
+    },
     #[error("quantity {i} ({name}): {source}")]
-    Filter { i: usize, name: String, source: FilterError },
+    Filter {
+        i: usize,
+        name: String,
+        source: FilterError,
+    },
     #[error("a CV table needs {expected} rows of values (one per quantity), got {found}")]
     ValueCount { expected: usize, found: usize },
 }
@@ -249,7 +436,13 @@ pub struct CvCell {
 
 impl CvCell {
     fn new(value: f64, limit: f64, section_values: Vec<f64>) -> CvCell {
-        CvCell { value, limit, ratio: value / limit, pass: value <= limit, section_values }
+        CvCell {
+            value,
+            limit,
+            ratio: value / limit,
+            pass: value <= limit,
+            section_values,
+        }
     }
 }
 
@@ -296,9 +489,15 @@ pub struct CvTable {
 impl CvTable {
     /// A table from given CVs (`values[i−1] = [CV_i1, CV_i2]`) and the settings' limits, e.g. the
     /// paper's published Table 5.
-    pub fn from_values(settings: &Settings, values: &[[f64; 2]]) -> Result<CvTable, HomologationError> {
+    pub fn from_values(
+        settings: &Settings,
+        values: &[[f64; 2]],
+    ) -> Result<CvTable, HomologationError> {
         if values.len() != settings.quantities.len() {
-            return Err(HomologationError::ValueCount { expected: settings.quantities.len(), found: values.len() });
+            return Err(HomologationError::ValueCount {
+                expected: settings.quantities.len(),
+                found: values.len(),
+            });
         }
         let rows = settings
             .quantities
@@ -312,7 +511,10 @@ impl CvTable {
                 curve: CvCell::new(*curve, quantity.limit_curve, Vec::new()),
             })
             .collect();
-        Ok(CvTable { rows, sections: Vec::new() })
+        Ok(CvTable {
+            rows,
+            sections: Vec::new(),
+        })
     }
 
     /// CV_ij (i = 1..n, j = 1 tangent, 2 curve).
@@ -329,14 +531,24 @@ impl CvTable {
             if cell.section_values.is_empty() {
                 return cell.clone();
             }
-            let kept: Vec<f64> = cell.section_values.iter().copied().take(count.max(1)).collect();
+            let kept: Vec<f64> = cell
+                .section_values
+                .iter()
+                .copied()
+                .take(count.max(1))
+                .collect();
             let value = characteristic_value(&kept, k, spread).unwrap_or(f64::NAN);
             CvCell::new(value, cell.limit, kept)
         };
         let rows = self
             .rows
             .iter()
-            .map(|row| CvRow { i: row.i, quantity: row.quantity.clone(), tangent: recompute(&row.tangent, row.quantity.k), curve: recompute(&row.curve, row.quantity.k) })
+            .map(|row| CvRow {
+                i: row.i,
+                quantity: row.quantity.clone(),
+                tangent: recompute(&row.tangent, row.quantity.k),
+                curve: recompute(&row.curve, row.quantity.k),
+            })
             .collect();
         let mut seen = [0usize; 2];
         let sections = self
@@ -354,14 +566,20 @@ impl CvTable {
 
     /// True when every CV is within its limit.
     pub fn all_pass(&self) -> bool {
-        self.rows.iter().all(|row| row.tangent.pass && row.curve.pass)
+        self.rows
+            .iter()
+            .all(|row| row.tangent.pass && row.curve.pass)
     }
 
     /// The table as text in the layout of the paper's Table 5; `weights[i−1] = [w_i1, w_i2]`
     /// adds the weight columns.
     pub fn to_text(&self, weights: Option<&[[f64; 2]]>) -> String {
         let mut out = String::new();
-        let _ = write!(out, "{:>2}  {:<8}  {:>9} {:>9}  {:>7} {:>7}  {:>7} {:>7}  {:<4} {:<4}", "i", "CV", "CV_i,1", "CV_i,2", "lim_i,1", "lim_i,2", "ratio1", "ratio2", "j=1", "j=2");
+        let _ = write!(
+            out,
+            "{:>2}  {:<8}  {:>9} {:>9}  {:>7} {:>7}  {:>7} {:>7}  {:<4} {:<4}",
+            "i", "CV", "CV_i,1", "CV_i,2", "lim_i,1", "lim_i,2", "ratio1", "ratio2", "j=1", "j=2"
+        );
         if weights.is_some() {
             let _ = write!(out, "  {:>7} {:>7}", "w_i,1", "w_i,2");
         }
@@ -369,7 +587,12 @@ impl CvTable {
         let verdict = |pass: bool| if pass { "pass" } else { "FAIL" };
         for (index, row) in self.rows.iter().enumerate() {
             // pad by characters, not bytes (the names carry combining diacritics)
-            let name_width = row.quantity.name.chars().filter(|c| !('\u{0300}'..='\u{036f}').contains(c)).count();
+            let name_width = row
+                .quantity
+                .name
+                .chars()
+                .filter(|c| !('\u{0300}'..='\u{036f}').contains(c))
+                .count();
             let padding = " ".repeat(8usize.saturating_sub(name_width));
             let _ = write!(
                 out,
@@ -393,7 +616,12 @@ impl CvTable {
         }
         let sections = |zone: Zone| self.sections.iter().filter(|s| s.zone == zone).count();
         if !self.sections.is_empty() {
-            let _ = writeln!(out, "sections: {} tangent (j=1), {} curve (j=2)", sections(Zone::Tangent), sections(Zone::Curve));
+            let _ = writeln!(
+                out,
+                "sections: {} tangent (j=1), {} curve (j=2)",
+                sections(Zone::Tangent),
+                sections(Zone::Curve)
+            );
         }
         out
     }
@@ -405,9 +633,16 @@ pub fn evaluate(recording: &Recording, settings: &Settings) -> Result<CvTable, H
     recording.validate()?;
     let rate_hz = recording.sample_rate_hz;
     if !(rate_hz >= settings.min_sample_rate_hz) {
-        return Err(HomologationError::RateTooLow { rate_hz, min_hz: settings.min_sample_rate_hz });
+        return Err(HomologationError::RateTooLow {
+            rate_hz,
+            min_hz: settings.min_sample_rate_hz,
+        });
     }
-    let sections = split_sections(&recording.zone, settings.exclude_first_tangent, settings.transitions_in_curve_sections);
+    let sections = split_sections(
+        &recording.zone,
+        settings.exclude_first_tangent,
+        settings.transitions_in_curve_sections,
+    );
     let distance = |index: usize| recording.s.get(index).copied().unwrap_or(f64::NAN);
     for section in &sections {
         let duration_s = section.len() as f64 / rate_hz;
@@ -423,7 +658,9 @@ pub fn evaluate(recording: &Recording, settings: &Settings) -> Result<CvTable, H
     }
     for zone in ZONES {
         if !sections.iter().any(|s| s.zone == zone) {
-            return Err(HomologationError::NoSection { zone: zone.as_str() });
+            return Err(HomologationError::NoSection {
+                zone: zone.as_str(),
+            });
         }
     }
 
@@ -432,32 +669,73 @@ pub fn evaluate(recording: &Recording, settings: &Settings) -> Result<CvTable, H
     let mut rows = Vec::with_capacity(settings.quantities.len());
     for (index, quantity) in settings.quantities.iter().enumerate() {
         let i = index + 1;
-        let position = match filtered.iter().position(|(channel, band, poles, _)| *channel == quantity.channel && *band == quantity.filter && *poles == quantity.filter_poles) {
+        let position = match filtered.iter().position(|(channel, band, poles, _)| {
+            *channel == quantity.channel
+                && *band == quantity.filter
+                && *poles == quantity.filter_poles
+        }) {
             Some(position) => position,
             None => {
-                let samples = recording.channel(&quantity.channel).ok_or_else(|| HomologationError::MissingChannel { i, name: quantity.name.clone(), channel: quantity.channel.clone() })?;
-                let filter = Butterworth::design(quantity.filter, quantity.filter_poles, rate_hz).map_err(|source| HomologationError::Filter { i, name: quantity.name.clone(), source })?;
-                filtered.push((quantity.channel.clone(), quantity.filter, quantity.filter_poles, filter.apply(samples)));
+                let samples = recording.channel(&quantity.channel).ok_or_else(|| {
+                    HomologationError::MissingChannel {
+                        i,
+                        name: quantity.name.clone(),
+                        channel: quantity.channel.clone(),
+                    }
+                })?;
+                let filter = Butterworth::design(quantity.filter, quantity.filter_poles, rate_hz)
+                    .map_err(|source| HomologationError::Filter {
+                    i,
+                    name: quantity.name.clone(),
+                    source,
+                })?;
+                filtered.push((
+                    quantity.channel.clone(),
+                    quantity.filter,
+                    quantity.filter_poles,
+                    filter.apply(samples),
+                ));
                 filtered.len() - 1
             }
         };
-        let signal: &[f64] = filtered.get(position).map(|(_, _, _, values)| values.as_slice()).unwrap_or(&[]);
+        let signal: &[f64] = filtered
+            .get(position)
+            .map(|(_, _, _, values)| values.as_slice())
+            .unwrap_or(&[]);
         let cell = |zone: Zone| {
             let section_values: Vec<f64> = sections
                 .iter()
                 .filter(|s| s.zone == zone)
-                .filter_map(|s| signal.get(s.range()).and_then(|samples| quantity.statistic.of_section(samples)))
+                .filter_map(|s| {
+                    signal
+                        .get(s.range())
+                        .and_then(|samples| quantity.statistic.of_section(samples))
+                })
                 .collect();
-            let value = characteristic_value(&section_values, quantity.k, settings.spread).unwrap_or(f64::NAN);
+            let value = characteristic_value(&section_values, quantity.k, settings.spread)
+                .unwrap_or(f64::NAN);
             CvCell::new(value, quantity.limit(zone), section_values)
         };
-        rows.push(CvRow { i, quantity: quantity.clone(), tangent: cell(Zone::Tangent), curve: cell(Zone::Curve) });
+        rows.push(CvRow {
+            i,
+            quantity: quantity.clone(),
+            tangent: cell(Zone::Tangent),
+            curve: cell(Zone::Curve),
+        });
     }
     let spans = sections
         .iter()
-        .map(|s| SectionSpan { zone: s.zone, start_m: distance(s.start), end_m: distance(s.end.saturating_sub(1)), samples: s.len() })
+        .map(|s| SectionSpan {
+            zone: s.zone,
+            start_m: distance(s.start),
+            end_m: distance(s.end.saturating_sub(1)),
+            samples: s.len(),
+        })
         .collect();
-    Ok(CvTable { rows, sections: spans })
+    Ok(CvTable {
+        rows,
+        sections: spans,
+    })
 }
 
 /// The paper's Table 5 CVs of the original design, `[CV_i1, CV_i2]` for i = 1..16.

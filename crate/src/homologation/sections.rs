@@ -41,7 +41,11 @@ fn runs(zones: &[Zone]) -> Vec<Section> {
     let mut start = 0;
     for k in 1..=zones.len() {
         if k == zones.len() || zones[k] != zones[start] {
-            sections.push(Section { zone: zones[start], start, end: k });
+            sections.push(Section {
+                zone: zones[start],
+                start,
+                end: k,
+            });
             start = k;
         }
     }
@@ -49,7 +53,11 @@ fn runs(zones: &[Zone]) -> Vec<Section> {
 }
 
 /// Splits a zone column into tangent and curve sections.
-pub fn split_sections(zones: &[Zone], exclude_first_tangent: bool, transitions_in_curve_sections: bool) -> Vec<Section> {
+pub fn split_sections(
+    zones: &[Zone],
+    exclude_first_tangent: bool,
+    transitions_in_curve_sections: bool,
+) -> Vec<Section> {
     let mut all = runs(zones);
     if transitions_in_curve_sections {
         // Relabel transitions adjacent to a curve, then merge equal neighbours again.
@@ -58,7 +66,10 @@ pub fn split_sections(zones: &[Zone], exclude_first_tangent: bool, transitions_i
             if run.zone != Zone::Transition {
                 continue;
             }
-            let before = index.checked_sub(1).and_then(|i| all.get(i)).map(|r| r.zone);
+            let before = index
+                .checked_sub(1)
+                .and_then(|i| all.get(i))
+                .map(|r| r.zone);
             let after = all.get(index + 1).map(|r| r.zone);
             if before == Some(Zone::Curve) || after == Some(Zone::Curve) {
                 for zone in &mut relabelled[run.range()] {
@@ -68,8 +79,15 @@ pub fn split_sections(zones: &[Zone], exclude_first_tangent: bool, transitions_i
         }
         all = runs(&relabelled);
     }
-    let mut sections: Vec<Section> = all.into_iter().filter(|run| run.zone != Zone::Transition).collect();
-    if exclude_first_tangent && sections.first().is_some_and(|s| s.zone == Zone::Tangent && s.start == 0) {
+    let mut sections: Vec<Section> = all
+        .into_iter()
+        .filter(|run| run.zone != Zone::Transition)
+        .collect();
+    if exclude_first_tangent
+        && sections
+            .first()
+            .is_some_and(|s| s.zone == Zone::Tangent && s.start == 0)
+    {
         sections.remove(0);
     }
     sections
@@ -87,14 +105,37 @@ mod tests {
         let zones = [T, T, X, C, C, X, T, T, X, C, X, T];
         let sections = split_sections(&zones, true, false);
         let expected = vec![
-            Section { zone: C, start: 3, end: 5 },
-            Section { zone: T, start: 6, end: 8 },
-            Section { zone: C, start: 9, end: 10 },
-            Section { zone: T, start: 11, end: 12 },
+            Section {
+                zone: C,
+                start: 3,
+                end: 5,
+            },
+            Section {
+                zone: T,
+                start: 6,
+                end: 8,
+            },
+            Section {
+                zone: C,
+                start: 9,
+                end: 10,
+            },
+            Section {
+                zone: T,
+                start: 11,
+                end: 12,
+            },
         ];
         assert_eq!(sections, expected);
         let with_settling = split_sections(&zones, false, false);
-        assert_eq!(with_settling.first(), Some(&Section { zone: T, start: 0, end: 2 }));
+        assert_eq!(
+            with_settling.first(),
+            Some(&Section {
+                zone: T,
+                start: 0,
+                end: 2
+            })
+        );
         assert_eq!(with_settling.len(), 5);
     }
 
@@ -103,13 +144,46 @@ mod tests {
         let zones = [T, T, X, C, C, X, T, X, X, T];
         let sections = split_sections(&zones, true, true);
         // 2..6 is one curve section; the transition 7..9 between two tangents stays out.
-        assert_eq!(sections, vec![Section { zone: C, start: 2, end: 6 }, Section { zone: T, start: 6, end: 7 }, Section { zone: T, start: 9, end: 10 }]);
+        assert_eq!(
+            sections,
+            vec![
+                Section {
+                    zone: C,
+                    start: 2,
+                    end: 6
+                },
+                Section {
+                    zone: T,
+                    start: 6,
+                    end: 7
+                },
+                Section {
+                    zone: T,
+                    start: 9,
+                    end: 10
+                }
+            ]
+        );
     }
 
     #[test]
     fn a_recording_starting_in_a_curve_keeps_its_first_run() {
         let zones = [C, C, X, T];
-        assert_eq!(split_sections(&zones, true, false), vec![Section { zone: C, start: 0, end: 2 }, Section { zone: T, start: 3, end: 4 }]);
+        assert_eq!(
+            split_sections(&zones, true, false),
+            vec![
+                Section {
+                    zone: C,
+                    start: 0,
+                    end: 2
+                },
+                Section {
+                    zone: T,
+                    start: 3,
+                    end: 4
+                }
+            ]
+        );
         assert!(split_sections(&[], true, false).is_empty());
     }
 }

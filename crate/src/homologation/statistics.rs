@@ -45,7 +45,10 @@ impl Statistic {
     /// Short human-readable description.
     pub fn describe(&self) -> String {
         match *self {
-            Statistic::MaxAbsPercentiles { low_percent, high_percent } => format!("max(|P{low_percent}|, |P{high_percent}|)"),
+            Statistic::MaxAbsPercentiles {
+                low_percent,
+                high_percent,
+            } => format!("max(|P{low_percent}|, |P{high_percent}|)"),
             Statistic::Rms => "rms".to_string(),
             Statistic::Percentile { percent } => format!("|P{percent}|"),
         }
@@ -54,14 +57,19 @@ impl Statistic {
     /// The statistic of one section's samples; `None` for an empty section.
     pub fn of_section(&self, samples: &[f64]) -> Option<f64> {
         match *self {
-            Statistic::MaxAbsPercentiles { low_percent, high_percent } => {
+            Statistic::MaxAbsPercentiles {
+                low_percent,
+                high_percent,
+            } => {
                 let sorted = sorted(samples);
                 let lower = percentile_of_sorted(&sorted, low_percent)?;
                 let upper = percentile_of_sorted(&sorted, high_percent)?;
                 Some(lower.abs().max(upper.abs()))
             }
             Statistic::Rms => rms(samples),
-            Statistic::Percentile { percent } => percentile_of_sorted(&sorted(samples), percent).map(f64::abs),
+            Statistic::Percentile { percent } => {
+                percentile_of_sorted(&sorted(samples), percent).map(f64::abs)
+            }
         }
     }
 }
@@ -112,7 +120,11 @@ pub fn mean_and_std(values: &[f64], spread: Spread) -> Option<(f64, f64)> {
         Spread::Sample => n - 1.0,
         Spread::Population => n,
     };
-    let std = if values.len() < 2 { 0.0 } else { (squares / divisor).sqrt() };
+    let std = if values.len() < 2 {
+        0.0
+    } else {
+        (squares / divisor).sqrt()
+    };
     Some((mean, std))
 }
 
@@ -133,14 +145,30 @@ mod tests {
     #[test]
     fn percentiles_by_hand() {
         let samples = [5.0, 1.0, 4.0, 2.0, 3.0];
-        let cases = [(0.15, 1.006), (99.85, 4.994), (50.0, 3.0), (0.0, 1.0), (100.0, 5.0), (25.0, 2.0), (37.5, 2.5)];
+        let cases = [
+            (0.15, 1.006),
+            (99.85, 4.994),
+            (50.0, 3.0),
+            (0.0, 1.0),
+            (100.0, 5.0),
+            (25.0, 2.0),
+            (37.5, 2.5),
+        ];
         for (p, expected) in cases {
             let got = percentile(&samples, p).unwrap();
-            assert!((got - expected).abs() < 1e-12, "P{p}: got {got}, expected {expected}");
+            assert!(
+                (got - expected).abs() < 1e-12,
+                "P{p}: got {got}, expected {expected}"
+            );
         }
         assert_eq!(percentile(&[], 50.0), None);
         assert_eq!(percentile(&samples, 101.0), None);
-        let peak = Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }.of_section(&[-7.0, 1.0, 2.0, 3.0, 4.0]).unwrap();
+        let peak = Statistic::MaxAbsPercentiles {
+            low_percent: 0.15,
+            high_percent: 99.85,
+        }
+        .of_section(&[-7.0, 1.0, 2.0, 3.0, 4.0])
+        .unwrap();
         // lower value −7 + 0.006·8 = −6.952 has the larger magnitude
         assert!((peak - 6.952).abs() < 1e-12, "peak {peak}, expected 6.952");
     }
@@ -151,16 +179,32 @@ mod tests {
     fn sine_percentiles_and_rms() {
         let amplitude = 1.7;
         let n = 200 * 50; // 50 s at 200 Hz of a 1.3 Hz sine: 65 whole periods
-        let samples: Vec<f64> = (0..n).map(|k| amplitude * libm::sin(2.0 * PI * 1.3 * k as f64 / 200.0)).collect();
+        let samples: Vec<f64> = (0..n)
+            .map(|k| amplitude * libm::sin(2.0 * PI * 1.3 * k as f64 / 200.0))
+            .collect();
         let rms_value = rms(&samples).unwrap();
-        assert!((rms_value - amplitude / 2f64.sqrt()).abs() < 1e-9, "rms {rms_value}, expected {}", amplitude / 2f64.sqrt());
+        assert!(
+            (rms_value - amplitude / 2f64.sqrt()).abs() < 1e-9,
+            "rms {rms_value}, expected {}",
+            amplitude / 2f64.sqrt()
+        );
         let p_high = percentile(&samples, 99.85).unwrap();
         let expected_high = amplitude * libm::sin(PI * (0.9985 - 0.5));
-        assert!((p_high - expected_high).abs() < 2e-4 * amplitude, "P99.85 {p_high}, expected {expected_high}");
+        assert!(
+            (p_high - expected_high).abs() < 2e-4 * amplitude,
+            "P99.85 {p_high}, expected {expected_high}"
+        );
         let p_low = percentile(&samples, 0.15).unwrap();
-        assert!((p_low + expected_high).abs() < 2e-4 * amplitude, "P0.15 {p_low}, expected {}", -expected_high);
+        assert!(
+            (p_low + expected_high).abs() < 2e-4 * amplitude,
+            "P0.15 {p_low}, expected {}",
+            -expected_high
+        );
         let median = percentile(&samples, 50.0).unwrap();
-        assert!(median.abs() < 1e-3 * amplitude, "median {median}, expected 0");
+        assert!(
+            median.abs() < 1e-3 * amplitude,
+            "median {median}, expected 0"
+        );
     }
 
     /// Standard normal deviates by Box–Muller from a seeded ChaCha8 stream.
@@ -183,9 +227,21 @@ mod tests {
         let sigma = 0.35;
         let samples = gaussian(400_000, sigma, 14363);
         let rms_value = rms(&samples).unwrap();
-        assert!((rms_value / sigma - 1.0).abs() < 0.005, "rms {rms_value}, expected {sigma}");
-        let peak = Statistic::MaxAbsPercentiles { low_percent: 0.15, high_percent: 99.85 }.of_section(&samples).unwrap();
-        assert!((peak / sigma - 2.96774).abs() < 0.06, "peak percentile {} σ, expected 2.96774 σ", peak / sigma);
+        assert!(
+            (rms_value / sigma - 1.0).abs() < 0.005,
+            "rms {rms_value}, expected {sigma}"
+        );
+        let peak = Statistic::MaxAbsPercentiles {
+            low_percent: 0.15,
+            high_percent: 99.85,
+        }
+        .of_section(&samples)
+        .unwrap();
+        assert!(
+            (peak / sigma - 2.96774).abs() < 0.06,
+            "peak percentile {} σ, expected 2.96774 σ",
+            peak / sigma
+        );
         let median = percentile(&samples, 50.0).unwrap();
         assert!(median.abs() < 0.01 * sigma, "median {median}, expected 0");
     }
@@ -195,13 +251,24 @@ mod tests {
     #[test]
     fn mean_plus_k_std_over_sections() {
         let values = [1.0, 2.0, 3.0, 4.0];
-        let cases = [(3.0, Spread::Sample, 2.5 + 3.0 * (5.0f64 / 3.0).sqrt()), (3.0, Spread::Population, 2.5 + 3.0 * 1.25f64.sqrt()), (2.2, Spread::Sample, 2.5 + 2.2 * (5.0f64 / 3.0).sqrt()), (0.0, Spread::Sample, 2.5)];
+        let cases = [
+            (3.0, Spread::Sample, 2.5 + 3.0 * (5.0f64 / 3.0).sqrt()),
+            (3.0, Spread::Population, 2.5 + 3.0 * 1.25f64.sqrt()),
+            (2.2, Spread::Sample, 2.5 + 2.2 * (5.0f64 / 3.0).sqrt()),
+            (0.0, Spread::Sample, 2.5),
+        ];
         for (k, spread, expected) in cases {
             let cv = characteristic_value(&values, k, spread).unwrap();
-            assert!((cv - expected).abs() < 1e-12, "K {k} {spread:?}: CV {cv}, expected {expected}");
+            assert!(
+                (cv - expected).abs() < 1e-12,
+                "K {k} {spread:?}: CV {cv}, expected {expected}"
+            );
         }
         // A single section: std 0, CV = its value whatever K.
-        assert_eq!(characteristic_value(&[0.797], 3.0, Spread::Sample), Some(0.797));
+        assert_eq!(
+            characteristic_value(&[0.797], 3.0, Spread::Sample),
+            Some(0.797)
+        );
         assert_eq!(characteristic_value(&[], 3.0, Spread::Sample), None);
     }
 

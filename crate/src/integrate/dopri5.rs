@@ -94,18 +94,57 @@ impl Dopri5Settings {
             if ok {
                 Ok(())
             } else {
-                Err(SettingsError::Value { field, value, message })
+                Err(SettingsError::Value {
+                    field,
+                    value,
+                    message,
+                })
             }
         };
         if let Some(step) = self.initial_step {
-            value("initial_step", step, step > 0.0 && step.is_finite(), "must be finite and > 0")?;
+            value(
+                "initial_step",
+                step,
+                step > 0.0 && step.is_finite(),
+                "must be finite and > 0",
+            )?;
         }
-        value("max_step", self.max_step, self.max_step > 0.0, "must be > 0")?;
-        value("min_step", self.min_step, self.min_step >= 0.0 && self.min_step.is_finite(), "must be finite and >= 0")?;
-        value("safety", self.safety, self.safety > 0.0 && self.safety < 1.0, "must be in (0, 1)")?;
-        value("beta", self.beta, (0.0..=0.2).contains(&self.beta), "must be in [0, 0.2]")?;
-        value("min_factor", self.min_factor, self.min_factor > 0.0 && self.min_factor < 1.0, "must be in (0, 1)")?;
-        value("max_factor", self.max_factor, self.max_factor > 1.0 && self.max_factor.is_finite(), "must be finite and > 1")?;
+        value(
+            "max_step",
+            self.max_step,
+            self.max_step > 0.0,
+            "must be > 0",
+        )?;
+        value(
+            "min_step",
+            self.min_step,
+            self.min_step >= 0.0 && self.min_step.is_finite(),
+            "must be finite and >= 0",
+        )?;
+        value(
+            "safety",
+            self.safety,
+            self.safety > 0.0 && self.safety < 1.0,
+            "must be in (0, 1)",
+        )?;
+        value(
+            "beta",
+            self.beta,
+            (0.0..=0.2).contains(&self.beta),
+            "must be in [0, 0.2]",
+        )?;
+        value(
+            "min_factor",
+            self.min_factor,
+            self.min_factor > 0.0 && self.min_factor < 1.0,
+            "must be in (0, 1)",
+        )?;
+        value(
+            "max_factor",
+            self.max_factor,
+            self.max_factor > 1.0 && self.max_factor.is_finite(),
+            "must be finite and > 1",
+        )?;
         Ok(())
     }
 }
@@ -164,20 +203,35 @@ impl Dopri5 {
     ) -> Result<Self, SettingsError> {
         let dimension = system.dimension();
         if initial_state.len() != dimension {
-            return Err(SettingsError::StateLength { expected: dimension, actual: initial_state.len() });
+            return Err(SettingsError::StateLength {
+                expected: dimension,
+                actual: initial_state.len(),
+            });
         }
         if let Some((component, value)) = first_non_finite(initial_state) {
             return Err(SettingsError::NonFiniteInitialState { component, value });
         }
         if !start_time.is_finite() {
-            return Err(SettingsError::Value { field: "start_time", value: start_time, message: "must be finite" });
+            return Err(SettingsError::Value {
+                field: "start_time",
+                value: start_time,
+                message: "must be finite",
+            });
         }
         if !(end_time.is_finite() && end_time > start_time) {
-            return Err(SettingsError::Value { field: "end_time", value: end_time, message: "must be finite and after the start time" });
+            return Err(SettingsError::Value {
+                field: "end_time",
+                value: end_time,
+                message: "must be finite and after the start time",
+            });
         }
         if let Some(grid) = grid {
             if !(grid.interval > 0.0 && grid.interval.is_finite() && grid.start.is_finite()) {
-                return Err(SettingsError::Value { field: "grid.interval", value: grid.interval, message: "must be finite and > 0" });
+                return Err(SettingsError::Value {
+                    field: "grid.interval",
+                    value: grid.interval,
+                    message: "must be finite and > 0",
+                });
             }
         }
         settings.check(dimension)?;
@@ -220,7 +274,10 @@ impl Dopri5 {
     /// derivative is re-evaluated, the last step size is kept as the first guess.
     pub fn restart(&mut self, time: f64, state: &[f64]) -> Result<(), SettingsError> {
         if state.len() != self.dimension {
-            return Err(SettingsError::StateLength { expected: self.dimension, actual: state.len() });
+            return Err(SettingsError::StateLength {
+                expected: self.dimension,
+                actual: state.len(),
+            });
         }
         if let Some((component, value)) = first_non_finite(state) {
             return Err(SettingsError::NonFiniteInitialState { component, value });
@@ -239,7 +296,11 @@ impl Dopri5 {
     /// Moves the end time (must lie after the current time).
     pub fn set_end_time(&mut self, end_time: f64) -> Result<(), SettingsError> {
         if !(end_time.is_finite() && end_time > self.time) {
-            return Err(SettingsError::Value { field: "end_time", value: end_time, message: "must be finite and after the current time" });
+            return Err(SettingsError::Value {
+                field: "end_time",
+                value: end_time,
+                message: "must be finite and after the current time",
+            });
         }
         self.end_time = end_time;
         self.finished = false;
@@ -255,14 +316,22 @@ impl Dopri5 {
         self.end_time
     }
 
-    fn initialise<S: OdeSystem + ?Sized>(&mut self, system: &mut S) -> Result<(), IntegrateError<S::Error>> {
+    fn initialise<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+    ) -> Result<(), IntegrateError<S::Error>> {
         let t = self.time;
         system
             .derivative(t, &self.y, &mut self.k1)
             .map_err(|source| IntegrateError::RightHandSide { time: t, source })?;
         self.stats.rhs_evaluations += 1;
         if let Some((component, value)) = first_non_finite(&self.k1) {
-            return Err(IntegrateError::NonFiniteState { time: t, step: 0.0, component, value });
+            return Err(IntegrateError::NonFiniteState {
+                time: t,
+                step: 0.0,
+                component,
+                value,
+            });
         }
         if self.step <= 0.0 {
             self.step = self.initial_step(system)?;
@@ -273,7 +342,10 @@ impl Dopri5 {
 
     /// Hairer's `HINIT`: a step for which an explicit Euler step changes the solution by about
     /// the tolerance, corrected by an estimate of the second derivative.
-    fn initial_step<S: OdeSystem + ?Sized>(&mut self, system: &mut S) -> Result<f64, IntegrateError<S::Error>> {
+    fn initial_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+    ) -> Result<f64, IntegrateError<S::Error>> {
         let tol = &self.settings.tolerances;
         let mut dnf = 0.0;
         let mut dny = 0.0;
@@ -284,7 +356,11 @@ impl Dopri5 {
             let scaled = self.y[i] / sk;
             dny += scaled * scaled;
         }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
         h = h.min(self.settings.max_step).min(self.end_time - self.time);
         for i in 0..self.dimension {
             self.y_stage[i] = self.y[i] + h * self.k1[i];
@@ -316,7 +392,10 @@ impl Dopri5 {
             .max(16.0 * f64::EPSILON * self.time.abs().max(self.end_time.abs()))
     }
 
-    fn try_step<S: OdeSystem + ?Sized>(&mut self, system: &mut S) -> Result<StepOutcome, IntegrateError<S::Error>> {
+    fn try_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+    ) -> Result<StepOutcome, IntegrateError<S::Error>> {
         let t = self.time;
         let min_step = self.effective_min_step();
         let mut h = self.step.min(self.settings.max_step);
@@ -327,8 +406,18 @@ impl Dopri5 {
         }
         if h < min_step && !last {
             return Err(match self.last_non_finite {
-                Some((component, value)) => IntegrateError::NonFiniteState { time: t, step: h, component, value },
-                None => IntegrateError::StepSizeCollapse { time: t, step: h, min_step, error_norm: self.last_error },
+                Some((component, value)) => IntegrateError::NonFiniteState {
+                    time: t,
+                    step: h,
+                    component,
+                    value,
+                },
+                None => IntegrateError::StepSizeCollapse {
+                    time: t,
+                    step: h,
+                    min_step,
+                    error_norm: self.last_error,
+                },
             });
         }
         let n = self.dimension;
@@ -337,31 +426,52 @@ impl Dopri5 {
         for i in 0..n {
             self.y_stage[i] = self.y[i] + h * A21 * self.k1[i];
         }
-        system.derivative(t + C2 * h, &self.y_stage, &mut self.k2).map_err(rhs_error(t + C2 * h))?;
+        system
+            .derivative(t + C2 * h, &self.y_stage, &mut self.k2)
+            .map_err(rhs_error(t + C2 * h))?;
         for i in 0..n {
             self.y_stage[i] = self.y[i] + h * (A31 * self.k1[i] + A32 * self.k2[i]);
         }
-        system.derivative(t + C3 * h, &self.y_stage, &mut self.k3).map_err(rhs_error(t + C3 * h))?;
+        system
+            .derivative(t + C3 * h, &self.y_stage, &mut self.k3)
+            .map_err(rhs_error(t + C3 * h))?;
         for i in 0..n {
-            self.y_stage[i] = self.y[i] + h * (A41 * self.k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
+            self.y_stage[i] =
+                self.y[i] + h * (A41 * self.k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
         }
-        system.derivative(t + C4 * h, &self.y_stage, &mut self.k4).map_err(rhs_error(t + C4 * h))?;
+        system
+            .derivative(t + C4 * h, &self.y_stage, &mut self.k4)
+            .map_err(rhs_error(t + C4 * h))?;
         for i in 0..n {
             self.y_stage[i] = self.y[i]
                 + h * (A51 * self.k1[i] + A52 * self.k2[i] + A53 * self.k3[i] + A54 * self.k4[i]);
         }
-        system.derivative(t + C5 * h, &self.y_stage, &mut self.k5).map_err(rhs_error(t + C5 * h))?;
+        system
+            .derivative(t + C5 * h, &self.y_stage, &mut self.k5)
+            .map_err(rhs_error(t + C5 * h))?;
         for i in 0..n {
             self.y_stage[i] = self.y[i]
-                + h * (A61 * self.k1[i] + A62 * self.k2[i] + A63 * self.k3[i] + A64 * self.k4[i] + A65 * self.k5[i]);
+                + h * (A61 * self.k1[i]
+                    + A62 * self.k2[i]
+                    + A63 * self.k3[i]
+                    + A64 * self.k4[i]
+                    + A65 * self.k5[i]);
         }
         let t_new = if last { self.end_time } else { t + h };
-        system.derivative(t_new, &self.y_stage, &mut self.k6).map_err(rhs_error(t_new))?;
+        system
+            .derivative(t_new, &self.y_stage, &mut self.k6)
+            .map_err(rhs_error(t_new))?;
         for i in 0..n {
             self.y_new[i] = self.y[i]
-                + h * (A71 * self.k1[i] + A73 * self.k3[i] + A74 * self.k4[i] + A75 * self.k5[i] + A76 * self.k6[i]);
+                + h * (A71 * self.k1[i]
+                    + A73 * self.k3[i]
+                    + A74 * self.k4[i]
+                    + A75 * self.k5[i]
+                    + A76 * self.k6[i]);
         }
-        system.derivative(t_new, &self.y_new, &mut self.k7).map_err(rhs_error(t_new))?;
+        system
+            .derivative(t_new, &self.y_new, &mut self.k7)
+            .map_err(rhs_error(t_new))?;
         self.stats.rhs_evaluations += 6;
 
         // Scaled RMS norm of the local error estimate.
@@ -369,8 +479,14 @@ impl Dopri5 {
         let mut sum = 0.0;
         for i in 0..n {
             let error = h
-                * (E1 * self.k1[i] + E3 * self.k3[i] + E4 * self.k4[i] + E5 * self.k5[i] + E6 * self.k6[i] + E7 * self.k7[i]);
-            let scale = tol.absolute[i] + tol.relative[i] * self.y[i].abs().max(self.y_new[i].abs());
+                * (E1 * self.k1[i]
+                    + E3 * self.k3[i]
+                    + E4 * self.k4[i]
+                    + E5 * self.k5[i]
+                    + E6 * self.k6[i]
+                    + E7 * self.k7[i]);
+            let scale =
+                tol.absolute[i] + tol.relative[i] * self.y[i].abs().max(self.y_new[i].abs());
             let scaled = error / scale;
             sum += scaled * scaled;
         }
@@ -417,7 +533,12 @@ impl Dopri5 {
                     r3[i] = bspl;
                     r4[i] = dy - h * self.k7[i] - bspl;
                     r5[i] = h
-                        * (D1 * self.k1[i] + D3 * self.k3[i] + D4 * self.k4[i] + D5 * self.k5[i] + D6 * self.k6[i] + D7 * self.k7[i]);
+                        * (D1 * self.k1[i]
+                            + D3 * self.k3[i]
+                            + D4 * self.k4[i]
+                            + D5 * self.k5[i]
+                            + D6 * self.k6[i]
+                            + D7 * self.k7[i]);
                 }
                 self.dense_start = t;
                 self.dense_step = h;
@@ -450,7 +571,9 @@ impl Dopri5 {
         system: &mut S,
         sink: &mut O,
     ) -> ControlFlow<()> {
-        let Some(grid) = self.grid else { return ControlFlow::Continue(()) };
+        let Some(grid) = self.grid else {
+            return ControlFlow::Continue(());
+        };
         loop {
             let t_out = grid.time(self.next_output);
             if t_out > self.end_time + grid.slack(self.end_time) {
@@ -464,7 +587,8 @@ impl Dopri5 {
                 let theta1 = 1.0 - theta;
                 let [r1, r2, r3, r4, r5] = &self.dense;
                 for i in 0..self.dimension {
-                    self.y_out[i] = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
+                    self.y_out[i] = r1[i]
+                        + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
                 }
             } else {
                 return ControlFlow::Continue(());
@@ -488,7 +612,11 @@ impl Integrator for Dopri5 {
         O: OutputSink<S>,
     {
         if system.dimension() != self.dimension {
-            return Err(SettingsError::StateLength { expected: self.dimension, actual: system.dimension() }.into());
+            return Err(SettingsError::StateLength {
+                expected: self.dimension,
+                actual: system.dimension(),
+            }
+            .into());
         }
         if !self.initialised && !self.finished {
             self.initialise(system)?;
@@ -506,7 +634,11 @@ impl Integrator for Dopri5 {
                 }
             }
         }
-        Ok(if self.finished { Progress::Finished { time: self.time } } else { Progress::Running { time: self.time } })
+        Ok(if self.finished {
+            Progress::Finished { time: self.time }
+        } else {
+            Progress::Running { time: self.time }
+        })
     }
 
     fn time(&self) -> f64 {

@@ -89,7 +89,10 @@ impl OutputGrid {
 
     /// A grid at `frequency` Hz starting at `start`.
     pub fn with_frequency(start: f64, frequency: f64) -> Self {
-        Self { start, interval: 1.0 / frequency }
+        Self {
+            start,
+            interval: 1.0 / frequency,
+        }
     }
 
     /// The k-th instant.
@@ -144,7 +147,9 @@ pub enum Progress {
 impl Progress {
     pub fn time(&self) -> f64 {
         match *self {
-            Progress::Running { time } | Progress::Finished { time } | Progress::Stopped { time } => time,
+            Progress::Running { time }
+            | Progress::Finished { time }
+            | Progress::Stopped { time } => time,
         }
     }
 }
@@ -160,7 +165,10 @@ pub struct Tolerances {
 impl Tolerances {
     /// The same tolerances for all `dimension` components.
     pub fn uniform(dimension: usize, relative: f64, absolute: f64) -> Self {
-        Self { relative: vec![relative; dimension], absolute: vec![absolute; dimension] }
+        Self {
+            relative: vec![relative; dimension],
+            absolute: vec![absolute; dimension],
+        }
     }
 
     /// One relative and one absolute tolerance per component.
@@ -193,10 +201,18 @@ impl Tolerances {
         }
         for (component, (&rtol, &atol)) in self.relative.iter().zip(&self.absolute).enumerate() {
             if !(rtol >= 0.0 && rtol.is_finite()) {
-                return Err(SettingsError::Tolerance { field: "tolerances.relative", component, value: rtol });
+                return Err(SettingsError::Tolerance {
+                    field: "tolerances.relative",
+                    component,
+                    value: rtol,
+                });
             }
             if !(atol >= 0.0 && atol.is_finite()) {
-                return Err(SettingsError::Tolerance { field: "tolerances.absolute", component, value: atol });
+                return Err(SettingsError::Tolerance {
+                    field: "tolerances.absolute",
+                    component,
+                    value: atol,
+                });
             }
             if rtol == 0.0 && atol == 0.0 {
                 return Err(SettingsError::ZeroTolerance { component });
@@ -211,13 +227,25 @@ impl Tolerances {
 #[non_exhaustive]
 pub enum SettingsError {
     #[error("{field}: {actual} values given, the system has {expected} components")]
-    ToleranceLength { field: &'static str, expected: usize, actual: usize },
+    ToleranceLength {
+        field: &'static str,
+        expected: usize,
+        actual: usize,
+    },
     #[error("{field}[{component}]: must be finite and >= 0 (got {value})")]
-    Tolerance { field: &'static str, component: usize, value: f64 },
+    Tolerance {
+        field: &'static str,
+        component: usize,
+        value: f64,
+    },
     #[error("tolerances[{component}]: relative and absolute tolerance are both zero")]
     ZeroTolerance { component: usize },
     #[error("{field}: {message} (got {value})")]
-    Value { field: &'static str, value: f64, message: &'static str },
+    Value {
+        field: &'static str,
+        value: f64,
+        message: &'static str,
+    },
     #[error("initial state: {actual} components given, the system has {expected}")]
     StateLength { expected: usize, actual: usize },
     #[error("initial state[{component}]: not finite ({value})")]
@@ -234,11 +262,19 @@ pub enum IntegrateError<E: std::error::Error + 'static> {
         "step size collapsed at t = {time} s: step {step:e} s is below the minimum {min_step:e} s \
          (scaled error estimate {error_norm:e})"
     )]
-    StepSizeCollapse { time: f64, step: f64, min_step: f64, error_norm: f64 },
-    #[error(
-        "non-finite state at t = {time} s (step {step:e} s): component {component} = {value}"
-    )]
-    NonFiniteState { time: f64, step: f64, component: usize, value: f64 },
+    StepSizeCollapse {
+        time: f64,
+        step: f64,
+        min_step: f64,
+        error_norm: f64,
+    },
+    #[error("non-finite state at t = {time} s (step {step:e} s): component {component} = {value}")]
+    NonFiniteState {
+        time: f64,
+        step: f64,
+        component: usize,
+        value: f64,
+    },
     #[error("right-hand side failed at t = {time} s: {source}")]
     RightHandSide {
         time: f64,
@@ -273,7 +309,11 @@ pub trait Integrator {
 
 /// Index and value of the first non-finite component, if any.
 pub(crate) fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
-    values.iter().copied().enumerate().find(|(_, v)| !v.is_finite())
+    values
+        .iter()
+        .copied()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
 }
 
 #[cfg(test)]

@@ -47,20 +47,35 @@ impl Rk4 {
     ) -> Result<Self, SettingsError> {
         let dimension = system.dimension();
         if initial_state.len() != dimension {
-            return Err(SettingsError::StateLength { expected: dimension, actual: initial_state.len() });
+            return Err(SettingsError::StateLength {
+                expected: dimension,
+                actual: initial_state.len(),
+            });
         }
         if let Some((component, value)) = first_non_finite(initial_state) {
             return Err(SettingsError::NonFiniteInitialState { component, value });
         }
         if !(step > 0.0 && step.is_finite()) {
-            return Err(SettingsError::Value { field: "step", value: step, message: "must be finite and > 0" });
+            return Err(SettingsError::Value {
+                field: "step",
+                value: step,
+                message: "must be finite and > 0",
+            });
         }
         if !(start_time.is_finite() && end_time.is_finite() && end_time > start_time) {
-            return Err(SettingsError::Value { field: "end_time", value: end_time, message: "must be finite and after the start time" });
+            return Err(SettingsError::Value {
+                field: "end_time",
+                value: end_time,
+                message: "must be finite and after the start time",
+            });
         }
         if let Some(grid) = grid {
             if !(grid.interval > 0.0 && grid.interval.is_finite() && grid.start.is_finite()) {
-                return Err(SettingsError::Value { field: "grid.interval", value: grid.interval, message: "must be finite and > 0" });
+                return Err(SettingsError::Value {
+                    field: "grid.interval",
+                    value: grid.interval,
+                    message: "must be finite and > 0",
+                });
             }
         }
         let zeros = || vec![0.0; dimension];
@@ -88,7 +103,10 @@ impl Rk4 {
         })
     }
 
-    fn step_once<S: OdeSystem + ?Sized>(&mut self, system: &mut S) -> Result<(), IntegrateError<S::Error>> {
+    fn step_once<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+    ) -> Result<(), IntegrateError<S::Error>> {
         let t = self.time;
         let n = self.dimension;
         let mut h = self.step;
@@ -102,25 +120,39 @@ impl Rk4 {
         for i in 0..n {
             self.y_stage[i] = self.y[i] + 0.5 * h * self.f[i];
         }
-        system.derivative(t + 0.5 * h, &self.y_stage, &mut self.k2).map_err(rhs_error(t + 0.5 * h))?;
+        system
+            .derivative(t + 0.5 * h, &self.y_stage, &mut self.k2)
+            .map_err(rhs_error(t + 0.5 * h))?;
         for i in 0..n {
             self.y_stage[i] = self.y[i] + 0.5 * h * self.k2[i];
         }
-        system.derivative(t + 0.5 * h, &self.y_stage, &mut self.k3).map_err(rhs_error(t + 0.5 * h))?;
+        system
+            .derivative(t + 0.5 * h, &self.y_stage, &mut self.k3)
+            .map_err(rhs_error(t + 0.5 * h))?;
         for i in 0..n {
             self.y_stage[i] = self.y[i] + h * self.k3[i];
         }
         let t_new = if last { self.end_time } else { t + h };
-        system.derivative(t_new, &self.y_stage, &mut self.k4).map_err(rhs_error(t_new))?;
+        system
+            .derivative(t_new, &self.y_stage, &mut self.k4)
+            .map_err(rhs_error(t_new))?;
         std::mem::swap(&mut self.y, &mut self.y_old);
         std::mem::swap(&mut self.f, &mut self.f_old);
         for i in 0..n {
-            self.y[i] = self.y_old[i] + h / 6.0 * (self.f_old[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
+            self.y[i] = self.y_old[i]
+                + h / 6.0 * (self.f_old[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
         }
         if let Some((component, value)) = first_non_finite(&self.y) {
-            return Err(IntegrateError::NonFiniteState { time: t, step: h, component, value });
+            return Err(IntegrateError::NonFiniteState {
+                time: t,
+                step: h,
+                component,
+                value,
+            });
         }
-        system.derivative(t_new, &self.y, &mut self.f).map_err(rhs_error(t_new))?;
+        system
+            .derivative(t_new, &self.y, &mut self.f)
+            .map_err(rhs_error(t_new))?;
         self.stats.rhs_evaluations += 4;
         self.stats.steps += 1;
         self.step_start = t;
@@ -135,7 +167,9 @@ impl Rk4 {
         system: &mut S,
         sink: &mut O,
     ) -> ControlFlow<()> {
-        let Some(grid) = self.grid else { return ControlFlow::Continue(()) };
+        let Some(grid) = self.grid else {
+            return ControlFlow::Continue(());
+        };
         loop {
             let t_out = grid.time(self.next_output);
             if t_out > self.end_time + grid.slack(self.end_time) {
@@ -153,7 +187,10 @@ impl Rk4 {
                 let h01 = theta * theta * (3.0 - 2.0 * theta);
                 let h11 = theta * theta * (theta - 1.0);
                 for i in 0..self.dimension {
-                    self.y_out[i] = h00 * self.y_old[i] + h10 * h * self.f_old[i] + h01 * self.y[i] + h11 * h * self.f[i];
+                    self.y_out[i] = h00 * self.y_old[i]
+                        + h10 * h * self.f_old[i]
+                        + h01 * self.y[i]
+                        + h11 * h * self.f[i];
                 }
             } else {
                 return ControlFlow::Continue(());
@@ -177,7 +214,11 @@ impl Integrator for Rk4 {
         O: OutputSink<S>,
     {
         if system.dimension() != self.dimension {
-            return Err(SettingsError::StateLength { expected: self.dimension, actual: system.dimension() }.into());
+            return Err(SettingsError::StateLength {
+                expected: self.dimension,
+                actual: system.dimension(),
+            }
+            .into());
         }
         if !self.initialised {
             let t = self.time;
@@ -199,7 +240,11 @@ impl Integrator for Rk4 {
                 return Ok(Progress::Stopped { time: self.time });
             }
         }
-        Ok(if self.finished { Progress::Finished { time: self.time } } else { Progress::Running { time: self.time } })
+        Ok(if self.finished {
+            Progress::Finished { time: self.time }
+        } else {
+            Progress::Running { time: self.time }
+        })
     }
 
     fn time(&self) -> f64 {

@@ -43,7 +43,10 @@ fn kepler_start() -> [f64; 4] {
     [1.0 - e, 0.0, 0.0, ((1.0 + e) / (1.0 - e)).sqrt()]
 }
 
-fn run_to_end<I: Integrator, S: OdeSystem>(integrator: &mut I, system: &mut S) -> Vec<(f64, Vec<f64>)> {
+fn run_to_end<I: Integrator, S: OdeSystem>(
+    integrator: &mut I,
+    system: &mut S,
+) -> Vec<(f64, Vec<f64>)> {
     let mut samples = Vec::new();
     let mut sink = |_: &mut S, t: f64, y: &[f64]| {
         samples.push((t, y.to_vec()));
@@ -85,7 +88,10 @@ fn dopri5_converges_with_order_5() {
     }
     let orders = observed_order(&errors);
     let last = *orders.last().unwrap();
-    assert!((last - 5.0).abs() < 0.3, "observed order {last} (all {orders:?}, errors {errors:?}), expected 5");
+    assert!(
+        (last - 5.0).abs() < 0.3,
+        "observed order {last} (all {orders:?}, errors {errors:?}), expected 5"
+    );
 }
 
 #[test]
@@ -102,7 +108,10 @@ fn rk4_converges_with_order_4() {
     }
     let orders = observed_order(&errors);
     let last = *orders.last().unwrap();
-    assert!((last - 4.0).abs() < 0.2, "observed order {last} (all {orders:?}, errors {errors:?}), expected 4");
+    assert!(
+        (last - 4.0).abs() < 0.2,
+        "observed order {last} (all {orders:?}, errors {errors:?}), expected 4"
+    );
 }
 
 #[test]
@@ -117,15 +126,29 @@ fn dopri5_dense_output_between_steps_is_accurate() {
         let mut system = ExpSin;
         let mut integrator = dopri_fixed(&system, h, end, Some(grid));
         let samples = run_to_end(&mut integrator, &mut system);
-        assert_eq!(samples.len(), 601, "200 Hz over 3 s gives 601 samples including both ends");
-        let max_error = samples.iter().map(|(t, y)| (y[0] - exp_sin(*t)).abs()).fold(0.0, f64::max);
+        assert_eq!(
+            samples.len(),
+            601,
+            "200 Hz over 3 s gives 601 samples including both ends"
+        );
+        let max_error = samples
+            .iter()
+            .map(|(t, y)| (y[0] - exp_sin(*t)).abs())
+            .fold(0.0, f64::max);
         worst.push(max_error);
     }
     let orders = observed_order(&worst);
     for order in &orders {
-        assert!(*order >= 4.0, "dense-output error order {order} (errors {worst:?}), expected >= 4");
+        assert!(
+            *order >= 4.0,
+            "dense-output error order {order} (errors {worst:?}), expected >= 4"
+        );
     }
-    assert!(worst[2] < 1e-8, "dense error with h = 0.025: {:e}", worst[2]);
+    assert!(
+        worst[2] < 1e-8,
+        "dense error with h = 0.025: {:e}",
+        worst[2]
+    );
 }
 
 #[test]
@@ -137,12 +160,23 @@ fn dopri5_dense_output_meets_tolerance_with_adaptive_steps() {
     let settings = Dopri5Settings::new(Tolerances::uniform(4, 1e-9, 1e-9));
     let period = 2.0 * std::f64::consts::PI;
     let grid = OutputGrid::with_frequency(0.0, 200.0);
-    let mut integrator = Dopri5::new(&system, 0.0, &kepler_start(), period, settings, Some(grid)).unwrap();
+    let mut integrator =
+        Dopri5::new(&system, 0.0, &kepler_start(), period, settings, Some(grid)).unwrap();
     let samples = run_to_end(&mut integrator, &mut system);
-    assert!(integrator.stats().steps < samples.len() as u64 / 4, "samples must fall between steps");
-    let energy = |y: &[f64]| 0.5 * (y[2] * y[2] + y[3] * y[3]) - 1.0 / (y[0] * y[0] + y[1] * y[1]).sqrt();
-    let worst = samples.iter().map(|(_, y)| (energy(y) + 0.5).abs()).fold(0.0, f64::max);
-    assert!(worst < 1e-7, "worst energy error of dense samples {worst:e}");
+    assert!(
+        integrator.stats().steps < samples.len() as u64 / 4,
+        "samples must fall between steps"
+    );
+    let energy =
+        |y: &[f64]| 0.5 * (y[2] * y[2] + y[3] * y[3]) - 1.0 / (y[0] * y[0] + y[1] * y[1]).sqrt();
+    let worst = samples
+        .iter()
+        .map(|(_, y)| (energy(y) + 0.5).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-7,
+        "worst energy error of dense samples {worst:e}"
+    );
 }
 
 #[test]
@@ -160,11 +194,17 @@ fn dopri5_global_error_is_proportional_to_tolerance() {
         let mut integrator = Dopri5::new(&system, 0.0, &start, period, settings, None).unwrap();
         run_to_end(&mut integrator, &mut system);
         let y = integrator.state();
-        let error = (0..4).map(|i| (y[i] - start[i]).powi(2)).sum::<f64>().sqrt();
+        let error = (0..4)
+            .map(|i| (y[i] - start[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
         errors.push(error);
     }
     let slope = libm::log10(errors[0] / errors[2]) / libm::log10(tolerances[0] / tolerances[2]);
-    assert!((0.75..=1.25).contains(&slope), "log-log slope {slope}, errors {errors:?}");
+    assert!(
+        (0.75..=1.25).contains(&slope),
+        "log-log slope {slope}, errors {errors:?}"
+    );
     for (tol, error) in tolerances.iter().zip(&errors) {
         assert!(*error < 1e3 * tol, "error {error:e} at tolerance {tol:e}");
     }
@@ -174,11 +214,16 @@ fn dopri5_global_error_is_proportional_to_tolerance() {
 fn dopri5_counts_its_work() {
     let mut system = Kepler;
     let settings = Dopri5Settings::new(Tolerances::uniform(4, 1e-8, 1e-8));
-    let mut integrator = Dopri5::new(&system, 0.0, &kepler_start(), 6.0, settings.clone(), None).unwrap();
+    let mut integrator =
+        Dopri5::new(&system, 0.0, &kepler_start(), 6.0, settings.clone(), None).unwrap();
     run_to_end(&mut integrator, &mut system);
     let stats = integrator.stats();
     // One derivative at the start, one for the initial-step estimate, six per attempted step (FSAL).
-    assert_eq!(stats.rhs_evaluations, 2 + 6 * (stats.steps + stats.rejected_steps), "{stats:?}");
+    assert_eq!(
+        stats.rhs_evaluations,
+        2 + 6 * (stats.steps + stats.rejected_steps),
+        "{stats:?}"
+    );
 
     // A first step of 1 s (a sixth of the orbit) must be rejected; no initial-step estimate.
     let mut settings = settings;
@@ -186,8 +231,15 @@ fn dopri5_counts_its_work() {
     let mut integrator = Dopri5::new(&system, 0.0, &kepler_start(), 6.0, settings, None).unwrap();
     run_to_end(&mut integrator, &mut system);
     let stats = integrator.stats();
-    assert!(stats.rejected_steps > 0, "a 1 s first step should be rejected: {stats:?}");
-    assert_eq!(stats.rhs_evaluations, 1 + 6 * (stats.steps + stats.rejected_steps), "{stats:?}");
+    assert!(
+        stats.rejected_steps > 0,
+        "a 1 s first step should be rejected: {stats:?}"
+    );
+    assert_eq!(
+        stats.rhs_evaluations,
+        1 + 6 * (stats.steps + stats.rejected_steps),
+        "{stats:?}"
+    );
 }
 
 #[test]
@@ -196,7 +248,8 @@ fn chunked_advance_gives_the_same_numbers_as_one_call() {
     let run = |chunk: usize| {
         let mut system = Kepler;
         let settings = Dopri5Settings::new(Tolerances::uniform(4, 1e-8, 1e-8));
-        let mut integrator = Dopri5::new(&system, 0.0, &kepler_start(), 4.0, settings, Some(grid)).unwrap();
+        let mut integrator =
+            Dopri5::new(&system, 0.0, &kepler_start(), 4.0, settings, Some(grid)).unwrap();
         let mut samples = Vec::new();
         let mut chunks = 0;
         loop {
@@ -205,7 +258,9 @@ fn chunked_advance_gives_the_same_numbers_as_one_call() {
                 samples.push((t, y[0]));
                 ControlFlow::Continue(())
             };
-            if let Progress::Finished { .. } = integrator.advance(&mut system, chunk, &mut sink).unwrap() {
+            if let Progress::Finished { .. } =
+                integrator.advance(&mut system, chunk, &mut sink).unwrap()
+            {
                 break;
             }
         }
@@ -231,7 +286,11 @@ fn sink_can_stop_and_resume_without_losing_samples() {
         let mut sink = |_: &mut ExpSin, t: f64, _: &[f64]| {
             times.push(t);
             // Stop after every sample whose index is a multiple of 7.
-            if times.len() % 7 == 0 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+            if times.len() % 7 == 0 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
         };
         match integrator.advance(&mut system, 100, &mut sink).unwrap() {
             Progress::Finished { .. } => break,
@@ -273,12 +332,23 @@ fn finite_time_blow_up_ends_in_a_clear_error_not_a_hang() {
         }
     };
     match error {
-        IntegrateError::StepSizeCollapse { time, step, min_step, .. } => {
-            assert!((time - 1.0).abs() < 1e-6, "collapse at t = {time}, the singularity is at 1");
+        IntegrateError::StepSizeCollapse {
+            time,
+            step,
+            min_step,
+            ..
+        } => {
+            assert!(
+                (time - 1.0).abs() < 1e-6,
+                "collapse at t = {time}, the singularity is at 1"
+            );
             assert!(step < min_step);
         }
         IntegrateError::NonFiniteState { time, .. } => {
-            assert!((time - 1.0).abs() < 1e-6, "non-finite at t = {time}, the singularity is at 1");
+            assert!(
+                (time - 1.0).abs() < 1e-6,
+                "non-finite at t = {time}, the singularity is at 1"
+            );
         }
         other => panic!("unexpected error {other}"),
     }
@@ -305,10 +375,17 @@ fn stiff_problem_reports_step_collapse_with_values() {
     let mut settings = Dopri5Settings::new(Tolerances::uniform(1, 1e-4, 1e-4));
     settings.min_step = 1e-5;
     let mut integrator = Dopri5::new(&system, 0.0, &[1.0], 1.0, settings, None).unwrap();
-    let error = integrator.advance(&mut system, 10_000, &mut NoOutput).unwrap_err();
+    let error = integrator
+        .advance(&mut system, 10_000, &mut NoOutput)
+        .unwrap_err();
     let message = error.to_string();
     match error {
-        IntegrateError::StepSizeCollapse { time, step, min_step, error_norm } => {
+        IntegrateError::StepSizeCollapse {
+            time,
+            step,
+            min_step,
+            error_norm,
+        } => {
             assert!(step < 1e-5 && min_step == 1e-5, "{message}");
             assert!(time < 1.0 && error_norm.is_finite(), "{message}");
             assert!(message.contains("step size collapsed at t ="), "{message}");
@@ -336,10 +413,20 @@ fn non_finite_state_is_reported_with_time_and_component() {
     let mut system = NanAfterHalf;
     let settings = Dopri5Settings::new(Tolerances::uniform(2, 1e-6, 1e-6));
     let mut integrator = Dopri5::new(&system, 0.0, &[0.0, 0.0], 1.0, settings, None).unwrap();
-    let error = integrator.advance(&mut system, 100_000, &mut NoOutput).unwrap_err();
+    let error = integrator
+        .advance(&mut system, 100_000, &mut NoOutput)
+        .unwrap_err();
     match error {
-        IntegrateError::NonFiniteState { time, component, value, .. } => {
-            assert!((time - 0.5).abs() < 1e-6, "reported at t = {time}, expected 0.5");
+        IntegrateError::NonFiniteState {
+            time,
+            component,
+            value,
+            ..
+        } => {
+            assert!(
+                (time - 0.5).abs() < 1e-6,
+                "reported at t = {time}, expected 0.5"
+            );
             assert_eq!(component, 1);
             assert!(value.is_nan());
         }
@@ -348,7 +435,9 @@ fn non_finite_state_is_reported_with_time_and_component() {
 
     let mut rk4 = Rk4::new(&system, 0.0, &[0.0, 0.0], 1.0, 0.01, None).unwrap();
     match rk4.advance(&mut system, 1000, &mut NoOutput).unwrap_err() {
-        IntegrateError::NonFiniteState { time, component, .. } => {
+        IntegrateError::NonFiniteState {
+            time, component, ..
+        } => {
             assert!((time - 0.5).abs() <= 0.01 + 1e-12, "reported at t = {time}");
             assert_eq!(component, 1);
         }
@@ -359,13 +448,23 @@ fn non_finite_state_is_reported_with_time_and_component() {
 #[test]
 fn invalid_settings_name_the_field() {
     let system = Kepler;
-    let error = Dopri5::new(&system, 0.0, &kepler_start(), 1.0, Dopri5Settings::new(Tolerances::uniform(3, 1e-6, 1e-6)), None)
-        .unwrap_err();
+    let error = Dopri5::new(
+        &system,
+        0.0,
+        &kepler_start(),
+        1.0,
+        Dopri5Settings::new(Tolerances::uniform(3, 1e-6, 1e-6)),
+        None,
+    )
+    .unwrap_err();
     assert!(error.to_string().contains("tolerances.relative"), "{error}");
     let mut settings = Dopri5Settings::new(Tolerances::uniform(4, 1e-6, 1e-6));
     settings.tolerances.absolute[2] = -1.0;
     let error = Dopri5::new(&system, 0.0, &kepler_start(), 1.0, settings, None).unwrap_err();
-    assert!(error.to_string().contains("tolerances.absolute[2]"), "{error}");
+    assert!(
+        error.to_string().contains("tolerances.absolute[2]"),
+        "{error}"
+    );
     let error = Rk4::new(&system, 0.0, &kepler_start(), 1.0, 0.0, None).unwrap_err();
     assert!(error.to_string().contains("step"), "{error}");
 }
@@ -381,7 +480,12 @@ fn rk4_output_between_steps_keeps_order_4() {
         let mut integrator = Rk4::new(&system, 0.0, &[1.0], 3.0, h, Some(grid)).unwrap();
         let samples = run_to_end(&mut integrator, &mut system);
         assert_eq!(samples.len(), 601);
-        worst.push(samples.iter().map(|(t, y)| (y[0] - exp_sin(*t)).abs()).fold(0.0, f64::max));
+        worst.push(
+            samples
+                .iter()
+                .map(|(t, y)| (y[0] - exp_sin(*t)).abs())
+                .fold(0.0, f64::max),
+        );
     }
     for order in observed_order(&worst) {
         assert!(order > 3.7, "order {order} (errors {worst:?}), expected 4");
@@ -407,5 +511,8 @@ fn extending_the_end_time_and_restarting_continue_accurately() {
     run_to_end(&mut integrator, &mut system);
     let error = (integrator.state()[0] - exp_sin(3.0)).abs();
     assert!(error < 1e-8, "error {error:e} at 3 s");
-    assert!(integrator.set_end_time(2.5).is_err(), "an end time before the current time is refused");
+    assert!(
+        integrator.set_end_time(2.5).is_err(),
+        "an end time before the current time is refused"
+    );
 }

@@ -17,7 +17,11 @@ fn table5() -> CvTable {
 #[test]
 fn speed_law_matches_table8() {
     for (nca, speed) in [(0.0, 29.30), (0.5, 36.88), (0.625, 38.54)] {
-        assert!((paper_speed(nca) - speed).abs() < 0.005, "V({nca}) = {}, Table 8 {speed}", paper_speed(nca));
+        assert!(
+            (paper_speed(nca) - speed).abs() < 0.005,
+            "V({nca}) = {}, Table 8 {speed}",
+            paper_speed(nca)
+        );
     }
 }
 
@@ -44,27 +48,50 @@ fn table5_weights_reproduced() {
             }
         }
     }
-    assert_eq!(mismatches, known_rounding_differences, "weights differing from Table 5 at the third decimal");
+    assert_eq!(
+        mismatches, known_rounding_differences,
+        "weights differing from Table 5 at the third decimal"
+    );
 
     // Each group sums to 1 in each zone (paper §4.3).
     for j in 1..=2 {
         let safety: f64 = (1..=6).map(|i| weights.get(i, j).unwrap()).sum();
         let ride: f64 = (7..=16).map(|i| weights.get(i, j).unwrap()).sum();
-        assert!((safety - 1.0).abs() < 1e-12 && (ride - 1.0).abs() < 1e-12, "j = {j}: safety sum {safety}, ride sum {ride}");
+        assert!(
+            (safety - 1.0).abs() < 1e-12 && (ride - 1.0).abs() < 1e-12,
+            "j = {j}: safety sum {safety}, ride sum {ride}"
+        );
     }
 
     // The two differences are within what the table's rounding allows.
     let settings = Settings::paper_table3();
     for (i, j) in known_rounding_differences {
-        let group: Vec<usize> = if i <= 6 { (1..=6).collect() } else { (7..=16).collect() };
-        let ratio = |k: usize, shift: f64| (PAPER_TABLE5_CV[k - 1][j - 1] + shift) / if j == 1 { settings.quantities[k - 1].limit_tangent } else { settings.quantities[k - 1].limit_curve };
+        let group: Vec<usize> = if i <= 6 {
+            (1..=6).collect()
+        } else {
+            (7..=16).collect()
+        };
+        let ratio = |k: usize, shift: f64| {
+            (PAPER_TABLE5_CV[k - 1][j - 1] + shift)
+                / if j == 1 {
+                    settings.quantities[k - 1].limit_tangent
+                } else {
+                    settings.quantities[k - 1].limit_curve
+                }
+        };
         let extreme = |own: f64, others: f64| {
-            let sum: f64 = group.iter().map(|&k| ratio(k, if k == i { own } else { others })).sum();
+            let sum: f64 = group
+                .iter()
+                .map(|&k| ratio(k, if k == i { own } else { others }))
+                .sum();
             ratio(i, own) / sum
         };
         let (low, high) = (extreme(-0.0005, 0.0005), extreme(0.0005, -0.0005));
         let printed = PAPER_TABLE5_WEIGHTS[i - 1][j - 1];
-        assert!(low <= printed + 0.0005 && printed - 0.0005 <= high, "w_{i},{j}: reachable [{low:.6}, {high:.6}], printed {printed}");
+        assert!(
+            low <= printed + 0.0005 && printed - 0.0005 <= high,
+            "w_{i},{j}: reachable [{low:.6}, {high:.6}], printed {printed}"
+        );
         println!("w_{i},{j}: reachable from rounded CVs [{low:.6}, {high:.6}], printed {printed}");
     }
 }
@@ -84,16 +111,57 @@ fn table5_dp_and_table8_f() {
     let weights = weights_from_reference(&table).unwrap();
     let settings = ObjectiveSettings::paper();
     let index = dynamic_performance(&table, &weights, &settings).unwrap();
-    let expected = [(index.sums.safety_tangent, 0.766285), (index.sums.safety_curve, 2.079042), (index.sums.ride_tangent, 0.356968), (index.sums.ride_curve, 0.858223), (index.safety, 1.685214), (index.ride, 0.707846), (index.dp, 1.392004)];
+    let expected = [
+        (index.sums.safety_tangent, 0.766285),
+        (index.sums.safety_curve, 2.079042),
+        (index.sums.ride_tangent, 0.356968),
+        (index.sums.ride_curve, 0.858223),
+        (index.safety, 1.685214),
+        (index.ride, 0.707846),
+        (index.dp, 1.392004),
+    ];
     for (got, want) in expected {
-        assert!((got - want).abs() < 5e-7, "got {got}, hand calculation {want}");
+        assert!(
+            (got - want).abs() < 5e-7,
+            "got {got}, hand calculation {want}"
+        );
     }
     assert_eq!(penalty(&table), 0.0);
-    let initial = score(vec![0.5, 0.5, 0.5, 0.5], RunOutcome::Completed(table.clone()), 0.5, &paper_speed, &weights, &settings, RunCost::default()).unwrap();
-    assert!((initial.f - 0.446).abs() < 0.0005, "f at NCA 0.5 {}, Table 8 Initial 0.446", initial.f);
-    let original = score(vec![0.5, 0.5, 0.5, 0.0], RunOutcome::Completed(table), 0.0, &paper_speed, &weights, &settings, RunCost::default()).unwrap();
-    assert!((original.f - 0.696002).abs() < 5e-7, "f at NCA 0 {}", original.f);
-    assert!((original.penalty_weight - 1.472954).abs() < 5e-6, "C at NCA 0 {}", original.penalty_weight);
+    let initial = score(
+        vec![0.5, 0.5, 0.5, 0.5],
+        RunOutcome::Completed(table.clone()),
+        0.5,
+        &paper_speed,
+        &weights,
+        &settings,
+        RunCost::default(),
+    )
+    .unwrap();
+    assert!(
+        (initial.f - 0.446).abs() < 0.0005,
+        "f at NCA 0.5 {}, Table 8 Initial 0.446",
+        initial.f
+    );
+    let original = score(
+        vec![0.5, 0.5, 0.5, 0.0],
+        RunOutcome::Completed(table),
+        0.0,
+        &paper_speed,
+        &weights,
+        &settings,
+        RunCost::default(),
+    )
+    .unwrap();
+    assert!(
+        (original.f - 0.696002).abs() < 5e-7,
+        "f at NCA 0 {}",
+        original.f
+    );
+    assert!(
+        (original.penalty_weight - 1.472954).abs() < 5e-6,
+        "C at NCA 0 {}",
+        original.penalty_weight
+    );
     let needed_penalty = (104.202 - 0.5 * index.dp) / original.penalty_weight;
     println!("Table 8 Original f = 104.202 needs P = {needed_penalty:.3}; Table 5 at NCA 0 gives f = {:.6}", original.f);
     assert!((needed_penalty - 70.271).abs() < 0.001, "{needed_penalty}");
@@ -114,18 +182,39 @@ fn table5_dp_and_table8_f() {
 #[test]
 fn objective_by_hand() {
     let settings = Settings::paper_table3();
-    let halves: Vec<[f64; 2]> = settings.quantities.iter().map(|q| [0.5 * q.limit_tangent, 0.5 * q.limit_curve]).collect();
+    let halves: Vec<[f64; 2]> = settings
+        .quantities
+        .iter()
+        .map(|q| [0.5 * q.limit_tangent, 0.5 * q.limit_curve])
+        .collect();
     let reference = CvTable::from_values(&settings, &halves).unwrap();
     let weights = weights_from_reference(&reference).unwrap();
     for i in 1..=16 {
         let expected = if i <= 6 { 1.0 / 6.0 } else { 0.1 };
-        assert!((weights.get(i, 1).unwrap() - expected).abs() < 1e-15 && (weights.get(i, 2).unwrap() - expected).abs() < 1e-15);
+        assert!(
+            (weights.get(i, 1).unwrap() - expected).abs() < 1e-15
+                && (weights.get(i, 2).unwrap() - expected).abs() < 1e-15
+        );
     }
     let mut values = halves.clone();
     values[2][1] = 3.12;
     values[10][0] = 0.55;
     let table = CvTable::from_values(&settings, &values).unwrap();
-    let evaluation = score(vec![1.0, 2.0, 3.0, 0.5], RunOutcome::Completed(table), 0.5, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost { steps: 10, rhs_evaluations: 40, simulated_time_s: 1.5, wall_time_s: None }).unwrap();
+    let evaluation = score(
+        vec![1.0, 2.0, 3.0, 0.5],
+        RunOutcome::Completed(table),
+        0.5,
+        &paper_speed,
+        &weights,
+        &ObjectiveSettings::paper(),
+        RunCost {
+            steps: 10,
+            rhs_evaluations: 40,
+            simulated_time_s: 1.5,
+            wall_time_s: None,
+        },
+    )
+    .unwrap();
     let performance = evaluation.performance.unwrap();
     let checks = [
         ("WS^t_rs", performance.sums.safety_tangent, 19.4 / 6.0),
@@ -140,7 +229,10 @@ fn objective_by_hand() {
         ("f", evaluation.f, 1.166304),
     ];
     for (name, got, hand) in checks {
-        assert!((got - hand).abs() < 2e-6, "{name}: computed {got}, hand {hand}");
+        assert!(
+            (got - hand).abs() < 2e-6,
+            "{name}: computed {got}, hand {hand}"
+        );
     }
     assert_eq!(evaluation.x, vec![1.0, 2.0, 3.0, 0.5]);
     assert!((evaluation.speed - 36.880533).abs() < 1e-6 && !evaluation.derailed);
@@ -151,10 +243,30 @@ fn objective_by_hand() {
 #[test]
 fn derailed_run_is_infinite() {
     let weights = weights_from_reference(&table5()).unwrap();
-    let evaluation = score(vec![0.1, 0.9, 0.5, 1.0], RunOutcome::Derailed { reason: "wheel 3 left: normal force 0 at s = 412.5 m".into() }, 1.0, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost::default()).unwrap();
-    assert!(evaluation.f == f64::INFINITY && evaluation.dp == f64::INFINITY && evaluation.penalty == f64::INFINITY, "{evaluation:?}");
+    let evaluation = score(
+        vec![0.1, 0.9, 0.5, 1.0],
+        RunOutcome::Derailed {
+            reason: "wheel 3 left: normal force 0 at s = 412.5 m".into(),
+        },
+        1.0,
+        &paper_speed,
+        &weights,
+        &ObjectiveSettings::paper(),
+        RunCost::default(),
+    )
+    .unwrap();
+    assert!(
+        evaluation.f == f64::INFINITY
+            && evaluation.dp == f64::INFINITY
+            && evaluation.penalty == f64::INFINITY,
+        "{evaluation:?}"
+    );
     assert!(evaluation.derailed && evaluation.cv_table.is_none());
-    assert!((evaluation.penalty_weight - 1.0).abs() < 1e-15, "C at NCA 1 = {}", evaluation.penalty_weight);
+    assert!(
+        (evaluation.penalty_weight - 1.0).abs() < 1e-15,
+        "C at NCA 1 = {}",
+        evaluation.penalty_weight
+    );
     let json = serde_json::to_string(&evaluation).unwrap();
     assert!(json.contains("\"f\":\"inf\""), "{json}");
     let back: Evaluation = serde_json::from_str(&json).unwrap();
@@ -165,8 +277,23 @@ fn derailed_run_is_infinite() {
 fn evaluation_json_round_trips() {
     let table = table5();
     let weights = weights_from_reference(&table).unwrap();
-    let evaluation = score(vec![0.5; 4], RunOutcome::Completed(table), 0.5, &paper_speed, &weights, &ObjectiveSettings::paper(), RunCost { steps: 1, rhs_evaluations: 4, simulated_time_s: 0.1, wall_time_s: Some(2.5) }).unwrap();
-    let back: Evaluation = serde_json::from_str(&serde_json::to_string(&evaluation).unwrap()).unwrap();
+    let evaluation = score(
+        vec![0.5; 4],
+        RunOutcome::Completed(table),
+        0.5,
+        &paper_speed,
+        &weights,
+        &ObjectiveSettings::paper(),
+        RunCost {
+            steps: 1,
+            rhs_evaluations: 4,
+            simulated_time_s: 0.1,
+            wall_time_s: Some(2.5),
+        },
+    )
+    .unwrap();
+    let back: Evaluation =
+        serde_json::from_str(&serde_json::to_string(&evaluation).unwrap()).unwrap();
     assert_eq!(back, evaluation);
 }
 
@@ -176,11 +303,43 @@ fn bad_inputs_are_refused() {
     let weights = weights_from_reference(&table).unwrap();
     let mut settings = ObjectiveSettings::paper();
     settings.alpha = 1.5;
-    assert_eq!(dynamic_performance(&table, &weights, &settings).unwrap_err().to_string(), "alpha = 1.5: must be within [0, 1]");
+    assert_eq!(
+        dynamic_performance(&table, &weights, &settings)
+            .unwrap_err()
+            .to_string(),
+        "alpha = 1.5: must be within [0, 1]"
+    );
     let zero = CvTable::from_values(&Settings::paper_table3(), &[[0.0, 1.0]; 16]).unwrap();
-    assert!(matches!(weights_from_reference(&zero), Err(ObjectiveError::DegenerateReference { group: Group::Safety, zone: "tangent", .. })));
-    let short = Weights { values: vec![[0.5, 0.5]; 3], groups: vec![Group::Safety; 3] };
-    assert_eq!(weighted_sums(&table, &short), Err(ObjectiveError::SizeMismatch { table: 16, weights: 3 }));
+    assert!(matches!(
+        weights_from_reference(&zero),
+        Err(ObjectiveError::DegenerateReference {
+            group: Group::Safety,
+            zone: "tangent",
+            ..
+        })
+    ));
+    let short = Weights {
+        values: vec![[0.5, 0.5]; 3],
+        groups: vec![Group::Safety; 3],
+    };
+    assert_eq!(
+        weighted_sums(&table, &short),
+        Err(ObjectiveError::SizeMismatch {
+            table: 16,
+            weights: 3
+        })
+    );
     let nowhere = |_: f64| f64::NAN;
-    assert!(matches!(score(vec![], RunOutcome::Completed(table), 0.5, &nowhere, &weights, &ObjectiveSettings::paper(), RunCost::default()), Err(ObjectiveError::BadSpeed { .. })));
+    assert!(matches!(
+        score(
+            vec![],
+            RunOutcome::Completed(table),
+            0.5,
+            &nowhere,
+            &weights,
+            &ObjectiveSettings::paper(),
+            RunCost::default()
+        ),
+        Err(ObjectiveError::BadSpeed { .. })
+    ));
 }

@@ -32,25 +32,65 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ProfileError {
     #[error("{profile}: {count} points given, at least {minimum} are needed")]
-    TooFewPoints { profile: String, count: usize, minimum: usize },
+    TooFewPoints {
+        profile: String,
+        count: usize,
+        minimum: usize,
+    },
     #[error("{profile}: point {index} ({y_mm} mm, {z_mm} mm) is not a finite number")]
-    NotFinite { profile: String, index: usize, y_mm: f64, z_mm: f64 },
+    NotFinite {
+        profile: String,
+        index: usize,
+        y_mm: f64,
+        z_mm: f64,
+    },
     #[error("{profile}: the points span {span_mm} mm laterally; a {kind} profile spans {min_mm}..{max_mm} mm — are the coordinates in mm?")]
-    UnitsOutOfRange { profile: String, kind: &'static str, span_mm: f64, min_mm: f64, max_mm: f64 },
+    UnitsOutOfRange {
+        profile: String,
+        kind: &'static str,
+        span_mm: f64,
+        min_mm: f64,
+        max_mm: f64,
+    },
     #[error("{profile}: point {index} lies at {value_mm} mm, outside ±{limit_mm} mm — are the coordinates in mm?")]
-    CoordinateOutOfRange { profile: String, index: usize, value_mm: f64, limit_mm: f64 },
+    CoordinateOutOfRange {
+        profile: String,
+        index: usize,
+        value_mm: f64,
+        limit_mm: f64,
+    },
     #[error("{profile}: points {first} and {second} coincide")]
-    DuplicatePoint { profile: String, first: usize, second: usize },
+    DuplicatePoint {
+        profile: String,
+        first: usize,
+        second: usize,
+    },
     #[error("{profile}: the polyline crosses itself (segment {first}–{} crosses segment {second}–{})", first + 1, second + 1)]
-    SelfIntersection { profile: String, first: usize, second: usize },
+    SelfIntersection {
+        profile: String,
+        first: usize,
+        second: usize,
+    },
     #[error("{profile}: points are not ordered by increasing y: point {index} has y = {y_mm} mm after {previous_mm} mm")]
-    NotOrdered { profile: String, index: usize, y_mm: f64, previous_mm: f64 },
+    NotOrdered {
+        profile: String,
+        index: usize,
+        y_mm: f64,
+        previous_mm: f64,
+    },
     #[error("line {line}: {message}")]
     Csv { line: usize, message: String },
     #[error("{profile}: smoothing length {smoothing_mm} mm must be within 0..5 mm")]
     SmoothingOutOfRange { profile: String, smoothing_mm: f64 },
-    #[error("{profile}: flange split {split_mm} mm lies outside the profile ({min_mm}..{max_mm} mm)")]
-    SplitOutOfRange { profile: String, split_mm: f64, min_mm: f64, max_mm: f64 },
+    #[error(
+        "{profile}: flange split {split_mm} mm lies outside the profile ({min_mm}..{max_mm} mm)"
+    )]
+    SplitOutOfRange {
+        profile: String,
+        split_mm: f64,
+        min_mm: f64,
+        max_mm: f64,
+    },
 }
 
 /// Height, slope and second derivative of a profile graph at one lateral coordinate (m, –, 1/m).
@@ -183,7 +223,12 @@ impl WheelProfile {
             }
         };
         let _ = lo;
-        Ok(WheelProfile { name: name.to_string(), curve: ProfileCurve::Spline(spline), flange_split: split, search_range: (tip, hi) })
+        Ok(WheelProfile {
+            name: name.to_string(),
+            curve: ProfileCurve::Spline(spline),
+            flange_split: split,
+            search_range: (tip, hi),
+        })
     }
 }
 
@@ -196,15 +241,33 @@ pub struct RailProfile {
 
 impl RailProfile {
     pub fn uic54_54e1() -> RailProfile {
-        RailProfile { name: "54E1".to_string(), curve: ProfileCurve::RailHead(RailHead::e54e1()) }
+        RailProfile {
+            name: "54E1".to_string(),
+            curve: ProfileCurve::RailHead(RailHead::e54e1()),
+        }
     }
     pub fn uic60_60e1() -> RailProfile {
-        RailProfile { name: "60E1".to_string(), curve: ProfileCurve::RailHead(RailHead::e60e1()) }
+        RailProfile {
+            name: "60E1".to_string(),
+            curve: ProfileCurve::RailHead(RailHead::e60e1()),
+        }
     }
     /// A rail profile from points (mm; y negative to the gauge side, z up, origin on the crown),
     /// `smoothing_mm` as for [`WheelProfile::from_points_mm`].
-    pub fn from_points_mm(name: &str, points_mm: &[(f64, f64)], smoothing_mm: f64) -> Result<RailProfile, ProfileError> {
-        Ok(RailProfile { name: name.to_string(), curve: ProfileCurve::Spline(imported::build(name, points_mm, ProfileKind::Rail, smoothing_mm)?) })
+    pub fn from_points_mm(
+        name: &str,
+        points_mm: &[(f64, f64)],
+        smoothing_mm: f64,
+    ) -> Result<RailProfile, ProfileError> {
+        Ok(RailProfile {
+            name: name.to_string(),
+            curve: ProfileCurve::Spline(imported::build(
+                name,
+                points_mm,
+                ProfileKind::Rail,
+                smoothing_mm,
+            )?),
+        })
     }
 }
 

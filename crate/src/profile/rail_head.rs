@@ -84,6 +84,10 @@ impl RailHead {
     pub fn eval(&self, y: f64) -> ProfilePoint {
         let (z, dz, ddz) = self.eval_half(y.abs());
         let sign = if y < 0.0 { -1.0 } else { 1.0 };
-        ProfilePoint { z, slope: sign * dz, second_derivative: ddz }
+        ProfilePoint {
+            z,
+            slope: sign * dz,
+            second_derivative: ddz,
+        }
     }
 }

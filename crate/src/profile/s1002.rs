@@ -48,7 +48,11 @@ fn poly(coefficients: &[f64], s: f64) -> (f64, f64, f64) {
 fn arc(a: f64, b: f64, c: f64, sign: f64, s: f64) -> (f64, f64, f64) {
     let u = (b * b - (s + c) * (s + c)).max(1e-12);
     let root = u.sqrt();
-    (a + sign * root, -sign * (s + c) / root, -sign * b * b / (u * root))
+    (
+        a + sign * root,
+        -sign * (s + c) / root,
+        -sign * b * b / (u * root),
+    )
 }
 
 /// F(S), F'(S), F''(S) in mm, –, 1/mm for S in mm (clamped to the defined range).
@@ -79,5 +83,9 @@ fn eval_mm(s: f64) -> (f64, f64, f64) {
 pub fn eval(s: f64) -> ProfilePoint {
     let s_mm = (s * 1e3).clamp(-69.999, 1e9);
     let (f, df, ddf) = eval_mm(s_mm);
-    ProfilePoint { z: f * 1e-3, slope: df, second_derivative: ddf * 1e3 }
+    ProfilePoint {
+        z: f * 1e-3,
+        slope: df,
+        second_derivative: ddf * 1e3,
+    }
 }

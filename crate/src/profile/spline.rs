@@ -55,7 +55,9 @@ impl CubicSpline {
         let h: Vec<f64> = (0..n - 1).map(|i| y[i + 1] - y[i]).collect();
         let m = n - 2;
         // Qᵀz (length m)
-        let qtz: Vec<f64> = (0..m).map(|j| (z[j] - z[j + 1]) / h[j] + (z[j + 2] - z[j + 1]) / h[j + 1]).collect();
+        let qtz: Vec<f64> = (0..m)
+            .map(|j| (z[j] - z[j + 1]) / h[j] + (z[j + 2] - z[j + 1]) / h[j + 1])
+            .collect();
         // Q entries of column j: rows j, j+1, j+2
         let q = |j: usize| (1.0 / h[j], -1.0 / h[j] - 1.0 / h[j + 1], 1.0 / h[j + 1]);
         let fit = |alpha: f64| -> (Vec<f64>, Vec<f64>) {
@@ -156,7 +158,11 @@ impl CubicSpline {
         let slope = (self.z[i + 1] - self.z[i]) / h - (3.0 * a * a - 1.0) / 6.0 * h * self.m[i]
             + (3.0 * b * b - 1.0) / 6.0 * h * self.m[i + 1];
         let second_derivative = a * self.m[i] + b * self.m[i + 1];
-        ProfilePoint { z, slope, second_derivative }
+        ProfilePoint {
+            z,
+            slope,
+            second_derivative,
+        }
     }
 
     /// Height, slope and second derivative at `t` (m).
@@ -165,11 +171,19 @@ impl CubicSpline {
         let (lo, hi) = self.range();
         if t <= lo {
             let end = self.eval_segment(0, lo);
-            return ProfilePoint { z: end.z + end.slope * (t - lo), slope: end.slope, second_derivative: 0.0 };
+            return ProfilePoint {
+                z: end.z + end.slope * (t - lo),
+                slope: end.slope,
+                second_derivative: 0.0,
+            };
         }
         if t >= hi {
             let end = self.eval_segment(n - 2, hi);
-            return ProfilePoint { z: end.z + end.slope * (t - hi), slope: end.slope, second_derivative: 0.0 };
+            return ProfilePoint {
+                z: end.z + end.slope * (t - hi),
+                slope: end.slope,
+                second_derivative: 0.0,
+            };
         }
         // binary search for the segment
         let i = match self.y.binary_search_by(|probe| probe.total_cmp(&t)) {

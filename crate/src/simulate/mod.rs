@@ -124,8 +124,14 @@ mod tests;
 pub use wheel_rail::{project_onto_centreline, SpeedControl, WheelRailForces, WheelsetLink};
 
 use crate::contact::{ContactError, ContactModel};
-use crate::dynamics::{solve_static_equilibrium, DofSelection, EquilibriumSettings, MultibodySystem, StateTolerances, BODY_STATE_LEN};
-use crate::integrate::{Dopri5, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress, SettingsError};
+use crate::dynamics::{
+    solve_static_equilibrium, DofSelection, EquilibriumSettings, MultibodySystem, StateTolerances,
+    BODY_STATE_LEN,
+};
+use crate::integrate::{
+    Dopri5, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
+    SettingsError,
+};
 use crate::recording::{Channel, Recording, RecordingError};
 use crate::study::{self, DesignVariableKind, FieldError, Study, StudyError, SuspensionProperty};
 use crate::track::{Track, TrackError, Zone};
@@ -182,7 +188,13 @@ impl Default for SimulationSettings {
     /// changes the channels' rms by well under 1 %).
     fn default() -> Self {
         SimulationSettings {
-            tolerances: StateTolerances { relative: 4e-4, position: 4e-8, orientation: 4e-8, velocity: 4e-5, angular_velocity: 4e-3 },
+            tolerances: StateTolerances {
+                relative: 4e-4,
+                position: 4e-8,
+                orientation: 4e-8,
+                velocity: 4e-5,
+                angular_velocity: 4e-3,
+            },
             max_step: 5e-3,
             min_step: 1e-8,
             unloaded_wheel_time: 0.1,
@@ -219,13 +231,23 @@ pub struct Scenario {
 pub fn apply_design_point(study: &Study, x: &[f64]) -> Result<Study, SimulateError> {
     let variables = &study.design_variables;
     if x.len() != variables.len() {
-        return Err(SimulateError::DesignPoint { field: "x".into(), message: format!("{} values given, the study has {} design variables", x.len(), variables.len()) });
+        return Err(SimulateError::DesignPoint {
+            field: "x".into(),
+            message: format!(
+                "{} values given, the study has {} design variables",
+                x.len(),
+                variables.len()
+            ),
+        });
     }
     let mut out = study.clone();
     for (k, (variable, &value)) in variables.iter().zip(x).enumerate() {
         let field = format!("x[{k}]");
         if !value.is_finite() {
-            return Err(SimulateError::DesignPoint { field, message: format!("{value} is not a finite number") });
+            return Err(SimulateError::DesignPoint {
+                field,
+                message: format!("{value} is not a finite number"),
+            });
         }
         match variable.kind {
             DesignVariableKind::Nca => {
@@ -235,23 +257,50 @@ pub fn apply_design_point(study: &Study, x: &[f64]) -> Result<Study, SimulateErr
             }
             DesignVariableKind::Suspension => {
                 let (Some(group), Some(property)) = (variable.group, variable.property) else {
-                    return Err(SimulateError::DesignPoint { field: format!("design_variables[{k}]"), message: "a suspension variable needs group and property".into() });
+                    return Err(SimulateError::DesignPoint {
+                        field: format!("design_variables[{k}]"),
+                        message: "a suspension variable needs group and property".into(),
+                    });
                 };
-                let original = study.vehicle.spring_dampers.iter().find(|e| e.group == group).map(|e| match property {
-                    SuspensionProperty::K => e.k,
-                    SuspensionProperty::C => e.c,
-                });
+                let original = study
+                    .vehicle
+                    .spring_dampers
+                    .iter()
+                    .find(|e| e.group == group)
+                    .map(|e| match property {
+                        SuspensionProperty::K => e.k,
+                        SuspensionProperty::C => e.c,
+                    });
                 let Some(original) = original else {
-                    return Err(SimulateError::DesignPoint { field: format!("design_variables[{k}].group"), message: format!("no spring-damper of group {} in the vehicle", group.as_str()) });
+                    return Err(SimulateError::DesignPoint {
+                        field: format!("design_variables[{k}].group"),
+                        message: format!(
+                            "no spring-damper of group {} in the vehicle",
+                            group.as_str()
+                        ),
+                    });
                 };
                 let (lower, upper) = match (variable.lower, variable.upper, variable.chi) {
                     (Some(lower), Some(upper), _) => (lower, upper),
                     (_, _, Some(chi)) => (chi * original, (2.0 - chi) * original),
                     _ => (f64::NEG_INFINITY, f64::INFINITY),
                 };
-                let what = format!("{} {}", group.as_str(), if property == SuspensionProperty::K { "k" } else { "c" });
+                let what = format!(
+                    "{} {}",
+                    group.as_str(),
+                    if property == SuspensionProperty::K {
+                        "k"
+                    } else {
+                        "c"
+                    }
+                );
                 check_bounds(&field, &what, value, lower, upper)?;
-                for element in out.vehicle.spring_dampers.iter_mut().filter(|e| e.group == group) {
+                for element in out
+                    .vehicle
+                    .spring_dampers
+                    .iter_mut()
+                    .filter(|e| e.group == group)
+                {
                     match property {
                         SuspensionProperty::K => element.k = value,
                         SuspensionProperty::C => element.c = value,
@@ -263,9 +312,18 @@ pub fn apply_design_point(study: &Study, x: &[f64]) -> Result<Study, SimulateErr
     Ok(out)
 }
 
-fn check_bounds(field: &str, what: &str, value: f64, lower: f64, upper: f64) -> Result<(), SimulateError> {
+fn check_bounds(
+    field: &str,
+    what: &str,
+    value: f64,
+    lower: f64,
+    upper: f64,
+) -> Result<(), SimulateError> {
     if value < lower || value > upper {
-        return Err(SimulateError::DesignPoint { field: field.to_string(), message: format!("{what} = {value} is outside its bounds [{lower}, {upper}]") });
+        return Err(SimulateError::DesignPoint {
+            field: field.to_string(),
+            message: format!("{what} = {value} is outside its bounds [{lower}, {upper}]"),
+        });
     }
     Ok(())
 }
@@ -276,7 +334,11 @@ const INITIAL_INDENTATION: f64 = 50e-6;
 impl Scenario {
     /// Builds the scenario of `study` at design point `x` (`None`: the study as it is).
     /// `read_file` returns the text of a measured-irregularity file the study names.
-    pub fn build(study: &Study, x: Option<&[f64]>, read_file: &dyn Fn(&str) -> Result<String, String>) -> Result<Scenario, SimulateError> {
+    pub fn build(
+        study: &Study,
+        x: Option<&[f64]>,
+        read_file: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<Scenario, SimulateError> {
         let errors = study::validate(study);
         if !errors.is_empty() {
             return Err(StudyError::Invalid { errors }.into());
@@ -297,33 +359,90 @@ impl Scenario {
                 name.and_then(|n| vehicle.body_index(&n))
             })
             .collect();
-        let x = x.map(<[f64]>::to_vec).unwrap_or_else(|| current_design_point(&applied));
-        Scenario::from_parts(applied.name.clone(), vehicle, contact, track, applied.run.nca, speed, applied.run.output_rate_hz, drive_reaction, x)
+        let x = x
+            .map(<[f64]>::to_vec)
+            .unwrap_or_else(|| current_design_point(&applied));
+        Scenario::from_parts(
+            applied.name.clone(),
+            vehicle,
+            contact,
+            track,
+            applied.run.nca,
+            speed,
+            applied.run.output_rate_hz,
+            drive_reaction,
+            x,
+        )
     }
 
     /// A scenario from plain models (any vehicle with at least one wheelset); places the
     /// vehicle (module docs) and checks that it fits on the first tangent.
     #[allow(clippy::too_many_arguments)]
-    pub fn from_parts(name: String, mut vehicle: VehicleModel, contact: ContactModel, track: Track, nca: f64, speed: f64, output_rate_hz: f64, drive_reaction: Vec<Option<usize>>, x: Vec<f64>) -> Result<Scenario, SimulateError> {
+    pub fn from_parts(
+        name: String,
+        mut vehicle: VehicleModel,
+        contact: ContactModel,
+        track: Track,
+        nca: f64,
+        speed: f64,
+        output_rate_hz: f64,
+        drive_reaction: Vec<Option<usize>>,
+        x: Vec<f64>,
+    ) -> Result<Scenario, SimulateError> {
         vehicle.validate()?;
         if vehicle.wheelsets.is_empty() {
-            return Err(SimulateError::Model { field: "vehicle.bodies".into(), message: "no body has the role wheelset: the vehicle cannot stand on the track".into() });
+            return Err(SimulateError::Model {
+                field: "vehicle.bodies".into(),
+                message: "no body has the role wheelset: the vehicle cannot stand on the track"
+                    .into(),
+            });
         }
         if drive_reaction.len() != vehicle.wheelsets.len() {
-            return Err(SimulateError::Model { field: "drive_reaction".into(), message: format!("{} entries for {} wheelsets", drive_reaction.len(), vehicle.wheelsets.len()) });
+            return Err(SimulateError::Model {
+                field: "drive_reaction".into(),
+                message: format!(
+                    "{} entries for {} wheelsets",
+                    drive_reaction.len(),
+                    vehicle.wheelsets.len()
+                ),
+            });
         }
         if !(speed.is_finite() && speed > 0.0) {
-            return Err(SimulateError::Model { field: "run.nca".into(), message: format!("gives the speed {speed} m/s; a run needs a speed > 0") });
+            return Err(SimulateError::Model {
+                field: "run.nca".into(),
+                message: format!("gives the speed {speed} m/s; a run needs a speed > 0"),
+            });
         }
         if !(output_rate_hz.is_finite() && output_rate_hz > 0.0) {
-            return Err(SimulateError::Model { field: "run.output_rate_hz".into(), message: format!("{output_rate_hz}: must be > 0") });
+            return Err(SimulateError::Model {
+                field: "run.output_rate_hz".into(),
+                message: format!("{output_rate_hz}: must be > 0"),
+            });
         }
-        let wheelset_x: Vec<f64> = vehicle.wheelsets.iter().map(|&w| vehicle.bodies[w].position.x).collect();
+        let wheelset_x: Vec<f64> = vehicle
+            .wheelsets
+            .iter()
+            .map(|&w| vehicle.bodies[w].position.x)
+            .collect();
         let n = wheelset_x.len() as f64;
-        let mean_y = vehicle.wheelsets.iter().map(|&w| vehicle.bodies[w].position.y).sum::<f64>() / n;
-        let mean_z = vehicle.wheelsets.iter().map(|&w| vehicle.bodies[w].position.z).sum::<f64>() / n;
+        let mean_y = vehicle
+            .wheelsets
+            .iter()
+            .map(|&w| vehicle.bodies[w].position.y)
+            .sum::<f64>()
+            / n;
+        let mean_z = vehicle
+            .wheelsets
+            .iter()
+            .map(|&w| vehicle.bodies[w].position.z)
+            .sum::<f64>()
+            / n;
         let r0 = contact.geometry.nominal_rolling_radius;
-        let (first, last) = wheelset_x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        let (first, last) = wheelset_x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
         let tangent_end = track.settling_tangent_end();
         if !(first >= 0.0 && last <= tangent_end) {
             return Err(SimulateError::Model {
@@ -339,11 +458,26 @@ impl Scenario {
             body.position.z += r0 - mean_z;
         }
         // rigid rest height of a centred wheelset (both wheels touching), then 50 µm into the rails
-        let rest = crate::contact::conicity::rolling_radius_point(&contact, 0.0, crate::contact::conicity::RollMode::Free)?;
+        let rest = crate::contact::conicity::rolling_radius_point(
+            &contact,
+            0.0,
+            crate::contact::conicity::RollMode::Free,
+        )?;
         for &w in &vehicle.wheelsets {
             vehicle.bodies[w].position.z += rest.vertical - INITIAL_INDENTATION;
         }
-        Ok(Scenario { name, vehicle, contact, track, nca, speed, output_rate_hz, drive_reaction, x, initial_lateral_offset: 0.0 })
+        Ok(Scenario {
+            name,
+            vehicle,
+            contact,
+            track,
+            nca,
+            speed,
+            output_rate_hz,
+            drive_reaction,
+            x,
+            initial_lateral_offset: 0.0,
+        })
     }
 }
 
@@ -359,7 +493,13 @@ pub fn current_design_point(study: &Study) -> Vec<f64> {
                 .spring_dampers
                 .iter()
                 .find(|e| Some(e.group) == variable.group)
-                .map_or(f64::NAN, |e| if variable.property == Some(SuspensionProperty::C) { e.c } else { e.k }),
+                .map_or(f64::NAN, |e| {
+                    if variable.property == Some(SuspensionProperty::C) {
+                        e.c
+                    } else {
+                        e.k
+                    }
+                }),
         })
         .collect()
 }
@@ -369,9 +509,17 @@ pub fn current_design_point(study: &Study) -> Vec<f64> {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DerailmentReason {
     /// A wheel without normal force for longer than the limit.
-    WheelUnloaded { wheelset: usize, side: &'static str, duration_s: f64 },
+    WheelUnloaded {
+        wheelset: usize,
+        side: &'static str,
+        duration_s: f64,
+    },
     /// Lateral displacement beyond the flange (flange climbing).
-    FlangeClimbing { wheelset: usize, lateral_m: f64, limit_m: f64 },
+    FlangeClimbing {
+        wheelset: usize,
+        lateral_m: f64,
+        limit_m: f64,
+    },
     /// No static equilibrium on the first tangent.
     NoEquilibrium { message: String },
     /// A non-finite state or channel value.
@@ -385,14 +533,32 @@ pub enum DerailmentReason {
 impl std::fmt::Display for DerailmentReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            DerailmentReason::WheelUnloaded { wheelset, side, duration_s } => write!(f, "wheel W{wheelset} {side} without normal force for {duration_s:.3} s (wheel lift)"),
-            DerailmentReason::FlangeClimbing { wheelset, lateral_m, limit_m } => {
+            DerailmentReason::WheelUnloaded {
+                wheelset,
+                side,
+                duration_s,
+            } => write!(
+                f,
+                "wheel W{wheelset} {side} without normal force for {duration_s:.3} s (wheel lift)"
+            ),
+            DerailmentReason::FlangeClimbing {
+                wheelset,
+                lateral_m,
+                limit_m,
+            } => {
                 write!(f, "flange climbing: wheelset W{wheelset} lateral displacement {:.1} mm beyond the flange limit {:.1} mm", lateral_m * 1e3, limit_m * 1e3)
             }
-            DerailmentReason::NoEquilibrium { message } => write!(f, "no static equilibrium: {message}"),
+            DerailmentReason::NoEquilibrium { message } => {
+                write!(f, "no static equilibrium: {message}")
+            }
             DerailmentReason::NonFinite { message } => write!(f, "numerical failure: {message}"),
-            DerailmentReason::StepSizeCollapse { message } => write!(f, "numerical failure: {message}"),
-            DerailmentReason::StepBudget { steps, budget } => write!(f, "numerical failure: {steps} steps exceed the budget of {budget} for this run"),
+            DerailmentReason::StepSizeCollapse { message } => {
+                write!(f, "numerical failure: {message}")
+            }
+            DerailmentReason::StepBudget { steps, budget } => write!(
+                f,
+                "numerical failure: {steps} steps exceed the budget of {budget} for this run"
+            ),
         }
     }
 }
@@ -466,7 +632,12 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn new(system: &MultibodySystem<WheelRailForces>, rate_hz: f64, unloaded_limit: f64, flange_limit: f64) -> Recorder {
+    fn new(
+        system: &MultibodySystem<WheelRailForces>,
+        rate_hz: f64,
+        unloaded_limit: f64,
+        flange_limit: f64,
+    ) -> Recorder {
         let model = system.model();
         let mut names = Vec::new();
         for point in &model.measurement_points {
@@ -475,7 +646,15 @@ impl Recorder {
         }
         let n = model.wheelsets.len();
         for k in 1..=n {
-            for name in ["Q_w{k}_left", "Q_w{k}_right", "Y_w{k}_left", "Y_w{k}_right", "sumY_w{k}", "y_w{k}", "yaw_w{k}"] {
+            for name in [
+                "Q_w{k}_left",
+                "Q_w{k}_right",
+                "Y_w{k}_left",
+                "Y_w{k}_right",
+                "sumY_w{k}",
+                "y_w{k}",
+                "yaw_w{k}",
+            ] {
                 names.push(name.replace("{k}", &k.to_string()));
             }
         }
@@ -498,7 +677,12 @@ impl Recorder {
     }
 
     /// Records the sample at (t, y); returns the derailment it detects.
-    fn sample(&mut self, system: &mut MultibodySystem<WheelRailForces>, t: f64, y: &[f64]) -> Option<(DerailmentReason, f64)> {
+    fn sample(
+        &mut self,
+        system: &mut MultibodySystem<WheelRailForces>,
+        t: f64,
+        y: &[f64],
+    ) -> Option<(DerailmentReason, f64)> {
         let Ok(()) = system.derivative(t, y, &mut self.derivative);
         self.rhs_evaluations += 1;
         let (s_ref, _) = system.external().mean_distance_and_rate();
@@ -512,7 +696,9 @@ impl Recorder {
         };
         let points = system.model().measurement_points.len();
         for index in 0..points {
-            let reading = system.accelerometer(y, &self.derivative, index).unwrap_or_else(|| Vector3::repeat(f64::NAN));
+            let reading = system
+                .accelerometer(y, &self.derivative, index)
+                .unwrap_or_else(|| Vector3::repeat(f64::NAN));
             push(&mut self.columns, reading.y);
             push(&mut self.columns, reading.z - self.gravity);
         }
@@ -520,7 +706,12 @@ impl Recorder {
         for (k, link) in system.external().links().iter().enumerate() {
             let (q, ylat, normal) = match &link.contact {
                 Some(c) => {
-                    let wheel = |w: &crate::contact::WheelContact| (w.tread.force + w.flange.force, w.tread.normal_force + w.flange.normal_force);
+                    let wheel = |w: &crate::contact::WheelContact| {
+                        (
+                            w.tread.force + w.flange.force,
+                            w.tread.normal_force + w.flange.normal_force,
+                        )
+                    };
                     let (left, left_n) = wheel(&c.left);
                     let (right, right_n) = wheel(&c.right);
                     ([left.z, right.z], [left.y, right.y], [left_n, right_n])
@@ -546,20 +737,38 @@ impl Recorder {
                 } else {
                     let since = *self.unloaded_since[k][side].get_or_insert(t);
                     if t - since > self.unloaded_limit && reason.is_none() {
-                        reason = Some(DerailmentReason::WheelUnloaded { wheelset: k + 1, side: name, duration_s: t - since });
+                        reason = Some(DerailmentReason::WheelUnloaded {
+                            wheelset: k + 1,
+                            side: name,
+                            duration_s: t - since,
+                        });
                     }
                 }
             }
             if link.state.lateral.abs() > self.flange_limit && reason.is_none() {
-                reason = Some(DerailmentReason::FlangeClimbing { wheelset: k + 1, lateral_m: link.state.lateral, limit_m: self.flange_limit });
+                reason = Some(DerailmentReason::FlangeClimbing {
+                    wheelset: k + 1,
+                    lateral_m: link.state.lateral,
+                    limit_m: self.flange_limit,
+                });
             }
         }
         self.s.push(s_ref);
         self.t.push(t);
         self.zone.push(zone);
         if reason.is_none() {
-            if let Some((index, value)) = self.columns.iter().enumerate().find_map(|(i, c)| c.last().filter(|v| !v.is_finite()).map(|v| (i, *v))) {
-                reason = Some(DerailmentReason::NonFinite { message: format!("channel {} = {value} at t = {t} s", self.names.get(index).map_or("?", String::as_str)) });
+            if let Some((index, value)) = self
+                .columns
+                .iter()
+                .enumerate()
+                .find_map(|(i, c)| c.last().filter(|v| !v.is_finite()).map(|v| (i, *v)))
+            {
+                reason = Some(DerailmentReason::NonFinite {
+                    message: format!(
+                        "channel {} = {value} at t = {t} s",
+                        self.names.get(index).map_or("?", String::as_str)
+                    ),
+                });
             }
         }
         reason.map(|r| (r, s_ref))
@@ -571,7 +780,14 @@ impl Recorder {
             self.s.clone(),
             self.t.clone(),
             self.zone.clone(),
-            self.names.iter().zip(&self.columns).map(|(name, values)| Channel { name: name.clone(), values: values.clone() }).collect(),
+            self.names
+                .iter()
+                .zip(&self.columns)
+                .map(|(name, values)| Channel {
+                    name: name.clone(),
+                    values: values.clone(),
+                })
+                .collect(),
         )?;
         recording.comments = comments;
         Ok(recording)
@@ -603,7 +819,10 @@ fn wheel_loads(system: &MultibodySystem<WheelRailForces>) -> Vec<[f64; 2]> {
         .links()
         .iter()
         .map(|l| match &l.contact {
-            Some(c) => [(c.left.tread.force + c.left.flange.force).z, (c.right.tread.force + c.right.flange.force).z],
+            Some(c) => [
+                (c.left.tread.force + c.left.flange.force).z,
+                (c.right.tread.force + c.right.flange.force).z,
+            ],
             None => [f64::NAN; 2],
         })
         .collect()
@@ -611,14 +830,39 @@ fn wheel_loads(system: &MultibodySystem<WheelRailForces>) -> Vec<[f64; 2]> {
 
 impl Simulation {
     /// Builds the system, solves the static equilibrium and prepares the run.
-    pub fn new(scenario: Scenario, settings: &SimulationSettings) -> Result<Simulation, SimulateError> {
-        let Scenario { name, mut vehicle, contact, track, nca, speed, output_rate_hz, drive_reaction, initial_lateral_offset, .. } = scenario;
+    pub fn new(
+        scenario: Scenario,
+        settings: &SimulationSettings,
+    ) -> Result<Simulation, SimulateError> {
+        let Scenario {
+            name,
+            mut vehicle,
+            contact,
+            track,
+            nca,
+            speed,
+            output_rate_hz,
+            drive_reaction,
+            initial_lateral_offset,
+            ..
+        } = scenario;
         for body in vehicle.bodies.iter_mut() {
             body.position.y += initial_lateral_offset;
         }
-        let flange_limit = 0.5 * (contact.geometry.track_gauge - contact.geometry.flange_back_spacing) - (contact.wheel.search_range.0 + contact.geometry.tape_circle_offset);
-        let links: Vec<(usize, Option<usize>)> = vehicle.wheelsets.iter().copied().zip(drive_reaction.iter().copied()).collect();
-        let initial_s: Vec<f64> = vehicle.wheelsets.iter().map(|&w| vehicle.bodies[w].position.x).collect();
+        let flange_limit = 0.5
+            * (contact.geometry.track_gauge - contact.geometry.flange_back_spacing)
+            - (contact.wheel.search_range.0 + contact.geometry.tape_circle_offset);
+        let links: Vec<(usize, Option<usize>)> = vehicle
+            .wheelsets
+            .iter()
+            .copied()
+            .zip(drive_reaction.iter().copied())
+            .collect();
+        let initial_s: Vec<f64> = vehicle
+            .wheelsets
+            .iter()
+            .map(|&w| vehicle.bodies[w].position.x)
+            .collect();
         let track_length = track.length();
         let forces = WheelRailForces::new(track, contact, &links, &initial_s);
         let mut forces = forces;
@@ -626,7 +870,9 @@ impl Simulation {
         let system = MultibodySystem::new(vehicle, forces)?;
         let mut state = system.initial_state();
         let n = system.body_count();
-        let mut selection = DofSelection { free: vec![[false, false, true, true, true, false]; n] };
+        let mut selection = DofSelection {
+            free: vec![[false, false, true, true, true, false]; n],
+        };
         for &w in &system.model().wheelsets.clone() {
             selection.free[w] = [false, false, true, true, false, false];
         }
@@ -634,7 +880,12 @@ impl Simulation {
         let mut equilibrium_settings = EquilibriumSettings::for_weight(weight);
         equilibrium_settings.force_tolerance = 1e-8 * weight;
         equilibrium_settings.moment_tolerance = 1e-8 * weight;
-        let mut recorder = Recorder::new(&system, output_rate_hz, settings.unloaded_wheel_time, flange_limit);
+        let mut recorder = Recorder::new(
+            &system,
+            output_rate_hz,
+            settings.unloaded_wheel_time,
+            flange_limit,
+        );
         let mut simulation = Simulation {
             name,
             speed,
@@ -651,11 +902,24 @@ impl Simulation {
             extra_rhs: 0,
             system,
         };
-        let solved = solve_static_equilibrium(&mut simulation.system, 0.0, &mut state, &selection, &equilibrium_settings);
+        let solved = solve_static_equilibrium(
+            &mut simulation.system,
+            0.0,
+            &mut state,
+            &selection,
+            &equilibrium_settings,
+        );
         let report = match solved {
             Ok(report) => report,
             Err(error) => {
-                simulation.derailment = Some(Derailment { message: format!("no static equilibrium: {error}"), reason: DerailmentReason::NoEquilibrium { message: error.to_string() }, distance_m: 0.0, time_s: 0.0 });
+                simulation.derailment = Some(Derailment {
+                    message: format!("no static equilibrium: {error}"),
+                    reason: DerailmentReason::NoEquilibrium {
+                        message: error.to_string(),
+                    },
+                    distance_m: 0.0,
+                    time_s: 0.0,
+                });
                 simulation.finished = true;
                 return Ok(simulation);
             }
@@ -669,12 +933,27 @@ impl Simulation {
             max_force_residual_n: report.max_force_residual,
             max_moment_residual_nm: report.max_moment_residual,
             wheel_loads_n: wheel_loads(&simulation.system),
-            element_lengths_m: simulation.system.element_states().iter().map(|e| e.length).collect(),
-            element_tensions_n: simulation.system.element_states().iter().map(|e| e.tension).collect(),
+            element_lengths_m: simulation
+                .system
+                .element_states()
+                .iter()
+                .map(|e| e.length)
+                .collect(),
+            element_tensions_n: simulation
+                .system
+                .element_states()
+                .iter()
+                .map(|e| e.tension)
+                .collect(),
         });
 
         // Rolling start: velocity V along the tangent at each body, spin V / r0 (module docs).
-        let r0 = simulation.system.external().contact_model().geometry.nominal_rolling_radius;
+        let r0 = simulation
+            .system
+            .external()
+            .contact_model()
+            .geometry
+            .nominal_rolling_radius;
         let wheelsets = simulation.system.model().wheelsets.clone();
         for b in 0..n {
             let base = b * BODY_STATE_LEN;
@@ -684,14 +963,28 @@ impl Simulation {
             state[base + 8] = speed * libm::sin(point.heading);
             state[base + 9] = 0.0;
             state[base + 10] = 0.0;
-            state[base + 11] = if wheelsets.contains(&b) { speed / r0 } else { 0.0 };
+            state[base + 11] = if wheelsets.contains(&b) {
+                speed / r0
+            } else {
+                0.0
+            };
             state[base + 12] = 0.0;
         }
         let Ok(()) = simulation.system.derivative(0.0, &state, &mut derivative);
         simulation.extra_rhs += 1;
         let (start_distance, _) = simulation.system.external().mean_distance_and_rate();
-        let mass_per_wheelset = simulation.system.model().total_mass() / wheelsets.len().max(1) as f64;
-        simulation.system.external_mut().set_speed_control(Some(SpeedControl { speed, start_time: 0.0, start_distance, mass_per_wheelset, bandwidth: settings.speed_control_bandwidth }));
+        let mass_per_wheelset =
+            simulation.system.model().total_mass() / wheelsets.len().max(1) as f64;
+        simulation
+            .system
+            .external_mut()
+            .set_speed_control(Some(SpeedControl {
+                speed,
+                start_time: 0.0,
+                start_distance,
+                mass_per_wheelset,
+                bandwidth: settings.speed_control_bandwidth,
+            }));
         let end_time = (track_length - start_distance) / speed;
         if !(end_time > 0.0) {
             return Err(SimulateError::Model { field: "track".into(), message: format!("the vehicle reference stands at {start_distance} m, beyond the track end {track_length} m") });
@@ -699,8 +992,20 @@ impl Simulation {
         let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
         dopri.max_step = settings.max_step;
         dopri.min_step = settings.min_step;
-        let integrator = Dopri5::new(&simulation.system, 0.0, &state, end_time, dopri, Some(OutputGrid::with_frequency(0.0, output_rate_hz)))?;
-        recorder = Recorder::new(&simulation.system, output_rate_hz, settings.unloaded_wheel_time, flange_limit);
+        let integrator = Dopri5::new(
+            &simulation.system,
+            0.0,
+            &state,
+            end_time,
+            dopri,
+            Some(OutputGrid::with_frequency(0.0, output_rate_hz)),
+        )?;
+        recorder = Recorder::new(
+            &simulation.system,
+            output_rate_hz,
+            settings.unloaded_wheel_time,
+            flange_limit,
+        );
         simulation.recorder = recorder;
         simulation.integrator = Some(integrator);
         simulation.end_time = end_time;
@@ -721,16 +1026,18 @@ impl Simulation {
         };
         let recorder = &mut self.recorder;
         let mut detected: Option<(DerailmentReason, f64, f64)> = None;
-        let mut sink = |system: &mut MultibodySystem<WheelRailForces>, t: f64, y: &[f64]| -> ControlFlow<()> {
-            match recorder.sample(system, t, y) {
-                Some((reason, s)) => {
-                    detected = Some((reason, s, t));
-                    ControlFlow::Break(())
+        let mut sink =
+            |system: &mut MultibodySystem<WheelRailForces>, t: f64, y: &[f64]| -> ControlFlow<()> {
+                match recorder.sample(system, t, y) {
+                    Some((reason, s)) => {
+                        detected = Some((reason, s, t));
+                        ControlFlow::Break(())
+                    }
+                    None => ControlFlow::Continue(()),
                 }
-                None => ControlFlow::Continue(()),
-            }
-        };
-        let result: Result<Progress, IntegrateError<Infallible>> = integrator.advance(&mut self.system, max_steps, &mut sink);
+            };
+        let result: Result<Progress, IntegrateError<Infallible>> =
+            integrator.advance(&mut self.system, max_steps, &mut sink);
         let time = integrator.time();
         let distance = self.system.external().mean_distance_and_rate().0;
         let failure = match result {
@@ -740,7 +1047,14 @@ impl Simulation {
             }
             Ok(Progress::Running { .. }) => {
                 let steps = integrator.stats().steps + integrator.stats().rejected_steps;
-                (steps > self.step_budget).then_some((DerailmentReason::StepBudget { steps, budget: self.step_budget }, distance, time))
+                (steps > self.step_budget).then_some((
+                    DerailmentReason::StepBudget {
+                        steps,
+                        budget: self.step_budget,
+                    },
+                    distance,
+                    time,
+                ))
             }
             Ok(Progress::Stopped { .. }) => detected.take(),
             Err(IntegrateError::StepSizeCollapse { .. }) | Err(IntegrateError::Settings(_)) => {
@@ -748,12 +1062,27 @@ impl Simulation {
                     Err(e) => e.to_string(),
                     Ok(_) => String::new(),
                 };
-                Some((DerailmentReason::StepSizeCollapse { message }, distance, time))
+                Some((
+                    DerailmentReason::StepSizeCollapse { message },
+                    distance,
+                    time,
+                ))
             }
-            Err(error) => Some((DerailmentReason::NonFinite { message: error.to_string() }, distance, time)),
+            Err(error) => Some((
+                DerailmentReason::NonFinite {
+                    message: error.to_string(),
+                },
+                distance,
+                time,
+            )),
         };
         if let Some((reason, distance_m, time_s)) = failure {
-            self.derailment = Some(Derailment { message: reason.to_string(), reason, distance_m, time_s });
+            self.derailment = Some(Derailment {
+                message: reason.to_string(),
+                reason,
+                distance_m,
+                time_s,
+            });
             self.finished = true;
         }
         self.progress()
@@ -772,7 +1101,10 @@ impl Simulation {
             return 1.0;
         }
         match &self.integrator {
-            Some(integrator) if self.end_time > self.start_time => ((integrator.time() - self.start_time) / (self.end_time - self.start_time)).clamp(0.0, 1.0),
+            Some(integrator) if self.end_time > self.start_time => {
+                ((integrator.time() - self.start_time) / (self.end_time - self.start_time))
+                    .clamp(0.0, 1.0)
+            }
             _ => 0.0,
         }
     }
@@ -809,9 +1141,17 @@ impl Simulation {
 
     /// What the run did so far.
     pub fn summary(&self) -> RunSummary {
-        let stats = self.integrator.as_ref().map(|i| i.stats()).unwrap_or_default();
+        let stats = self
+            .integrator
+            .as_ref()
+            .map(|i| i.stats())
+            .unwrap_or_default();
         let time = self.integrator.as_ref().map_or(0.0, |i| i.time());
-        let distance = self.recorder.s.last().map_or(0.0, |s| s - self.start_distance);
+        let distance = self
+            .recorder
+            .s
+            .last()
+            .map_or(0.0, |s| s - self.start_distance);
         RunSummary {
             name: self.name.clone(),
             speed_mps: self.speed,
@@ -839,7 +1179,12 @@ impl Simulation {
 
     /// The samples of one channel recorded so far.
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
-        self.recorder.names.iter().position(|n| n == name).and_then(|i| self.recorder.columns.get(i)).map(Vec::as_slice)
+        self.recorder
+            .names
+            .iter()
+            .position(|n| n == name)
+            .and_then(|i| self.recorder.columns.get(i))
+            .map(Vec::as_slice)
     }
 
     /// Distances, times and zones of the samples so far.
@@ -849,9 +1194,15 @@ impl Simulation {
 
     /// The recording so far (a derailed run's recording ends at the derailment).
     pub fn recording(&self) -> Result<Recording, SimulateError> {
-        let mut comments = vec![format!("study: {}", self.name), format!("speed_mps={:?} nca_mps2={:?}", self.speed, self.nca)];
+        let mut comments = vec![
+            format!("study: {}", self.name),
+            format!("speed_mps={:?} nca_mps2={:?}", self.speed, self.nca),
+        ];
         if let Some(d) = &self.derailment {
-            comments.push(format!("derailed at s = {:.2} m, t = {:.3} s: {}", d.distance_m, d.time_s, d.message));
+            comments.push(format!(
+                "derailed at s = {:.2} m, t = {:.3} s: {}",
+                d.distance_m, d.time_s, d.message
+            ));
         }
         Ok(self.recorder.recording(comments)?)
     }

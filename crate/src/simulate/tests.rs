@@ -12,24 +12,49 @@ use crate::vehicle::RigidBody;
 use nalgebra::Vector3;
 
 fn tangent_track(length: f64) -> Track {
-    Track::build(&TrackDefinition { sections: vec![Section::Tangent { length }], repeats: 1, gauge: 1.435, rail_cant: libm::atan(1.0 / 40.0), irregularities: IrregularitySpec::None }).expect("track")
+    Track::build(&TrackDefinition {
+        sections: vec![Section::Tangent { length }],
+        repeats: 1,
+        gauge: 1.435,
+        rail_cant: libm::atan(1.0 / 40.0),
+        irregularities: IrregularitySpec::None,
+    })
+    .expect("track")
 }
 
 fn cone_contact() -> ContactModel {
-    let points: Vec<(f64, f64)> = (0..=120).map(|i| {
-        let y = -60.0 + i as f64;
-        (y, -y / 20.0)
-    }).collect();
+    let points: Vec<(f64, f64)> = (0..=120)
+        .map(|i| {
+            let y = -60.0 + i as f64;
+            (y, -y / 20.0)
+        })
+        .collect();
     let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
-    ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
+    ContactModel::new(
+        cone,
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        ContactSettings::default(),
+    )
+    .expect("model")
 }
 
 fn free_wheelset(lateral: f64) -> VehicleModel {
-    let mut body = RigidBody::at_rest("w1", 1000.0, Vector3::new(1000.0, 100.0, 1000.0), Vector3::new(5.0, lateral, 0.45));
+    let mut body = RigidBody::at_rest(
+        "w1",
+        1000.0,
+        Vector3::new(1000.0, 100.0, 1000.0),
+        Vector3::new(5.0, lateral, 0.45),
+    );
     body.name = "w1".into();
-    VehicleModel { bodies: vec![body], spring_dampers: vec![], wheelsets: vec![0], measurement_points: vec![], gravity: 9.81 }
+    VehicleModel {
+        bodies: vec![body],
+        spring_dampers: vec![],
+        wheelsets: vec![0],
+        measurement_points: vec![],
+        gravity: 9.81,
+    }
 }
-
 
 fn no_files(name: &str) -> Result<String, String> {
     Err(format!("no file {name}"))
@@ -45,8 +70,17 @@ fn short_study(tangent: f64, transition: f64, curve: f64, radius: f64, nca: f64)
     study.track.repeats = 1;
     study.track.sections = vec![
         TrackSection::Tangent { length: tangent },
-        TrackSection::Transition { length: transition, end_curvature: 1.0 / radius, end_cant: CANT_5_DEG },
-        TrackSection::Curve { radius, length: curve, cant: CANT_5_DEG, direction: CurveDirection::Left },
+        TrackSection::Transition {
+            length: transition,
+            end_curvature: 1.0 / radius,
+            end_cant: CANT_5_DEG,
+        },
+        TrackSection::Curve {
+            radius,
+            length: curve,
+            cant: CANT_5_DEG,
+            direction: CurveDirection::Left,
+        },
     ];
     study.run.speed_reference = SpeedReference::CurveSection { section: 2 };
     study.run.nca = nca;
@@ -73,15 +107,26 @@ fn static_equilibrium_carries_the_weight_through_table_2_springs() {
     let weight = 30_000.0 * g;
     let total: f64 = equilibrium.wheel_loads_n.iter().map(|w| w[0] + w[1]).sum();
     println!("equilibrium: {} iterations, wheel loads sum {total:.2} N (weight {weight:.2} N), loads {:?}", equilibrium.iterations, equilibrium.wheel_loads_n);
-    assert!((total / weight - 1.0).abs() < 1e-3, "sum of wheel loads {total} N, weight {weight} N");
+    assert!(
+        (total / weight - 1.0).abs() < 1e-3,
+        "sum of wheel loads {total} N, weight {weight} N"
+    );
     for (k, wheels) in equilibrium.wheel_loads_n.iter().enumerate() {
         for q in wheels {
-            assert!((q / (weight / 8.0) - 1.0).abs() < 0.02, "W{} wheel load {q} N, share {} N", k + 1, weight / 8.0);
+            assert!(
+                (q / (weight / 8.0) - 1.0).abs() < 0.02,
+                "W{} wheel load {q} N, share {} N",
+                k + 1,
+                weight / 8.0
+            );
         }
     }
     let model = sim.system().model();
     for (index, element) in model.spring_dampers.iter().enumerate() {
-        let (tension, length) = (equilibrium.element_tensions_n[index], equilibrium.element_lengths_m[index]);
+        let (tension, length) = (
+            equilibrium.element_tensions_n[index],
+            equilibrium.element_lengths_m[index],
+        );
         let expected_force = match element.group.as_str() {
             "ss_vert" => 20_000.0 * g / 4.0,
             "ps_vert" => 26_000.0 * g / 8.0,
@@ -89,8 +134,17 @@ fn static_equilibrium_carries_the_weight_through_table_2_springs() {
         };
         let expected_length = element.free_length - expected_force / element.stiffness;
         println!("{}: compression {:.1} N (expected {expected_force:.1}), length {length:.5} m (expected {expected_length:.5})", element.name, -tension);
-        assert!((-tension / expected_force - 1.0).abs() < 0.02, "{}: compression {} N, expected {expected_force} N", element.name, -tension);
-        assert!((length - expected_length).abs() < 0.02 * (element.free_length - expected_length), "{}: length {length} m, expected {expected_length} m", element.name);
+        assert!(
+            (-tension / expected_force - 1.0).abs() < 0.02,
+            "{}: compression {} N, expected {expected_force} N",
+            element.name,
+            -tension
+        );
+        assert!(
+            (length - expected_length).abs() < 0.02 * (element.free_length - expected_length),
+            "{}: length {length} m, expected {expected_length} m",
+            element.name
+        );
     }
 }
 
@@ -103,10 +157,22 @@ fn static_equilibrium_carries_the_weight_through_table_2_springs() {
 fn free_conical_wheelset_follows_klingels_wavelength() {
     let contact = cone_contact();
     let gamma = equivalent_conicity(&contact, 0.003, RollMode::Free).expect("conicity");
-    let centred = crate::contact::conicity::rolling_radius_point(&contact, 0.0, RollMode::Free).expect("rest");
+    let centred = crate::contact::conicity::rolling_radius_point(&contact, 0.0, RollMode::Free)
+        .expect("rest");
     let (r0, e0) = (centred.left.rolling_radius, centred.left.lateral);
     let expected = 2.0 * std::f64::consts::PI * (r0 * e0 / gamma).sqrt();
-    let mut scenario = Scenario::from_parts("free wheelset".into(), free_wheelset(0.0), contact, tangent_track(60.0), 0.0, 5.0, 200.0, vec![None], vec![]).expect("scenario");
+    let mut scenario = Scenario::from_parts(
+        "free wheelset".into(),
+        free_wheelset(0.0),
+        contact,
+        tangent_track(60.0),
+        0.0,
+        5.0,
+        200.0,
+        vec![None],
+        vec![],
+    )
+    .expect("scenario");
     scenario.initial_lateral_offset = 0.003;
     let mut sim = Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
     sim.run_to_end(500);
@@ -114,12 +180,22 @@ fn free_conical_wheelset_follows_klingels_wavelength() {
     let (s, _, _) = sim.sample_axes();
     let y = sim.channel("y_w1").expect("y_w1");
     // upward zero crossings, linearly interpolated
-    let crossings: Vec<f64> = (1..y.len()).filter(|&k| y[k - 1] < 0.0 && y[k] >= 0.0).map(|k| s[k - 1] + (s[k] - s[k - 1]) * (-y[k - 1]) / (y[k] - y[k - 1])).collect();
-    assert!(crossings.len() >= 3, "only {} upward zero crossings", crossings.len());
+    let crossings: Vec<f64> = (1..y.len())
+        .filter(|&k| y[k - 1] < 0.0 && y[k] >= 0.0)
+        .map(|k| s[k - 1] + (s[k] - s[k - 1]) * (-y[k - 1]) / (y[k] - y[k - 1]))
+        .collect();
+    assert!(
+        crossings.len() >= 3,
+        "only {} upward zero crossings",
+        crossings.len()
+    );
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let amplitude = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     println!("Klingel: γe {gamma:.5}, r0 {r0:.5} m, e0 {e0:.5} m → λ {expected:.3} m; simulated {measured:.3} m over {} periods (error {:.2} %), amplitude {:.2} mm", crossings.len() - 1, (measured / expected - 1.0) * 100.0, amplitude * 1e3);
-    assert!((measured / expected - 1.0).abs() < 0.03, "wavelength {measured} m, Klingel {expected} m");
+    assert!(
+        (measured / expected - 1.0).abs() < 0.03,
+        "wavelength {measured} m, Klingel {expected} m"
+    );
 }
 
 /// Runs the paper's vehicle into the R = 1000 m, cant 5° curve at `nca` and returns, over the
@@ -135,15 +211,22 @@ fn curving_run(nca: f64, curve: f64, window: f64) -> (f64, f64, Simulation) {
         let Some(state) = sim.state() else { break };
         let body = crate::dynamics::BodyState::read(state, 0);
         let track = sim.system().external().track();
-        let (s, point) = project_onto_centreline(track, body.position.x, body.position.y, body.position.x);
+        let (s, point) =
+            project_onto_centreline(track, body.position.x, body.position.y, body.position.x);
         if s > end - window {
-            rolls.push(crate::dynamics::ReferenceFrame::on_track(&point, sim.speed()).relative_motion(&body).roll);
+            rolls.push(
+                crate::dynamics::ReferenceFrame::on_track(&point, sim.speed())
+                    .relative_motion(&body)
+                    .roll,
+            );
         }
     }
     assert!(sim.derailment().is_none(), "{:?}", sim.derailment());
     let (s, _, zone) = sim.sample_axes();
     let ay = sim.channel("ay_carbody_front").expect("channel");
-    let in_window: Vec<usize> = (0..s.len()).filter(|&k| zone[k] == Zone::Curve && s[k] > end - window).collect();
+    let in_window: Vec<usize> = (0..s.len())
+        .filter(|&k| zone[k] == Zone::Curve && s[k] > end - window)
+        .collect();
     let mean = in_window.iter().map(|&k| ay[k]).sum::<f64>() / in_window.len().max(1) as f64;
     let roll = rolls.iter().sum::<f64>() / rolls.len().max(1) as f64;
     (mean, roll, sim)
@@ -164,14 +247,28 @@ fn rms(values: &[f64]) -> f64 {
 fn quasi_static_curving_gives_nca_plus_carbody_roll() {
     let (balanced, balanced_roll, sim) = curving_run(0.0, 200.0, 100.0);
     println!("NCA 0: V {:.2} m/s, quasi-static ÿ* front {balanced:.4} m/s², carbody roll {:.3} mrad (g·φ = {:.4} m/s²)", sim.speed(), balanced_roll * 1e3, 9.81 * balanced_roll);
-    assert!((sim.speed() - 29.30).abs() < 0.01, "balance speed {}", sim.speed());
-    assert!(balanced.abs() < 0.05, "quasi-static lateral acceleration at NCA 0: {balanced} m/s²");
+    assert!(
+        (sim.speed() - 29.30).abs() < 0.01,
+        "balance speed {}",
+        sim.speed()
+    );
+    assert!(
+        balanced.abs() < 0.05,
+        "quasi-static lateral acceleration at NCA 0: {balanced} m/s²"
+    );
     let (deficient, roll, sim) = curving_run(0.5, 200.0, 100.0);
     let roll_contribution = 9.81 * roll;
     println!("NCA 0.5: V {:.2} m/s, quasi-static ÿ* front {deficient:.4} m/s² = NCA 0.5 + roll contribution {roll_contribution:.4} m/s² (carbody roll {:.3} mrad) + residual {:.4}", sim.speed(), roll * 1e3, deficient - 0.5 - roll_contribution);
     assert!((sim.speed() - 36.88).abs() < 0.01, "speed {}", sim.speed());
-    assert!(roll > 0.0, "the carbody rolls outward in a left curve (positive roll lifts the left side): {roll}");
-    assert!((deficient - (0.5 + roll_contribution)).abs() < 0.05, "ÿ* {deficient} m/s², NCA + g·φ = {}", 0.5 + roll_contribution);
+    assert!(
+        roll > 0.0,
+        "the carbody rolls outward in a left curve (positive roll lifts the left side): {roll}"
+    );
+    assert!(
+        (deficient - (0.5 + roll_contribution)).abs() < 0.05,
+        "ÿ* {deficient} m/s², NCA + g·φ = {}",
+        0.5 + roll_contribution
+    );
 }
 
 /// The tolerances of [`SimulationSettings::default`] are converged: halving them changes the
@@ -188,14 +285,38 @@ fn quasi_static_curving_gives_nca_plus_carbody_roll() {
 fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
     let study = short_study(20.0, 25.0, 10.0, 1000.0, 0.5);
     let s: Vec<f64> = (0..=480).map(|i| i as f64 * 0.25).collect();
-    let vertical: Vec<f64> = s.iter().map(|&x| 2e-3 * libm::sin(2.0 * std::f64::consts::PI * x / 12.0) + 0.5e-3 * libm::sin(2.0 * std::f64::consts::PI * x / 4.3)).collect();
+    let vertical: Vec<f64> = s
+        .iter()
+        .map(|&x| {
+            2e-3 * libm::sin(2.0 * std::f64::consts::PI * x / 12.0)
+                + 0.5e-3 * libm::sin(2.0 * std::f64::consts::PI * x / 4.3)
+        })
+        .collect();
     let zeros = vec![0.0; s.len()];
-    let record = crate::track::MeasuredIrregularities { s: s.clone(), left_lateral: zeros.clone(), left_vertical: vertical.clone(), right_lateral: zeros, right_vertical: vertical };
+    let record = crate::track::MeasuredIrregularities {
+        s: s.clone(),
+        left_lateral: zeros.clone(),
+        left_vertical: vertical.clone(),
+        right_lateral: zeros,
+        right_vertical: vertical,
+    };
     let run = |factor: f64| {
         let mut settings = SimulationSettings::default();
         settings.tolerances = settings.tolerances.scaled(factor);
         let mut scenario = Scenario::build(&study, None, &no_files).expect("scenario");
-        let definition = TrackDefinition { sections: vec![Section::Tangent { length: 20.0 }, Section::Tangent { length: 60.0 }], repeats: 1, gauge: 1.435, rail_cant: libm::atan(1.0 / 40.0), irregularities: IrregularitySpec::Measured { record: record.clone(), blend_length: 10.0 } };
+        let definition = TrackDefinition {
+            sections: vec![
+                Section::Tangent { length: 20.0 },
+                Section::Tangent { length: 60.0 },
+            ],
+            repeats: 1,
+            gauge: 1.435,
+            rail_cant: libm::atan(1.0 / 40.0),
+            irregularities: IrregularitySpec::Measured {
+                record: record.clone(),
+                blend_length: 10.0,
+            },
+        };
         scenario.track = Track::build(&definition).expect("track");
         let mut sim = Simulation::new(scenario, &settings).expect("simulation");
         sim.run_to_end(1000);
@@ -211,7 +332,10 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
         let n = a.len().min(b.len());
         let (ra, rb) = (rms(&a[..n]), rms(&b[..n]));
         let change = (ra - rb).abs() / rb.max(1e-300);
-        println!("{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)", change * 100.0);
+        println!(
+            "{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)",
+            change * 100.0
+        );
         if ra.max(rb) < 1e-6 {
             continue;
         }
@@ -219,10 +343,19 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
             worst = (name.clone(), change);
         }
     }
-    println!("steps {} vs {} (speed {:.2} m/s)", coarse.summary().steps, fine.summary().steps, coarse.speed());
-    assert!(worst.1 < 0.01, "channel {} changes its rms by {:.3} %", worst.0, worst.1 * 100.0);
+    println!(
+        "steps {} vs {} (speed {:.2} m/s)",
+        coarse.summary().steps,
+        fine.summary().steps,
+        coarse.speed()
+    );
+    assert!(
+        worst.1 < 0.01,
+        "channel {} changes its rms by {:.3} %",
+        worst.0,
+        worst.1 * 100.0
+    );
 }
-
 
 /// Eq. (18) needs a derailment as a result: the paper's vehicle at NCA 3 m/s² on an uncanted
 /// R = 200 m curve (24.5 m/s) overturns on its soft secondary roll — the inner wheels unload —
@@ -230,16 +363,38 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
 #[test]
 fn overturning_run_ends_as_derailed_with_a_reason() {
     let mut study = short_study(20.0, 20.0, 60.0, 200.0, 3.0);
-    study.track.sections[1] = TrackSection::Transition { length: 20.0, end_curvature: 1.0 / 200.0, end_cant: 0.0 };
-    study.track.sections[2] = TrackSection::Curve { radius: 200.0, length: 60.0, cant: 0.0, direction: CurveDirection::Left };
+    study.track.sections[1] = TrackSection::Transition {
+        length: 20.0,
+        end_curvature: 1.0 / 200.0,
+        end_cant: 0.0,
+    };
+    study.track.sections[2] = TrackSection::Curve {
+        radius: 200.0,
+        length: 60.0,
+        cant: 0.0,
+        direction: CurveDirection::Left,
+    };
     let mut sim = simulation(&study, &SimulationSettings::default());
     sim.run_to_end(500);
     let summary = sim.summary();
     let derailment = summary.derailment.clone().expect("the run derails");
-    println!("derailed at s = {:.2} m, t = {:.3} s: {}", derailment.distance_m, derailment.time_s, derailment.message);
+    println!(
+        "derailed at s = {:.2} m, t = {:.3} s: {}",
+        derailment.distance_m, derailment.time_s, derailment.message
+    );
     assert!(summary.derailed && summary.finished);
-    assert!(matches!(derailment.reason, DerailmentReason::WheelUnloaded { .. } | DerailmentReason::FlangeClimbing { .. }), "{:?}", derailment.reason);
-    assert!(derailment.distance_m > 20.0 && derailment.time_s > 0.0, "{derailment:?}");
+    assert!(
+        matches!(
+            derailment.reason,
+            DerailmentReason::WheelUnloaded { .. } | DerailmentReason::FlangeClimbing { .. }
+        ),
+        "{:?}",
+        derailment.reason
+    );
+    assert!(
+        derailment.distance_m > 20.0 && derailment.time_s > 0.0,
+        "{derailment:?}"
+    );
     assert_eq!(sim.progress(), 1.0);
     let recording = sim.recording().expect("the recording up to the derailment");
     assert_eq!(recording.len(), summary.samples);
@@ -250,25 +405,41 @@ fn overturning_run_ends_as_derailed_with_a_reason() {
 fn impossible_models_are_refused_before_the_run() {
     let mut study = short_study(20.0, 10.0, 10.0, 1000.0, 0.5);
     study.vehicle.bodies[2].mass = 0.0;
-    let error = Scenario::build(&study, None, &no_files).expect_err("zero mass").to_string();
+    let error = Scenario::build(&study, None, &no_files)
+        .expect_err("zero mass")
+        .to_string();
     println!("zero mass: {error}");
     assert!(error.contains("vehicle.bodies[2].mass"), "{error}");
 
     let mut study = short_study(20.0, 10.0, 10.0, 1000.0, 0.5);
     study.vehicle.spring_dampers[5].body_j = "w9".into();
-    let error = Scenario::build(&study, None, &no_files).expect_err("missing body").to_string();
+    let error = Scenario::build(&study, None, &no_files)
+        .expect_err("missing body")
+        .to_string();
     println!("missing body: {error}");
-    assert!(error.contains("spring_dampers[5].body_j") && error.contains("w9"), "{error}");
+    assert!(
+        error.contains("spring_dampers[5].body_j") && error.contains("w9"),
+        "{error}"
+    );
 
     let study = short_study(20.0, 10.0, 10.0, 1000.0, 0.5);
-    let error = Scenario::build(&study, Some(&[1e6, 1e6, 1e6]), &no_files).expect_err("short x").to_string();
+    let error = Scenario::build(&study, Some(&[1e6, 1e6, 1e6]), &no_files)
+        .expect_err("short x")
+        .to_string();
     assert!(error.starts_with("x: 3 values given"), "{error}");
-    let error = Scenario::build(&study, Some(&[1e6, 5e6, 1e6, 0.5]), &no_files).expect_err("x out of bounds").to_string();
-    assert!(error.starts_with("x[1]: ps_lat k = 5000000 is outside its bounds"), "{error}");
+    let error = Scenario::build(&study, Some(&[1e6, 5e6, 1e6, 0.5]), &no_files)
+        .expect_err("x out of bounds")
+        .to_string();
+    assert!(
+        error.starts_with("x[1]: ps_lat k = 5000000 is outside its bounds"),
+        "{error}"
+    );
 
     let mut study = short_study(5.0, 10.0, 10.0, 1000.0, 0.5);
     study.homologation.exclude_settling_tangent = true;
-    let error = Scenario::build(&study, None, &no_files).expect_err("tangent too short").to_string();
+    let error = Scenario::build(&study, None, &no_files)
+        .expect_err("tangent too short")
+        .to_string();
     assert!(error.starts_with("track.sections[0]:"), "{error}");
 }
 
@@ -277,7 +448,8 @@ fn impossible_models_are_refused_before_the_run() {
 #[test]
 fn design_point_sets_every_element_of_the_group_and_the_speed() {
     let study = short_study(20.0, 10.0, 10.0, 1000.0, 0.5);
-    let applied = apply_design_point(&study, &[1.893e6, 0.325e6, 1.163e6, 0.625]).expect("Table 8 optimum");
+    let applied =
+        apply_design_point(&study, &[1.893e6, 0.325e6, 1.163e6, 0.625]).expect("Table 8 optimum");
     for element in &applied.vehicle.spring_dampers {
         let expected = match element.group.as_str() {
             "ps_long" => 1.893e6,
@@ -287,8 +459,13 @@ fn design_point_sets_every_element_of_the_group_and_the_speed() {
         };
         assert_eq!(element.k, expected, "{}", element.name);
     }
-    let scenario = Scenario::build(&study, Some(&[1.893e6, 0.325e6, 1.163e6, 0.625]), &no_files).expect("scenario");
+    let scenario = Scenario::build(&study, Some(&[1.893e6, 0.325e6, 1.163e6, 0.625]), &no_files)
+        .expect("scenario");
     // paper Table 8: NCA 0.625 → 38.54 m/s
-    assert!((scenario.speed - 38.54).abs() < 0.01, "speed {}", scenario.speed);
+    assert!(
+        (scenario.speed - 38.54).abs() < 0.01,
+        "speed {}",
+        scenario.speed
+    );
     assert_eq!(current_design_point(&study), vec![1e6, 1e6, 1e6, 0.5]);
 }

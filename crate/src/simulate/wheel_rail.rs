@@ -28,7 +28,9 @@
 //! A state with non-finite values gives non-finite loads (and no contact call), so the
 //! integrator rejects the step rather than the contact search seeing NaN.
 
-use crate::contact::{ContactModel, RailState, WheelsetContact, WheelsetContactCache, WheelsetState};
+use crate::contact::{
+    ContactModel, RailState, WheelsetContact, WheelsetContactCache, WheelsetState,
+};
 use crate::dynamics::{BodyLoad, BodyState, ExternalForces, ReferenceFrame};
 use crate::track::{Track, TrackPoint};
 use nalgebra::Vector3;
@@ -94,7 +96,11 @@ pub fn project_onto_centreline(track: &Track, x: f64, y: f64, guess: f64) -> (f6
         let along = dx * cos + dy * sin;
         let across = -dx * sin + dy * cos;
         let denominator = 1.0 - point.curvature * across;
-        let step = if denominator > 0.1 { along / denominator } else { along };
+        let step = if denominator > 0.1 {
+            along / denominator
+        } else {
+            along
+        };
         s += step;
         point = track.at(s);
         if step.abs() < 1e-9 {
@@ -107,7 +113,12 @@ pub fn project_onto_centreline(track: &Track, x: f64, y: f64, guess: f64) -> (f6
 impl WheelRailForces {
     /// Links `wheelsets` (body index, reaction body) to the track; s is found at the first
     /// evaluation from `initial_s` (the bodies' distance guesses).
-    pub fn new(track: Track, contact: ContactModel, wheelsets: &[(usize, Option<usize>)], initial_s: &[f64]) -> Self {
+    pub fn new(
+        track: Track,
+        contact: ContactModel,
+        wheelsets: &[(usize, Option<usize>)],
+        initial_s: &[f64],
+    ) -> Self {
         let links = wheelsets
             .iter()
             .zip(initial_s)
@@ -122,7 +133,14 @@ impl WheelRailForces {
                 cache: WheelsetContactCache::default(),
             })
             .collect();
-        WheelRailForces { track, contact, links, speed_control: None, wheelset_evaluations: 0, warm_start: true }
+        WheelRailForces {
+            track,
+            contact,
+            links,
+            speed_control: None,
+            wheelset_evaluations: 0,
+            warm_start: true,
+        }
     }
 
     pub fn track(&self) -> &Track {
@@ -155,11 +173,22 @@ impl WheelRailForces {
     }
 
     /// The wheelset's state relative to the track frame at its projected s.
-    fn evaluate_link(track: &Track, contact: &ContactModel, link: &mut WheelsetLink, body: &BodyState, warm_start: bool) -> Option<(ReferenceFrame, WheelsetContact)> {
+    fn evaluate_link(
+        track: &Track,
+        contact: &ContactModel,
+        link: &mut WheelsetLink,
+        body: &BodyState,
+        warm_start: bool,
+    ) -> Option<(ReferenceFrame, WheelsetContact)> {
         if !warm_start {
             link.cache = WheelsetContactCache::default();
         }
-        let finite = body.position.iter().chain(body.velocity.iter()).chain(body.angular_velocity.iter()).all(|v| v.is_finite())
+        let finite = body
+            .position
+            .iter()
+            .chain(body.velocity.iter())
+            .chain(body.angular_velocity.iter())
+            .all(|v| v.is_finite())
             && body.rotation.iter().all(|v| v.is_finite());
         if !finite {
             link.contact = None;
@@ -170,7 +199,11 @@ impl WheelRailForces {
         let across = -(body.position.x - point.x) * sin + (body.position.y - point.y) * cos;
         let along_velocity = body.velocity.x * cos + body.velocity.y * sin;
         let denominator = 1.0 - point.curvature * across;
-        let s_rate = if denominator > 0.1 { along_velocity / denominator } else { along_velocity };
+        let s_rate = if denominator > 0.1 {
+            along_velocity / denominator
+        } else {
+            along_velocity
+        };
         let frame = ReferenceFrame::on_track(&point, s_rate);
         let motion = frame.relative_motion(body);
         let deviations = track.irregularities_at(s);
@@ -213,11 +246,18 @@ impl WheelRailForces {
 impl ExternalForces for WheelRailForces {
     type Error = Infallible;
 
-    fn add_loads(&mut self, time: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), Infallible> {
+    fn add_loads(
+        &mut self,
+        time: f64,
+        bodies: &[BodyState],
+        loads: &mut [BodyLoad],
+    ) -> Result<(), Infallible> {
         let nan = Vector3::new(f64::NAN, f64::NAN, f64::NAN);
         let mut all_finite = true;
         for link in self.links.iter_mut() {
-            let (Some(body), true) = (bodies.get(link.body), link.body < loads.len()) else { continue };
+            let (Some(body), true) = (bodies.get(link.body), link.body < loads.len()) else {
+                continue;
+            };
             match Self::evaluate_link(&self.track, &self.contact, link, body, self.warm_start) {
                 Some((frame, contact)) => {
                     let load = frame.load_to_global(&contact.force, &contact.moment);
@@ -234,11 +274,15 @@ impl ExternalForces for WheelRailForces {
         if let (Some(control), true) = (self.speed_control, all_finite) {
             let (s, v) = self.mean_distance_and_rate();
             let w = control.bandwidth;
-            let position_error = s - control.start_distance - control.speed * (time - control.start_time);
-            let force = -control.mass_per_wheelset * (2.0 * w * (v - control.speed) + w * w * position_error);
+            let position_error =
+                s - control.start_distance - control.speed * (time - control.start_time);
+            let force = -control.mass_per_wheelset
+                * (2.0 * w * (v - control.speed) + w * w * position_error);
             let arm = self.contact.geometry.nominal_rolling_radius;
             for link in &self.links {
-                let Some(body) = bodies.get(link.body) else { continue };
+                let Some(body) = bodies.get(link.body) else {
+                    continue;
+                };
                 let axle = body.rotation.column(1).into_owned();
                 let torque = axle * (force * arm);
                 loads[link.body].moment += torque;

@@ -40,13 +40,15 @@ mod tests;
 
 pub use screening::{screening, ScenarioResult, ScreeningResult};
 pub use sensitivity::{sensitivity, table6_variables, SensitivityResult, SENSITIVITY_VALUES};
-pub use simulated::SimulatedRun;
 pub use settings::{homologation_settings, objective_settings, study_weights, weights_to_study};
+pub use simulated::SimulatedRun;
 pub use track_length::{settling_count, track_length, TrackLengthResult, DEFAULT_SETTLING_BAND};
 pub use weights::{reference_weights, ReferenceWeightsResult};
 
 use crate::homologation::{self, CvTable, HomologationError};
-use crate::objective::{self, Evaluation, ObjectiveError, ObjectiveSettings, RunCost, RunOutcome, Weights};
+use crate::objective::{
+    self, Evaluation, ObjectiveError, ObjectiveSettings, RunCost, RunOutcome, Weights,
+};
 use crate::recording::Recording;
 use crate::study::{Study, StudyError};
 
@@ -116,11 +118,21 @@ pub enum StudiesError {
     #[error("case {case}: {source}")]
     Case { case: String, source: CaseError },
     #[error("case {case}: post-processing: {source}")]
-    Homologation { case: String, source: HomologationError },
+    Homologation {
+        case: String,
+        source: HomologationError,
+    },
     #[error("case {case}: objective: {source}")]
-    Objective { case: String, source: ObjectiveError },
+    Objective {
+        case: String,
+        source: ObjectiveError,
+    },
     #[error("case {case} (the reference design) derailed at s = {distance_m} m: {reason}; eq. (11) needs its CVs")]
-    ReferenceDerailed { case: String, reason: String, distance_m: f64 },
+    ReferenceDerailed {
+        case: String,
+        reason: String,
+        distance_m: f64,
+    },
 }
 
 /// Worker count: 0 means one per available core (at least 1).
@@ -130,7 +142,9 @@ pub fn effective_workers(workers: usize) -> usize {
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
-        std::thread::available_parallelism().map(usize::from).unwrap_or(1)
+        std::thread::available_parallelism()
+            .map(usize::from)
+            .unwrap_or(1)
     }
     #[cfg(target_arch = "wasm32")]
     {
@@ -140,7 +154,11 @@ pub fn effective_workers(workers: usize) -> usize {
 
 /// Runs `task` on every case with up to `workers` threads (0 = one per core); result k belongs
 /// to case k whatever the worker count.
-pub fn run_parallel<T: Sync, R: Send>(cases: &[T], workers: usize, task: &(dyn Fn(&T) -> R + Sync)) -> Vec<R> {
+pub fn run_parallel<T: Sync, R: Send>(
+    cases: &[T],
+    workers: usize,
+    task: &(dyn Fn(&T) -> R + Sync),
+) -> Vec<R> {
     let workers = effective_workers(workers).min(cases.len().max(1));
     #[cfg(target_arch = "wasm32")]
     {
@@ -172,7 +190,10 @@ pub fn run_parallel<T: Sync, R: Send>(cases: &[T], workers: usize, task: &(dyn F
         });
         // Every index below cases.len() was taken by exactly one worker, so every slot is filled
         // (a panicking task propagates out of the scope before this point).
-        slots.into_inner().map(|slots| slots.into_iter().flatten().collect()).unwrap_or_default()
+        slots
+            .into_inner()
+            .map(|slots| slots.into_iter().flatten().collect())
+            .unwrap_or_default()
     }
 }
 
@@ -194,32 +215,73 @@ impl CaseCv {
 }
 
 /// Runs one case and post-processes it with the study's homologation settings.
-pub fn run_cv(runner: &dyn RunCase, study: &Study, case: &str) -> Result<(CaseCv, RunCost), StudiesError> {
+pub fn run_cv(
+    runner: &dyn RunCase,
+    study: &Study,
+    case: &str,
+) -> Result<(CaseCv, RunCost), StudiesError> {
     let settings = homologation_settings(study)?;
-    let outcome = runner.run(study).map_err(|source| StudiesError::Case { case: case.to_string(), source })?;
+    let outcome = runner.run(study).map_err(|source| StudiesError::Case {
+        case: case.to_string(),
+        source,
+    })?;
     Ok((outcome_cv(&outcome, &settings, case)?, outcome.cost))
 }
 
 /// A run's outcome as a CV table (paper §3.1, Table 3).
-pub fn outcome_cv(outcome: &CaseOutcome, settings: &homologation::Settings, case: &str) -> Result<CaseCv, StudiesError> {
+pub fn outcome_cv(
+    outcome: &CaseOutcome,
+    settings: &homologation::Settings,
+    case: &str,
+) -> Result<CaseCv, StudiesError> {
     match &outcome.result {
         CaseResult::Completed(recording) => homologation::evaluate(recording, settings)
             .map(|table| CaseCv::Completed { table })
-            .map_err(|source| StudiesError::Homologation { case: case.to_string(), source }),
-        CaseResult::Derailed(derailment) => Ok(CaseCv::Derailed { derailment: derailment.clone() }),
+            .map_err(|source| StudiesError::Homologation {
+                case: case.to_string(),
+                source,
+            }),
+        CaseResult::Derailed(derailment) => Ok(CaseCv::Derailed {
+            derailment: derailment.clone(),
+        }),
     }
 }
 
 /// The [`Evaluation`] (eq. 15–18) of a case already reduced to its CVs; `x` is the design point
 /// recorded in the evaluation, `study` the document that was run (its run.nca and speed
 /// reference give NCA, V(NCA) and C).
-pub fn evaluation_of(study: &Study, x: Vec<f64>, cv: &CaseCv, cost: RunCost, weights: &Weights, settings: &ObjectiveSettings, case: &str) -> Result<Evaluation, StudiesError> {
+pub fn evaluation_of(
+    study: &Study,
+    x: Vec<f64>,
+    cv: &CaseCv,
+    cost: RunCost,
+    weights: &Weights,
+    settings: &ObjectiveSettings,
+    case: &str,
+) -> Result<Evaluation, StudiesError> {
     let outcome = match cv {
         CaseCv::Completed { table } => RunOutcome::Completed(table.clone()),
-        CaseCv::Derailed { derailment } => RunOutcome::Derailed { reason: format!("{} (s = {} m, t = {} s)", derailment.reason, derailment.distance_m, derailment.time_s) },
+        CaseCv::Derailed { derailment } => RunOutcome::Derailed {
+            reason: format!(
+                "{} (s = {} m, t = {} s)",
+                derailment.reason, derailment.distance_m, derailment.time_s
+            ),
+        },
     };
     // V(NCA) of eq. 6 on the study's reference curve; an impossible speed reaches `score` as NaN
     // and is reported there with the NCA it was asked for.
     let speed_of_nca = |nca: f64| study.speed_for_nca(nca).unwrap_or(f64::NAN);
-    objective::score(x, outcome, study.run.nca, &speed_of_nca, weights, settings, cost).map_err(|source| StudiesError::Objective { case: case.to_string(), source })
+    objective::score(
+        x,
+        outcome,
+        study.run.nca,
+        &speed_of_nca,
+        weights,
+        settings,
+        cost,
+    )
+    .map_err(|source| StudiesError::Objective {
+        case: case.to_string(),
+        source,
+    })
 }

@@ -60,7 +60,10 @@ pub struct ScreeningResult {
 pub fn scenario_case(study: &Study, name: &str) -> Result<Study, StudiesError> {
     let scenario = scenario_study(name).map_err(|error| match error {
         StudyError::UnknownScenario { name } => StudiesError::UnknownScenario { name },
-        other => StudiesError::Study { context: format!("scenario {name}"), source: other },
+        other => StudiesError::Study {
+            context: format!("scenario {name}"),
+            source: other,
+        },
     })?;
     let mut case = study.clone();
     let key = name.trim().to_ascii_uppercase();
@@ -73,7 +76,12 @@ pub fn scenario_case(study: &Study, name: &str) -> Result<Study, StudiesError> {
 }
 
 /// Runs the scenarios (all six of Table 4 when `scenarios` is None) with `workers` threads.
-pub fn screening(study: &Study, scenarios: Option<&[String]>, runner: &dyn RunCase, workers: usize) -> Result<ScreeningResult, StudiesError> {
+pub fn screening(
+    study: &Study,
+    scenarios: Option<&[String]>,
+    runner: &dyn RunCase,
+    workers: usize,
+) -> Result<ScreeningResult, StudiesError> {
     let names: Vec<String> = match scenarios {
         Some([]) => return Err(StudiesError::NoScenarios),
         Some(list) => list.iter().map(|n| n.trim().to_ascii_uppercase()).collect(),
@@ -82,10 +90,17 @@ pub fn screening(study: &Study, scenarios: Option<&[String]>, runner: &dyn RunCa
     let mut cases = Vec::with_capacity(names.len());
     for name in &names {
         let case = scenario_case(study, name)?;
-        let speed = case.speed_for_nca(SCREENING_NCA).map_err(|source| StudiesError::Study { context: format!("scenario {name}: speed"), source })?;
+        let speed = case
+            .speed_for_nca(SCREENING_NCA)
+            .map_err(|source| StudiesError::Study {
+                context: format!("scenario {name}: speed"),
+                source,
+            })?;
         cases.push((name.clone(), case, speed));
     }
-    let results = run_parallel(&cases, workers, &|(name, case, _)| run_cv(runner, case, name));
+    let results = run_parallel(&cases, workers, &|(name, case, _)| {
+        run_cv(runner, case, name)
+    });
     let mut out = Vec::with_capacity(cases.len());
     for ((name, _, speed), result) in cases.iter().zip(results) {
         let (cv, cost) = result?;
@@ -95,14 +110,36 @@ pub fn screening(study: &Study, scenarios: Option<&[String]>, runner: &dyn RunCa
                 table
                     .rows
                     .iter()
-                    .map(|row| QuantityPercent { i: row.i, name: row.quantity.name.clone(), group: row.quantity.group, tangent_percent: 100.0 * row.tangent.ratio, curve_percent: 100.0 * row.curve.ratio })
+                    .map(|row| QuantityPercent {
+                        i: row.i,
+                        name: row.quantity.name.clone(),
+                        group: row.quantity.group,
+                        tangent_percent: 100.0 * row.tangent.ratio,
+                        curve_percent: 100.0 * row.curve.ratio,
+                    })
                     .collect()
             })
             .unwrap_or_default();
-        let description = SCENARIOS.iter().find(|(n, _)| n == name).map(|(_, d)| d.to_string()).unwrap_or_default();
-        out.push(ScenarioResult { name: name.clone(), description, speed_mps: *speed, percent, cv, cost });
+        let description = SCENARIOS
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, d)| d.to_string())
+            .unwrap_or_default();
+        out.push(ScenarioResult {
+            name: name.clone(),
+            description,
+            speed_mps: *speed,
+            percent,
+            cv,
+            cost,
+        });
     }
-    Ok(ScreeningResult { nca: SCREENING_NCA, repeats: study.track.repeats, workers: effective_workers(workers).min(cases.len().max(1)), scenarios: out })
+    Ok(ScreeningResult {
+        nca: SCREENING_NCA,
+        repeats: study.track.repeats,
+        workers: effective_workers(workers).min(cases.len().max(1)),
+        scenarios: out,
+    })
 }
 
 impl ScreeningResult {
@@ -111,13 +148,31 @@ impl ScreeningResult {
         let mut out = String::new();
         let _ = writeln!(out, "Scenario screening (paper §4.1, Figures 11-12): CV as % of the limit, NCA {} m/s², track section x {}", self.nca, self.repeats);
         for scenario in &self.scenarios {
-            let _ = write!(out, "  {}: {} (V = {:.2} m/s)", scenario.name, scenario.description, scenario.speed_mps);
+            let _ = write!(
+                out,
+                "  {}: {} (V = {:.2} m/s)",
+                scenario.name, scenario.description, scenario.speed_mps
+            );
             if let CaseCv::Derailed { derailment } = &scenario.cv {
-                let _ = write!(out, "  DERAILED at s = {:.1} m, t = {:.2} s: {}", derailment.distance_m, derailment.time_s, derailment.reason);
+                let _ = write!(
+                    out,
+                    "  DERAILED at s = {:.1} m, t = {:.2} s: {}",
+                    derailment.distance_m, derailment.time_s, derailment.reason
+                );
             }
             out.push('\n');
         }
-        let rows: Vec<(usize, String, Group)> = self.scenarios.iter().find(|s| !s.percent.is_empty()).map(|s| s.percent.iter().map(|p| (p.i, p.name.clone(), p.group)).collect()).unwrap_or_default();
+        let rows: Vec<(usize, String, Group)> = self
+            .scenarios
+            .iter()
+            .find(|s| !s.percent.is_empty())
+            .map(|s| {
+                s.percent
+                    .iter()
+                    .map(|p| (p.i, p.name.clone(), p.group))
+                    .collect()
+            })
+            .unwrap_or_default();
         for (zone, pick) in [("tangent (j=1)", 0usize), ("curve (j=2)", 1)] {
             let _ = write!(out, "\n{zone}\n{:>2}  {:<8} {:<6}", "i", "CV", "group");
             for scenario in &self.scenarios {
@@ -125,12 +180,28 @@ impl ScreeningResult {
             }
             out.push('\n');
             for (index, (i, name, group)) in rows.iter().enumerate() {
-                let name_width = name.chars().filter(|c| !('\u{0300}'..='\u{036f}').contains(c)).count();
-                let _ = write!(out, "{i:>2}  {name}{} {:<6}", " ".repeat(8usize.saturating_sub(name_width)), if *group == Group::Safety { "safety" } else { "ride" });
+                let name_width = name
+                    .chars()
+                    .filter(|c| !('\u{0300}'..='\u{036f}').contains(c))
+                    .count();
+                let _ = write!(
+                    out,
+                    "{i:>2}  {name}{} {:<6}",
+                    " ".repeat(8usize.saturating_sub(name_width)),
+                    if *group == Group::Safety {
+                        "safety"
+                    } else {
+                        "ride"
+                    }
+                );
                 for scenario in &self.scenarios {
                     match scenario.percent.get(index) {
                         Some(p) => {
-                            let value = if pick == 0 { p.tangent_percent } else { p.curve_percent };
+                            let value = if pick == 0 {
+                                p.tangent_percent
+                            } else {
+                                p.curve_percent
+                            };
                             let _ = write!(out, " {value:>6.1}%");
                         }
                         None => {

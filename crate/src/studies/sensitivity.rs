@@ -22,9 +22,14 @@
 //! is the same document as one of the sensitivity runs).
 
 use super::weights::{reference_table, weights_of_table};
-use super::{effective_workers, evaluation_of, homologation_settings, objective_settings, outcome_cv, run_parallel, study_weights, CaseCv, RunCase, StudiesError};
+use super::{
+    effective_workers, evaluation_of, homologation_settings, objective_settings, outcome_cv,
+    run_parallel, study_weights, CaseCv, RunCase, StudiesError,
+};
 use crate::objective::{Evaluation, RunCost};
-use crate::study::{DesignVariable, DesignVariableKind, Study, SuspensionGroup, SuspensionProperty};
+use crate::study::{
+    DesignVariable, DesignVariableKind, Study, SuspensionGroup, SuspensionProperty,
+};
 use std::fmt::Write as _;
 
 /// x of every run (§4.4).
@@ -39,10 +44,28 @@ pub fn table6_variables(study: &Study, chi: f64) -> Result<Vec<DesignVariable>, 
         return Err(StudiesError::BadChi { chi });
     }
     let mut variables = Vec::with_capacity(13);
-    for groups in [[SuspensionGroup::PsLong, SuspensionGroup::PsLat, SuspensionGroup::PsVert], [SuspensionGroup::SsLong, SuspensionGroup::SsLat, SuspensionGroup::SsVert]] {
+    for groups in [
+        [
+            SuspensionGroup::PsLong,
+            SuspensionGroup::PsLat,
+            SuspensionGroup::PsVert,
+        ],
+        [
+            SuspensionGroup::SsLong,
+            SuspensionGroup::SsLat,
+            SuspensionGroup::SsVert,
+        ],
+    ] {
         for property in [SuspensionProperty::K, SuspensionProperty::C] {
             for group in groups {
-                let variable = DesignVariable { kind: DesignVariableKind::Suspension, group: Some(group), property: Some(property), lower: None, upper: None, chi: Some(chi) };
+                let variable = DesignVariable {
+                    kind: DesignVariableKind::Suspension,
+                    group: Some(group),
+                    property: Some(property),
+                    lower: None,
+                    upper: None,
+                    chi: Some(chi),
+                };
                 match variable.original_value(study) {
                     Some(v0) if v0.is_finite() && v0 > 0.0 => {}
                     Some(v0) => return Err(StudiesError::BadStudy { path: format!("vehicle.spring_dampers (group {})", group.as_str()), message: format!("{} = {v0}: Table 6 bounds χ·v0 … (2 − χ)·v0 need a value > 0", variable.label()) }),
@@ -57,7 +80,14 @@ pub fn table6_variables(study: &Study, chi: f64) -> Result<Vec<DesignVariable>, 
             }
         }
     }
-    variables.push(DesignVariable { kind: DesignVariableKind::Nca, group: None, property: None, lower: Some(0.0), upper: Some(1.0), chi: None });
+    variables.push(DesignVariable {
+        kind: DesignVariableKind::Nca,
+        group: None,
+        property: None,
+        lower: Some(0.0),
+        upper: Some(1.0),
+        chi: None,
+    });
     Ok(variables)
 }
 
@@ -117,16 +147,34 @@ pub struct SensitivityResult {
 /// Runs the sensitivity study of §4.4 with `workers` threads.
 /// `only`: the variables to vary (k = 1..13, Table 6 order; None: all 13); the others stay at
 /// x = 0.5 and are not reported.
-pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize]>, runner: &dyn RunCase, workers: usize) -> Result<SensitivityResult, StudiesError> {
+pub fn sensitivity(
+    study: &Study,
+    chi: f64,
+    values: &[f64],
+    only: Option<&[usize]>,
+    runner: &dyn RunCase,
+    workers: usize,
+) -> Result<SensitivityResult, StudiesError> {
     let variables = table6_variables(study, chi)?;
     let varied: Vec<usize> = match only {
         None => (0..variables.len()).collect(),
-        Some([]) => return Err(StudiesError::BadStudy { path: "variables".into(), message: "the list is empty".into() }),
+        Some([]) => {
+            return Err(StudiesError::BadStudy {
+                path: "variables".into(),
+                message: "the list is empty".into(),
+            })
+        }
         Some(list) => {
             let mut varied = Vec::with_capacity(list.len());
             for &k in list {
                 if !(1..=variables.len()).contains(&k) {
-                    return Err(StudiesError::BadStudy { path: "variables".into(), message: format!("k = {k}: must be within 1..{} (Table 6 order)", variables.len()) });
+                    return Err(StudiesError::BadStudy {
+                        path: "variables".into(),
+                        message: format!(
+                            "k = {k}: must be within 1..{} (Table 6 order)",
+                            variables.len()
+                        ),
+                    });
                 }
                 if !varied.contains(&(k - 1)) {
                     varied.push(k - 1);
@@ -135,15 +183,31 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
             varied
         }
     };
-    if let Some(x) = values.iter().find(|x| !(x.is_finite() && (0.0..=1.0).contains(*x))) {
-        return Err(StudiesError::BadStudy { path: "values".into(), message: format!("x = {x}: must be within [0, 1] (eq. 12)") });
+    if let Some(x) = values
+        .iter()
+        .find(|x| !(x.is_finite() && (0.0..=1.0).contains(*x)))
+    {
+        return Err(StudiesError::BadStudy {
+            path: "values".into(),
+            message: format!("x = {x}: must be within [0, 1] (eq. 12)"),
+        });
     }
     let homologation = homologation_settings(study)?;
     let objective = objective_settings(study)?;
     let mut table6 = study.clone();
     table6.design_variables = variables.clone();
-    let bounds = table6.design_bounds().map_err(|source| StudiesError::Study { context: "Table 6 bounds".into(), source })?;
-    let physical = |k: usize, x: f64| bounds.get(k).map(|(l, u)| (l + x * (u - l)).clamp(*l, *u)).unwrap_or(f64::NAN);
+    let bounds = table6
+        .design_bounds()
+        .map_err(|source| StudiesError::Study {
+            context: "Table 6 bounds".into(),
+            source,
+        })?;
+    let physical = |k: usize, x: f64| {
+        bounds
+            .get(k)
+            .map(|(l, u)| (l + x * (u - l)).clamp(*l, *u))
+            .unwrap_or(f64::NAN)
+    };
     let base: Vec<f64> = (0..variables.len()).map(|k| physical(k, 0.5)).collect();
 
     // Distinct design points, in order of first appearance.
@@ -158,7 +222,11 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
             if let Some(v) = point.get_mut(k) {
                 *v = physical(k, x);
             }
-            let same = |p: &Vec<f64>| p.iter().zip(&point).all(|(a, b)| a.to_bits() == b.to_bits());
+            let same = |p: &Vec<f64>| {
+                p.iter()
+                    .zip(&point)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+            };
             *slot = match points.iter().position(same) {
                 Some(index) => index,
                 None => {
@@ -170,7 +238,12 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
     }
     let mut cases: Vec<(String, Study)> = Vec::with_capacity(points.len() + 1);
     for (index, point) in points.iter().enumerate() {
-        let mut case = table6.with_design_point(point).map_err(|source| StudiesError::Study { context: format!("sensitivity point {index}"), source })?;
+        let mut case = table6
+            .with_design_point(point)
+            .map_err(|source| StudiesError::Study {
+                context: format!("sensitivity point {index}"),
+                source,
+            })?;
         case.design_variables = study.design_variables.clone();
         cases.push((format!("sensitivity point {index}"), case));
     }
@@ -185,27 +258,61 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
             }
         }),
     };
-    let outcomes = run_parallel(&cases, workers, &|(name, case)| -> Result<(CaseCv, RunCost), StudiesError> {
-        let outcome = runner.run(case).map_err(|source| StudiesError::Case { case: name.clone(), source })?;
+    let outcomes = run_parallel(&cases, workers, &|(name, case)| -> Result<
+        (CaseCv, RunCost),
+        StudiesError,
+    > {
+        let outcome = runner.run(case).map_err(|source| StudiesError::Case {
+            case: name.clone(),
+            source,
+        })?;
         Ok((outcome_cv(&outcome, &homologation, name)?, outcome.cost))
     });
     let outcomes: Vec<(CaseCv, RunCost)> = outcomes.into_iter().collect::<Result<_, _>>()?;
-    let (weights, weights_source) = match (fixed, reference_index) {
-        (Some(weights), _) => (weights, "fixed"),
-        (None, Some(index)) => {
-            let name = cases.get(index).map(|(n, _)| n.clone()).unwrap_or_default();
-            let cv = outcomes.get(index).map(|(cv, _)| cv.clone()).ok_or(StudiesError::BadStudy { path: "objective.weights".into(), message: "reference run missing".into() })?;
-            (weights_of_table(&reference_table(cv, &name)?, &name)?, "reference_design")
-        }
-        (None, None) => return Err(StudiesError::BadStudy { path: "objective.weights".into(), message: "neither fixed nor from a reference design".into() }),
-    };
+    let (weights, weights_source) =
+        match (fixed, reference_index) {
+            (Some(weights), _) => (weights, "fixed"),
+            (None, Some(index)) => {
+                let name = cases.get(index).map(|(n, _)| n.clone()).unwrap_or_default();
+                let cv = outcomes.get(index).map(|(cv, _)| cv.clone()).ok_or(
+                    StudiesError::BadStudy {
+                        path: "objective.weights".into(),
+                        message: "reference run missing".into(),
+                    },
+                )?;
+                (
+                    weights_of_table(&reference_table(cv, &name)?, &name)?,
+                    "reference_design",
+                )
+            }
+            (None, None) => {
+                return Err(StudiesError::BadStudy {
+                    path: "objective.weights".into(),
+                    message: "neither fixed nor from a reference design".into(),
+                })
+            }
+        };
     let mut evaluations = Vec::with_capacity(points.len());
     for (index, point) in points.iter().enumerate() {
-        let (Some((name, case)), Some((cv, cost))) = (cases.get(index), outcomes.get(index)) else { continue };
-        evaluations.push(evaluation_of(case, point.clone(), cv, *cost, &weights, &objective, name)?);
+        let (Some((name, case)), Some((cv, cost))) = (cases.get(index), outcomes.get(index)) else {
+            continue;
+        };
+        evaluations.push(evaluation_of(
+            case,
+            point.clone(),
+            cv,
+            *cost,
+            &weights,
+            &objective,
+            name,
+        )?);
     }
     let dp_of = |index: usize| evaluations.get(index).map(|e| e.dp).unwrap_or(f64::NAN);
-    let highest_dp = evaluations.iter().map(|e| e.dp).filter(|dp| dp.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+    let highest_dp = evaluations
+        .iter()
+        .map(|e| e.dp)
+        .filter(|dp| dp.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
     let mut rows: Vec<VariableSensitivity> = variables
         .iter()
         .enumerate()
@@ -214,7 +321,13 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
             let runs: Vec<SensitivityRun> = values
                 .iter()
                 .zip(run_index.get(k).map(Vec::as_slice).unwrap_or(&[]))
-                .map(|(&x, &index)| SensitivityRun { x, value: physical(k, x), dp: dp_of(index), derailed: evaluations.get(index).is_some_and(|e| e.derailed), evaluation: index })
+                .map(|(&x, &index)| SensitivityRun {
+                    x,
+                    value: physical(k, x),
+                    dp: dp_of(index),
+                    derailed: evaluations.get(index).is_some_and(|e| e.derailed),
+                    evaluation: index,
+                })
                 .collect();
             let delta_dp = if runs.iter().any(|r| r.derailed) {
                 f64::INFINITY
@@ -224,7 +337,21 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
                 max - min
             };
             let (lower, upper) = bounds.get(k).copied().unwrap_or((f64::NAN, f64::NAN));
-            VariableSensitivity { k: k + 1, label: variable.label(), lower, original: physical(k, 0.5), upper, runs, delta_dp, delta_dp_percent: if delta_dp.is_infinite() { f64::INFINITY } else { 100.0 * delta_dp / highest_dp }, rank: 0 }
+            VariableSensitivity {
+                k: k + 1,
+                label: variable.label(),
+                lower,
+                original: physical(k, 0.5),
+                upper,
+                runs,
+                delta_dp,
+                delta_dp_percent: if delta_dp.is_infinite() {
+                    f64::INFINITY
+                } else {
+                    100.0 * delta_dp / highest_dp
+                },
+                rank: 0,
+            }
         })
         .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();
@@ -234,8 +361,20 @@ pub fn sensitivity(study: &Study, chi: f64, values: &[f64], only: Option<&[usize
             row.rank = rank + 1;
         }
     }
-    let ranking = order.iter().filter_map(|&index| rows.get(index).map(|r| r.label.clone())).collect();
-    Ok(SensitivityResult { chi, values: values.to_vec(), weights_source: weights_source.to_string(), highest_dp, variables: rows, ranking, evaluations, workers: effective_workers(workers).min(cases.len().max(1)) })
+    let ranking = order
+        .iter()
+        .filter_map(|&index| rows.get(index).map(|r| r.label.clone()))
+        .collect();
+    Ok(SensitivityResult {
+        chi,
+        values: values.to_vec(),
+        weights_source: weights_source.to_string(),
+        highest_dp,
+        variables: rows,
+        ranking,
+        evaluations,
+        workers: effective_workers(workers).min(cases.len().max(1)),
+    })
 }
 
 impl SensitivityResult {
@@ -243,13 +382,21 @@ impl SensitivityResult {
     pub fn to_text(&self) -> String {
         let mut out = String::new();
         let _ = writeln!(out, "Sensitivity (paper §4.4, Table 6 with χ = {}, eq. 12; Figures 18-19); weights: {}; {} distinct runs", self.chi, self.weights_source, self.evaluations.len());
-        let _ = write!(out, "{:>2}  {:<10} {:>11} {:>11} {:>11}", "k", "variable", "lower", "original", "upper");
+        let _ = write!(
+            out,
+            "{:>2}  {:<10} {:>11} {:>11} {:>11}",
+            "k", "variable", "lower", "original", "upper"
+        );
         for x in &self.values {
             let _ = write!(out, " {:>9}", format!("DP@{x:.2}"));
         }
         let _ = writeln!(out, " {:>9} {:>7} {:>4}", "ΔDP", "ΔDP[%]", "rank");
         for v in &self.variables {
-            let _ = write!(out, "{:>2}  {:<10} {:>11.4e} {:>11.4e} {:>11.4e}", v.k, v.label, v.lower, v.original, v.upper);
+            let _ = write!(
+                out,
+                "{:>2}  {:<10} {:>11.4e} {:>11.4e} {:>11.4e}",
+                v.k, v.label, v.lower, v.original, v.upper
+            );
             for run in &v.runs {
                 if run.derailed {
                     let _ = write!(out, " {:>9}", "derailed");
@@ -257,7 +404,11 @@ impl SensitivityResult {
                     let _ = write!(out, " {:>9.5}", run.dp);
                 }
             }
-            let _ = writeln!(out, " {:>9.5} {:>7.2} {:>4}", v.delta_dp, v.delta_dp_percent, v.rank);
+            let _ = writeln!(
+                out,
+                " {:>9.5} {:>7.2} {:>4}",
+                v.delta_dp, v.delta_dp_percent, v.rank
+            );
         }
         let _ = writeln!(out, "highest DP observed: {:.5}", self.highest_dp);
         let _ = writeln!(out, "ranking by ΔDP: {}", self.ranking.join(", "));

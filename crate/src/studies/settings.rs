@@ -19,7 +19,10 @@ use crate::objective::{ObjectiveSettings, Weights};
 use crate::study::{self, Study};
 
 fn bad(path: String, message: impl Into<String>) -> StudiesError {
-    StudiesError::BadStudy { path, message: message.into() }
+    StudiesError::BadStudy {
+        path,
+        message: message.into(),
+    }
 }
 
 fn group_of(group: study::QuantityGroup) -> Group {
@@ -36,14 +39,33 @@ pub fn homologation_settings(study: &Study) -> Result<Settings, StudiesError> {
     let mut quantities = Vec::with_capacity(section.quantities.len());
     for (index, quantity) in section.quantities.iter().enumerate() {
         if usize::try_from(quantity.i).ok() != Some(index + 1) {
-            return Err(bad(format!("homologation.quantities[{index}].i"), format!("is {}, expected {} (quantities are numbered in order from 1)", quantity.i, index + 1)));
+            return Err(bad(
+                format!("homologation.quantities[{index}].i"),
+                format!(
+                    "is {}, expected {} (quantities are numbered in order from 1)",
+                    quantity.i,
+                    index + 1
+                ),
+            ));
         }
         let (filter, filter_poles) = match quantity.filter {
-            study::Filter::LowPass { cutoff_hz, poles } => (FilterBand::LowPass { cutoff_hz }, poles),
-            study::Filter::BandPass { low_hz, high_hz, poles } => (FilterBand::BandPass { low_hz, high_hz }, poles),
+            study::Filter::LowPass { cutoff_hz, poles } => {
+                (FilterBand::LowPass { cutoff_hz }, poles)
+            }
+            study::Filter::BandPass {
+                low_hz,
+                high_hz,
+                poles,
+            } => (FilterBand::BandPass { low_hz, high_hz }, poles),
         };
         let statistic = match quantity.statistic {
-            study::Statistic::MaxAbsPercentiles { low_percent, high_percent } => Statistic::MaxAbsPercentiles { low_percent, high_percent },
+            study::Statistic::MaxAbsPercentiles {
+                low_percent,
+                high_percent,
+            } => Statistic::MaxAbsPercentiles {
+                low_percent,
+                high_percent,
+            },
             study::Statistic::Rms => Statistic::Rms,
             study::Statistic::Percentile { percent } => Statistic::Percentile { percent },
         };
@@ -66,7 +88,9 @@ pub fn homologation_settings(study: &Study) -> Result<Settings, StudiesError> {
         ..defaults
     };
     settings.validate().map_err(|error| match error {
-        homologation::HomologationError::BadSetting { field, message } => bad(format!("homologation.{field}"), message),
+        homologation::HomologationError::BadSetting { field, message } => {
+            bad(format!("homologation.{field}"), message)
+        }
         other => bad("homologation".into(), other.to_string()),
     })?;
     Ok(settings)
@@ -74,12 +98,32 @@ pub fn homologation_settings(study: &Study) -> Result<Settings, StudiesError> {
 
 /// α, β (homologation), μ and the NCA of V_max (objective).
 pub fn objective_settings(study: &Study) -> Result<ObjectiveSettings, StudiesError> {
-    let settings = ObjectiveSettings { alpha: study.homologation.alpha, beta: study.homologation.beta, mu: study.objective.mu, nca_of_max_speed_mps2: study.objective.v_max_nca };
+    let settings = ObjectiveSettings {
+        alpha: study.homologation.alpha,
+        beta: study.homologation.beta,
+        mu: study.objective.mu,
+        nca_of_max_speed_mps2: study.objective.v_max_nca,
+    };
     settings.validate().map_err(|error| match error {
-        crate::objective::ObjectiveError::BadSetting { field, value, message } => {
-            let section = if field == "alpha" || field == "beta" { "homologation" } else { "objective" };
-            let field = if field == "nca_of_max_speed_mps2" { "v_max_nca" } else { field };
-            bad(format!("{section}.{field}"), format!("{message} (got {value})"))
+        crate::objective::ObjectiveError::BadSetting {
+            field,
+            value,
+            message,
+        } => {
+            let section = if field == "alpha" || field == "beta" {
+                "homologation"
+            } else {
+                "objective"
+            };
+            let field = if field == "nca_of_max_speed_mps2" {
+                "v_max_nca"
+            } else {
+                field
+            };
+            bad(
+                format!("{section}.{field}"),
+                format!("{message} (got {value})"),
+            )
         }
         other => bad("objective".into(), other.to_string()),
     })?;
@@ -94,10 +138,20 @@ pub fn study_weights(study: &Study) -> Result<Option<Weights>, StudiesError> {
     let quantities = &study.homologation.quantities;
     for (field, values) in [("tangent", tangent), ("curve", curve)] {
         if values.len() != quantities.len() {
-            return Err(bad(format!("objective.weights.{field}"), format!("has {} weights for {} homologation quantities", values.len(), quantities.len())));
+            return Err(bad(
+                format!("objective.weights.{field}"),
+                format!(
+                    "has {} weights for {} homologation quantities",
+                    values.len(),
+                    quantities.len()
+                ),
+            ));
         }
         if let Some(index) = values.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
-            return Err(bad(format!("objective.weights.{field}[{index}]"), "must be a finite number >= 0"));
+            return Err(bad(
+                format!("objective.weights.{field}[{index}]"),
+                "must be a finite number >= 0",
+            ));
         }
     }
     Ok(Some(Weights {
@@ -109,6 +163,9 @@ pub fn study_weights(study: &Study) -> Result<Option<Weights>, StudiesError> {
 /// The study with `objective.weights = {kind: fixed}` holding `weights`.
 pub fn weights_to_study(study: &Study, weights: &Weights) -> Study {
     let mut out = study.clone();
-    out.objective.weights = study::Weights::Fixed { tangent: weights.values.iter().map(|w| w[0]).collect(), curve: weights.values.iter().map(|w| w[1]).collect() };
+    out.objective.weights = study::Weights::Fixed {
+        tangent: weights.values.iter().map(|w| w[0]).collect(),
+        curve: weights.values.iter().map(|w| w[1]).collect(),
+    };
     out
 }

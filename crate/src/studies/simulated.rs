@@ -26,21 +26,39 @@ pub struct SimulatedRun<'a> {
 impl<'a> SimulatedRun<'a> {
     /// The simulation's default numerical settings.
     pub fn new(read_file: &'a ReadFile<'a>) -> Self {
-        SimulatedRun { settings: SimulationSettings::default(), read_file }
+        SimulatedRun {
+            settings: SimulationSettings::default(),
+            read_file,
+        }
     }
 }
 
 impl RunCase for SimulatedRun<'_> {
     fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
         let read_file = |name: &str| (self.read_file)(name);
-        let scenario = Scenario::build(study, None, &read_file).map_err(|e| CaseError::Failed(e.to_string()))?;
-        let mut simulation = Simulation::new(scenario, &self.settings).map_err(|e| CaseError::Failed(e.to_string()))?;
+        let scenario = Scenario::build(study, None, &read_file)
+            .map_err(|e| CaseError::Failed(e.to_string()))?;
+        let mut simulation = Simulation::new(scenario, &self.settings)
+            .map_err(|e| CaseError::Failed(e.to_string()))?;
         simulation.run_to_end(CHUNK_STEPS);
         let summary = simulation.summary();
-        let cost = RunCost { steps: summary.steps, rhs_evaluations: summary.rhs_evaluations, simulated_time_s: summary.simulated_time_s, wall_time_s: None };
+        let cost = RunCost {
+            steps: summary.steps,
+            rhs_evaluations: summary.rhs_evaluations,
+            simulated_time_s: summary.simulated_time_s,
+            wall_time_s: None,
+        };
         let result = match simulation.derailment() {
-            Some(d) => CaseResult::Derailed(Derailment { reason: d.message.clone(), distance_m: d.distance_m, time_s: d.time_s }),
-            None => CaseResult::Completed(simulation.recording().map_err(|e| CaseError::Failed(e.to_string()))?),
+            Some(d) => CaseResult::Derailed(Derailment {
+                reason: d.message.clone(),
+                distance_m: d.distance_m,
+                time_s: d.time_s,
+            }),
+            None => CaseResult::Completed(
+                simulation
+                    .recording()
+                    .map_err(|e| CaseError::Failed(e.to_string()))?,
+            ),
         };
         Ok(CaseOutcome { result, cost })
     }

@@ -89,14 +89,21 @@ pub fn section_length(study: &Study) -> f64 {
         .sections
         .iter()
         .map(|s| match s {
-            TrackSection::Tangent { length } | TrackSection::Transition { length, .. } | TrackSection::Curve { length, .. } => *length,
+            TrackSection::Tangent { length }
+            | TrackSection::Transition { length, .. }
+            | TrackSection::Curve { length, .. } => *length,
         })
         .sum()
 }
 
 /// Runs the study's track section repeated `sections` times and tracks every CV over the first
 /// 1..N sections.
-pub fn track_length(study: &Study, sections: u32, band: f64, runner: &dyn RunCase) -> Result<TrackLengthResult, StudiesError> {
+pub fn track_length(
+    study: &Study,
+    sections: u32,
+    band: f64,
+    runner: &dyn RunCase,
+) -> Result<TrackLengthResult, StudiesError> {
     if sections == 0 {
         return Err(StudiesError::BadSectionCount { sections });
     }
@@ -108,17 +115,25 @@ pub fn track_length(study: &Study, sections: u32, band: f64, runner: &dyn RunCas
     case.track.repeats = sections;
     case.name = format!("{} / {sections} sections", study.name);
     let case_name = format!("track of {sections} sections");
-    let outcome = runner.run(&case).map_err(|source| StudiesError::Case { case: case_name.clone(), source })?;
+    let outcome = runner.run(&case).map_err(|source| StudiesError::Case {
+        case: case_name.clone(),
+        source,
+    })?;
     let cv = outcome_cv(&outcome, &settings, &case_name)?;
     let section_length_m = section_length(study);
     let counts = sections as usize;
     let length_m: Vec<f64> = (1..=counts).map(|n| n as f64 * section_length_m).collect();
     let mut series = Vec::new();
     if let Some(full) = cv.table() {
-        let partial: Vec<CvTable> = (1..=counts).map(|n| full.over_first_sections(n, settings.spread)).collect();
+        let partial: Vec<CvTable> = (1..=counts)
+            .map(|n| full.over_first_sections(n, settings.spread))
+            .collect();
         for j in 1..=2 {
             for row in &full.rows {
-                let values: Vec<f64> = partial.iter().map(|t| t.value(row.i, j).unwrap_or(f64::NAN)).collect();
+                let values: Vec<f64> = partial
+                    .iter()
+                    .map(|t| t.value(row.i, j).unwrap_or(f64::NAN))
+                    .collect();
                 let settling_sections = settling_count(&values, band);
                 series.push(CvSeries {
                     i: row.i,
@@ -140,7 +155,10 @@ pub fn track_length(study: &Study, sections: u32, band: f64, runner: &dyn RunCas
         if members.is_empty() || members.iter().any(|s| !s.settled) {
             return None;
         }
-        members.iter().filter_map(|s| s.settling_length_m).reduce(f64::max)
+        members
+            .iter()
+            .filter_map(|s| s.settling_length_m)
+            .reduce(f64::max)
     };
     Ok(TrackLengthResult {
         sections,
@@ -161,29 +179,60 @@ impl TrackLengthResult {
         let mut out = String::new();
         let _ = writeln!(out, "Track length (paper §4.2, Figures 14-17): {} sections of {} m; settled = within ±{}% of the {}-section value from there on", self.sections, self.section_length_m, 100.0 * self.band, self.sections);
         if let CaseCv::Derailed { derailment } = &self.cv {
-            let _ = writeln!(out, "DERAILED at s = {:.1} m, t = {:.2} s: {}", derailment.distance_m, derailment.time_s, derailment.reason);
+            let _ = writeln!(
+                out,
+                "DERAILED at s = {:.1} m, t = {:.2} s: {}",
+                derailment.distance_m, derailment.time_s, derailment.reason
+            );
             return out;
         }
-        let _ = write!(out, "{:>2} {:>1}  {:<8} {:>10} {:>9}", "i", "j", "CV", "settles[m]", "sections");
+        let _ = write!(
+            out,
+            "{:>2} {:>1}  {:<8} {:>10} {:>9}",
+            "i", "j", "CV", "settles[m]", "sections"
+        );
         for n in 1..=self.sections {
             let _ = write!(out, " {:>7}", format!("n={n}"));
         }
         out.push('\n');
         for s in &self.series {
-            let name_width = s.name.chars().filter(|c| !('\u{0300}'..='\u{036f}').contains(c)).count();
+            let name_width = s
+                .name
+                .chars()
+                .filter(|c| !('\u{0300}'..='\u{036f}').contains(c))
+                .count();
             let settles = match (s.settling_length_m, s.settled) {
                 (Some(length), true) => format!("{length:.0}"),
                 (Some(_), false) => "not yet".to_string(),
                 (None, _) => "-".to_string(),
             };
-            let _ = write!(out, "{:>2} {:>1}  {}{} {:>10} {:>9}", s.i, s.j, s.name, " ".repeat(8usize.saturating_sub(name_width)), settles, s.settling_sections.map(|n| n.to_string()).unwrap_or_else(|| "-".into()));
+            let _ = write!(
+                out,
+                "{:>2} {:>1}  {}{} {:>10} {:>9}",
+                s.i,
+                s.j,
+                s.name,
+                " ".repeat(8usize.saturating_sub(name_width)),
+                settles,
+                s.settling_sections
+                    .map(|n| n.to_string())
+                    .unwrap_or_else(|| "-".into())
+            );
             for value in &s.values {
                 let _ = write!(out, " {value:>7.3}");
             }
             out.push('\n');
         }
-        let show = |v: Option<f64>| v.map(|l| format!("{l:.0} m")).unwrap_or_else(|| "- (not all settled within the run)".into());
-        let _ = writeln!(out, "running safety CVs settled after {}, ride CVs after {}", show(self.safety_settling_length_m), show(self.ride_settling_length_m));
+        let show = |v: Option<f64>| {
+            v.map(|l| format!("{l:.0} m"))
+                .unwrap_or_else(|| "- (not all settled within the run)".into())
+        };
+        let _ = writeln!(
+            out,
+            "running safety CVs settled after {}, ride CVs after {}",
+            show(self.safety_settling_length_m),
+            show(self.ride_settling_length_m)
+        );
         out
     }
 }

@@ -33,35 +33,62 @@ pub fn reference_case(study: &Study, reference: Option<&[f64]>) -> Result<Study,
         None => Ok(study.clone()),
         Some(x) => {
             if x.len() != study.design_variables.len() {
-                return Err(StudiesError::ReferenceLength { found: x.len(), expected: study.design_variables.len() });
+                return Err(StudiesError::ReferenceLength {
+                    found: x.len(),
+                    expected: study.design_variables.len(),
+                });
             }
-            study.with_design_point(x).map_err(|source| StudiesError::Study { context: "reference".into(), source })
+            study
+                .with_design_point(x)
+                .map_err(|source| StudiesError::Study {
+                    context: "reference".into(),
+                    source,
+                })
         }
     }
 }
 
 /// Weights of eq. (11) from a reference CV table.
 pub fn weights_of_table(table: &CvTable, case: &str) -> Result<Weights, StudiesError> {
-    weights_from_reference(table).map_err(|source| StudiesError::Objective { case: case.to_string(), source })
+    weights_from_reference(table).map_err(|source| StudiesError::Objective {
+        case: case.to_string(),
+        source,
+    })
 }
 
 /// The reference case's CVs from an already run outcome, refusing a derailed reference.
 pub(crate) fn reference_table(cv: CaseCv, case: &str) -> Result<CvTable, StudiesError> {
     match cv {
         CaseCv::Completed { table } => Ok(table),
-        CaseCv::Derailed { derailment } => Err(StudiesError::ReferenceDerailed { case: case.to_string(), reason: derailment.reason, distance_m: derailment.distance_m }),
+        CaseCv::Derailed { derailment } => Err(StudiesError::ReferenceDerailed {
+            case: case.to_string(),
+            reason: derailment.reason,
+            distance_m: derailment.distance_m,
+        }),
     }
 }
 
 /// Runs the reference design and computes its weights (eq. 11).
-pub fn reference_weights(study: &Study, reference: Option<&[f64]>, runner: &dyn RunCase) -> Result<ReferenceWeightsResult, StudiesError> {
+pub fn reference_weights(
+    study: &Study,
+    reference: Option<&[f64]>,
+    runner: &dyn RunCase,
+) -> Result<ReferenceWeightsResult, StudiesError> {
     let settings = homologation_settings(study)?;
     let case = reference_case(study, reference)?;
     let name = "reference design";
-    let outcome = runner.run(&case).map_err(|source| StudiesError::Case { case: name.into(), source })?;
+    let outcome = runner.run(&case).map_err(|source| StudiesError::Case {
+        case: name.into(),
+        source,
+    })?;
     let table = reference_table(outcome_cv(&outcome, &settings, name)?, name)?;
     let weights = weights_of_table(&table, name)?;
-    Ok(ReferenceWeightsResult { reference_x: reference.map(<[f64]>::to_vec), cv_table: table, weights, cost: outcome.cost })
+    Ok(ReferenceWeightsResult {
+        reference_x: reference.map(<[f64]>::to_vec),
+        cv_table: table,
+        weights,
+        cost: outcome.cost,
+    })
 }
 
 impl ReferenceWeightsResult {

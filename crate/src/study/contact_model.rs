@@ -3,7 +3,9 @@
 //! name the study field.
 
 use super::{Contact, FieldError, Study};
-use crate::contact::{ContactModel, ContactSettings, CreepModel as ContactCreepModel, WheelsetGeometry};
+use crate::contact::{
+    ContactModel, ContactSettings, CreepModel as ContactCreepModel, WheelsetGeometry,
+};
 use crate::profile::{RailProfile, WheelProfile};
 
 /// Smoothing length of imported profiles (mm, Reinsch spline, see `profile`): 1 mm keeps a
@@ -19,7 +21,12 @@ impl Study {
             super::WheelProfile::S1002 => WheelProfile::s1002(),
             super::WheelProfile::Points { points_mm } => {
                 let points: Vec<(f64, f64)> = points_mm.iter().map(|p| (p[0], p[1])).collect();
-                WheelProfile::from_points_mm("wheel", &points, None, IMPORT_SMOOTHING_MM).map_err(|error| FieldError { path: "wheel_rail.wheel_profile.points_mm".into(), message: error.to_string() })?
+                WheelProfile::from_points_mm("wheel", &points, None, IMPORT_SMOOTHING_MM).map_err(
+                    |error| FieldError {
+                        path: "wheel_rail.wheel_profile.points_mm".into(),
+                        message: error.to_string(),
+                    },
+                )?
             }
         };
         let rail = match &self.wheel_rail.rail_profile {
@@ -27,7 +34,12 @@ impl Study {
             super::RailProfile::Uic60E1 => RailProfile::uic60_60e1(),
             super::RailProfile::Points { points_mm } => {
                 let points: Vec<(f64, f64)> = points_mm.iter().map(|p| (p[0], p[1])).collect();
-                RailProfile::from_points_mm("rail", &points, IMPORT_SMOOTHING_MM).map_err(|error| FieldError { path: "wheel_rail.rail_profile.points_mm".into(), message: error.to_string() })?
+                RailProfile::from_points_mm("rail", &points, IMPORT_SMOOTHING_MM).map_err(
+                    |error| FieldError {
+                        path: "wheel_rail.rail_profile.points_mm".into(),
+                        message: error.to_string(),
+                    },
+                )?
             }
         };
         let geometry = WheelsetGeometry {
@@ -54,7 +66,10 @@ impl Study {
                 },
                 _ => "contact",
             };
-            FieldError { path: path.into(), message: error.to_string() }
+            FieldError {
+                path: path.into(),
+                message: error.to_string(),
+            }
         })
     }
 }
@@ -92,7 +107,9 @@ mod tests {
     #[test]
     fn bad_imported_profile_names_the_field() {
         let mut study = default_study();
-        study.wheel_rail.wheel_profile = crate::study::WheelProfile::Points { points_mm: vec![[0.0, 0.0], [1.0, 0.1], [2.0, 0.2]] };
+        study.wheel_rail.wheel_profile = crate::study::WheelProfile::Points {
+            points_mm: vec![[0.0, 0.0], [1.0, 0.1], [2.0, 0.2]],
+        };
         let error = study.contact_model().unwrap_err();
         assert_eq!(error.path, "wheel_rail.wheel_profile.points_mm");
         assert!(error.message.contains("at least 10"), "{}", error.message);

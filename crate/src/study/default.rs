@@ -55,9 +55,18 @@ pub const SCENARIOS: [(&str, &str); 6] = [
     ),
     ("T2", "R = 500 m, cant 5°, no irregularities"),
     ("T3", "R = 200 m, cant 5°, no irregularities"),
-    ("T4", "R = 1000 m, cant 5°, synthetic ERRI B176 high irregularities"),
-    ("T5", "R = 500 m, cant 5°, synthetic ERRI B176 high irregularities"),
-    ("T6", "R = 200 m, cant 5°, synthetic ERRI B176 high irregularities"),
+    (
+        "T4",
+        "R = 1000 m, cant 5°, synthetic ERRI B176 high irregularities",
+    ),
+    (
+        "T5",
+        "R = 500 m, cant 5°, synthetic ERRI B176 high irregularities",
+    ),
+    (
+        "T6",
+        "R = 200 m, cant 5°, synthetic ERRI B176 high irregularities",
+    ),
 ];
 
 const CANT_5_DEG: f64 = 5.0 * std::f64::consts::PI / 180.0;
@@ -147,7 +156,11 @@ fn suspension(bodies: &[Body]) -> Vec<SpringDamper> {
                     k: row.k,
                     c: row.c,
                     free_length: row.free_length,
-                    point_i: [row.point_i[0] + shift, sign * row.point_i[1], row.point_i[2]],
+                    point_i: [
+                        row.point_i[0] + shift,
+                        sign * row.point_i[1],
+                        row.point_i[2],
+                    ],
                     point_j: [row.point_j[0], sign * row.point_j[1], row.point_j[2]],
                 });
             }
@@ -167,7 +180,11 @@ fn suspension(bodies: &[Body]) -> Vec<SpringDamper> {
                     k: row.k,
                     c: row.c,
                     free_length: row.free_length,
-                    point_i: [row.point_i[0] + shift, sign * row.point_i[1], row.point_i[2]],
+                    point_i: [
+                        row.point_i[0] + shift,
+                        sign * row.point_i[1],
+                        row.point_i[2],
+                    ],
                     point_j: [row.point_j[0], sign * row.point_j[1], row.point_j[2]],
                 });
             }
@@ -383,7 +400,11 @@ pub fn scenario_study(name: &str) -> Result<Study, StudyError> {
         "T4" => (1000.0, true),
         "T5" => (500.0, true),
         "T6" => (200.0, true),
-        _ => return Err(StudyError::UnknownScenario { name: name.to_string() }),
+        _ => {
+            return Err(StudyError::UnknownScenario {
+                name: name.to_string(),
+            })
+        }
     };
     let mut study = default_study();
     study.name = format!("paper {key} x 8");

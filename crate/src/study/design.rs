@@ -28,16 +28,15 @@ impl DesignVariable {
             DesignVariableKind::Nca => Some(study.run.nca),
             DesignVariableKind::Suspension => {
                 let (group, property) = (self.group?, self.property?);
-                let mut values =
-                    study
-                        .vehicle
-                        .spring_dampers
-                        .iter()
-                        .filter(|e| e.group == group)
-                        .map(|e| match property {
-                            SuspensionProperty::K => e.k,
-                            SuspensionProperty::C => e.c,
-                        });
+                let mut values = study
+                    .vehicle
+                    .spring_dampers
+                    .iter()
+                    .filter(|e| e.group == group)
+                    .map(|e| match property {
+                        SuspensionProperty::K => e.k,
+                        SuspensionProperty::C => e.c,
+                    });
                 let first = values.next()?;
                 values.all(|v| v == first).then_some(first)
             }
@@ -48,7 +47,9 @@ impl DesignVariable {
     pub fn bounds(&self, study: &Study) -> Option<(f64, f64)> {
         match (self.lower, self.upper, self.chi) {
             (Some(lower), Some(upper), None) => Some((lower, upper)),
-            (None, None, Some(chi)) => self.original_value(study).map(|v0| (chi * v0, (2.0 - chi) * v0)),
+            (None, None, Some(chi)) => self
+                .original_value(study)
+                .map(|v0| (chi * v0, (2.0 - chi) * v0)),
             _ => None,
         }
     }
@@ -107,7 +108,12 @@ impl Study {
             match (dv.kind, dv.group, dv.property) {
                 (DesignVariableKind::Nca, _, _) => study.run.nca = *value,
                 (DesignVariableKind::Suspension, Some(group), Some(property)) => {
-                    for element in study.vehicle.spring_dampers.iter_mut().filter(|e| e.group == group) {
+                    for element in study
+                        .vehicle
+                        .spring_dampers
+                        .iter_mut()
+                        .filter(|e| e.group == group)
+                    {
                         match property {
                             SuspensionProperty::K => element.k = *value,
                             SuspensionProperty::C => element.c = *value,
@@ -134,7 +140,10 @@ impl Vehicle {
 
     /// The wheelsets W1, W2, … in order from the front.
     pub fn wheelsets(&self) -> Vec<&Body> {
-        self.bodies.iter().filter(|b| b.role == BodyRole::Wheelset).collect()
+        self.bodies
+            .iter()
+            .filter(|b| b.role == BodyRole::Wheelset)
+            .collect()
     }
 }
 
@@ -147,7 +156,9 @@ mod tests {
     #[test]
     fn table_8_optimum_is_applied_to_every_element_of_the_groups() {
         let study = default_study();
-        let optimum = study.with_design_point(&[1.893e6, 0.325e6, 1.163e6, 0.625]).unwrap();
+        let optimum = study
+            .with_design_point(&[1.893e6, 0.325e6, 1.163e6, 0.625])
+            .unwrap();
         assert_eq!(optimum.run.nca, 0.625);
         for element in &optimum.vehicle.spring_dampers {
             let expected = match element.group {
@@ -169,7 +180,9 @@ mod tests {
         // Table 8: NCA 0.625 m/s² → 38.54 m/s.
         let speed = optimum.speed_for_nca(optimum.run.nca).unwrap();
         assert!((speed - 38.54).abs() < 0.005, "speed {speed} vs 38.54 m/s");
-        let error = study.with_design_point(&[2.0e6, 1e6, 1e6, 0.5]).unwrap_err();
+        let error = study
+            .with_design_point(&[2.0e6, 1e6, 1e6, 0.5])
+            .unwrap_err();
         assert!(
             error
                 .to_string()

@@ -156,7 +156,9 @@ fn deserialize(json: &str) -> Result<Study, FieldError> {
 
 /// Parses and validates a study.
 pub fn parse_study(json: &str) -> Result<Study, StudyError> {
-    let study = deserialize(json).map_err(|error| StudyError::Invalid { errors: vec![error] })?;
+    let study = deserialize(json).map_err(|error| StudyError::Invalid {
+        errors: vec![error],
+    })?;
     let errors = validate(&study);
     if errors.is_empty() {
         Ok(study)
@@ -175,7 +177,8 @@ pub fn check_study(json: &str) -> Vec<FieldError> {
 
 /// Pretty JSON of a study (floats written so that they parse back to the same bits).
 pub fn to_json(study: &Study) -> String {
-    serde_json::to_string_pretty(study).unwrap_or_else(|error| format!("{{\"error\": \"{error}\"}}"))
+    serde_json::to_string_pretty(study)
+        .unwrap_or_else(|error| format!("{{\"error\": \"{error}\"}}"))
 }
 
 impl Study {
@@ -220,11 +223,12 @@ impl Study {
                     file: file.clone(),
                     message,
                 })?;
-                let record =
-                    track::irregularity::parse_measured_csv(&text).map_err(|error| StudyError::MeasuredFile {
+                let record = track::irregularity::parse_measured_csv(&text).map_err(|error| {
+                    StudyError::MeasuredFile {
                         file: file.clone(),
                         message: error.to_string(),
-                    })?;
+                    }
+                })?;
                 IrregularitySpec::Measured {
                     record,
                     blend_length: *blend_length,
@@ -294,12 +298,14 @@ impl Study {
 
     /// The running speed for a non-compensated acceleration `nca` (eq. 6), m/s.
     pub fn speed_for_nca(&self, nca: f64) -> Result<f64, StudyError> {
-        let (radius, cant) = self.speed_reference_curve().ok_or_else(|| StudyError::Invalid {
-            errors: vec![FieldError {
-                path: "run.speed_reference.section".into(),
-                message: "is not a curve section".into(),
-            }],
-        })?;
+        let (radius, cant) = self
+            .speed_reference_curve()
+            .ok_or_else(|| StudyError::Invalid {
+                errors: vec![FieldError {
+                    path: "run.speed_reference.section".into(),
+                    message: "is not a curve section".into(),
+                }],
+            })?;
         Ok(track::speed_from_nca(nca, radius, cant)?)
     }
 }

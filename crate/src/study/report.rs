@@ -52,7 +52,10 @@ pub struct TrackSamplesReport {
 }
 
 /// Builds the study's track.
-pub fn build_track(study: &Study, read_file: &dyn Fn(&str) -> Result<String, String>) -> Result<Track, StudyError> {
+pub fn build_track(
+    study: &Study,
+    read_file: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<Track, StudyError> {
     Ok(Track::build(&study.track_definition(read_file)?)?)
 }
 

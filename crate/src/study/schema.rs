@@ -345,8 +345,15 @@ pub struct Run {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Filter {
-    LowPass { cutoff_hz: f64, poles: u32 },
-    BandPass { low_hz: f64, high_hz: f64, poles: u32 },
+    LowPass {
+        cutoff_hz: f64,
+        poles: u32,
+    },
+    BandPass {
+        low_hz: f64,
+        high_hz: f64,
+        poles: u32,
+    },
 }
 
 /// Statistic of one track section's filtered signal (paper Table 3).

@@ -4,7 +4,12 @@
 use super::*;
 
 fn body<'a>(study: &'a Study, name: &str) -> &'a Body {
-    study.vehicle.bodies.iter().find(|b| b.name == name).unwrap()
+    study
+        .vehicle
+        .bodies
+        .iter()
+        .find(|b| b.name == name)
+        .unwrap()
 }
 
 /// Attachment point of an element end in the nominal configuration: centre of mass + point.
@@ -48,8 +53,17 @@ fn default_vehicle_has_every_element_the_symmetry_implies() {
         "primary {primary}, secondary {secondary}"
     );
     for group in SuspensionGroup::ALL {
-        let count = study.vehicle.spring_dampers.iter().filter(|e| e.group == group).count();
-        let expected = if group.as_str().starts_with("ps") { 8 } else { 4 };
+        let count = study
+            .vehicle
+            .spring_dampers
+            .iter()
+            .filter(|e| e.group == group)
+            .count();
+        let expected = if group.as_str().starts_with("ps") {
+            8
+        } else {
+            4
+        };
         assert_eq!(count, expected, "group {}", group.as_str());
     }
     // Mirror symmetry about the XZ plane through the bodies' centres of mass: left and right
@@ -146,7 +160,11 @@ fn default_design_variables_and_weights_are_the_papers() {
     let study = default_study();
     assert_eq!(study.design_variables.len(), 4);
     assert_eq!(
-        (study.homologation.alpha, study.homologation.beta, study.objective.mu),
+        (
+            study.homologation.alpha,
+            study.homologation.beta,
+            study.objective.mu
+        ),
         (0.7, 0.3, 0.5)
     );
     assert_eq!(study.homologation.quantities.len(), 16);
@@ -172,7 +190,10 @@ fn every_scenario_is_valid_and_unknown_names_are_refused() {
         let errors = validate(&study);
         assert!(errors.is_empty(), "{name}: {errors:?}");
     }
-    assert!(matches!(scenario_study("T7"), Err(StudyError::UnknownScenario { .. })));
+    assert!(matches!(
+        scenario_study("T7"),
+        Err(StudyError::UnknownScenario { .. })
+    ));
 }
 
 fn errors_of(mutate: impl FnOnce(&mut serde_json::Value)) -> Vec<FieldError> {
@@ -182,7 +203,9 @@ fn errors_of(mutate: impl FnOnce(&mut serde_json::Value)) -> Vec<FieldError> {
 }
 
 fn has(errors: &[FieldError], path: &str, fragment: &str) -> bool {
-    errors.iter().any(|e| e.path == path && e.message.contains(fragment))
+    errors
+        .iter()
+        .any(|e| e.path == path && e.message.contains(fragment))
 }
 
 #[test]
@@ -198,7 +221,10 @@ fn every_error_is_collected_with_its_path() {
         ("vehicle.bodies[2].mass", "must be > 0"),
         ("vehicle.spring_dampers[5].body_j", "no body named \"w9\""),
         ("track.sections[2].radius", "must be between"),
-        ("homologation.quantities[3].channel", "unknown channel \"ay_roof\""),
+        (
+            "homologation.quantities[3].channel",
+            "unknown channel \"ay_roof\"",
+        ),
         ("optimiser.seed", "2^53"),
     ] {
         assert!(
@@ -206,7 +232,10 @@ fn every_error_is_collected_with_its_path() {
             "missing {path}: {fragment} in {errors:#?}"
         );
     }
-    assert_eq!(errors[0].to_string(), "vehicle.bodies[2].mass: must be > 0 (got -1)");
+    assert_eq!(
+        errors[0].to_string(),
+        "vehicle.bodies[2].mass: must be > 0 (got -1)"
+    );
 }
 
 #[test]
@@ -235,20 +264,26 @@ fn typos_and_type_errors_name_the_field() {
 fn track_continuity_is_checked() {
     let errors = errors_of(|v| v["track"]["sections"][1]["end_cant"] = serde_json::json!(0.05));
     assert!(has(&errors, "track.sections[2]", "cant"), "{errors:#?}");
-    let errors = errors_of(|v| v["track"]["sections"][3]["end_curvature"] = serde_json::json!(0.001));
-    assert!(has(&errors, "track.sections[4]", "curvature"), "{errors:#?}");
+    let errors =
+        errors_of(|v| v["track"]["sections"][3]["end_curvature"] = serde_json::json!(0.001));
+    assert!(
+        has(&errors, "track.sections[4]", "curvature"),
+        "{errors:#?}"
+    );
 }
 
 #[test]
 fn design_variable_forms_are_checked() {
     let errors = errors_of(|v| {
-        v["design_variables"][0] =
-            serde_json::json!({"kind": "suspension", "group": "ps_long", "property": "k", "chi": 0.1});
-        v["design_variables"][1] = serde_json::json!({"kind": "suspension", "group": "ps_lat", "lower": 1.0});
+        v["design_variables"][0] = serde_json::json!({"kind": "suspension", "group": "ps_long", "property": "k", "chi": 0.1});
+        v["design_variables"][1] =
+            serde_json::json!({"kind": "suspension", "group": "ps_lat", "lower": 1.0});
         v["design_variables"][3]["upper"] = serde_json::json!(-1.0);
     });
     assert!(
-        !errors.iter().any(|e| e.path.starts_with("design_variables[0]")),
+        !errors
+            .iter()
+            .any(|e| e.path.starts_with("design_variables[0]")),
         "{errors:#?}"
     );
     assert!(
@@ -256,7 +291,11 @@ fn design_variable_forms_are_checked() {
         "{errors:#?}"
     );
     assert!(
-        has(&errors, "design_variables[1]", "either both lower and upper"),
+        has(
+            &errors,
+            "design_variables[1]",
+            "either both lower and upper"
+        ),
         "{errors:#?}"
     );
     assert!(

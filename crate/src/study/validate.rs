@@ -54,7 +54,10 @@ impl Collector {
     /// low ≤ value ≤ high.
     fn within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if !(value.is_finite() && value >= low && value <= high) {
-            self.push(path, format!("must be between {low} and {high} (got {value})"));
+            self.push(
+                path,
+                format!("must be between {low} and {high} (got {value})"),
+            );
         }
     }
 
@@ -94,7 +97,11 @@ pub fn validate(study: &Study) -> Vec<FieldError> {
         wheelset_count,
         study.run.output_rate_hz,
     );
-    objective(&mut c, &study.objective, study.homologation.quantities.len());
+    objective(
+        &mut c,
+        &study.objective,
+        study.homologation.quantities.len(),
+    );
     design_variables(
         &mut c,
         &study.design_variables,
@@ -118,7 +125,8 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
         c.push("vehicle.bodies", "must list at least one body");
     }
     let mut names = HashSet::new();
-    let roles: HashMap<&str, BodyRole> = v.bodies.iter().map(|b| (b.name.as_str(), b.role)).collect();
+    let roles: HashMap<&str, BodyRole> =
+        v.bodies.iter().map(|b| (b.name.as_str(), b.role)).collect();
     let mut carbodies = 0;
     let mut previous_wheelset_x: Option<f64> = None;
     let mut wheelsets = 0;
@@ -148,11 +156,20 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
             }
         }
         match (&body.bogie, body.role) {
-            (None, BodyRole::Wheelset) => c.push(format!("{path}.bogie"), "a wheelset must name its bogie frame"),
+            (None, BodyRole::Wheelset) => c.push(
+                format!("{path}.bogie"),
+                "a wheelset must name its bogie frame",
+            ),
             (Some(bogie), BodyRole::Wheelset) => match roles.get(bogie.as_str()) {
                 Some(BodyRole::BogieFrame) => {}
-                Some(_) => c.push(format!("{path}.bogie"), format!("\"{bogie}\" is not a bogie_frame")),
-                None => c.push(format!("{path}.bogie"), format!("no body named \"{bogie}\"")),
+                Some(_) => c.push(
+                    format!("{path}.bogie"),
+                    format!("\"{bogie}\" is not a bogie_frame"),
+                ),
+                None => c.push(
+                    format!("{path}.bogie"),
+                    format!("no body named \"{bogie}\""),
+                ),
             },
             (Some(_), _) => c.push(format!("{path}.bogie"), "only a wheelset names a bogie"),
             (None, _) => {}
@@ -173,7 +190,10 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
         c.name(&format!("{path}.name"), &element.name, &mut element_names);
         for (field, body) in [("body_i", &element.body_i), ("body_j", &element.body_j)] {
             if !roles.contains_key(body.as_str()) {
-                c.push(format!("{path}.{field}"), format!("no body named \"{body}\""));
+                c.push(
+                    format!("{path}.{field}"),
+                    format!("no body named \"{body}\""),
+                );
             }
         }
         if element.body_i == element.body_j {
@@ -190,7 +210,10 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
         let path = format!("vehicle.measurement_points[{index}]");
         c.name(&format!("{path}.name"), &mp.name, &mut point_names);
         if !roles.contains_key(mp.body.as_str()) {
-            c.push(format!("{path}.body"), format!("no body named \"{}\"", mp.body));
+            c.push(
+                format!("{path}.body"),
+                format!("no body named \"{}\"", mp.body),
+            );
         }
         point(c, &format!("{path}.point"), &mp.point);
     }
@@ -199,7 +222,10 @@ fn vehicle(c: &mut Collector, v: &Vehicle) -> usize {
 
 fn profile_points(c: &mut Collector, path: &str, points: &[[f64; 2]]) {
     if points.len() < 4 {
-        c.push(path, format!("needs at least 4 points (got {})", points.len()));
+        c.push(
+            path,
+            format!("needs at least 4 points (got {})", points.len()),
+        );
     }
     for (index, p) in points.iter().enumerate() {
         point(c, &format!("{path}[{index}]"), p);
@@ -223,18 +249,31 @@ fn wheel_rail(c: &mut Collector, w: &WheelRail, gauge: f64) {
     if let RailProfile::Points { points_mm } = &w.rail_profile {
         profile_points(c, "wheel_rail.rail_profile.points_mm", points_mm);
     }
-    c.within("wheel_rail.nominal_rolling_radius", w.nominal_rolling_radius, 0.1, 1.5);
+    c.within(
+        "wheel_rail.nominal_rolling_radius",
+        w.nominal_rolling_radius,
+        0.1,
+        1.5,
+    );
     c.positive("wheel_rail.flange_back_spacing", w.flange_back_spacing);
     if w.flange_back_spacing.is_finite() && gauge.is_finite() && w.flange_back_spacing >= gauge {
         c.push(
             "wheel_rail.flange_back_spacing",
-            format!("must be smaller than track.gauge ({} ≥ {gauge})", w.flange_back_spacing),
+            format!(
+                "must be smaller than track.gauge ({} ≥ {gauge})",
+                w.flange_back_spacing
+            ),
         );
     }
 }
 
 fn contact(c: &mut Collector, k: &Contact) {
-    c.within("contact.friction_coefficient", k.friction_coefficient, 1e-6, 1.0);
+    c.within(
+        "contact.friction_coefficient",
+        k.friction_coefficient,
+        1e-6,
+        1.0,
+    );
     c.positive("contact.youngs_modulus", k.youngs_modulus);
     if !(k.poisson_ratio.is_finite() && (0.0..0.5).contains(&k.poisson_ratio)) {
         c.push(
@@ -242,7 +281,12 @@ fn contact(c: &mut Collector, k: &Contact) {
             format!("must be ≥ 0 and < 0.5 (got {})", k.poisson_ratio),
         );
     }
-    c.within("contact.restitution_coefficient", k.restitution_coefficient, 0.0, 1.0);
+    c.within(
+        "contact.restitution_coefficient",
+        k.restitution_coefficient,
+        0.0,
+        1.0,
+    );
 }
 
 /// Signed curvature and cant at the end of a section.
@@ -326,7 +370,12 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
             } => {
                 c.positive(&format!("{path}.length"), *l);
                 c.within(&format!("{path}.end_curvature"), *end_curvature, -0.1, 0.1);
-                c.within(&format!("{path}.end_cant"), *end_cant, -MAX_CANT_RAD, MAX_CANT_RAD);
+                c.within(
+                    &format!("{path}.end_cant"),
+                    *end_cant,
+                    -MAX_CANT_RAD,
+                    MAX_CANT_RAD,
+                );
             }
             TrackSection::Curve {
                 radius,
@@ -359,7 +408,11 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
         );
     } else if t.repeats > 1 {
         // The first section follows the last one of the previous repetition.
-        let first_start = t.sections.first().and_then(section_start).unwrap_or((0.0, 0.0));
+        let first_start = t
+            .sections
+            .first()
+            .and_then(section_start)
+            .unwrap_or((0.0, 0.0));
         let what = "the start of the first section, which follows it when the track repeats";
         if !t.sections.is_empty() {
             continuity(
@@ -442,7 +495,9 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
                 if last.is_finite() && total.is_finite() && *last < total {
                     c.push(
                         format!("track.irregularities.s[{}]", s.len() - 1),
-                        format!("the record ends at {last} m, before the end of the track ({total} m)"),
+                        format!(
+                            "the record ends at {last} m, before the end of the track ({total} m)"
+                        ),
                     );
                 }
             }
@@ -460,12 +515,27 @@ fn track(c: &mut Collector, t: &TrackSpec) -> f64 {
                     format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {seed})"),
                 );
             }
-            c.within("track.irregularities.wavelength_min", *wavelength_min, 0.1, 1000.0);
-            c.within("track.irregularities.wavelength_max", *wavelength_max, 0.1, 1000.0);
-            if wavelength_min.is_finite() && wavelength_max.is_finite() && !(wavelength_max > wavelength_min) {
+            c.within(
+                "track.irregularities.wavelength_min",
+                *wavelength_min,
+                0.1,
+                1000.0,
+            );
+            c.within(
+                "track.irregularities.wavelength_max",
+                *wavelength_max,
+                0.1,
+                1000.0,
+            );
+            if wavelength_min.is_finite()
+                && wavelength_max.is_finite()
+                && !(wavelength_max > wavelength_min)
+            {
                 c.push(
                     "track.irregularities.wavelength_max",
-                    format!("must be greater than wavelength_min ({wavelength_max} ≤ {wavelength_min})"),
+                    format!(
+                        "must be greater than wavelength_min ({wavelength_max} ≤ {wavelength_min})"
+                    ),
                 );
             } else if total.is_finite() && total > 0.0 && *wavelength_min >= 0.1 {
                 if let Err(points) = grid_size_for(total, *wavelength_min, *wavelength_max) {
@@ -488,7 +558,11 @@ fn run(c: &mut Collector, r: &Run, t: &TrackSpec) {
         SpeedReference::CurveSection { section } => match t.sections.get(*section) {
             Some(TrackSection::Curve { radius, cant, .. }) => {
                 let g = crate::track::GRAVITY;
-                if radius.is_finite() && cant.is_finite() && r.nca.is_finite() && r.nca + g * libm::sin(*cant) < 0.0 {
+                if radius.is_finite()
+                    && cant.is_finite()
+                    && r.nca.is_finite()
+                    && r.nca + g * libm::sin(*cant) < 0.0
+                {
                     c.push(
                         "run.nca",
                         format!(
@@ -555,7 +629,10 @@ fn filter(c: &mut Collector, path: &str, f: &Filter, output_rate_hz: f64) {
         }
     };
     match f {
-        Filter::LowPass { cutoff_hz, poles: p } => {
+        Filter::LowPass {
+            cutoff_hz,
+            poles: p,
+        } => {
             frequency(c, "cutoff_hz", *cutoff_hz);
             poles(c, *p);
         }
@@ -577,7 +654,13 @@ fn filter(c: &mut Collector, path: &str, f: &Filter, output_rate_hz: f64) {
     }
 }
 
-fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count: usize, output_rate_hz: f64) {
+fn homologation(
+    c: &mut Collector,
+    h: &Homologation,
+    v: &Vehicle,
+    wheelset_count: usize,
+    output_rate_hz: f64,
+) {
     if h.quantities.is_empty() {
         c.push("homologation.quantities", "must list at least one quantity");
     }
@@ -613,9 +696,22 @@ fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count
                 low_percent,
                 high_percent,
             } => {
-                c.within(&format!("{path}.statistic.low_percent"), low_percent, 0.0, 100.0);
-                c.within(&format!("{path}.statistic.high_percent"), high_percent, 0.0, 100.0);
-                if low_percent.is_finite() && high_percent.is_finite() && !(low_percent < high_percent) {
+                c.within(
+                    &format!("{path}.statistic.low_percent"),
+                    low_percent,
+                    0.0,
+                    100.0,
+                );
+                c.within(
+                    &format!("{path}.statistic.high_percent"),
+                    high_percent,
+                    0.0,
+                    100.0,
+                );
+                if low_percent.is_finite()
+                    && high_percent.is_finite()
+                    && !(low_percent < high_percent)
+                {
                     c.push(
                         format!("{path}.statistic.high_percent"),
                         format!("must be above low_percent ({high_percent} ≤ {low_percent})"),
@@ -623,7 +719,9 @@ fn homologation(c: &mut Collector, h: &Homologation, v: &Vehicle, wheelset_count
                 }
             }
             Statistic::Rms => {}
-            Statistic::Percentile { percent } => c.within(&format!("{path}.statistic.percent"), percent, 0.0, 100.0),
+            Statistic::Percentile { percent } => {
+                c.within(&format!("{path}.statistic.percent"), percent, 0.0, 100.0)
+            }
         }
         c.within(&format!("{path}.k"), q.k, 0.0, 10.0);
         c.positive(&format!("{path}.limit_tangent"), q.limit_tangent);
@@ -661,7 +759,13 @@ fn objective(c: &mut Collector, o: &Objective, quantity_count: usize) {
     }
 }
 
-fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle, t: &TrackSpec, r: &Run) {
+fn design_variables(
+    c: &mut Collector,
+    variables: &[DesignVariable],
+    v: &Vehicle,
+    t: &TrackSpec,
+    r: &Run,
+) {
     if variables.is_empty() {
         c.push("design_variables", "must list at least one design variable");
     }
@@ -675,7 +779,11 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
                     if !seen.insert(format!("{}.{:?}", group.as_str(), property)) {
                         c.push(
                             &path,
-                            format!("{} {:?} is already a design variable", group.as_str(), property),
+                            format!(
+                                "{} {:?} is already a design variable",
+                                group.as_str(),
+                                property
+                            ),
                         );
                     }
                     let values: Vec<f64> = v
@@ -719,13 +827,22 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
                     c.push(&path, "nca is already a design variable");
                 }
                 if dv.group.is_some() {
-                    c.push(format!("{path}.group"), "only a suspension variable has a group");
+                    c.push(
+                        format!("{path}.group"),
+                        "only a suspension variable has a group",
+                    );
                 }
                 if dv.property.is_some() {
-                    c.push(format!("{path}.property"), "only a suspension variable has a property");
+                    c.push(
+                        format!("{path}.property"),
+                        "only a suspension variable has a property",
+                    );
                 }
                 if dv.chi.is_some() {
-                    c.push(format!("{path}.chi"), "the nca variable takes lower and upper, not chi");
+                    c.push(
+                        format!("{path}.chi"),
+                        "the nca variable takes lower and upper, not chi",
+                    );
                 }
             }
         }
@@ -740,7 +857,9 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
                     );
                 }
                 match dv.kind {
-                    DesignVariableKind::Suspension => c.non_negative(&format!("{path}.lower"), lower),
+                    DesignVariableKind::Suspension => {
+                        c.non_negative(&format!("{path}.lower"), lower)
+                    }
                     DesignVariableKind::Nca => {
                         c.within(&format!("{path}.lower"), lower, -3.0, 3.0);
                         c.within(&format!("{path}.upper"), upper, -3.0, 3.0);
@@ -759,9 +878,15 @@ fn design_variables(c: &mut Collector, variables: &[DesignVariable], v: &Vehicle
             }
             (None, None, Some(chi)) => {
                 if !(chi.is_finite() && chi > 0.0 && chi < 1.0) {
-                    c.push(format!("{path}.chi"), format!("must be > 0 and < 1 (got {chi})"));
+                    c.push(
+                        format!("{path}.chi"),
+                        format!("must be > 0 and < 1 (got {chi})"),
+                    );
                 }
-                if dv.kind == DesignVariableKind::Suspension && dv.group.is_some() && dv.property.is_some() {
+                if dv.kind == DesignVariableKind::Suspension
+                    && dv.group.is_some()
+                    && dv.property.is_some()
+                {
                     match original {
                         Some(v0) if v0 > 0.0 => {}
                         Some(v0) => c.push(format!("{path}.chi"), format!("the group's original value is {v0}; χ bounds need a value > 0")),
@@ -781,19 +906,28 @@ fn optimiser(c: &mut Collector, o: &Optimiser) {
     if o.budget < 1 || o.budget > 1_000_000 {
         c.push(
             "optimiser.budget",
-            format!("must be between 1 and 1000000 evaluations (got {})", o.budget),
+            format!(
+                "must be between 1 and 1000000 evaluations (got {})",
+                o.budget
+            ),
         );
     }
     if o.seed > MAX_SAFE_INTEGER {
         c.push(
             "optimiser.seed",
-            format!("must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {})", o.seed),
+            format!(
+                "must be at most 2^53 − 1 = {MAX_SAFE_INTEGER} (got {})",
+                o.seed
+            ),
         );
     }
     if o.workers > 256 {
         c.push(
             "optimiser.workers",
-            format!("must be at most 256 (got {}; 0 means one per core)", o.workers),
+            format!(
+                "must be at most 256 (got {}; 0 means one per core)",
+                o.workers
+            ),
         );
     }
 }

@@ -60,7 +60,11 @@ mod tests {
         let mut im = vec![0.0; n];
         transform(&mut re, &mut im, false);
         for k in 0..n {
-            let expected = if k == k0 || k == n - k0 { n as f64 / 2.0 } else { 0.0 };
+            let expected = if k == k0 || k == n - k0 {
+                n as f64 / 2.0
+            } else {
+                0.0
+            };
             assert!(
                 (re[k] - expected).abs() < 1e-9 && im[k].abs() < 1e-9,
                 "bin {k}: {} {} vs {expected}",
@@ -70,8 +74,12 @@ mod tests {
         }
         transform(&mut re, &mut im, true);
         for (i, value) in re.iter().enumerate() {
-            let expected = n as f64 * libm::cos(2.0 * std::f64::consts::PI * (k0 * i) as f64 / n as f64);
-            assert!((value - expected).abs() < 1e-9, "sample {i}: {value} vs {expected}");
+            let expected =
+                n as f64 * libm::cos(2.0 * std::f64::consts::PI * (k0 * i) as f64 / n as f64);
+            assert!(
+                (value - expected).abs() < 1e-9,
+                "sample {i}: {value} vs {expected}"
+            );
         }
     }
 }

@@ -38,7 +38,9 @@ pub enum Section {
 impl Section {
     pub fn length(&self) -> f64 {
         match *self {
-            Section::Tangent { length } | Section::Transition { length, .. } | Section::Curve { length, .. } => length,
+            Section::Tangent { length }
+            | Section::Transition { length, .. }
+            | Section::Curve { length, .. } => length,
         }
     }
 }
@@ -121,7 +123,11 @@ impl Segment {
             0.0
         };
         let last = self.knots.len().saturating_sub(1);
-        let index = if index < 0.0 { 0 } else { (index as usize).min(last) };
+        let index = if index < 0.0 {
+            0
+        } else {
+            (index as usize).min(last)
+        };
         let (kx, ky) = self.knots.get(index).copied().unwrap_or((self.x0, self.y0));
         let from = index as f64 * self.knot_spacing;
         let (dx, dy) = self.integrate(from, u);
@@ -204,7 +210,9 @@ impl Centreline {
                         (k0, c0, end_curvature, end_cant, Zone::Transition)
                     }
                     Section::Curve {
-                        curvature: k, cant: c, ..
+                        curvature: k,
+                        cant: c,
+                        ..
                     } => (k, c, k, c, Zone::Curve),
                 };
                 let (curvature_rate, cant_rate) = if length > 0.0 {
@@ -227,8 +235,10 @@ impl Centreline {
                     knots: Vec::new(),
                 };
                 if curvature_rate != 0.0 {
-                    let heading_change = curvature0.abs() * length + 0.5 * curvature_rate.abs() * length * length;
-                    let pieces = libm::ceil(heading_change / MAX_KNOT_HEADING_CHANGE).max(1.0) as usize;
+                    let heading_change =
+                        curvature0.abs() * length + 0.5 * curvature_rate.abs() * length * length;
+                    let pieces =
+                        libm::ceil(heading_change / MAX_KNOT_HEADING_CHANGE).max(1.0) as usize;
                     segment.knot_spacing = length / pieces as f64;
                     segment.knots.push((x, y));
                     let (mut kx, mut ky) = (x, y);
@@ -251,7 +261,9 @@ impl Centreline {
                 segments.push(segment);
             }
         }
-        let tail_zone = segments.last().map_or(Zone::Tangent, |segment| segment.zone);
+        let tail_zone = segments
+            .last()
+            .map_or(Zone::Tangent, |segment| segment.zone);
         let tail = Segment {
             start_s: s,
             length: f64::INFINITY,

@@ -108,7 +108,9 @@ impl Spectrum {
                 let av = FRA_AV_CM2.get(index).copied().unwrap_or(0.0) * 1e-4;
                 let c2 = FRA_OMEGA_C * FRA_OMEGA_C;
                 match component {
-                    Component::VerticalProfile | Component::Alignment => FRA_K * av * c2 / (w2 * (w2 + c2)),
+                    Component::VerticalProfile | Component::Alignment => {
+                        FRA_K * av * c2 / (w2 * (w2 + c2))
+                    }
                     Component::CrossLevel | Component::Gauge => 0.0,
                 }
             }
@@ -116,7 +118,12 @@ impl Spectrum {
     }
 
     /// ∫ S dΩ over the band by adaptive-free composite Simpson (20 000 panels), unit².
-    pub fn band_variance(self, component: Component, wavelength_min: f64, wavelength_max: f64) -> f64 {
+    pub fn band_variance(
+        self,
+        component: Component,
+        wavelength_min: f64,
+        wavelength_max: f64,
+    ) -> f64 {
         let (a, b) = (
             2.0 * std::f64::consts::PI / wavelength_max,
             2.0 * std::f64::consts::PI / wavelength_min,
@@ -134,7 +141,11 @@ impl Spectrum {
 
 /// Period P and grid size N of the synthesis for a track of `length` m, or Err(N) when the
 /// grid would exceed [`MAX_GRID_POINTS`].
-pub fn grid_size_for(length: f64, wavelength_min: f64, wavelength_max: f64) -> Result<(f64, usize), usize> {
+pub fn grid_size_for(
+    length: f64,
+    wavelength_min: f64,
+    wavelength_max: f64,
+) -> Result<(f64, usize), usize> {
     let harmonic_period = MIN_HARMONICS / (1.0 / wavelength_min - 1.0 / wavelength_max);
     let period = length.max(harmonic_period);
     let wanted = libm::ceil(period / (wavelength_min / POINTS_PER_SHORTEST_WAVELENGTH));
@@ -201,7 +212,13 @@ pub enum IrregularitySpec {
 }
 
 /// The CSV header of a measured record.
-pub const CSV_COLUMNS: [&str; 5] = ["s", "left_lateral", "left_vertical", "right_lateral", "right_vertical"];
+pub const CSV_COLUMNS: [&str; 5] = [
+    "s",
+    "left_lateral",
+    "left_vertical",
+    "right_lateral",
+    "right_vertical",
+];
 
 /// Parses a measured record (module docs); errors name the line and column.
 pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackError> {
@@ -219,7 +236,10 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
                 return Err(TrackError::Csv {
                     line,
                     column: String::new(),
-                    message: format!("header must be \"{}\" (got \"{trimmed}\")", CSV_COLUMNS.join(",")),
+                    message: format!(
+                        "header must be \"{}\" (got \"{trimmed}\")",
+                        CSV_COLUMNS.join(",")
+                    ),
                 });
             }
             header_seen = true;
@@ -229,7 +249,11 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
             return Err(TrackError::Csv {
                 line,
                 column: String::new(),
-                message: format!("expected {} values, found {}", CSV_COLUMNS.len(), cells.len()),
+                message: format!(
+                    "expected {} values, found {}",
+                    CSV_COLUMNS.len(),
+                    cells.len()
+                ),
             });
         }
         for (column, cell) in cells.iter().enumerate() {
@@ -339,10 +363,17 @@ impl RailIrregularities {
     }
 
     /// Builds the evaluator for a track of `length` m whose first tangent ends at `settle_end`.
-    pub fn build(spec: &IrregularitySpec, length: f64, settle_end: f64) -> Result<RailIrregularities, TrackError> {
+    pub fn build(
+        spec: &IrregularitySpec,
+        length: f64,
+        settle_end: f64,
+    ) -> Result<RailIrregularities, TrackError> {
         match spec {
             IrregularitySpec::None => Ok(RailIrregularities::none()),
-            IrregularitySpec::Measured { record, blend_length } => {
+            IrregularitySpec::Measured {
+                record,
+                blend_length,
+            } => {
                 let n = record.s.len();
                 for (name, column) in [
                     ("left_lateral", &record.left_lateral),
@@ -352,13 +383,17 @@ impl RailIrregularities {
                 ] {
                     if column.len() != n {
                         return Err(TrackError::Record {
-                            message: format!("{name} has {} values for {n} positions", column.len()),
+                            message: format!(
+                                "{name} has {} values for {n} positions",
+                                column.len()
+                            ),
                         });
                     }
                 }
                 if n < 2 || record.s.windows(2).any(|w| !(w[1] > w[0])) {
                     return Err(TrackError::Record {
-                        message: "positions s must be at least 2 and strictly increasing".to_string(),
+                        message: "positions s must be at least 2 and strictly increasing"
+                            .to_string(),
                     });
                 }
                 let first = record.s[0];
@@ -406,13 +441,19 @@ impl RailIrregularities {
                         reason: "needs 0 < wavelength_min < wavelength_max",
                     });
                 }
-                let (period, points) = grid_size_for(length, *wavelength_min, *wavelength_max).map_err(|points| {
-                    TrackError::GridTooLarge {
+                let (period, points) = grid_size_for(length, *wavelength_min, *wavelength_max)
+                    .map_err(|points| TrackError::GridTooLarge {
                         points,
                         limit: MAX_GRID_POINTS,
-                    }
-                })?;
-                let grids = synthesise(*spectrum, *seed, *wavelength_min, *wavelength_max, period, points);
+                    })?;
+                let grids = synthesise(
+                    *spectrum,
+                    *seed,
+                    *wavelength_min,
+                    *wavelength_max,
+                    period,
+                    points,
+                );
                 let step = period / points as f64;
                 const WRAP: usize = 3;
                 let rails = grids
@@ -463,7 +504,10 @@ impl RailIrregularities {
         let mut v = [(0.0, 0.0); 4];
         for (slot, rail) in v.iter_mut().zip(&self.rails) {
             let value = rail.at(x);
-            *slot = (weight * value.value, weight * value.slope + weight_slope * value.value);
+            *slot = (
+                weight * value.value,
+                weight * value.slope + weight_slope * value.value,
+            );
         }
         RailDeviations {
             left_lateral: v[0].0,
@@ -521,7 +565,17 @@ fn synthesise(
     points: usize,
 ) -> [Vec<f64>; 4] {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut component = |c| synthesise_component(spectrum, c, &mut rng, wavelength_min, wavelength_max, period, points);
+    let mut component = |c| {
+        synthesise_component(
+            spectrum,
+            c,
+            &mut rng,
+            wavelength_min,
+            wavelength_max,
+            period,
+            points,
+        )
+    };
     let vertical = component(Component::VerticalProfile);
     let alignment = component(Component::Alignment);
     let cross_level = component(Component::CrossLevel);

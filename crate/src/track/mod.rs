@@ -22,7 +22,9 @@ mod spline;
 mod zone;
 
 pub use geometry::{Centreline, Section, TrackPoint, ZoneSpan};
-pub use irregularity::{IrregularitySpec, MeasuredIrregularities, RailDeviations, RailIrregularities, Spectrum};
+pub use irregularity::{
+    IrregularitySpec, MeasuredIrregularities, RailDeviations, RailIrregularities, Spectrum,
+};
 pub use speed::{non_compensated_acceleration, speed_from_nca, GRAVITY};
 pub use zone::Zone;
 
@@ -236,7 +238,10 @@ impl Track {
         }
         let mut samples = TrackSamples::default();
         let mut positions: Vec<f64> = (0..count).map(|i| step * i as f64).collect();
-        if positions.last().is_some_and(|last| length - last > 1e-9 * length) {
+        if positions
+            .last()
+            .is_some_and(|last| length - last > 1e-9 * length)
+        {
             positions.push(length);
         }
         for s in positions {
@@ -263,7 +268,9 @@ impl Track {
     /// The deviations are sampled every λmin/16 (coarser beyond ~200 km), zero-padded to twice the length and filtered
     /// by an ideal (brick-wall) band-pass in the frequency domain.
     pub fn irregularity_std_in_band(&self, wavelength_min: f64, wavelength_max: f64) -> [f64; 4] {
-        if self.irregularities.is_none() || !(wavelength_min > 0.0 && wavelength_max > wavelength_min) {
+        if self.irregularities.is_none()
+            || !(wavelength_min > 0.0 && wavelength_max > wavelength_min)
+        {
             return [0.0; 4];
         }
         let (blend_start, blend_length) = self.irregularities.blend();
@@ -297,7 +304,12 @@ impl Track {
             }
             fft::transform(&mut re, &mut im, true);
             let scale = 1.0 / points as f64;
-            let mean_square = re.iter().take(count).map(|v| (v * scale) * (v * scale)).sum::<f64>() / count as f64;
+            let mean_square = re
+                .iter()
+                .take(count)
+                .map(|v| (v * scale) * (v * scale))
+                .sum::<f64>()
+                / count as f64;
             *value = mean_square.sqrt();
         }
         result

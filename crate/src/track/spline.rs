@@ -49,7 +49,11 @@ impl CubicSpline {
                 upper[i] = h1 / 6.0;
             }
             for i in (1..n - 1).rev() {
-                let next = if i + 1 < n - 1 { curvatures[i + 1] } else { 0.0 };
+                let next = if i + 1 < n - 1 {
+                    curvatures[i + 1]
+                } else {
+                    0.0
+                };
                 curvatures[i] = (rhs[i] - upper[i] * next) / diagonal[i];
             }
         }
@@ -73,7 +77,10 @@ impl CubicSpline {
     pub fn at(&self, x: f64) -> SplineValue {
         let n = self.knots.len().min(self.values.len());
         if n == 0 {
-            return SplineValue { value: 0.0, slope: 0.0 };
+            return SplineValue {
+                value: 0.0,
+                slope: 0.0,
+            };
         }
         if n == 1 || !(x > self.knots[0]) {
             return SplineValue {
@@ -89,7 +96,11 @@ impl CubicSpline {
         }
         let i = match self.uniform {
             Some((start, step)) => (libm::floor((x - start) / step).max(0.0) as usize).min(n - 2),
-            None => self.knots.partition_point(|&k| k <= x).saturating_sub(1).min(n - 2),
+            None => self
+                .knots
+                .partition_point(|&k| k <= x)
+                .saturating_sub(1)
+                .min(n - 2),
         };
         let (x0, x1) = (self.knots[i], self.knots[i + 1]);
         let h = x1 - x0;
@@ -114,7 +125,9 @@ mod tests {
         let wavelength = 3.0;
         let step = wavelength / 16.0;
         let omega = 2.0 * std::f64::consts::PI / wavelength;
-        let values = (0..400).map(|i| libm::sin(omega * step * i as f64)).collect();
+        let values = (0..400)
+            .map(|i| libm::sin(omega * step * i as f64))
+            .collect();
         let spline = CubicSpline::uniform(0.0, step, values);
         let mut worst: f64 = 0.0;
         let mut worst_slope: f64 = 0.0;
@@ -125,7 +138,10 @@ mod tests {
             worst_slope = worst_slope.max((v.slope - omega * libm::cos(omega * x)).abs() / omega);
         }
         assert!(worst < 1e-4, "interpolation error {worst} exceeds 1e-4");
-        assert!(worst_slope < 1e-3, "slope error {worst_slope} (relative) exceeds 1e-3");
+        assert!(
+            worst_slope < 1e-3,
+            "slope error {worst_slope} (relative) exceeds 1e-3"
+        );
     }
 
     /// Non-uniform knots give the same interpolant as the uniform lookup for the same knots.

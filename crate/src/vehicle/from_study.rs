@@ -20,13 +20,23 @@ pub fn vehicle_from_study(vehicle: &Vehicle) -> Result<VehicleModel, VehicleErro
             .bodies
             .iter()
             .position(|b| b.name == name)
-            .ok_or_else(|| VehicleError::UnknownBodyName { field, name: name.to_string() })
+            .ok_or_else(|| VehicleError::UnknownBodyName {
+                field,
+                name: name.to_string(),
+            })
     };
     let vector = |v: &[f64; 3]| Vector3::new(v[0], v[1], v[2]);
     let bodies = vehicle
         .bodies
         .iter()
-        .map(|b| RigidBody::at_rest(&b.name, b.mass, vector(&b.inertia), vector(&b.centre_of_mass)))
+        .map(|b| {
+            RigidBody::at_rest(
+                &b.name,
+                b.mass,
+                vector(&b.inertia),
+                vector(&b.centre_of_mass),
+            )
+        })
         .collect();
     let mut spring_dampers = Vec::with_capacity(vehicle.spring_dampers.len());
     for (index, element) in vehicle.spring_dampers.iter().enumerate() {
@@ -47,7 +57,10 @@ pub fn vehicle_from_study(vehicle: &Vehicle) -> Result<VehicleModel, VehicleErro
     for (index, point) in vehicle.measurement_points.iter().enumerate() {
         measurement_points.push(MeasurementPoint {
             name: point.name.clone(),
-            body: index_of(format!("vehicle.measurement_points[{index}].body"), &point.body)?,
+            body: index_of(
+                format!("vehicle.measurement_points[{index}].body"),
+                &point.body,
+            )?,
             point: vector(&point.point),
         });
     }
@@ -58,7 +71,15 @@ pub fn vehicle_from_study(vehicle: &Vehicle) -> Result<VehicleModel, VehicleErro
         .filter(|(_, b)| b.role == BodyRole::Wheelset)
         .map(|(index, _)| index)
         .collect();
-    let model = VehicleModel { bodies, spring_dampers, wheelsets, measurement_points, gravity: super::STANDARD_GRAVITY };
-    model.validate().map_err(|error| error.prefixed("vehicle"))?;
+    let model = VehicleModel {
+        bodies,
+        spring_dampers,
+        wheelsets,
+        measurement_points,
+        gravity: super::STANDARD_GRAVITY,
+    };
+    model
+        .validate()
+        .map_err(|error| error.prefixed("vehicle"))?;
     Ok(model)
 }

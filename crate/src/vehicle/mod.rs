@@ -44,7 +44,12 @@ pub struct RigidBody {
 impl RigidBody {
     /// A body at rest at `position`, axes parallel to the global frame, principal moments
     /// of inertia (ξξ, ηη, ζζ) as Table 1 lists them.
-    pub fn at_rest(name: &str, mass: f64, principal_inertia: Vector3<f64>, position: Vector3<f64>) -> Self {
+    pub fn at_rest(
+        name: &str,
+        mass: f64,
+        principal_inertia: Vector3<f64>,
+        position: Vector3<f64>,
+    ) -> Self {
         Self {
             name: name.to_string(),
             mass,
@@ -121,7 +126,11 @@ pub enum VehicleError {
     #[error("{field}: not finite ({value})")]
     NotFinite { field: String, value: f64 },
     #[error("{field}: body {body} does not exist (the model has {body_count} bodies)")]
-    MissingBody { field: String, body: usize, body_count: usize },
+    MissingBody {
+        field: String,
+        body: usize,
+        body_count: usize,
+    },
     #[error("{field}: inertia tensor must be symmetric and positive definite ({reason})")]
     Inertia { field: String, reason: &'static str },
     #[error("{field}: both ends are attached to the same {what}")]
@@ -142,14 +151,43 @@ impl VehicleError {
         use VehicleError::*;
         let p = |field: String| format!("{prefix}.{field}");
         match self {
-            NotPositive { field, value } => NotPositive { field: p(field), value },
-            Negative { field, value } => Negative { field: p(field), value },
-            NotFinite { field, value } => NotFinite { field: p(field), value },
-            MissingBody { field, body, body_count } => MissingBody { field: p(field), body, body_count },
-            Inertia { field, reason } => Inertia { field: p(field), reason },
-            SameAnchor { field, what } => SameAnchor { field: p(field), what },
-            ZeroLength { field, length } => ZeroLength { field: p(field), length },
-            DuplicateWheelset { field, body } => DuplicateWheelset { field: p(field), body },
+            NotPositive { field, value } => NotPositive {
+                field: p(field),
+                value,
+            },
+            Negative { field, value } => Negative {
+                field: p(field),
+                value,
+            },
+            NotFinite { field, value } => NotFinite {
+                field: p(field),
+                value,
+            },
+            MissingBody {
+                field,
+                body,
+                body_count,
+            } => MissingBody {
+                field: p(field),
+                body,
+                body_count,
+            },
+            Inertia { field, reason } => Inertia {
+                field: p(field),
+                reason,
+            },
+            SameAnchor { field, what } => SameAnchor {
+                field: p(field),
+                what,
+            },
+            ZeroLength { field, length } => ZeroLength {
+                field: p(field),
+                length,
+            },
+            DuplicateWheelset { field, body } => DuplicateWheelset {
+                field: p(field),
+                body,
+            },
             UnknownBodyName { field, name } => UnknownBodyName { field, name },
             NoBodies { field } => NoBodies { field: p(field) },
         }
@@ -172,7 +210,9 @@ impl VehicleModel {
     /// distinct ends that are not initially coincident.
     pub fn validate(&self) -> Result<(), VehicleError> {
         if self.bodies.is_empty() {
-            return Err(VehicleError::NoBodies { field: "bodies".to_string() });
+            return Err(VehicleError::NoBodies {
+                field: "bodies".to_string(),
+            });
         }
         finite("gravity", self.gravity)?;
         non_negative("gravity", self.gravity)?;
@@ -180,7 +220,10 @@ impl VehicleModel {
             let field = |name: &str| format!("bodies[{index}].{name}");
             finite(&field("mass"), body.mass)?;
             if body.mass <= 0.0 {
-                return Err(VehicleError::NotPositive { field: field("mass"), value: body.mass });
+                return Err(VehicleError::NotPositive {
+                    field: field("mass"),
+                    value: body.mass,
+                });
             }
             check_inertia(&field("inertia"), &body.inertia)?;
             for (name, vector) in [
@@ -198,7 +241,11 @@ impl VehicleModel {
         }
         let body_count = self.bodies.len();
         let check_anchor = |field: String, anchor: Anchor| match anchor {
-            Anchor::Body(body) if body >= body_count => Err(VehicleError::MissingBody { field, body, body_count }),
+            Anchor::Body(body) if body >= body_count => Err(VehicleError::MissingBody {
+                field,
+                body,
+                body_count,
+            }),
             _ => Ok(()),
         };
         for (index, element) in self.spring_dampers.iter().enumerate() {
@@ -210,7 +257,10 @@ impl VehicleModel {
                     Anchor::Ground => "ground".to_string(),
                     Anchor::Body(body) => format!("body {body}"),
                 };
-                return Err(VehicleError::SameAnchor { field: field("body_j"), what });
+                return Err(VehicleError::SameAnchor {
+                    field: field("body_j"),
+                    what,
+                });
             }
             for (name, value) in [
                 ("stiffness", element.stiffness),
@@ -229,7 +279,10 @@ impl VehicleModel {
                 - self.initial_point(element.body_i, &element.point_i))
             .norm();
             if length < 1e-9 {
-                return Err(VehicleError::ZeroLength { field: field("point_j"), length });
+                return Err(VehicleError::ZeroLength {
+                    field: field("point_j"),
+                    length,
+                });
             }
         }
         for (index, &body) in self.wheelsets.iter().enumerate() {
@@ -240,7 +293,10 @@ impl VehicleModel {
             }
         }
         for (index, point) in self.measurement_points.iter().enumerate() {
-            check_anchor(format!("measurement_points[{index}].body"), Anchor::Body(point.body))?;
+            check_anchor(
+                format!("measurement_points[{index}].body"),
+                Anchor::Body(point.body),
+            )?;
             for value in point.point.iter() {
                 finite(&format!("measurement_points[{index}].point"), *value)?;
             }
@@ -264,7 +320,10 @@ fn finite(field: &str, value: f64) -> Result<(), VehicleError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(VehicleError::NotFinite { field: field.to_string(), value })
+        Err(VehicleError::NotFinite {
+            field: field.to_string(),
+            value,
+        })
     }
 }
 
@@ -272,7 +331,10 @@ fn non_negative(field: &str, value: f64) -> Result<(), VehicleError> {
     if value >= 0.0 {
         Ok(())
     } else {
-        Err(VehicleError::Negative { field: field.to_string(), value })
+        Err(VehicleError::Negative {
+            field: field.to_string(),
+            value,
+        })
     }
 }
 
@@ -282,7 +344,10 @@ fn check_inertia(field: &str, inertia: &Matrix3<f64>) -> Result<(), VehicleError
     }
     let scale = inertia.abs().max().max(f64::MIN_POSITIVE);
     if (inertia - inertia.transpose()).abs().max() > 1e-12 * scale {
-        return Err(VehicleError::Inertia { field: field.to_string(), reason: "not symmetric" });
+        return Err(VehicleError::Inertia {
+            field: field.to_string(),
+            reason: "not symmetric",
+        });
     }
     // Sylvester's criterion: all leading principal minors positive.
     let m = inertia;
@@ -290,7 +355,10 @@ fn check_inertia(field: &str, inertia: &Matrix3<f64>) -> Result<(), VehicleError
     let minor2 = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
     let minor3 = m.determinant();
     if !(minor1 > 0.0 && minor2 > 0.0 && minor3 > 0.0) {
-        return Err(VehicleError::Inertia { field: field.to_string(), reason: "not positive definite" });
+        return Err(VehicleError::Inertia {
+            field: field.to_string(),
+            reason: "not positive definite",
+        });
     }
     Ok(())
 }

@@ -6,7 +6,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::contact::conicity::{equivalent_conicity, rolling_radius_difference as difference_curve, RollMode};
+use crate::contact::conicity::{
+    equivalent_conicity, rolling_radius_difference as difference_curve, RollMode,
+};
 use crate::contact::view::contact_geometry_view;
 use crate::contact::workload::ContactWorkload;
 use crate::contact::{ContactModel, ContactSettings, WheelsetGeometry};
@@ -15,7 +17,9 @@ use crate::study;
 
 fn model_of(study_json: &str) -> Result<ContactModel, JsError> {
     let study = study::parse_study(study_json).map_err(|error| JsError::new(&error.to_string()))?;
-    study.contact_model().map_err(|error| JsError::new(&error.to_string()))
+    study
+        .contact_model()
+        .map_err(|error| JsError::new(&error.to_string()))
 }
 
 fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
@@ -31,9 +35,12 @@ fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
 pub fn contact_geometry(study_json: &str, lateral_shift_m: f64) -> Result<JsValue, JsError> {
     let model = model_of(study_json)?;
     if !(lateral_shift_m.abs() <= 0.02) {
-        return Err(JsError::new(&format!("lateral_shift_m: {lateral_shift_m} is outside ±0.02 m")));
+        return Err(JsError::new(&format!(
+            "lateral_shift_m: {lateral_shift_m} is outside ±0.02 m"
+        )));
     }
-    let view = contact_geometry_view(&model, lateral_shift_m).map_err(|error| JsError::new(&error.to_string()))?;
+    let view = contact_geometry_view(&model, lateral_shift_m)
+        .map_err(|error| JsError::new(&error.to_string()))?;
     to_js(&view)
 }
 
@@ -45,11 +52,15 @@ pub fn contact_geometry(study_json: &str, lateral_shift_m: f64) -> Result<JsValu
 pub fn rolling_radius_difference(study_json: &str, amplitude_m: f64) -> Result<JsValue, JsError> {
     let model = model_of(study_json)?;
     if !(amplitude_m > 0.0 && amplitude_m <= 0.015) {
-        return Err(JsError::new(&format!("amplitude_m: {amplitude_m} must be in (0, 0.015] m")));
+        return Err(JsError::new(&format!(
+            "amplitude_m: {amplitude_m} must be in (0, 0.015] m"
+        )));
     }
     let shifts: Vec<f64> = (-40..=40).map(|i| i as f64 * 0.25e-3).collect();
-    let curve = difference_curve(&model, &shifts, RollMode::Free).map_err(|error| JsError::new(&error.to_string()))?;
-    let conicity = equivalent_conicity(&model, amplitude_m, RollMode::Free).map_err(|error| JsError::new(&error.to_string()))?;
+    let curve = difference_curve(&model, &shifts, RollMode::Free)
+        .map_err(|error| JsError::new(&error.to_string()))?;
+    let conicity = equivalent_conicity(&model, amplitude_m, RollMode::Free)
+        .map_err(|error| JsError::new(&error.to_string()))?;
     #[derive(serde::Serialize)]
     struct Curve {
         amplitude_m: f64,
@@ -85,9 +96,17 @@ impl ContactBenchmark {
     /// S1002 on 54E1 at 1:40, the paper's wheelset, default contact settings.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<ContactBenchmark, JsError> {
-        let model = ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default())
-            .map_err(|error| JsError::new(&error.to_string()))?;
-        Ok(ContactBenchmark { workload: ContactWorkload::new(model).map_err(|error| JsError::new(&error.to_string()))? })
+        let model = ContactModel::new(
+            WheelProfile::s1002(),
+            RailProfile::uic54_54e1(),
+            WheelsetGeometry::standard(0.45, 40.0),
+            ContactSettings::default(),
+        )
+        .map_err(|error| JsError::new(&error.to_string()))?;
+        Ok(ContactBenchmark {
+            workload: ContactWorkload::new(model)
+                .map_err(|error| JsError::new(&error.to_string()))?,
+        })
     }
 
     /// Runs `evaluations` full evaluations (4 wheelsets × 2 wheels × tread and flange); returns

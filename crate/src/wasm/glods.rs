@@ -42,8 +42,13 @@ impl GlodsOptimizer {
     /// field.
     #[wasm_bindgen(constructor)]
     pub fn new(config_json: &str) -> Result<GlodsOptimizer, JsError> {
-        let config: GlodsConfig = serde_json::from_str(config_json)
-            .map_err(|e| JsError::new(&format!("glods config: line {}, column {}: {e}", e.line(), e.column())))?;
+        let config: GlodsConfig = serde_json::from_str(config_json).map_err(|e| {
+            JsError::new(&format!(
+                "glods config: line {}, column {}: {e}",
+                e.line(),
+                e.column()
+            ))
+        })?;
         let inner = Glods::new(config).map_err(|e| JsError::new(&format!("glods config: {e}")))?;
         Ok(GlodsOptimizer { inner })
     }
@@ -64,9 +69,16 @@ impl GlodsOptimizer {
     pub fn tell(&mut self, results: JsValue) -> Result<(), JsError> {
         let told: Vec<ToldValue> = serde_wasm_bindgen::from_value(results)
             .map_err(|e| JsError::new(&format!("glods tell: expected [{{id, f}}]: {e}")))?;
-        let results: Vec<EvaluationResult> =
-            told.into_iter().map(|t| EvaluationResult { id: t.id, f: t.f.unwrap_or(f64::NAN) }).collect();
-        self.inner.tell(&results).map_err(|e| JsError::new(&format!("glods tell: {e}")))
+        let results: Vec<EvaluationResult> = told
+            .into_iter()
+            .map(|t| EvaluationResult {
+                id: t.id,
+                f: t.f.unwrap_or(f64::NAN),
+            })
+            .collect();
+        self.inner
+            .tell(&results)
+            .map_err(|e| JsError::new(&format!("glods tell: {e}")))
     }
 
     /// The full state as JSON.
@@ -104,6 +116,9 @@ impl GlodsOptimizer {
     /// FNV-1a fingerprint of the evaluation log (ids, points and values, bit for bit), to
     /// check that two runs — in the browser and natively — evaluated the same sequence.
     pub fn fingerprint(&self) -> String {
-        format!("{:016x}", crate::glods::optimizer::fingerprint(self.inner.evaluations()))
+        format!(
+            "{:016x}",
+            crate::glods::optimizer::fingerprint(self.inner.evaluations())
+        )
     }
 }

@@ -4,6 +4,7 @@
 //! each declared below.
 
 pub mod contact;
+pub mod evaluate;
 pub mod glods;
 pub mod simulate;
 pub mod study;
@@ -16,4 +17,3 @@ use wasm_bindgen::prelude::*;
 pub fn solver_version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
-

@@ -5,7 +5,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::simulate::{Scenario, Simulation, SimulationSettings};
+use crate::simulate::{
+    apply_design_point, current_design_point, Scenario, Simulation, SimulationSettings,
+};
 use crate::study;
 
 fn no_files(name: &str) -> Result<String, String> {
@@ -31,6 +33,10 @@ struct DecimatedChannels {
 #[wasm_bindgen]
 pub struct SimulationRun {
     inner: Simulation,
+    /// The study with the design point applied (the document that runs), for the evaluation.
+    pub(crate) case: study::Study,
+    /// The design point in the design variables' units (the original design when none given).
+    pub(crate) x: Vec<f64>,
 }
 
 #[wasm_bindgen]
@@ -38,9 +44,16 @@ impl SimulationRun {
     #[wasm_bindgen(constructor)]
     pub fn new(study_json: &str, x: Option<Vec<f64>>) -> Result<SimulationRun, JsError> {
         let study = study::parse_study(study_json).map_err(|e| JsError::new(&e.to_string()))?;
-        let scenario = Scenario::build(&study, x.as_deref(), &no_files).map_err(|e| JsError::new(&e.to_string()))?;
-        let inner = Simulation::new(scenario, &SimulationSettings::default()).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(SimulationRun { inner })
+        let scenario = Scenario::build(&study, x.as_deref(), &no_files)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let case = match x.as_deref() {
+            Some(x) => apply_design_point(&study, x).map_err(|e| JsError::new(&e.to_string()))?,
+            None => study,
+        };
+        let x = x.unwrap_or_else(|| current_design_point(&case));
+        let inner = Simulation::new(scenario, &SimulationSettings::default())
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(SimulationRun { inner, case, x })
     }
 
     /// Takes at most `max_steps` integrator steps; returns the progress fraction [0, 1].
@@ -59,7 +72,8 @@ impl SimulationRun {
 
     /// The run summary (`railopt simulate --json` without the wall time).
     pub fn summary(&self) -> Result<JsValue, JsError> {
-        let json = serde_json::to_string(&self.inner.summary()).map_err(|e| JsError::new(&e.to_string()))?;
+        let json = serde_json::to_string(&self.inner.summary())
+            .map_err(|e| JsError::new(&e.to_string()))?;
         js_sys::JSON::parse(&json).map_err(|_| JsError::new("summary: JSON.parse failed"))
     }
 
@@ -69,13 +83,32 @@ impl SimulationRun {
         let (s, t, zone) = self.inner.sample_axes();
         let pick = |values: &[f64]| values.iter().step_by(step).copied().collect::<Vec<f64>>();
         let names: Vec<String> = self.inner.channel_names().to_vec();
-        let values = names.iter().map(|name| self.inner.channel(name).map(pick).unwrap_or_default()).collect();
-        let decimated = DecimatedChannels { step, s_m: pick(s), t_s: pick(t), zone: zone.iter().step_by(step).map(|z| z.as_str()).collect(), names, values };
+        let values = names
+            .iter()
+            .map(|name| self.inner.channel(name).map(pick).unwrap_or_default())
+            .collect();
+        let decimated = DecimatedChannels {
+            step,
+            s_m: pick(s),
+            t_s: pick(t),
+            zone: zone.iter().step_by(step).map(|z| z.as_str()).collect(),
+            names,
+            values,
+        };
         serde_wasm_bindgen::to_value(&decimated).map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// The full-resolution channels CSV (CONTRACTS.md format).
     pub fn channels_csv(&self) -> Result<String, JsError> {
-        self.inner.recording().map(|r| r.to_csv_string()).map_err(|e| JsError::new(&e.to_string()))
+        self.inner
+            .recording()
+            .map(|r| r.to_csv_string())
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+}
+
+impl SimulationRun {
+    pub(crate) fn simulation(&self) -> &Simulation {
+        &self.inner
     }
 }

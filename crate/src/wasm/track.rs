@@ -24,7 +24,8 @@ fn study_and_track(json: &str) -> Result<(Study, Track), JsError> {
 #[wasm_bindgen]
 pub fn track_summary(json: &str) -> Result<JsValue, JsError> {
     let (study, track) = study_and_track(json)?;
-    let summary = report::track_summary(&study, &track).map_err(|e| JsError::new(&e.to_string()))?;
+    let summary =
+        report::track_summary(&study, &track).map_err(|e| JsError::new(&e.to_string()))?;
     serde_wasm_bindgen::to_value(&summary).map_err(|e| JsError::new(&e.to_string()))
 }
 
@@ -34,6 +35,7 @@ pub fn track_summary(json: &str) -> Result<JsValue, JsError> {
 #[wasm_bindgen]
 pub fn track_samples(json: &str, step_m: f64) -> Result<JsValue, JsError> {
     let (_, track) = study_and_track(json)?;
-    let samples = report::track_samples(&track, step_m).map_err(|e| JsError::new(&format!("step_m: {e}")))?;
+    let samples =
+        report::track_samples(&track, step_m).map_err(|e| JsError::new(&format!("step_m: {e}")))?;
     serde_wasm_bindgen::to_value(&samples).map_err(|e| JsError::new(&e.to_string()))
 }

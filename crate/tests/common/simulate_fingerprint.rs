@@ -5,7 +5,9 @@
 //! the bit patterns of every recorded sample (s, t and every channel).
 
 use railopt::simulate::{Scenario, Simulation, SimulationSettings};
-use railopt::study::{default_study, CurveDirection, Irregularities, SpeedReference, Spectrum, TrackSection};
+use railopt::study::{
+    default_study, CurveDirection, Irregularities, Spectrum, SpeedReference, TrackSection,
+};
 
 pub fn fingerprint() -> String {
     let cant = 5.0 * std::f64::consts::PI / 180.0;
@@ -13,13 +15,30 @@ pub fn fingerprint() -> String {
     study.track.repeats = 1;
     study.track.sections = vec![
         TrackSection::Tangent { length: 20.0 },
-        TrackSection::Transition { length: 25.0, end_curvature: 1e-3, end_cant: cant },
-        TrackSection::Curve { radius: 1000.0, length: 5.0, cant, direction: CurveDirection::Left },
+        TrackSection::Transition {
+            length: 25.0,
+            end_curvature: 1e-3,
+            end_cant: cant,
+        },
+        TrackSection::Curve {
+            radius: 1000.0,
+            length: 5.0,
+            cant,
+            direction: CurveDirection::Left,
+        },
     ];
     study.run.speed_reference = SpeedReference::CurveSection { section: 2 };
-    study.track.irregularities = Irregularities::Synthetic { spectrum: Spectrum::ErriB176Low, seed: 11, wavelength_min: 3.0, wavelength_max: 25.0, blend_length: 5.0 };
-    let scenario = Scenario::build(&study, None, &|name: &str| Err(format!("no file {name}"))).expect("scenario");
-    let mut simulation = Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
+    study.track.irregularities = Irregularities::Synthetic {
+        spectrum: Spectrum::ErriB176Low,
+        seed: 11,
+        wavelength_min: 3.0,
+        wavelength_max: 25.0,
+        blend_length: 5.0,
+    };
+    let scenario = Scenario::build(&study, None, &|name: &str| Err(format!("no file {name}")))
+        .expect("scenario");
+    let mut simulation =
+        Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
     simulation.advance(400);
     let summary = simulation.summary();
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
@@ -37,9 +56,17 @@ pub fn fingerprint() -> String {
     for name in simulation.channel_names() {
         eat(simulation.channel(name).unwrap_or(&[]));
     }
-    let last = simulation.channel("Q_w1_left").and_then(|c| c.last().copied()).unwrap_or(f64::NAN);
+    let last = simulation
+        .channel("Q_w1_left")
+        .and_then(|c| c.last().copied())
+        .unwrap_or(f64::NAN);
     format!(
         "steps {} rejected {} rhs {} samples {} last_Q_w1_left_bits {:016x} hash {:016x}",
-        summary.steps, summary.rejected_steps, summary.rhs_evaluations, summary.samples, last.to_bits(), hash
+        summary.steps,
+        summary.rejected_steps,
+        summary.rhs_evaluations,
+        summary.samples,
+        last.to_bits(),
+        hash
     )
 }

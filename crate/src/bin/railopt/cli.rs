@@ -6,37 +6,41 @@ use crate::cmd_bench_glods;
 use crate::cmd_optimize;
 use std::process::ExitCode;
 
-#[path = "cmd_cv.rs"]
-mod cmd_cv;
-#[path = "cmd_simulate.rs"]
-mod cmd_simulate;
 #[path = "cmd_bench.rs"]
 mod cmd_bench;
-#[path = "cmd_evaluate.rs"]
-mod cmd_evaluate;
-#[path = "cmd_study.rs"]
-mod cmd_study;
-#[path = "cmd_bench_dynamics.rs"]
-mod cmd_bench_dynamics;
 #[path = "cmd_bench_contact.rs"]
 mod cmd_bench_contact;
+#[path = "cmd_bench_dynamics.rs"]
+mod cmd_bench_dynamics;
 #[path = "cmd_conicity.rs"]
 mod cmd_conicity;
-#[path = "cmd_track.rs"]
-mod cmd_track;
-#[path = "studies_common.rs"]
-pub mod studies_common;
+#[path = "cmd_cv.rs"]
+mod cmd_cv;
+#[path = "cmd_evaluate.rs"]
+mod cmd_evaluate;
 #[path = "cmd_screening.rs"]
 mod cmd_screening;
-#[path = "cmd_track_length.rs"]
-mod cmd_track_length;
 #[path = "cmd_sensitivity.rs"]
 mod cmd_sensitivity;
+#[path = "cmd_simulate.rs"]
+mod cmd_simulate;
+#[path = "cmd_study.rs"]
+mod cmd_study;
+#[path = "cmd_track.rs"]
+mod cmd_track;
+#[path = "cmd_track_length.rs"]
+mod cmd_track_length;
 #[path = "cmd_weights.rs"]
 mod cmd_weights;
+#[path = "studies_common.rs"]
+pub mod studies_common;
 
 #[derive(Parser)]
-#[command(name = "railopt", version, about = "Railway vehicle virtual homologation and suspension optimisation")]
+#[command(
+    name = "railopt",
+    version,
+    about = "Railway vehicle virtual homologation and suspension optimisation"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -107,13 +111,27 @@ pub fn run() -> ExitCode {
         Ok(cli) => cli,
         Err(error) => {
             let _ = error.print();
-            return if error.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            return if error.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     match cli.command {
         Command::BenchDynamics(args) => cmd_bench_dynamics::run(&args),
-        Command::Conicity { study, amplitude, step, range, json } => cmd_conicity::run(&study, amplitude, step, range, json),
-        Command::BenchContact { evaluations, runs, json } => cmd_bench_contact::run(evaluations, runs, json),
+        Command::Conicity {
+            study,
+            amplitude,
+            step,
+            range,
+            json,
+        } => cmd_conicity::run(&study, amplitude, step, range, json),
+        Command::BenchContact {
+            evaluations,
+            runs,
+            json,
+        } => cmd_bench_contact::run(evaluations, runs, json),
         Command::Version => {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS

@@ -41,13 +41,14 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     let mut last = None;
     for _ in 0..args.runs.max(1) {
         let start = Instant::now();
-        let scenario = match Scenario::build(&study, None, &|name: &str| Err(format!("no file {name}"))) {
-            Ok(scenario) => scenario,
-            Err(error) => {
-                eprintln!("error: {error}");
-                return ExitCode::from(2);
-            }
-        };
+        let scenario =
+            match Scenario::build(&study, None, &|name: &str| Err(format!("no file {name}"))) {
+                Ok(scenario) => scenario,
+                Err(error) => {
+                    eprintln!("error: {error}");
+                    return ExitCode::from(2);
+                }
+            };
         let mut settings = SimulationSettings::default();
         settings.tolerances = settings.tolerances.scaled(args.tolerance_factor);
         if let Some(max_step) = args.max_step {
@@ -64,7 +65,9 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         walls.push(start.elapsed().as_secs_f64());
         last = Some(simulation.summary());
     }
-    let Some(summary) = last else { return ExitCode::from(1) };
+    let Some(summary) = last else {
+        return ExitCode::from(1);
+    };
     let mut sorted = walls.clone();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
@@ -76,13 +79,32 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             "rhs_evaluations": summary.rhs_evaluations, "simulated_s": summary.simulated_time_s, "simulated_s_per_wall_s": rate,
             "derailed": summary.derailed, "derailment": summary.derailment.as_ref().map(|d| d.message.clone()),
         });
-        println!("{}", serde_json::to_string_pretty(&value).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).unwrap_or_default()
+        );
     } else {
-        println!("bench: {} x {} ({:.0} m) at NCA {} m/s² = {:.2} m/s, native", args.scenario, study.track.repeats, summary.track_length_m, summary.nca_mps2, summary.speed_mps);
-        println!("  wall times {:?} s, median {median:.3} s", walls.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>());
+        println!(
+            "bench: {} x {} ({:.0} m) at NCA {} m/s² = {:.2} m/s, native",
+            args.scenario,
+            study.track.repeats,
+            summary.track_length_m,
+            summary.nca_mps2,
+            summary.speed_mps
+        );
+        println!(
+            "  wall times {:?} s, median {median:.3} s",
+            walls
+                .iter()
+                .map(|w| (w * 1000.0).round() / 1000.0)
+                .collect::<Vec<_>>()
+        );
         println!("  steps {} (+{} rejected), right-hand sides {}, simulated {:.3} s, {rate:.2} simulated s per wall s, {:.2} µs per right-hand side", summary.steps, summary.rejected_steps, summary.rhs_evaluations, summary.simulated_time_s, median / summary.rhs_evaluations.max(1) as f64 * 1e6);
         match &summary.derailment {
-            Some(d) => println!("  run ended early at s = {:.1} m: {}", d.distance_m, d.message),
+            Some(d) => println!(
+                "  run ended early at s = {:.1} m: {}",
+                d.distance_m, d.message
+            ),
             None => println!("  completed, distance {:.1} m", summary.distance_m),
         }
     }

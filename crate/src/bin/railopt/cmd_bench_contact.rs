@@ -17,7 +17,12 @@ fn cpu_time_ns() -> Option<f64> {
 }
 
 pub fn run(evaluations: usize, runs: usize, json: bool) -> ExitCode {
-    let model = match ContactModel::new(WheelProfile::s1002(), RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()) {
+    let model = match ContactModel::new(
+        WheelProfile::s1002(),
+        RailProfile::uic54_54e1(),
+        WheelsetGeometry::standard(0.45, 40.0),
+        ContactSettings::default(),
+    ) {
         Ok(model) => model,
         Err(error) => {
             eprintln!("error: {error}");
@@ -68,13 +73,28 @@ pub fn run(evaluations: usize, runs: usize, json: bool) -> ExitCode {
         );
     } else {
         println!("contact evaluation, 4 wheelsets × 2 wheels × tread/flange (S1002 / 54E1 1:40)");
-        println!("  {evaluations} evaluations × {runs} runs; per full evaluation: median {median:.0} ns");
+        println!(
+            "  {evaluations} evaluations × {runs} runs; per full evaluation: median {median:.0} ns"
+        );
         if let Some(cpu) = cpu_median {
             println!("  CPU time per full evaluation: median {cpu:.0} ns (wall minus waiting on a loaded machine)");
         }
-        println!("  runs (ns): {}", per_evaluation_ns.iter().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(", "));
-        println!("  global searches: {:.2} % of wheel evaluations", 100.0 * searches as f64 / wheel_evaluations);
-        println!("  projected for 300 000 evaluations: {:.2} s", median * 3e5 * 1e-9);
+        println!(
+            "  runs (ns): {}",
+            per_evaluation_ns
+                .iter()
+                .map(|v| format!("{v:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!(
+            "  global searches: {:.2} % of wheel evaluations",
+            100.0 * searches as f64 / wheel_evaluations
+        );
+        println!(
+            "  projected for 300 000 evaluations: {:.2} s",
+            median * 3e5 * 1e-9
+        );
     }
     ExitCode::SUCCESS
 }

@@ -7,16 +7,16 @@
 //! in wall time and in this thread's CPU time (Linux `/proc/thread-self/schedstat`), which
 //! stays meaningful on a loaded machine.
 
+use nalgebra::Vector3;
 use railopt::dynamics::state::quaternion_from_rotation_vector;
 use railopt::dynamics::{
-    solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings, ExternalForces, MultibodySystem,
-    NoExternalForces, StateTolerances,
+    solve_static_equilibrium, BodyLoad, BodyState, DofSelection, EquilibriumSettings,
+    ExternalForces, MultibodySystem, NoExternalForces, StateTolerances,
 };
 use railopt::integrate::{Dopri5, Dopri5Settings, Integrator, NoOutput, OdeSystem, Progress};
-use nalgebra::Vector3;
-use std::convert::Infallible;
 use railopt::study::default_study;
 use railopt::vehicle::vehicle_from_study;
+use std::convert::Infallible;
 use std::hint::black_box;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -69,7 +69,12 @@ const AXLE_ENDS: [Vector3<f64>; 2] = [Vector3::new(0.0, 0.75, 0.0), Vector3::new
 
 impl ExternalForces for AxleSupport {
     type Error = Infallible;
-    fn add_loads(&mut self, _t: f64, bodies: &[BodyState], loads: &mut [BodyLoad]) -> Result<(), Infallible> {
+    fn add_loads(
+        &mut self,
+        _t: f64,
+        bodies: &[BodyState],
+        loads: &mut [BodyLoad],
+    ) -> Result<(), Infallible> {
         let stiffness = Vector3::new(1e8, 1e8, 1e9);
         for (index, &w) in self.wheelsets.iter().enumerate() {
             for side in 0..2 {
@@ -99,7 +104,11 @@ pub fn run(args: &Args) -> ExitCode {
     let speed = 36.88;
     for (index, body) in model.bodies.iter_mut().enumerate() {
         body.velocity = nalgebra::Vector3::new(speed, 0.001 * index as f64, -0.002);
-        body.orientation = quaternion_from_rotation_vector(&nalgebra::Vector3::new(0.001, -0.002, 0.003 * index as f64));
+        body.orientation = quaternion_from_rotation_vector(&nalgebra::Vector3::new(
+            0.001,
+            -0.002,
+            0.003 * index as f64,
+        ));
         body.angular_velocity = nalgebra::Vector3::new(0.01, 0.02, -0.01);
     }
     for &w in &model.wheelsets.clone() {
@@ -131,13 +140,23 @@ pub fn run(args: &Args) -> ExitCode {
     }
     let checksum = BodyState::read(&derivative, 0).position.norm();
     println!("bench-dynamics: paper vehicle (default study) without contact, {} bodies, {} spring-dampers", system.body_count(), system.model().spring_dampers.len());
-    let rhs_cpu = if cpu.is_empty() { None } else { Some(median(&mut cpu)) };
+    let rhs_cpu = if cpu.is_empty() {
+        None
+    } else {
+        Some(median(&mut cpu))
+    };
     let rhs_wall = median(&mut wall);
-    println!("  right-hand side: median {:.3} µs wall{} per evaluation ({} runs of {})",
+    println!(
+        "  right-hand side: median {:.3} µs wall{} per evaluation ({} runs of {})",
         rhs_wall * 1e6,
         rhs_cpu.map_or(String::new(), |c| format!(", {:.3} µs CPU", c * 1e6)),
-        args.runs, args.evaluations);
-    println!("  300 000 evaluations (one 2000 m run) ≈ {:.3} s", rhs_cpu.unwrap_or(rhs_wall) * 3.0e5);
+        args.runs,
+        args.evaluations
+    );
+    println!(
+        "  300 000 evaluations (one 2000 m run) ≈ {:.3} s",
+        rhs_cpu.unwrap_or(rhs_wall) * 3.0e5
+    );
 
     // Integration on the axle support, from static equilibrium with the wheelsets and the
     // carbody displaced laterally so the suspension works.
@@ -145,9 +164,16 @@ pub fn run(args: &Args) -> ExitCode {
     let nominal = model
         .wheelsets
         .iter()
-        .map(|&w| [0, 1].map(|side| model.initial_point(railopt::vehicle::Anchor::Body(w), &AXLE_ENDS[side])))
+        .map(|&w| {
+            [0, 1].map(|side| {
+                model.initial_point(railopt::vehicle::Anchor::Body(w), &AXLE_ENDS[side])
+            })
+        })
         .collect();
-    let support = AxleSupport { wheelsets: model.wheelsets.clone(), nominal };
+    let support = AxleSupport {
+        wheelsets: model.wheelsets.clone(),
+        nominal,
+    };
     let mut rest = model.clone();
     for body in rest.bodies.iter_mut() {
         body.velocity = Vector3::zeros();
@@ -168,7 +194,13 @@ pub fn run(args: &Args) -> ExitCode {
         selection.fix(w, 4);
     }
     let weight = system.model().total_mass() * system.model().gravity;
-    if let Err(error) = solve_static_equilibrium(&mut system, 0.0, &mut start_state, &selection, &EquilibriumSettings::for_weight(weight)) {
+    if let Err(error) = solve_static_equilibrium(
+        &mut system,
+        0.0,
+        &mut start_state,
+        &selection,
+        &EquilibriumSettings::for_weight(weight),
+    ) {
         eprintln!("{error}");
         return ExitCode::from(1);
     }
@@ -181,14 +213,16 @@ pub fn run(args: &Args) -> ExitCode {
     let mut integration_cpu = Vec::new();
     let mut last_stats = None;
     for _ in 0..args.runs.min(5) {
-        let settings = Dopri5Settings::new(StateTolerances::default().tolerances(system.body_count()));
-        let mut integrator = match Dopri5::new(&system, 0.0, &start_state, args.seconds, settings, None) {
-            Ok(integrator) => integrator,
-            Err(error) => {
-                eprintln!("{error}");
-                return ExitCode::from(1);
-            }
-        };
+        let settings =
+            Dopri5Settings::new(StateTolerances::default().tolerances(system.body_count()));
+        let mut integrator =
+            match Dopri5::new(&system, 0.0, &start_state, args.seconds, settings, None) {
+                Ok(integrator) => integrator,
+                Err(error) => {
+                    eprintln!("{error}");
+                    return ExitCode::from(1);
+                }
+            };
         let mut failure = None;
         let (w, c) = timed(|| loop {
             match integrator.advance(&mut system, 1000, &mut NoOutput) {
@@ -211,12 +245,25 @@ pub fn run(args: &Args) -> ExitCode {
         last_stats = Some(integrator.stats());
     }
     if let Some(stats) = last_stats {
-        let cpu = if integration_cpu.is_empty() { None } else { Some(median(&mut integration_cpu)) };
+        let cpu = if integration_cpu.is_empty() {
+            None
+        } else {
+            Some(median(&mut integration_cpu))
+        };
         let wall = median(&mut integration_wall);
         let seconds = cpu.unwrap_or(wall);
-        println!("  integration on the axle support, {} s simulated, default state tolerances:", args.seconds);
-        println!("    {} steps, {} rejected, {} right-hand sides; median {:.3} s wall{}",
-            stats.steps, stats.rejected_steps, stats.rhs_evaluations, wall, cpu.map_or(String::new(), |c| format!(", {c:.3} s CPU")));
+        println!(
+            "  integration on the axle support, {} s simulated, default state tolerances:",
+            args.seconds
+        );
+        println!(
+            "    {} steps, {} rejected, {} right-hand sides; median {:.3} s wall{}",
+            stats.steps,
+            stats.rejected_steps,
+            stats.rhs_evaluations,
+            wall,
+            cpu.map_or(String::new(), |c| format!(", {c:.3} s CPU"))
+        );
         println!("    {:.0} simulated seconds per CPU second; {:.3} µs per right-hand side including the integrator",
             args.seconds / seconds, seconds / stats.rhs_evaluations as f64 * 1e6);
     }

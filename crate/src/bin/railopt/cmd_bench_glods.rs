@@ -56,7 +56,11 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
         // railopt's defaults (GlodsConfig::new) as they stand.
         "defaults" => {
             let defaults = GlodsConfig::new(problem.lower.clone(), problem.upper.clone());
-            config = GlodsConfig { budget, step_tolerance: 1e-9, ..defaults };
+            config = GlodsConfig {
+                budget,
+                step_tolerance: 1e-9,
+                ..defaults
+            };
         }
         "no-expansion" => config.expansion = 1.0,
         "sufficient" => {
@@ -91,11 +95,21 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
             for setting in custom.split('+') {
                 let (key, value) = setting.split_once('=')?;
                 match key {
-                    "opportunistic" => config.polling = Polling::Opportunistic { chunk: value.parse().ok()? },
+                    "opportunistic" => {
+                        config.polling = Polling::Opportunistic {
+                            chunk: value.parse().ok()?,
+                        }
+                    }
                     "expansion" => config.expansion = value.parse().ok()?,
-                    "search" => config.search = serde_json::from_value(serde_json::json!(value)).ok()?,
+                    "search" => {
+                        config.search = serde_json::from_value(serde_json::json!(value)).ok()?
+                    }
                     "points" => config.search_points = Some(value.parse().ok()?),
-                    "freq" => config.search_rule = SearchRule::AfterUnsuccessful { iterations: value.parse().ok()? },
+                    "freq" => {
+                        config.search_rule = SearchRule::AfterUnsuccessful {
+                            iterations: value.parse().ok()?,
+                        }
+                    }
                     "step" => config.initial_step = value.parse().ok()?,
                     "contraction" => config.contraction = value.parse().ok()?,
                     "radius" => config.initial_radius = value.parse().ok()?,
@@ -112,7 +126,12 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
 
 fn list() -> ExitCode {
     for problem in benchmark_suite() {
-        let centre: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
+        let centre: Vec<f64> = problem
+            .lower
+            .iter()
+            .zip(&problem.upper)
+            .map(|(l, u)| 0.5 * (l + u))
+            .collect();
         let line = serde_json::json!({
             "name": problem.name, "n": problem.dimension(), "lower": problem.lower, "upper": problem.upper,
             "f0": problem.value(&centre),
@@ -130,13 +149,18 @@ fn serve(name: &str) -> ExitCode {
     let stdin = std::io::stdin();
     let mut stdout = std::io::stdout().lock();
     for line in stdin.lock().lines() {
-        let Ok(line) = line else { return ExitCode::from(1) };
+        let Ok(line) = line else {
+            return ExitCode::from(1);
+        };
         let x: Result<Vec<f64>, _> = line.split_whitespace().map(str::parse::<f64>).collect();
         let value = match x {
             Ok(x) if x.len() == problem.dimension() => problem.value(&x),
             _ => f64::NAN,
         };
-        if writeln!(stdout, "{value:e}").and_then(|_| stdout.flush()).is_err() {
+        if writeln!(stdout, "{value:e}")
+            .and_then(|_| stdout.flush())
+            .is_err()
+        {
             return ExitCode::from(1);
         }
     }
@@ -144,23 +168,35 @@ fn serve(name: &str) -> ExitCode {
 }
 
 fn parse_budgets(text: &str) -> Result<Vec<usize>, String> {
-    let budgets: Result<Vec<usize>, _> = text.split(',').map(|b| b.trim().parse::<usize>()).collect();
+    let budgets: Result<Vec<usize>, _> =
+        text.split(',').map(|b| b.trim().parse::<usize>()).collect();
     match budgets {
         Ok(b) if !b.is_empty() && b.iter().all(|&v| v > 0) => Ok(b),
-        _ => Err(format!("--budgets: expected positive integers separated by commas, got \"{text}\"")),
+        _ => Err(format!(
+            "--budgets: expected positive integers separated by commas, got \"{text}\""
+        )),
     }
 }
 
 /// Best value among the first `count` evaluations.
 fn best_within(values: &[f64], count: usize) -> f64 {
-    values.iter().take(count).copied().filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min)
+    values
+        .iter()
+        .take(count)
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn run_presets(args: &BenchGlodsArgs, budgets: &[usize]) -> ExitCode {
     let largest = budgets.iter().copied().max().unwrap_or(1000);
     let presets: Vec<&str> = args.presets.split(',').map(str::trim).collect();
     for problem in benchmark_suite() {
-        if args.only.as_deref().is_some_and(|only| !problem.name.contains(only)) {
+        if args
+            .only
+            .as_deref()
+            .is_some_and(|only| !problem.name.contains(only))
+        {
             continue;
         }
         for &name in &presets {
@@ -176,7 +212,12 @@ fn run_presets(args: &BenchGlodsArgs, budgets: &[usize]) -> ExitCode {
                     return ExitCode::from(1);
                 }
             };
-            let values: Vec<f64> = result.glods.evaluations().iter().map(|r| r.f.unwrap_or(f64::INFINITY)).collect();
+            let values: Vec<f64> = result
+                .glods
+                .evaluations()
+                .iter()
+                .map(|r| r.f.unwrap_or(f64::INFINITY))
+                .collect();
             let best: Vec<f64> = budgets.iter().map(|&b| best_within(&values, b)).collect();
             let line = serde_json::json!({
                 "problem": problem.name, "solver": format!("glods-{name}"), "budgets": budgets, "best": best,
@@ -191,7 +232,9 @@ fn run_presets(args: &BenchGlodsArgs, budgets: &[usize]) -> ExitCode {
 /// Evaluations and rounds to reach f ≤ f* + 1e-4 max(1, |f*|) on the problems of issue 6 (on
 /// their original bounds), for batches that poll centres until they hold W points.
 fn parallel_report() -> ExitCode {
-    println!("| problem | W | evaluations to reach f* + 1e-4 | rounds (wall time in evaluations) |");
+    println!(
+        "| problem | W | evaluations to reach f* + 1e-4 | rounds (wall time in evaluations) |"
+    );
     println!("|---|---|---|---|");
     for problem in railopt::glods::problems::issue_problems() {
         let minimum = problem.global_minimum.unwrap_or(f64::NEG_INFINITY);
@@ -203,12 +246,19 @@ fn parallel_report() -> ExitCode {
             config.polling = Polling::Complete;
             config.min_poll_batch = workers;
             let objective = problem.objective;
-            let Ok(result) = run(config, &move |x: &[f64]| objective(x), workers, &mut NoObserver) else {
+            let Ok(result) = run(
+                config,
+                &move |x: &[f64]| objective(x),
+                workers,
+                &mut NoObserver,
+            ) else {
                 return ExitCode::from(1);
             };
             // Replay the batches to count rounds until the target is reached.
             let records = result.glods.evaluations();
-            let reached = records.iter().position(|r| r.f.is_some_and(|f| f <= target));
+            let reached = records
+                .iter()
+                .position(|r| r.f.is_some_and(|f| f <= target));
             let (evaluations, rounds) = match reached {
                 Some(index) => {
                     let last_batch = records[index].batch;
@@ -216,7 +266,10 @@ fn parallel_report() -> ExitCode {
                     let mut batch_start = 0;
                     while batch_start < records.len() && records[batch_start].batch <= last_batch {
                         let batch = records[batch_start].batch;
-                        let size = records[batch_start..].iter().take_while(|r| r.batch == batch).count();
+                        let size = records[batch_start..]
+                            .iter()
+                            .take_while(|r| r.batch == batch)
+                            .count();
                         rounds += size.div_ceil(workers);
                         batch_start += size;
                     }
@@ -224,7 +277,10 @@ fn parallel_report() -> ExitCode {
                 }
                 None => ("not reached in 3000".into(), "-".into()),
             };
-            println!("| {} | {workers} | {evaluations} | {rounds} |", problem.name);
+            println!(
+                "| {} | {workers} | {evaluations} | {rounds} |",
+                problem.name
+            );
         }
     }
     ExitCode::SUCCESS

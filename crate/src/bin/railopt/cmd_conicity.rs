@@ -8,9 +8,19 @@ use railopt::contact::conicity::{equivalent_conicity, rolling_radius_difference,
 use railopt::study;
 use std::process::ExitCode;
 
-pub fn run(file: &std::path::Path, amplitude_mm: f64, step_mm: f64, range_mm: f64, json: bool) -> ExitCode {
+pub fn run(
+    file: &std::path::Path,
+    amplitude_mm: f64,
+    step_mm: f64,
+    range_mm: f64,
+    json: bool,
+) -> ExitCode {
     for (name, value, ok) in [
-        ("--amplitude", amplitude_mm, amplitude_mm > 0.0 && amplitude_mm <= 15.0),
+        (
+            "--amplitude",
+            amplitude_mm,
+            amplitude_mm > 0.0 && amplitude_mm <= 15.0,
+        ),
         ("--step", step_mm, step_mm >= 0.01 && step_mm <= 5.0),
         ("--range", range_mm, range_mm > 0.0 && range_mm <= 20.0),
     ] {
@@ -41,7 +51,9 @@ pub fn run(file: &std::path::Path, amplitude_mm: f64, step_mm: f64, range_mm: f6
         }
     };
     let count = (range_mm / step_mm).round() as i64;
-    let shifts: Vec<f64> = (-count..=count).map(|i| i as f64 * step_mm * 1e-3).collect();
+    let shifts: Vec<f64> = (-count..=count)
+        .map(|i| i as f64 * step_mm * 1e-3)
+        .collect();
     let curve = match rolling_radius_difference(&model, &shifts, RollMode::Free) {
         Ok(curve) => curve,
         Err(error) => {
@@ -91,9 +103,20 @@ pub fn run(file: &std::path::Path, amplitude_mm: f64, step_mm: f64, range_mm: f6
             .unwrap_or_default()
         );
     } else {
-        println!("{} on {} at rail cant 1:{:.0}, r0 = {} m", model.wheel.name, model.rail.name, 1.0 / libm::tan(cant), model.geometry.nominal_rolling_radius);
-        println!("equivalent conicity at {amplitude_mm} mm amplitude (EN 15302 harmonic): {conicity:.4}");
-        println!("{:>8} {:>10} {:>9} {:>9} {:>8} {:>8}", "y mm", "Δr mm", "γ left", "γ right", "left", "right");
+        println!(
+            "{} on {} at rail cant 1:{:.0}, r0 = {} m",
+            model.wheel.name,
+            model.rail.name,
+            1.0 / libm::tan(cant),
+            model.geometry.nominal_rolling_radius
+        );
+        println!(
+            "equivalent conicity at {amplitude_mm} mm amplitude (EN 15302 harmonic): {conicity:.4}"
+        );
+        println!(
+            "{:>8} {:>10} {:>9} {:>9} {:>8} {:>8}",
+            "y mm", "Δr mm", "γ left", "γ right", "left", "right"
+        );
         for p in &curve {
             println!(
                 "{:8.2} {:10.3} {:9.4} {:9.4} {:>8} {:>8}",

@@ -49,34 +49,63 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
         None => (Settings::paper_table3(), None),
         Some(study_path) => {
             let name = study_path.display();
-            let text = std::fs::read_to_string(study_path).map_err(|e| (2, format!("{name}: {e}")))?;
+            let text =
+                std::fs::read_to_string(study_path).map_err(|e| (2, format!("{name}: {e}")))?;
             let study = study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))?;
-            let settings = railopt::studies::homologation_settings(&study).map_err(|e| (2, format!("{name}: {e}")))?;
-            let base = study_path.parent().map(Path::to_path_buf).unwrap_or_default();
+            let settings = railopt::studies::homologation_settings(&study)
+                .map_err(|e| (2, format!("{name}: {e}")))?;
+            let base = study_path
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default();
             let read_file = |file: &str| -> Result<String, String> {
                 let full = base.join(file);
                 std::fs::read_to_string(&full).map_err(|e| format!("{}: {e}", full.display()))
             };
-            let track = report::build_track(&study, &read_file).map_err(|e| (2, format!("{name}: {e}")))?;
+            let track =
+                report::build_track(&study, &read_file).map_err(|e| (2, format!("{name}: {e}")))?;
             (settings, Some(track))
         }
     };
     let text = std::fs::read_to_string(&args.channels).map_err(|e| (2, format!("{path}: {e}")))?;
-    let zone_of_distance = |s: f64| track.as_ref().map(|t| t.at(s).zone).unwrap_or(railopt::track::Zone::Transition);
+    let zone_of_distance = |s: f64| {
+        track
+            .as_ref()
+            .map(|t| t.at(s).zone)
+            .unwrap_or(railopt::track::Zone::Transition)
+    };
     let options = ReadOptions {
         required_channels: settings.required_channels(),
-        zone_of_distance: if track.is_some() { Some(&zone_of_distance) } else { None },
+        zone_of_distance: if track.is_some() {
+            Some(&zone_of_distance)
+        } else {
+            None
+        },
         ..ReadOptions::default()
     };
-    let recording = Recording::from_csv_str(&text, &options).map_err(|e| (2, format!("{path}: {e}")))?;
-    let table = homologation::evaluate(&recording, &settings).map_err(|e| (2, format!("{path}: {e}")))?;
+    let recording =
+        Recording::from_csv_str(&text, &options).map_err(|e| (2, format!("{path}: {e}")))?;
+    let table =
+        homologation::evaluate(&recording, &settings).map_err(|e| (2, format!("{path}: {e}")))?;
     if args.json {
-        let json = serde_json::to_string_pretty(&table).map_err(|e| (1, format!("cannot write JSON: {e}")))?;
+        let json = serde_json::to_string_pretty(&table)
+            .map_err(|e| (1, format!("cannot write JSON: {e}")))?;
         println!("{json}");
     } else {
-        println!("CV table of {path} ({} samples at {} Hz; EN 14363 simplified method, paper Table 3)", recording.len(), recording.sample_rate_hz);
+        println!(
+            "CV table of {path} ({} samples at {} Hz; EN 14363 simplified method, paper Table 3)",
+            recording.len(),
+            recording.sample_rate_hz
+        );
         print!("{}", table.to_text(None));
-        println!("{}", if table.all_pass() { "all CVs within their limits" } else { "some CVs exceed their limits" });
+        println!(
+            "{}",
+            if table.all_pass() {
+                "all CVs within their limits"
+            } else {
+                "some CVs exceed their limits"
+            }
+        );
     }
     Ok(())
 }

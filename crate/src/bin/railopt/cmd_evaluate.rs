@@ -16,7 +16,6 @@ use railopt::objective::{self, ObjectiveSettings, RunCost, RunOutcome, Weights};
 use railopt::simulate::{current_design_point, Simulation};
 use railopt::study::{self, Study};
 
-
 use super::cmd_simulate::{load_study, run_simulation};
 
 #[derive(Args)]
@@ -47,14 +46,24 @@ pub fn run(args: &EvaluateArgs) -> ExitCode {
 /// The CV table of a completed run, or the derailment.
 fn outcome_of(simulation: &Simulation, settings: &Settings) -> Result<RunOutcome, String> {
     if let Some(derailment) = simulation.derailment() {
-        return Ok(RunOutcome::Derailed { reason: format!("at s = {:.1} m, t = {:.3} s: {}", derailment.distance_m, derailment.time_s, derailment.message) });
+        return Ok(RunOutcome::Derailed {
+            reason: format!(
+                "at s = {:.1} m, t = {:.3} s: {}",
+                derailment.distance_m, derailment.time_s, derailment.message
+            ),
+        });
     }
     let recording = simulation.recording().map_err(|e| e.to_string())?;
-    let table = homologation::evaluate(&recording, settings).map_err(|e| format!("post-processing: {e}"))?;
+    let table = homologation::evaluate(&recording, settings)
+        .map_err(|e| format!("post-processing: {e}"))?;
     Ok(RunOutcome::Completed(table))
 }
 
-fn weights_of(study: &Study, base: &std::path::Path, settings: &Settings) -> Result<Weights, String> {
+fn weights_of(
+    study: &Study,
+    base: &std::path::Path,
+    settings: &Settings,
+) -> Result<Weights, String> {
     match &study.objective.weights {
         study::Weights::Fixed { tangent, curve } => Ok(Weights {
             values: tangent.iter().zip(curve).map(|(t, c)| [*t, *c]).collect(),
@@ -74,25 +83,62 @@ fn weights_of(study: &Study, base: &std::path::Path, settings: &Settings) -> Res
 fn execute(args: &EvaluateArgs) -> Result<(), String> {
     let (study, base) = load_study(&args.study, args.scenario.as_deref(), None)?;
     let settings = railopt::studies::homologation_settings(&study).map_err(|e| e.to_string())?;
-    let x = args.x.clone().unwrap_or_else(|| current_design_point(&study));
+    let x = args
+        .x
+        .clone()
+        .unwrap_or_else(|| current_design_point(&study));
     let (simulation, wall) = run_simulation(&study, &base, Some(&x))?;
     let outcome = outcome_of(&simulation, &settings)?;
     let weights = weights_of(&study, &base, &settings)?;
-    let objective_settings = ObjectiveSettings { alpha: study.homologation.alpha, beta: study.homologation.beta, mu: study.objective.mu, nca_of_max_speed_mps2: study.objective.v_max_nca };
+    let objective_settings = ObjectiveSettings {
+        alpha: study.homologation.alpha,
+        beta: study.homologation.beta,
+        mu: study.objective.mu,
+        nca_of_max_speed_mps2: study.objective.v_max_nca,
+    };
     let summary = simulation.summary();
-    let cost = RunCost { steps: summary.steps, rhs_evaluations: summary.rhs_evaluations, simulated_time_s: summary.simulated_time_s, wall_time_s: Some(wall) };
+    let cost = RunCost {
+        steps: summary.steps,
+        rhs_evaluations: summary.rhs_evaluations,
+        simulated_time_s: summary.simulated_time_s,
+        wall_time_s: Some(wall),
+    };
     let speed_of_nca = |nca: f64| study.speed_for_nca(nca).unwrap_or(f64::NAN);
-    let evaluation = objective::score(x, outcome, simulation.nca(), &speed_of_nca, &weights, &objective_settings, cost).map_err(|e| format!("objective: {e}"))?;
+    let evaluation = objective::score(
+        x,
+        outcome,
+        simulation.nca(),
+        &speed_of_nca,
+        &weights,
+        &objective_settings,
+        cost,
+    )
+    .map_err(|e| format!("objective: {e}"))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&evaluation).map_err(|e| e.to_string())?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&evaluation).map_err(|e| e.to_string())?
+        );
         return Ok(());
     }
-    println!("evaluation of study \"{}\" at x = {:?}", study.name, evaluation.x);
-    println!("  NCA {} m/s², speed {:.3} m/s; run: {} steps, {:.3} s simulated, {:.3} s wall", evaluation.nca, evaluation.speed, summary.steps, summary.simulated_time_s, wall);
+    println!(
+        "evaluation of study \"{}\" at x = {:?}",
+        study.name, evaluation.x
+    );
+    println!(
+        "  NCA {} m/s², speed {:.3} m/s; run: {} steps, {:.3} s simulated, {:.3} s wall",
+        evaluation.nca, evaluation.speed, summary.steps, summary.simulated_time_s, wall
+    );
     match &evaluation.cv_table {
         Some(table) => print!("{}", CvTable::to_text(table, Some(&weights.values))),
-        None => println!("  DERAILED: {}", evaluation.derailment_reason.as_deref().unwrap_or("")),
+        None => println!(
+            "  DERAILED: {}",
+            evaluation.derailment_reason.as_deref().unwrap_or("")
+        ),
     }
-    println!("  DP {:.4}  P {:.4}  C {:.4}  f {:.4}", evaluation.dp, evaluation.penalty, evaluation.penalty_weight, evaluation.f);
+    println!(
+        "  DP {:.4}  P {:.4}  C {:.4}  f {:.4}",
+        evaluation.dp, evaluation.penalty, evaluation.penalty_weight, evaluation.f
+    );
     Ok(())
 }

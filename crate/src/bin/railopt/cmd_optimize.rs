@@ -23,8 +23,8 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use railopt::glods::{
-    run_from, EvaluationRequest, Evaluator, FinishReason, Glods, GlodsConfig, Observer, Polling, Progress,
-    SearchStrategy,
+    run_from, EvaluationRequest, Evaluator, FinishReason, Glods, GlodsConfig, Observer, Polling,
+    Progress, SearchStrategy,
 };
 
 #[path = "cmd_optimize_study.rs"]
@@ -94,17 +94,27 @@ pub fn parse_bounds(text: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
     for (index, item) in text.split(',').enumerate() {
         let item = item.trim();
         let Some((low, high)) = item.split_once(':') else {
-            return Err(format!("--bounds: item {} (\"{item}\"): expected lower:upper", index + 1));
+            return Err(format!(
+                "--bounds: item {} (\"{item}\"): expected lower:upper",
+                index + 1
+            ));
         };
         let parse = |value: &str, which: &str| -> Result<f64, String> {
             match value.trim().parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!("--bounds: item {} (\"{item}\"): {which} \"{}\" is not a finite number", index + 1, value.trim())),
+                _ => Err(format!(
+                    "--bounds: item {} (\"{item}\"): {which} \"{}\" is not a finite number",
+                    index + 1,
+                    value.trim()
+                )),
             }
         };
         let (l, u) = (parse(low, "lower")?, parse(high, "upper")?);
         if u <= l {
-            return Err(format!("--bounds: item {} (\"{item}\"): upper {u} must be greater than lower {l}", index + 1));
+            return Err(format!(
+                "--bounds: item {} (\"{item}\"): upper {u} must be greater than lower {l}",
+                index + 1
+            ));
         }
         lower.push(l);
         upper.push(u);
@@ -169,12 +179,19 @@ impl ObjectiveProcess {
                 }
             }
         });
-        Ok(ObjectiveProcess { child, stdin, lines })
+        Ok(ObjectiveProcess {
+            child,
+            stdin,
+            lines,
+        })
     }
 
     fn stop(mut self) -> String {
         let group = format!("-{}", self.child.id());
-        let _ = Command::new("kill").args(["-KILL", "--", &group]).stderr(Stdio::null()).status();
+        let _ = Command::new("kill")
+            .args(["-KILL", "--", &group])
+            .stderr(Stdio::null())
+            .status();
         let _ = self.child.kill();
         match self.child.wait() {
             Ok(status) => status.to_string(),
@@ -200,36 +217,52 @@ fn parse_value(line: &str) -> Option<f64> {
 }
 
 impl CommandObjective {
-    fn evaluate_in(&self, slot: &mut Option<ObjectiveProcess>, request: &EvaluationRequest<'_>) -> Result<f64, String> {
+    fn evaluate_in(
+        &self,
+        slot: &mut Option<ObjectiveProcess>,
+        request: &EvaluationRequest<'_>,
+    ) -> Result<f64, String> {
         if slot.is_none() {
             *slot = Some(ObjectiveProcess::start(&self.command, request.worker)?);
         }
-        let Some(process) = slot.as_mut() else { return Err("no process".into()) };
+        let Some(process) = slot.as_mut() else {
+            return Err("no process".into());
+        };
         let line: Vec<String> = request.x.iter().map(|v| v.to_string()).collect();
-        let written = writeln!(process.stdin, "{}", line.join(" ")).and_then(|_| process.stdin.flush());
+        let written =
+            writeln!(process.stdin, "{}", line.join(" ")).and_then(|_| process.stdin.flush());
         if let Err(e) = written {
             let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
-            return Err(format!("the command died before reading the point ({e}; {status})"));
+            return Err(format!(
+                "the command died before reading the point ({e}; {status})"
+            ));
         }
         match process.lines.recv_timeout(self.timeout) {
-            Ok(Ok(answer)) => match parse_value(&answer) {
-                Some(value) => Ok(value),
-                None => {
-                    slot.take().map(ObjectiveProcess::stop);
-                    Err(format!("the command answered {:?}, which is not a number, inf or nan; restarted", answer.trim_end()))
+            Ok(Ok(answer)) => {
+                match parse_value(&answer) {
+                    Some(value) => Ok(value),
+                    None => {
+                        slot.take().map(ObjectiveProcess::stop);
+                        Err(format!("the command answered {:?}, which is not a number, inf or nan; restarted", answer.trim_end()))
+                    }
                 }
-            },
+            }
             Ok(Err(e)) => {
                 let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
                 Err(format!("reading the answer failed ({e}; {status})"))
             }
             Err(RecvTimeoutError::Timeout) => {
                 slot.take().map(ObjectiveProcess::stop);
-                Err(format!("no answer within the timeout of {} s: killed and restarted", self.timeout.as_secs_f64()))
+                Err(format!(
+                    "no answer within the timeout of {} s: killed and restarted",
+                    self.timeout.as_secs_f64()
+                ))
             }
             Err(RecvTimeoutError::Disconnected) => {
                 let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
-                Err(format!("the command died without answering ({status}); restarted"))
+                Err(format!(
+                    "the command died without answering ({status}); restarted"
+                ))
             }
         }
     }
@@ -237,7 +270,9 @@ impl CommandObjective {
 
 impl Evaluator for CommandObjective {
     fn evaluate(&self, request: &EvaluationRequest<'_>) -> f64 {
-        let Some(slot) = self.slots.get(request.worker) else { return f64::NAN };
+        let Some(slot) = self.slots.get(request.worker) else {
+            return f64::NAN;
+        };
         let mut guard = match slot.lock() {
             Ok(guard) => guard,
             Err(poisoned) => poisoned.into_inner(),
@@ -288,11 +323,14 @@ impl ProgressReport {
     fn line(&self, progress: &Progress) -> String {
         let elapsed = self.started.elapsed().as_secs_f64();
         let remaining = if progress.evaluations > 0 {
-            elapsed / progress.evaluations as f64 * progress.budget.saturating_sub(progress.evaluations) as f64
+            elapsed / progress.evaluations as f64
+                * progress.budget.saturating_sub(progress.evaluations) as f64
         } else {
             f64::NAN
         };
-        let best = progress.best_f.map_or("none yet".to_string(), |f| format!("{f:.6e}"));
+        let best = progress
+            .best_f
+            .map_or("none yet".to_string(), |f| format!("{f:.6e}"));
         format!(
             "evaluations {}/{} | best f {best} | active {} | elapsed {elapsed:.1} s | remaining ≤ {remaining:.1} s",
             progress.evaluations, progress.budget, progress.active_points
@@ -303,7 +341,11 @@ impl ProgressReport {
 impl Observer for ProgressReport {
     fn on_evaluation(&mut self, id: u64, x: &[f64], f: f64, progress: &Progress) {
         if let Some(file) = self.log.as_mut() {
-            let value = if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("inf") };
+            let value = if f.is_finite() {
+                serde_json::json!(f)
+            } else {
+                serde_json::json!("inf")
+            };
             let line = serde_json::json!({ "id": id, "x": x, "f": value });
             if let Err(e) = writeln!(file, "{line}") {
                 self.log_error.get_or_insert(e.to_string());
@@ -317,7 +359,8 @@ impl Observer for ProgressReport {
     fn on_batch(&mut self, progress: &Progress, glods: &Glods) {
         if let Some(path) = &self.state {
             if let Err(e) = store_state(path, glods) {
-                self.log_error.get_or_insert(format!("--state {}: {e}", path.display()));
+                self.log_error
+                    .get_or_insert(format!("--state {}: {e}", path.display()));
             }
         }
         if !self.terminal {
@@ -327,9 +370,15 @@ impl Observer for ProgressReport {
 }
 
 /// Loads a stored run; its bounds must be those given.
-fn resume_from(path: &std::path::Path, config: &GlodsConfig, budget: Option<usize>) -> Result<Glods, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("--resume {}: {e}", path.display()))?;
-    let mut glods = Glods::from_state_json(&text).map_err(|e| format!("--resume {}: {e}", path.display()))?;
+fn resume_from(
+    path: &std::path::Path,
+    config: &GlodsConfig,
+    budget: Option<usize>,
+) -> Result<Glods, String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("--resume {}: {e}", path.display()))?;
+    let mut glods =
+        Glods::from_state_json(&text).map_err(|e| format!("--resume {}: {e}", path.display()))?;
     let stored = glods.config();
     if stored.lower != config.lower || stored.upper != config.upper {
         return Err(format!(
@@ -342,7 +391,9 @@ fn resume_from(path: &std::path::Path, config: &GlodsConfig, budget: Option<usiz
         ));
     }
     if let Some(budget) = budget {
-        glods.set_budget(budget).map_err(|e| format!("--budget: {e}"))?;
+        glods
+            .set_budget(budget)
+            .map_err(|e| format!("--budget: {e}"))?;
     }
     Ok(glods)
 }
@@ -373,14 +424,21 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         }
     };
     if !(args.timeout.is_finite() && args.timeout > 0.0) {
-        eprintln!("railopt optimize: --timeout: must be a positive number of seconds, got {}", args.timeout);
+        eprintln!(
+            "railopt optimize: --timeout: must be a positive number of seconds, got {}",
+            args.timeout
+        );
         return ExitCode::from(2);
     }
     if args.workers == 0 {
         eprintln!("railopt optimize: --workers: must be >= 1");
         return ExitCode::from(2);
     }
-    let mut config = if args.reference { GlodsConfig::reference(lower, upper) } else { GlodsConfig::new(lower, upper) };
+    let mut config = if args.reference {
+        GlodsConfig::reference(lower, upper)
+    } else {
+        GlodsConfig::new(lower, upper)
+    };
     config.budget = args.budget.unwrap_or(500);
     config.seed = args.seed;
     config.step_tolerance = args.tolerance;
@@ -451,8 +509,16 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let failed = result.glods.evaluations().iter().filter(|r| !r.f.is_some_and(f64::is_finite)).count();
-    eprintln!("railopt optimize: {} ({failed} failed evaluations)", result.finish_reason);
+    let failed = result
+        .glods
+        .evaluations()
+        .iter()
+        .filter(|r| !r.f.is_some_and(f64::is_finite))
+        .count();
+    eprintln!(
+        "railopt optimize: {} ({failed} failed evaluations)",
+        result.finish_reason
+    );
     if args.json {
         let active: Vec<serde_json::Value> = result
             .active_points
@@ -467,10 +533,16 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
             "finish": result.finish_reason,
             "message": result.finish_reason.to_string(),
         });
-        println!("{}", serde_json::to_string_pretty(&output).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&output).unwrap_or_default()
+        );
     } else {
         match &result.best {
-            Some((x, f)) => println!("best f = {f} at x = {x:?} after {} evaluations", result.evaluations),
+            Some((x, f)) => println!(
+                "best f = {f} at x = {x:?} after {} evaluations",
+                result.evaluations
+            ),
             None => println!("no finite value in {} evaluations", result.evaluations),
         }
         println!("active points (local minimisers found), best first:");
@@ -491,12 +563,23 @@ mod tests {
 
     #[test]
     fn bounds_parse_and_errors_name_the_item() {
-        assert_eq!(parse_bounds("-5:10, 0:15"), Ok((vec![-5.0, 0.0], vec![10.0, 15.0])));
+        assert_eq!(
+            parse_bounds("-5:10, 0:15"),
+            Ok((vec![-5.0, 0.0], vec![10.0, 15.0]))
+        );
         let error = parse_bounds("0:1,2:x").expect_err("not a number");
-        assert!(error.contains("item 2") && error.contains("\"x\""), "{error}");
+        assert!(
+            error.contains("item 2") && error.contains("\"x\""),
+            "{error}"
+        );
         let error = parse_bounds("0:1,3:2").expect_err("empty range");
-        assert!(error.contains("item 2") && error.contains("greater"), "{error}");
-        assert!(parse_bounds("0-1").expect_err("no colon").contains("lower:upper"));
+        assert!(
+            error.contains("item 2") && error.contains("greater"),
+            "{error}"
+        );
+        assert!(parse_bounds("0-1")
+            .expect_err("no colon")
+            .contains("lower:upper"));
     }
 
     #[test]

@@ -29,11 +29,15 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use railopt::glods::{run_from, EvaluationRequest, Evaluator, FinishReason, Glods, Observer, Polling, Progress};
+use railopt::glods::{
+    run_from, EvaluationRequest, Evaluator, FinishReason, Glods, Observer, Polling, Progress,
+};
 use railopt::objective::Evaluation;
 use railopt::simulate::current_design_point;
 use railopt::study::Study;
-use railopt::study_optimization::{domain_centre, glods_config, DesignRow, StudyObjective, StudyOptimizationError, Table8};
+use railopt::study_optimization::{
+    domain_centre, glods_config, DesignRow, StudyObjective, StudyOptimizationError, Table8,
+};
 
 use super::{parse_search, resume_from, OptimizeArgs, ProgressReport};
 use crate::cli::studies_common::{read_study, CliRunner};
@@ -47,11 +51,17 @@ struct StudyEvaluator<'a> {
 
 impl Evaluator for StudyEvaluator<'_> {
     fn evaluate(&self, request: &EvaluationRequest<'_>) -> f64 {
-        let outcome = self.objective.evaluate(request.x, self.runner).map_err(|e| e.to_string());
+        let outcome = self
+            .objective
+            .evaluate(request.x, self.runner)
+            .map_err(|e| e.to_string());
         let f = match &outcome {
             Ok(evaluation) => evaluation.f,
             Err(message) => {
-                eprintln!("railopt optimize: evaluation {}: {message}; counted as a failed evaluation", request.id);
+                eprintln!(
+                    "railopt optimize: evaluation {}: {message}; counted as a failed evaluation",
+                    request.id
+                );
                 f64::NAN
             }
         };
@@ -73,7 +83,11 @@ struct StudyReport<'a> {
 
 impl Observer for StudyReport<'_> {
     fn on_evaluation(&mut self, id: u64, x: &[f64], f: f64, progress: &Progress) {
-        let outcome = self.evaluations.lock().ok().and_then(|mut map| map.remove(&id));
+        let outcome = self
+            .evaluations
+            .lock()
+            .ok()
+            .and_then(|mut map| map.remove(&id));
         let line = match outcome {
             Some(Ok(evaluation)) => {
                 if let Some(wall) = evaluation.cost.wall_time_s {
@@ -85,8 +99,12 @@ impl Observer for StudyReport<'_> {
                 }
                 value
             }
-            Some(Err(message)) => serde_json::json!({ "id": id, "x": x, "f": "nan", "error": message }),
-            None => serde_json::json!({ "id": id, "x": x, "f": if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("nan") } }),
+            Some(Err(message)) => {
+                serde_json::json!({ "id": id, "x": x, "f": "nan", "error": message })
+            }
+            None => {
+                serde_json::json!({ "id": id, "x": x, "f": if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("nan") } })
+            }
         };
         if let Some(file) = self.log.as_mut() {
             if let Err(e) = writeln!(file, "{line}") {
@@ -111,7 +129,13 @@ fn study_failure(error: StudyOptimizationError) -> Failure {
 }
 
 /// The row of design x: from the GLODS log when it evaluated x, else one run now.
-fn design_row(study: &Study, glods: &Glods, objective: &StudyObjective, runner: &CliRunner, x: &[f64]) -> DesignRow {
+fn design_row(
+    study: &Study,
+    glods: &Glods,
+    objective: &StudyObjective,
+    runner: &CliRunner,
+    x: &[f64],
+) -> DesignRow {
     let logged = glods.evaluations().iter().find(|r| r.x == x);
     if let Some(record) = logged {
         return DesignRow::at(study, x, record.f.unwrap_or(f64::NAN), Some(record.id));
@@ -150,7 +174,10 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
         Some(path) => resume_from(path, &config, args.budget).map_err(|m| (2, m))?,
     };
     let log = match &args.out {
-        Some(path) => Some(std::fs::File::create(path).map_err(|e| (2, format!("--out {}: {e}", path.display())))?),
+        Some(path) => Some(
+            std::fs::File::create(path)
+                .map_err(|e| (2, format!("--out {}: {e}", path.display())))?,
+        ),
         None => None,
     };
     let started = Instant::now();
@@ -162,7 +189,11 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
             reference.cost.wall_time_s.unwrap_or(f64::NAN)
         );
     }
-    let evaluator = StudyEvaluator { objective: &objective, runner: &runner, evaluations: Mutex::new(HashMap::new()) };
+    let evaluator = StudyEvaluator {
+        objective: &objective,
+        runner: &runner,
+        evaluations: Mutex::new(HashMap::new()),
+    };
     let mut report = StudyReport {
         progress: ProgressReport {
             started,
@@ -180,12 +211,24 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
     if report.progress.terminal {
         eprintln!();
     }
-    for error in [&report.log_error, &report.progress.log_error].into_iter().flatten() {
+    for error in [&report.log_error, &report.progress.log_error]
+        .into_iter()
+        .flatten()
+    {
         eprintln!("railopt optimize: writing the evaluation log or state failed: {error}");
     }
     let result = result.map_err(|e| (1, e.to_string()))?;
-    let failed = result.glods.evaluations().iter().filter(|r| !r.f.is_some_and(f64::is_finite)).count();
-    let mean_wall = if report.wall_times.is_empty() { f64::NAN } else { report.wall_times.iter().sum::<f64>() / report.wall_times.len() as f64 };
+    let failed = result
+        .glods
+        .evaluations()
+        .iter()
+        .filter(|r| !r.f.is_some_and(f64::is_finite))
+        .count();
+    let mean_wall = if report.wall_times.is_empty() {
+        f64::NAN
+    } else {
+        report.wall_times.iter().sum::<f64>() / report.wall_times.len() as f64
+    };
     eprintln!(
         "railopt optimize: {} ({failed} failed or derailed evaluations); {} runs here, {mean_wall:.2} s wall per run, {} W",
         result.finish_reason,
@@ -195,12 +238,24 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
     let glods = &result.glods;
     let table = Table8 {
         variables: study.design_variables.iter().map(|v| v.label()).collect(),
-        initial: design_row(&study, glods, &objective, &runner, &domain_centre(glods.config())),
+        initial: design_row(
+            &study,
+            glods,
+            &objective,
+            &runner,
+            &domain_centre(glods.config()),
+        ),
         optimal: result.best.as_ref().map(|(x, f)| {
             let id = glods.evaluations().iter().find(|r| &r.x == x).map(|r| r.id);
             DesignRow::at(&study, x, *f, id)
         }),
-        original: design_row(&study, glods, &objective, &runner, &current_design_point(&study)),
+        original: design_row(
+            &study,
+            glods,
+            &objective,
+            &runner,
+            &current_design_point(&study),
+        ),
         active: Table8::active_rows(&study, &result.active_points),
     };
     if args.json {
@@ -213,10 +268,16 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
             "table8": table,
             "wall_time_per_run_s": if mean_wall.is_finite() { serde_json::json!(mean_wall) } else { serde_json::Value::Null },
         });
-        println!("{}", serde_json::to_string_pretty(&output).map_err(|e| (1, e.to_string()))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&output).map_err(|e| (1, e.to_string()))?
+        );
     } else {
         match &result.best {
-            Some((x, f)) => println!("best f = {f} at x = {x:?} after {} evaluations", result.evaluations),
+            Some((x, f)) => println!(
+                "best f = {f} at x = {x:?} after {} evaluations",
+                result.evaluations
+            ),
             None => println!("no finite value in {} evaluations", result.evaluations),
         }
         print!("{}", table.to_text());

@@ -3,7 +3,7 @@
 //! NCA 0.5 m/s², every CV as a percentage of its limit, tangent and curve
 //! (`railopt::studies::screening`).
 
-use crate::cli::studies_common::{finish, CliRunner, print_json, read_study, Failure};
+use crate::cli::studies_common::{finish, print_json, read_study, CliRunner, Failure};
 use railopt::studies::{screening, screening::scenario_case};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,12 +29,16 @@ pub fn run(args: &ScreeningArgs) -> ExitCode {
 
 fn execute(args: &ScreeningArgs) -> Result<(), Failure> {
     let study = read_study(&args.study)?;
-    let names: Option<Vec<String>> = args.scenarios.as_ref().map(|text| text.split(',').map(|n| n.trim().to_string()).collect());
+    let names: Option<Vec<String>> = args
+        .scenarios
+        .as_ref()
+        .map(|text| text.split(',').map(|n| n.trim().to_string()).collect());
     for name in names.iter().flatten() {
         scenario_case(&study, name).map_err(|e| (2, format!("--scenarios: {e}")))?;
     }
     let runner = CliRunner::for_study(&args.study);
-    let result = screening(&study, names.as_deref(), &runner, args.workers).map_err(|e| (1, e.to_string()))?;
+    let result = screening(&study, names.as_deref(), &runner, args.workers)
+        .map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

@@ -3,7 +3,7 @@
 //! potential design variables at x = 0.40 … 0.60 with the others at x = 0.5, DP of every run and
 //! the ranking by ΔDP (`railopt::studies::sensitivity`).
 
-use crate::cli::studies_common::{finish, CliRunner, parse_list, print_json, read_study, Failure};
+use crate::cli::studies_common::{finish, parse_list, print_json, read_study, CliRunner, Failure};
 use railopt::studies::{sensitivity, sensitivity::PAPER_CHI, table6_variables, SENSITIVITY_VALUES};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -41,22 +41,47 @@ fn execute(args: &SensitivityArgs) -> Result<(), Failure> {
         None => SENSITIVITY_VALUES.to_vec(),
     };
     if let Some(x) = values.iter().find(|x| !(0.0..=1.0).contains(*x)) {
-        return Err((2, format!("--values: x = {x} must be within [0, 1] (eq. 12)")));
+        return Err((
+            2,
+            format!("--values: x = {x} must be within [0, 1] (eq. 12)"),
+        ));
     }
     let only: Option<Vec<usize>> = match &args.variables {
         None => None,
         Some(text) => Some(
             text.split(',')
                 .enumerate()
-                .map(|(index, item)| item.trim().parse::<usize>().map_err(|_| (2, format!("--variables: item {} (\"{}\") is not a variable number 1..13", index + 1, item.trim()))))
+                .map(|(index, item)| {
+                    item.trim().parse::<usize>().map_err(|_| {
+                        (
+                            2,
+                            format!(
+                                "--variables: item {} (\"{}\") is not a variable number 1..13",
+                                index + 1,
+                                item.trim()
+                            ),
+                        )
+                    })
+                })
                 .collect::<Result<_, _>>()?,
         ),
     };
     if let Some(k) = only.iter().flatten().find(|k| !(1..=13).contains(*k)) {
-        return Err((2, format!("--variables: k = {k}: must be within 1..13 (Table 6 order)")));
+        return Err((
+            2,
+            format!("--variables: k = {k}: must be within 1..13 (Table 6 order)"),
+        ));
     }
     let runner = CliRunner::for_study(&args.study);
-    let result = sensitivity(&study, args.chi, &values, only.as_deref(), &runner, args.workers).map_err(|e| (1, e.to_string()))?;
+    let result = sensitivity(
+        &study,
+        args.chi,
+        &values,
+        only.as_deref(),
+        &runner,
+        args.workers,
+    )
+    .map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

@@ -23,7 +23,12 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub scenario: Option<String>,
     /// Design point, comma separated, in the design variables' units (e.g. 1e6,1e6,1e6,0.5).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "nca")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        conflicts_with = "nca"
+    )]
     pub x: Option<Vec<f64>>,
     /// Non-compensated acceleration of the run, m/s² (only the speed changes).
     #[arg(long)]
@@ -37,7 +42,11 @@ pub struct SimulateArgs {
 }
 
 /// The study of a command line: read, parsed, scenario applied, NCA set.
-pub fn load_study(path: &Path, scenario: Option<&str>, nca: Option<f64>) -> Result<(Study, PathBuf), String> {
+pub fn load_study(
+    path: &Path,
+    scenario: Option<&str>,
+    nca: Option<f64>,
+) -> Result<(Study, PathBuf), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut study = study::parse_study(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(name) = scenario {
@@ -53,20 +62,32 @@ pub fn load_study(path: &Path, scenario: Option<&str>, nca: Option<f64>) -> Resu
     }
     let errors = study::validate(&study);
     if !errors.is_empty() {
-        return Err(format!("{}: {}", path.display(), study::StudyError::Invalid { errors }));
+        return Err(format!(
+            "{}: {}",
+            path.display(),
+            study::StudyError::Invalid { errors }
+        ));
     }
-    Ok((study, path.parent().map(Path::to_path_buf).unwrap_or_default()))
+    Ok((
+        study,
+        path.parent().map(Path::to_path_buf).unwrap_or_default(),
+    ))
 }
 
 /// Builds and runs one simulation; returns it with the wall time in seconds.
-pub fn run_simulation(study: &Study, base: &Path, x: Option<&[f64]>) -> Result<(Simulation, f64), String> {
+pub fn run_simulation(
+    study: &Study,
+    base: &Path,
+    x: Option<&[f64]>,
+) -> Result<(Simulation, f64), String> {
     let read_file = |name: &str| -> Result<String, String> {
         let path = base.join(name);
         std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
     };
     let start = Instant::now();
     let scenario = Scenario::build(study, x, &read_file).map_err(|e| e.to_string())?;
-    let mut simulation = Simulation::new(scenario, &SimulationSettings::default()).map_err(|e| e.to_string())?;
+    let mut simulation =
+        Simulation::new(scenario, &SimulationSettings::default()).map_err(|e| e.to_string())?;
     simulation.run_to_end(2000);
     Ok((simulation, start.elapsed().as_secs_f64()))
 }
@@ -89,7 +110,8 @@ fn execute(args: &SimulateArgs) -> Result<(), String> {
     if let Some(path) = &args.channels {
         match simulation.recording() {
             Ok(recording) => {
-                std::fs::write(path, recording.to_csv_string()).map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::write(path, recording.to_csv_string())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
                 channels_note = Some(format!("channels written to {}", path.display()));
             }
             Err(error) => channels_note = Some(format!("no channels written ({error})")),
@@ -103,15 +125,33 @@ fn execute(args: &SimulateArgs) -> Result<(), String> {
                 object.insert("channels".into(), serde_json::json!(note));
             }
         }
-        println!("{}", serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?
+        );
     } else {
         println!("run of study \"{}\"", summary.name);
-        println!("  speed {:.3} m/s ({:.1} km/h) at NCA {} m/s²", summary.speed_mps, summary.speed_mps * 3.6, summary.nca_mps2);
+        println!(
+            "  speed {:.3} m/s ({:.1} km/h) at NCA {} m/s²",
+            summary.speed_mps,
+            summary.speed_mps * 3.6,
+            summary.nca_mps2
+        );
         println!("  distance {:.2} m of a {:.2} m track, simulated {:.3} s, wall {:.3} s ({:.2} simulated s per wall s)", summary.distance_m, summary.track_length_m, summary.simulated_time_s, wall, summary.simulated_time_s / wall.max(1e-9));
-        println!("  steps {} (+{} rejected), right-hand sides {}, samples {}", summary.steps, summary.rejected_steps, summary.rhs_evaluations, summary.samples);
-        println!("  wheel loads Q: min {:.1} kN, max {:.1} kN", summary.min_wheel_load_n * 1e-3, summary.max_wheel_load_n * 1e-3);
+        println!(
+            "  steps {} (+{} rejected), right-hand sides {}, samples {}",
+            summary.steps, summary.rejected_steps, summary.rhs_evaluations, summary.samples
+        );
+        println!(
+            "  wheel loads Q: min {:.1} kN, max {:.1} kN",
+            summary.min_wheel_load_n * 1e-3,
+            summary.max_wheel_load_n * 1e-3
+        );
         match &summary.derailment {
-            Some(d) => println!("  DERAILED at s = {:.2} m, t = {:.3} s: {}", d.distance_m, d.time_s, d.message),
+            Some(d) => println!(
+                "  DERAILED at s = {:.2} m, t = {:.3} s: {}",
+                d.distance_m, d.time_s, d.message
+            ),
             None => println!("  derailed: no"),
         }
         if let Some(note) = &channels_note {

@@ -36,9 +36,15 @@ pub fn run(args: TrackArgs) -> ExitCode {
 }
 
 fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
-    let text = std::fs::read_to_string(&args.study).map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
-    let study = study::parse_study(&text).map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
-    let base = args.study.parent().map(Path::to_path_buf).unwrap_or_default();
+    let text = std::fs::read_to_string(&args.study)
+        .map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
+    let study =
+        study::parse_study(&text).map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
+    let base = args
+        .study
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     let read_file = |name: &str| -> Result<String, String> {
         let path = base.join(name);
         std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
@@ -49,7 +55,10 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
         let json = serde_json::to_string_pretty(&summary).map_err(|e| (1, e.to_string()))?;
         println!("{json}");
     } else {
-        println!("track of study \"{}\": {:.3} m", study.name, summary.length_m);
+        println!(
+            "track of study \"{}\": {:.3} m",
+            study.name, summary.length_m
+        );
         println!(
             "speed {:.3} m/s ({:.1} km/h) for NCA {} m/s²",
             summary.speed_mps,
@@ -57,7 +66,10 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
             summary.nca_mps2
         );
         for zone in &summary.zones {
-            println!("  {:<10} {:>10.3} .. {:>10.3} m", zone.zone, zone.start_m, zone.end_m);
+            println!(
+                "  {:<10} {:>10.3} .. {:>10.3} m",
+                zone.zone, zone.start_m, zone.end_m
+            );
         }
         let std = &summary.irregularity_std_d1_mm;
         println!(
@@ -66,8 +78,10 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
         );
     }
     if let Some(path) = &args.csv {
-        let samples = report::track_samples(&track, args.step).map_err(|e| (2, format!("--step: {e}")))?;
-        write_csv(path, &study.name, &samples).map_err(|e| (1, format!("{}: {e}", path.display())))?;
+        let samples =
+            report::track_samples(&track, args.step).map_err(|e| (2, format!("--step: {e}")))?;
+        write_csv(path, &study.name, &samples)
+            .map_err(|e| (1, format!("{}: {e}", path.display())))?;
     }
     Ok(())
 }

@@ -3,8 +3,10 @@
 //! CV over the first 1..N sections and where it settles within ±B of its N-section value
 //! (`railopt::studies::track_length`).
 
-use crate::cli::studies_common::{finish, CliRunner, print_json, read_study, Failure};
-use railopt::studies::{track_length, track_length::PAPER_SECTION_COUNT, StudiesError, DEFAULT_SETTLING_BAND};
+use crate::cli::studies_common::{finish, print_json, read_study, CliRunner, Failure};
+use railopt::studies::{
+    track_length, track_length::PAPER_SECTION_COUNT, StudiesError, DEFAULT_SETTLING_BAND,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -30,13 +32,23 @@ pub fn run(args: &TrackLengthArgs) -> ExitCode {
 fn execute(args: &TrackLengthArgs) -> Result<(), Failure> {
     let study = read_study(&args.study)?;
     if args.sections == 0 {
-        return Err((2, format!("--sections: {}", StudiesError::BadSectionCount { sections: 0 })));
+        return Err((
+            2,
+            format!(
+                "--sections: {}",
+                StudiesError::BadSectionCount { sections: 0 }
+            ),
+        ));
     }
     if !(args.band.is_finite() && args.band > 0.0) {
-        return Err((2, format!("--band: {}", StudiesError::BadBand { band: args.band })));
+        return Err((
+            2,
+            format!("--band: {}", StudiesError::BadBand { band: args.band }),
+        ));
     }
     let runner = CliRunner::for_study(&args.study);
-    let result = track_length(&study, args.sections, args.band, &runner).map_err(|e| (1, e.to_string()))?;
+    let result =
+        track_length(&study, args.sections, args.band, &runner).map_err(|e| (1, e.to_string()))?;
     if args.json {
         print_json(&result)
     } else {

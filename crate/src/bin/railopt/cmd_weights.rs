@@ -4,7 +4,7 @@
 //! and printed in the layout of Table 5; `--write` stores the study with
 //! `objective.weights = {kind: fixed, tangent, curve}` to OUT (`railopt::studies::weights`).
 
-use crate::cli::studies_common::{finish, CliRunner, parse_list, print_json, read_study, Failure};
+use crate::cli::studies_common::{finish, parse_list, print_json, read_study, CliRunner, Failure};
 use railopt::studies::{reference_weights, weights::reference_case, weights_to_study};
 use railopt::study;
 use std::path::PathBuf;
@@ -37,17 +37,22 @@ fn execute(args: &WeightsArgs) -> Result<(), Failure> {
     };
     reference_case(&study, reference.as_deref()).map_err(|e| (2, format!("--{e}")))?;
     let runner = CliRunner::for_study(&args.study);
-    let result = reference_weights(&study, reference.as_deref(), &runner).map_err(|e| (1, e.to_string()))?;
+    let result =
+        reference_weights(&study, reference.as_deref(), &runner).map_err(|e| (1, e.to_string()))?;
     if let Some(out) = &args.write {
         let stored = weights_to_study(&study, &result.weights);
-        std::fs::write(out, study::to_json(&stored) + "\n").map_err(|e| (1, format!("{}: {e}", out.display())))?;
+        std::fs::write(out, study::to_json(&stored) + "\n")
+            .map_err(|e| (1, format!("{}: {e}", out.display())))?;
     }
     if args.json {
         print_json(&result)
     } else {
         print!("{}", result.to_text());
         if let Some(out) = &args.write {
-            println!("weights stored in {} (objective.weights = fixed)", out.display());
+            println!(
+                "weights stored in {} (objective.weights = fixed)",
+                out.display()
+            );
         }
         Ok(())
     }

@@ -36,14 +36,22 @@ pub fn parse_list(argument: &str, text: &str) -> Result<Vec<f64>, Failure> {
         .enumerate()
         .map(|(index, item)| match item.trim().parse::<f64>() {
             Ok(value) if value.is_finite() => Ok(value),
-            _ => Err((2, format!("{argument}: item {} (\"{}\") is not a finite number", index + 1, item.trim()))),
+            _ => Err((
+                2,
+                format!(
+                    "{argument}: item {} (\"{}\") is not a finite number",
+                    index + 1,
+                    item.trim()
+                ),
+            )),
         })
         .collect()
 }
 
 /// Pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
-    let json = serde_json::to_string_pretty(value).map_err(|e| (1, format!("cannot write JSON: {e}")))?;
+    let json =
+        serde_json::to_string_pretty(value).map_err(|e| (1, format!("cannot write JSON: {e}")))?;
     println!("{json}");
     Ok(())
 }
@@ -56,7 +64,12 @@ pub struct CliRunner {
 
 impl CliRunner {
     pub fn for_study(study_path: &Path) -> CliRunner {
-        CliRunner { base: study_path.parent().map(Path::to_path_buf).unwrap_or_default() }
+        CliRunner {
+            base: study_path
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default(),
+        }
     }
 }
 

@@ -1,0 +1,206 @@
+//! wasm API of one study evaluation (paper §3.1 and §5, eq. 7–18), so the page's workers score
+//! a design point exactly as `railopt evaluate` does:
+//!
+//! - [`study_design`]: the study's design variables (Table 7 bounds in their own units), the
+//!   original design x⁰ (the study as it stands, the reference run of eq. 11), the GLODS
+//!   configuration the study asks for, and the fixed weights when the study carries them.
+//! - `SimulationRun.case_cv()`: a finished run post-processed with the study's Table 3
+//!   settings — `{kind: "completed", table}` (the CV table) or `{kind: "derailed", derailment}`.
+//! - `SimulationRun.evaluation(weights)`: the [`Evaluation`](crate::objective::Evaluation) —
+//!   x, f, DP, NCA, V(NCA), P, C, CV table, derailed (f = DP = +∞, eq. 18) and the run's cost.
+//! - [`weights_from_case_cv`]: eq. (11)'s weights from the reference run's `case_cv()`; a
+//!   derailed reference is refused with the place and reason.
+//!
+//! Every function throws a `JsError` whose message names the field or the case.
+
+use wasm_bindgen::prelude::*;
+
+use super::simulate::SimulationRun;
+use crate::objective::{RunCost, Weights};
+use crate::simulate::current_design_point;
+use crate::studies::{self, CaseCv, CaseOutcome, CaseResult, Derailment};
+use crate::study::{self, DesignVariableKind};
+use crate::study_optimization::glods_config;
+
+fn js_error(error: impl std::fmt::Display) -> JsError {
+    JsError::new(&error.to_string())
+}
+
+fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
+    // Through JSON text so ±∞ (json_f64) and nested structs keep the native serde layout.
+    let json = serde_json::to_string(value).map_err(js_error)?;
+    js_sys::JSON::parse(&json).map_err(|_| JsError::new("JSON.parse of the solver's output failed"))
+}
+
+/// One design variable as the page shows it.
+#[derive(serde::Serialize)]
+struct DesignVariableView {
+    /// `NCA` or Table 7's symbol, e.g. `k_PS,long`.
+    label: String,
+    /// SI unit of the value (`m/s²`, `N/m`, `N·s/m`).
+    unit: &'static str,
+    lower: f64,
+    upper: f64,
+    /// The value in the study as it stands (the original design).
+    original: f64,
+}
+
+#[derive(serde::Serialize)]
+struct StudyDesign {
+    variables: Vec<DesignVariableView>,
+    /// x⁰: the original design (the reference run of eq. 11 when the weights are not fixed).
+    original_x: Vec<f64>,
+    /// The index of the NCA variable in x, if the study optimises the speed.
+    nca_index: Option<usize>,
+    /// `GlodsOptimizer`'s configuration (bounds, budget, seed, search of the study).
+    glods_config: crate::glods::GlodsConfig,
+    /// The study's fixed weights (`objective.weights`), or null when they come from the
+    /// reference run.
+    weights: Option<Weights>,
+}
+
+/// The study's design variables, original design, GLODS configuration and fixed weights.
+#[wasm_bindgen]
+pub fn study_design(study_json: &str) -> Result<JsValue, JsError> {
+    let study = study::parse_study(study_json).map_err(js_error)?;
+    let config = glods_config(&study).map_err(js_error)?;
+    let original_x = current_design_point(&study);
+    let variables = study
+        .design_variables
+        .iter()
+        .zip(config.lower.iter().zip(&config.upper))
+        .zip(&original_x)
+        .map(|((variable, (&lower, &upper)), &original)| {
+            let (label, unit) = match variable.kind {
+                DesignVariableKind::Nca => ("NCA".to_string(), "m/s²"),
+                DesignVariableKind::Suspension => {
+                    // Table 7's symbols: group "ps_long" → "k_PS,long".
+                    let group = variable.group.map(|g| g.as_str()).unwrap_or("?");
+                    let (level, direction) = group.split_once('_').unwrap_or((group, ""));
+                    let symbol = format!(
+                        "{}{}",
+                        level.to_uppercase(),
+                        if direction.is_empty() {
+                            String::new()
+                        } else {
+                            format!(",{direction}")
+                        }
+                    );
+                    match variable.property {
+                        Some(study::SuspensionProperty::C) => (format!("c_{symbol}"), "N·s/m"),
+                        _ => (format!("k_{symbol}"), "N/m"),
+                    }
+                }
+            };
+            DesignVariableView {
+                label,
+                unit,
+                lower,
+                upper,
+                original,
+            }
+        })
+        .collect();
+    let nca_index = study
+        .design_variables
+        .iter()
+        .position(|v| v.kind == DesignVariableKind::Nca);
+    let weights = studies::study_weights(&study).map_err(js_error)?;
+    to_js(&StudyDesign {
+        variables,
+        original_x,
+        nca_index,
+        glods_config: config,
+        weights,
+    })
+}
+
+/// V(NCA) of eq. (6) on the study's speed reference curve, m/s.
+#[wasm_bindgen]
+pub fn speed_for_nca(study_json: &str, nca: f64) -> Result<f64, JsError> {
+    let study = study::parse_study(study_json).map_err(js_error)?;
+    study.speed_for_nca(nca).map_err(js_error)
+}
+
+/// eq. (11)'s weights (JSON text) from the reference run's `case_cv()` result.
+#[wasm_bindgen]
+pub fn weights_from_case_cv(case_cv: JsValue) -> Result<String, JsError> {
+    let json = js_sys::JSON::stringify(&case_cv).map_err(|_| JsError::new("case_cv: not JSON"))?;
+    let json: String = json.into();
+    let cv: CaseCv =
+        serde_json::from_str(&json).map_err(|e| JsError::new(&format!("case_cv: {e}")))?;
+    let name = "reference design";
+    let table = match cv {
+        CaseCv::Completed { table } => table,
+        CaseCv::Derailed { derailment } => {
+            return Err(js_error(studies::StudiesError::ReferenceDerailed {
+                case: name.into(),
+                reason: derailment.reason,
+                distance_m: derailment.distance_m,
+            }))
+        }
+    };
+    let weights = studies::weights::weights_of_table(&table, name).map_err(js_error)?;
+    serde_json::to_string(&weights).map_err(js_error)
+}
+
+impl SimulationRun {
+    fn outcome(&self) -> Result<CaseOutcome, JsError> {
+        let simulation = self.simulation();
+        if !simulation.is_finished() {
+            return Err(JsError::new(
+                "the run has not finished yet (advance it to the end of the track first)",
+            ));
+        }
+        let summary = simulation.summary();
+        let cost = RunCost {
+            steps: summary.steps,
+            rhs_evaluations: summary.rhs_evaluations,
+            simulated_time_s: summary.simulated_time_s,
+            wall_time_s: None,
+        };
+        let result = match simulation.derailment() {
+            Some(d) => CaseResult::Derailed(Derailment {
+                reason: d.message.clone(),
+                distance_m: d.distance_m,
+                time_s: d.time_s,
+            }),
+            None => CaseResult::Completed(simulation.recording().map_err(js_error)?),
+        };
+        Ok(CaseOutcome { result, cost })
+    }
+
+    fn cv(&self) -> Result<(CaseCv, RunCost), JsError> {
+        let settings = studies::homologation_settings(&self.case).map_err(js_error)?;
+        let outcome = self.outcome()?;
+        let cv = studies::outcome_cv(&outcome, &settings, "this run").map_err(js_error)?;
+        Ok((cv, outcome.cost))
+    }
+}
+
+#[wasm_bindgen]
+impl SimulationRun {
+    /// The finished run post-processed (Table 3): `{kind: "completed", table}` or
+    /// `{kind: "derailed", derailment: {reason, distance_m, time_s}}`.
+    pub fn case_cv(&self) -> Result<JsValue, JsError> {
+        to_js(&self.cv()?.0)
+    }
+
+    /// The finished run scored (eq. 15–18) with `weights_json` (from `weights_from_case_cv`),
+    /// or with the study's fixed weights when it is undefined.
+    pub fn evaluation(&self, weights_json: Option<String>) -> Result<JsValue, JsError> {
+        let weights: Weights = match weights_json {
+            Some(text) => serde_json::from_str(&text).map_err(|e| JsError::new(&format!("weights: {e}")))?,
+            None => studies::study_weights(&self.case).map_err(js_error)?.ok_or_else(|| {
+                JsError::new("weights: the study takes its weights from the reference run (objective.weights.kind = reference_design); pass them")
+            })?,
+        };
+        let objective = studies::objective_settings(&self.case).map_err(js_error)?;
+        let (cv, cost) = self.cv()?;
+        let x = self.x.clone();
+        let evaluation =
+            studies::evaluation_of(&self.case, x, &cv, cost, &weights, &objective, "this run")
+                .map_err(js_error)?;
+        to_js(&evaluation)
+    }
+}

@@ -1,0 +1,107 @@
+// The page's record of a study and its evaluations (issue 7 §2–§3): what the run stores in
+// IndexedDB as each evaluation arrives, what the result views draw and what a share link
+// carries. Values are plain numbers (±Infinity and NaN allowed); the solver's JSON writes
+// non-finite values as "inf" / "-inf" / "nan" (crate json_f64), read here by `numberOf`.
+
+import type { CvTable, Evaluation, StudyDesign } from '../worker/protocol';
+
+/** Why a record exists: the reference run (original design, fixes the weights), or GLODS. */
+export type EvaluationRole = 'reference' | 'glods';
+
+export interface EvaluationRecord {
+  /** GLODS evaluation id; null for the reference run, which is outside the budget. */
+  id: number | null;
+  role: EvaluationRole;
+  /** Design point in the design variables' own units (N/m, m/s² …). */
+  x: number[];
+  /** Objective f (eq. 15); +Infinity when derailed (eq. 18), NaN when the evaluation failed. */
+  f: number;
+  /** Dynamic Performance index (eq. 7). */
+  dp: number;
+  /** Non-compensated acceleration, m/s². */
+  nca: number;
+  /** V(NCA), m/s (eq. 6). */
+  speed: number;
+  /** Penalty P (eq. 16). */
+  penalty: number;
+  derailed: boolean;
+  derailment_reason: string | null;
+  /** The evaluation could not be made (worker crash, solver error): the message. */
+  failed: string | null;
+  cv_table: CvTable | null;
+  /** Wall time of the run in its worker, ms. */
+  wall_ms: number;
+  /** Integrator steps of the run. */
+  steps: number;
+}
+
+export type StudyStatus = 'running' | 'paused' | 'finished' | 'cancelled';
+
+/** A study and everything computed for it. */
+export interface StudyRecord {
+  /** Identity in IndexedDB: a hash of the study text. */
+  key: string;
+  name: string;
+  /** The study document, JSON text. */
+  study: string;
+  design: StudyDesign;
+  /** eq. (11) weights used by every evaluation (JSON text), once the reference run fixed them. */
+  weights: string | null;
+  /** GlodsOptimizer.state_json(), after the last evaluation told. */
+  glods_state: string | null;
+  evaluations: EvaluationRecord[];
+  status: StudyStatus;
+  /** Why GLODS stopped (its finish message), when finished. */
+  finish_message: string | null;
+  workers: number;
+  created: number;
+  updated: number;
+}
+
+/** A number from the solver's JSON: finite numbers as they are, "inf"/"-inf"/"nan"/null mapped. */
+export function numberOf(value: unknown): number {
+  if (typeof value === 'number') return value;
+  if (value === 'inf') return Infinity;
+  if (value === '-inf') return -Infinity;
+  return NaN;
+}
+
+/** The record of a finished evaluation. */
+export function recordOf(evaluation: Evaluation, id: number | null, role: EvaluationRole, wall_ms: number): EvaluationRecord {
+  return {
+    id,
+    role,
+    x: evaluation.x.slice(),
+    f: numberOf(evaluation.f),
+    dp: numberOf(evaluation.dp),
+    nca: evaluation.nca,
+    speed: evaluation.speed,
+    penalty: numberOf(evaluation.penalty),
+    derailed: evaluation.derailed,
+    derailment_reason: evaluation.derailment_reason,
+    failed: null,
+    cv_table: evaluation.cv_table,
+    wall_ms,
+    steps: evaluation.cost.steps,
+  };
+}
+
+/** The record of an evaluation that could not be made (f = NaN for GLODS: logged, never merged). */
+export function failedRecord(x: number[], id: number | null, role: EvaluationRole, message: string): EvaluationRecord {
+  return {
+    id,
+    role,
+    x: x.slice(),
+    f: NaN,
+    dp: NaN,
+    nca: NaN,
+    speed: NaN,
+    penalty: NaN,
+    derailed: false,
+    derailment_reason: null,
+    failed: message,
+    cv_table: null,
+    wall_ms: 0,
+    steps: 0,
+  };
+}
