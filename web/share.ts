@@ -1,20 +1,57 @@
-// Study links: the URL fragment holds the whole study, versioned and compressed.
+// Study links: the URL fragment holds the whole study — and, where it fits, a compact record of
+// its evaluations — versioned and compressed.
 //
-//   #s1.<payload>
-//   payload = base64url, no padding, of  deflate-raw(utf8(study)) ‖ crc32(utf8(study))
+//   #s1.<payload>   payload = base64url, no padding, of  deflate-raw(utf8(study)) ‖ crc32(utf8(study))
+//   #s2.<payload>   the same packing of  utf8(JSON {"study": "<study text>", "status": …,
+//                   "evaluations": [compact rows]})
 //
-// "s1" is the link format version (not the study schema, which the study carries itself).
+// "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
-// written), so decoding gives back the same study exactly, including numbers JavaScript could
-// not represent. The CRC-32 (big-endian, 4 bytes) catches links that were truncated or altered
-// yet still inflate to something. Decoding never throws: every failure is a ShareError value
-// with a message a user can act on.
+// written) and, in s2, carried as a JSON *string*, so decoding gives back the same study exactly,
+// including numbers JavaScript could not represent. The CRC-32 (big-endian, 4 bytes) catches
+// links that were truncated or altered yet still inflate to something. Decoding never throws:
+// every failure is a ShareError value with a message a user can act on.
+//
+// s2 compact row (one evaluation, a JSON array, see `CompactRow`):
+//   [id, role, x, f, dp, nca, speed, penalty, derailed, derailment_reason, failed, cv]
+// role "r" (reference) or "g" (GLODS); numbers rounded to SHARE_DIGITS = 6 significant digits
+// (relative error ≤ 5·10⁻⁶), ±Infinity/NaN written "inf"/"-inf"/"nan" as the solver's JSON does;
+// texts cut to MAX_REASON_CHARS = 80 characters; cv = the characteristic values of Table 5 as
+// [CV_1,tangent, CV_1,curve, CV_2,tangent, …] (2 per quantity: 32 for the paper's 16), or null.
+// Left out: the per-section values, the wall time and the integrator step count (0 when read back).
+//
+// Length: a link with evaluations is kept only while its fragment is at most MAX_LINK_CHARS =
+// 32 000 characters; beyond that the evaluations are dropped and the link carries the study alone
+// (as s1). Browsers open far longer URLs (Chromium about 2 MB), but links are passed through chat
+// tools, e-mail and issue trackers that cut or refuse messages of some tens of thousands of
+// characters, and a 32 000-character link plus a page address stays below 32 768 (2^15), a limit
+// some servers and proxies keep for a request line. At about 240 characters per evaluation
+// (measured on poorly compressible values, tests/unit/share-results.test.ts) this holds about 130
+// evaluations; the paper's 431 do not fit, and such a link carries the study alone.
+//
+// Older and unknown versions: there is no format version before s1 and no study schema before 1,
+// so nothing is migrated; `#s0.`, `#s3.` … and a study whose `schema` is not 1 are refused with a
+// message naming the version.
 
 import { Inflate, deflateSync } from 'fflate';
 import { minifyJson } from './json-text';
+import { numberOf, type EvaluationRecord, type StudyRecord, type StudyStatus } from './records';
+import type { CvTable, StudyDesign } from '../worker/protocol';
 
+/** The study-only format (still written when the evaluations do not fit). */
 export const LINK_VERSION = 1;
 export const LINK_PREFIX = `s${LINK_VERSION}.`;
+/** The format with evaluations. */
+export const RESULTS_LINK_VERSION = 2;
+export const RESULTS_LINK_PREFIX = `s${RESULTS_LINK_VERSION}.`;
+/** The study schema this page reads (crate/src/study/schema.rs SCHEMA_VERSION). */
+export const STUDY_SCHEMA = 1;
+/** Significant digits of every number of an s2 compact row. */
+export const SHARE_DIGITS = 6;
+/** Longest derailment reason or failure message kept in an s2 row. */
+export const MAX_REASON_CHARS = 80;
+/** Longest fragment (without '#') that still carries the evaluations. */
+export const MAX_LINK_CHARS = 32_000;
 /** Largest study accepted from a link, after decompression (a guard against deflate bombs). */
 export const MAX_STUDY_BYTES = 4 * 1024 * 1024;
 /** Largest fragment read at all (browsers accept about 2 MB URLs). */
@@ -31,6 +68,8 @@ export type ShareErrorKind =
   | 'utf8'
   | 'json'
   | 'not_object'
+  | 'schema'
+  | 'results'
   | 'unreadable';
 
 export interface ShareError {
@@ -152,64 +191,411 @@ function failure(error: ShareError): DecodeResult {
   return { ok: false, error };
 }
 
-function decodeUnchecked(fragmentIn: string): DecodeResult {
+
+/** The bytes of a fragment, checked: format version, base64url, inflation, CRC-32. */
+function unpack(fragmentIn: string): { version: number; raw: Uint8Array } | ShareError {
   const fragment = fragmentIn.startsWith('#') ? fragmentIn.slice(1) : fragmentIn;
-  if (fragment.length === 0) return failure({ kind: 'empty', message: 'the link holds no study' });
+  if (fragment.length === 0) return { kind: 'empty', message: 'the link holds no study' };
   if (fragment.length > MAX_FRAGMENT_CHARS) {
-    return failure({ kind: 'too_large', message: `the link is longer than ${MAX_FRAGMENT_CHARS} characters` });
+    return { kind: 'too_large', message: `the link is longer than ${MAX_FRAGMENT_CHARS} characters` };
   }
   const version = /^s(\d{1,6})\./.exec(fragment);
   if (!version) {
-    return failure({
+    return {
       kind: 'foreign',
-      message: `the link's #fragment is not a railopt study (a study link starts with #${LINK_PREFIX})`,
-    });
+      message: `the link's #fragment is not a railopt study (a study link starts with #${LINK_PREFIX} or #${RESULTS_LINK_PREFIX})`,
+    };
   }
-  if (Number(version[1]) !== LINK_VERSION) {
-    return failure({
+  const number = Number(version[1]);
+  if (number !== LINK_VERSION && number !== RESULTS_LINK_VERSION) {
+    const when = number > RESULTS_LINK_VERSION ? 'a newer railopt page made it' : 'no railopt page wrote this version';
+    return {
       kind: 'version',
-      message: `the link is in format version ${version[1]}, this page reads version ${LINK_VERSION}`,
-    });
+      message: `the link is in format version ${version[1]} (#s${version[1]}.), this page reads versions ${LINK_VERSION} and ${RESULTS_LINK_VERSION} (${when})`,
+    };
   }
   const bytes = base64urlDecode(fragment.slice(version[0].length));
-  if (isError(bytes)) return failure(bytes);
-  if (bytes.length < 5) return failure({ kind: 'compression', message: 'the link is damaged: its data is too short' });
+  if (isError(bytes)) return bytes;
+  if (bytes.length < 5) return { kind: 'compression', message: 'the link is damaged: its data is too short' };
   const packed = bytes.subarray(0, bytes.length - 4);
   const expected = new DataView(bytes.buffer, bytes.byteOffset + packed.length, 4).getUint32(0);
   const raw = inflateLimited(packed);
-  if (isError(raw)) return failure(raw);
+  if (isError(raw)) return raw;
   if (crc32(raw) !== expected) {
-    return failure({ kind: 'checksum', message: 'the link is damaged: its checksum does not match (truncated or altered)' });
+    return { kind: 'checksum', message: 'the link is damaged: its checksum does not match (truncated or altered)' };
   }
-  let text: string;
+  return { version: number, raw };
+}
+
+function utf8(raw: Uint8Array): string | ShareError {
   try {
-    text = new TextDecoder('utf-8', { fatal: true }).decode(raw);
+    return new TextDecoder('utf-8', { fatal: true }).decode(raw);
   } catch {
-    return failure({ kind: 'utf8', message: 'the study in the link is not UTF-8 text' });
+    return { kind: 'utf8', message: 'the study in the link is not UTF-8 text' };
   }
-  let value: unknown;
+}
+
+function parseJson(text: string, what: string): unknown {
   try {
-    value = JSON.parse(text);
+    return JSON.parse(text) as unknown;
   } catch (error) {
     const why = error instanceof Error ? error.message : String(error);
-    return failure({ kind: 'json', message: `the study in the link is not valid JSON (${why})` });
+    return { kind: 'json', message: `the ${what} in the link is not valid JSON (${why})` } satisfies ShareError;
   }
-  if (typeof value !== 'object' || value === null || Array.isArray(value)) {
-    return failure({ kind: 'not_object', message: 'the link holds JSON, but not a study object' });
-  }
-  return { ok: true, study: text };
+}
+
+function isObject(value: unknown): value is Record<string, unknown> {
+  return typeof value === 'object' && value !== null && !Array.isArray(value);
+}
+
+/** A study text that parses to an object (schema not checked). */
+function studyObject(text: string): Record<string, unknown> | ShareError {
+  const value = parseJson(text, 'study');
+  if (isError(value)) return value;
+  if (!isObject(value)) return { kind: 'not_object', message: 'the link holds JSON, but not a study object' };
+  return value;
+}
+
+// ---------------------------------------------------------------------------------------------
+// s2: study and evaluations
+
+/** One evaluation in an s2 link (see the file header). */
+export type CompactRow = [
+  id: number | null,
+  role: 'r' | 'g',
+  x: CompactNumber[],
+  f: CompactNumber,
+  dp: CompactNumber,
+  nca: CompactNumber,
+  speed: CompactNumber,
+  penalty: CompactNumber,
+  derailed: boolean,
+  derailment_reason: string | null,
+  failed: string | null,
+  cv: CompactNumber[] | null,
+];
+
+/** A finite number, or the solver's spelling of a non-finite one. */
+export type CompactNumber = number | 'inf' | '-inf' | 'nan';
+
+/** An evaluation as an s2 link gives it back (numbers rounded to SHARE_DIGITS). */
+export interface SharedEvaluation {
+  id: number | null;
+  role: 'reference' | 'glods';
+  x: number[];
+  f: number;
+  dp: number;
+  nca: number;
+  speed: number;
+  penalty: number;
+  derailed: boolean;
+  derailment_reason: string | null;
+  failed: string | null;
+  /** [CV_1,t, CV_1,c, CV_2,t, …], or null when the run produced no CV table. */
+  cv: number[] | null;
+}
+
+export interface SharedLink {
+  /** The minified study text, exactly as encoded. */
+  study: string;
+  /** Present for s2 links (possibly empty). */
+  evaluations?: SharedEvaluation[];
+  /** The study's run status when it was shared (s2 only). */
+  status?: StudyStatus;
+}
+
+export type ShareDecodeResult = { ok: true; link: SharedLink } | { ok: false; error: ShareError };
+
+/** What `encodeShare` made. */
+export interface ShareEncoding {
+  /** The fragment, without '#'. */
+  fragment: string;
+  /** Evaluations carried (0 when none were given or they were dropped). */
+  evaluations: number;
+  /** The evaluations were given but left out because the link would exceed MAX_LINK_CHARS. */
+  dropped: boolean;
+  /** Length the link with evaluations would have had (when dropped), characters. */
+  fullLength: number | null;
+}
+
+/** `value` rounded to SHARE_DIGITS significant digits; non-finite values in the solver's spelling. */
+export function compactNumber(value: number): CompactNumber {
+  if (Number.isNaN(value)) return 'nan';
+  if (value === Infinity) return 'inf';
+  if (value === -Infinity) return '-inf';
+  if (value === 0) return 0;
+  return Number(value.toPrecision(SHARE_DIGITS));
+}
+
+function clip(text: string | null): string | null {
+  if (text === null) return null;
+  return [...text].length > MAX_REASON_CHARS ? [...text].slice(0, MAX_REASON_CHARS - 1).join('') + '…' : text;
+}
+
+/** The CVs of a table as [CV_1,t, CV_1,c, …] (non-finite values kept). */
+export function cvValues(table: CvTable | null): number[] | null {
+  if (!table) return null;
+  return table.rows.flatMap((row) => [numberOf(row.tangent.value), numberOf(row.curve.value)]);
+}
+
+export function compactRow(record: EvaluationRecord): CompactRow {
+  return [
+    record.id,
+    record.role === 'reference' ? 'r' : 'g',
+    record.x.map(compactNumber),
+    compactNumber(record.f),
+    compactNumber(record.dp),
+    compactNumber(record.nca),
+    compactNumber(record.speed),
+    compactNumber(record.penalty),
+    record.derailed,
+    clip(record.derailment_reason),
+    clip(record.failed),
+    cvValues(record.cv_table)?.map(compactNumber) ?? null,
+  ];
+}
+
+/** Packs `text` as a link fragment of format `version` (without '#'). Exposed for tests. */
+export function packLink(version: number, text: string): string {
+  const raw = new TextEncoder().encode(text);
+  const packed = deflateSync(raw, { level: 9 });
+  const out = new Uint8Array(packed.length + 4);
+  out.set(packed);
+  new DataView(out.buffer).setUint32(packed.length, crc32(raw));
+  return `s${version}.` + base64urlEncode(out);
 }
 
 /**
- * Reads a study from a fragment (with or without its leading '#'). Never throws.
- * On success, `study` is the minified study text exactly as it was encoded.
+ * The fragment (without '#') for `study` and, when given and it fits in MAX_LINK_CHARS, the
+ * evaluations of `record` (an s2 link; otherwise the s1 study-only link). `record` is used only
+ * when its study is the same document as `study` (compared minified).
  */
-export function decodeStudy(fragment: string): DecodeResult {
+export function encodeShare(study: string, record?: StudyRecord | null, maxChars = MAX_LINK_CHARS): ShareEncoding {
+  const minified = minifyJson(study);
+  const studyOnly = encodeStudy(minified);
+  if (!record || minifyJson(record.study) !== minified) {
+    return { fragment: studyOnly, evaluations: 0, dropped: false, fullLength: null };
+  }
+  const payload = JSON.stringify({ study: minified, status: record.status, evaluations: record.evaluations.map(compactRow) });
+  const full = packLink(RESULTS_LINK_VERSION, payload);
+  if (full.length <= maxChars) return { fragment: full, evaluations: record.evaluations.length, dropped: false, fullLength: null };
+  return { fragment: studyOnly, evaluations: 0, dropped: true, fullLength: full.length };
+}
+
+const STATUSES: readonly StudyStatus[] = ['running', 'paused', 'finished', 'cancelled'];
+
+function readNumber(value: unknown): number | undefined {
+  if (typeof value === 'number' && Number.isFinite(value)) return value;
+  if (value === 'inf' || value === '-inf' || value === 'nan') return numberOf(value);
+  return undefined;
+}
+
+function readText(value: unknown): string | null | undefined {
+  if (value === null) return null;
+  return typeof value === 'string' ? value.slice(0, 4 * MAX_REASON_CHARS) : undefined;
+}
+
+/** One compact row read back; a ShareError naming the row and the field when it is malformed. */
+export function readRow(row: unknown, index: number): SharedEvaluation | ShareError {
+  const bad = (field: string, why: string): ShareError => ({
+    kind: 'results',
+    message: `the evaluations in the link are damaged: evaluation ${index + 1}, ${field}: ${why}`,
+  });
+  if (!Array.isArray(row) || row.length !== 12) return bad('row', 'not a list of 12 values');
+  const [id, role, x, f, dp, nca, speed, penalty, derailed, reason, failed, cv] = row as unknown[];
+  if (!(id === null || (typeof id === 'number' && Number.isSafeInteger(id) && id >= 0))) return bad('id', 'not a whole number or null');
+  if (role !== 'r' && role !== 'g') return bad('role', 'not "r" or "g"');
+  const numbers = (value: unknown, field: string): number[] | ShareError => {
+    if (!Array.isArray(value)) return bad(field, 'not a list');
+    const out: number[] = [];
+    for (const [i, v] of value.entries()) {
+      const n = readNumber(v);
+      if (n === undefined) return bad(`${field}[${i}]`, 'not a number');
+      out.push(n);
+    }
+    return out;
+  };
+  const xs = numbers(x, 'x');
+  if (isError(xs)) return xs;
+  const scalars: Record<string, number> = {};
+  for (const [name, value] of [['f', f], ['dp', dp], ['nca', nca], ['speed', speed], ['penalty', penalty]] as const) {
+    const n = readNumber(value);
+    if (n === undefined) return bad(name, 'not a number');
+    scalars[name] = n;
+  }
+  if (typeof derailed !== 'boolean') return bad('derailed', 'not true or false');
+  const derailmentReason = readText(reason);
+  if (derailmentReason === undefined) return bad('derailment_reason', 'not a text or null');
+  const failure = readText(failed);
+  if (failure === undefined) return bad('failed', 'not a text or null');
+  let values: number[] | null = null;
+  if (cv !== null) {
+    const read = numbers(cv, 'cv');
+    if (isError(read)) return read;
+    values = read;
+  }
+  return {
+    id,
+    role: role === 'r' ? 'reference' : 'glods',
+    x: xs,
+    f: scalars.f!,
+    dp: scalars.dp!,
+    nca: scalars.nca!,
+    speed: scalars.speed!,
+    penalty: scalars.penalty!,
+    derailed,
+    derailment_reason: derailmentReason,
+    failed: failure,
+    cv: values,
+  };
+}
+
+function schemaCheck(study: Record<string, unknown>): ShareError | null {
+  const schema = study.schema;
+  if (schema === STUDY_SCHEMA) return null;
+  const named = typeof schema === 'number' || typeof schema === 'string' ? `schema ${JSON.stringify(schema)}` : 'no schema number';
+  const when =
+    typeof schema === 'number' && schema > STUDY_SCHEMA
+      ? 'made by a newer railopt; open it there'
+      : 'no earlier schema exists to migrate from';
+  return { kind: 'schema', message: `the study in the link has ${named}, this page reads schema ${STUDY_SCHEMA} (${when})` };
+}
+
+function decodeShareUnchecked(fragment: string): ShareDecodeResult {
+  const unpacked = unpack(fragment);
+  if (isError(unpacked)) return { ok: false, error: unpacked };
+  const text = utf8(unpacked.raw);
+  if (isError(text)) return { ok: false, error: text };
+  if (unpacked.version === LINK_VERSION) {
+    const study = studyObject(text);
+    if (isError(study)) return { ok: false, error: study };
+    const schema = schemaCheck(study);
+    if (schema) return { ok: false, error: schema };
+    return { ok: true, link: { study: text } };
+  }
+  const payload = parseJson(text, 'record');
+  if (isError(payload)) return { ok: false, error: payload };
+  if (!isObject(payload) || typeof payload.study !== 'string') {
+    return { ok: false, error: { kind: 'not_object', message: 'the link holds JSON, but not a study with evaluations' } };
+  }
+  const study = studyObject(payload.study);
+  if (isError(study)) return { ok: false, error: study };
+  const schema = schemaCheck(study);
+  if (schema) return { ok: false, error: schema };
+  if (!Array.isArray(payload.evaluations)) {
+    return { ok: false, error: { kind: 'results', message: 'the evaluations in the link are damaged: not a list' } };
+  }
+  const evaluations: SharedEvaluation[] = [];
+  for (const [index, row] of payload.evaluations.entries()) {
+    const read = readRow(row, index);
+    if (isError(read)) return { ok: false, error: read };
+    evaluations.push(read);
+  }
+  const status = STATUSES.find((s) => s === payload.status) ?? 'finished';
+  return { ok: true, link: { study: payload.study, evaluations, status } };
+}
+
+/**
+ * Reads a link fragment (with or without '#'), s1 or s2. Never throws. `study` is the minified
+ * study text exactly as it was encoded; `evaluations` is present for s2 links.
+ */
+export function decodeShare(fragment: string): ShareDecodeResult {
   try {
-    return decodeUnchecked(fragment);
+    return decodeShareUnchecked(fragment);
   } catch (error) {
     // Defensive: nothing above is expected to throw, but a link must never break the page.
     const why = error instanceof Error ? error.message : String(error);
+    return { ok: false, error: { kind: 'unreadable', message: `the link cannot be read (${why})` } };
+  }
+}
+
+/**
+ * Reads the study of an s1 link, without the schema check (kept for the s1 codec's tests and
+ * callers that validate the study themselves). Never throws.
+ */
+export function decodeStudy(fragment: string): DecodeResult {
+  try {
+    const unpacked = unpack(fragment);
+    if (isError(unpacked)) return failure(unpacked);
+    if (unpacked.version !== LINK_VERSION) {
+      return failure({ kind: 'version', message: `the link is in format version ${unpacked.version}; decodeStudy reads version ${LINK_VERSION} (use decodeShare)` });
+    }
+    const text = utf8(unpacked.raw);
+    if (isError(text)) return failure(text);
+    const study = studyObject(text);
+    if (isError(study)) return failure(study);
+    return { ok: true, study: text };
+  } catch (error) {
+    const why = error instanceof Error ? error.message : String(error);
     return failure({ kind: 'unreadable', message: `the link cannot be read (${why})` });
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// a StudyRecord from a shared link
+
+/** A record key for a shared study: "link-" and the CRC-32 of its minified text (hex). */
+export function sharedKey(study: string): string {
+  return `link-${crc32(new TextEncoder().encode(minifyJson(study))).toString(16).padStart(8, '0')}`;
+}
+
+function cvTableOf(values: number[] | null, quantities: unknown[]): CvTable | null {
+  if (values === null) return null;
+  const rows: CvTable['rows'] = [];
+  for (let i = 0; 2 * i + 1 < values.length; i += 1) {
+    const q = isObject(quantities[i]) ? (quantities[i] as Record<string, unknown>) : {};
+    const limitT = typeof q.limit_tangent === 'number' ? q.limit_tangent : NaN;
+    const limitC = typeof q.limit_curve === 'number' ? q.limit_curve : NaN;
+    const cell = (value: number, limit: number) => ({ value, limit, ratio: value / limit, pass: value <= limit, section_values: [] as number[] });
+    rows.push({
+      i: i + 1,
+      quantity: { ...q, name: typeof q.name === 'string' ? q.name : `CV ${i + 1}` },
+      tangent: cell(values[2 * i]!, limitT),
+      curve: cell(values[2 * i + 1]!, limitC),
+    });
+  }
+  return { rows, sections: [] };
+}
+
+/**
+ * The StudyRecord of a shared study and its evaluations: `design` from the solver's
+ * `study_design(study)`, CV tables rebuilt with the study's limits (ratio = value / limit, pass =
+ * value ≤ limit, as the crate's CvCell), wall time and steps 0 (not carried), weights the study's
+ * fixed weights or null (the reference run's eq. 11 weights are not carried).
+ */
+export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now()): StudyRecord {
+  const study = studyObject(link.study);
+  const parsed = isError(study) ? {} : study;
+  const homologation = isObject(parsed.homologation) ? parsed.homologation : {};
+  const quantities = Array.isArray(homologation.quantities) ? homologation.quantities : [];
+  const evaluations: EvaluationRecord[] = (link.evaluations ?? []).map((e) => ({
+    id: e.id,
+    role: e.role,
+    x: e.x.slice(),
+    f: e.f,
+    dp: e.dp,
+    nca: e.nca,
+    speed: e.speed,
+    penalty: e.penalty,
+    derailed: e.derailed,
+    derailment_reason: e.derailment_reason,
+    failed: e.failed,
+    cv_table: cvTableOf(e.cv, quantities),
+    wall_ms: 0,
+    steps: 0,
+  }));
+  return {
+    key: sharedKey(link.study),
+    name: typeof parsed.name === 'string' ? parsed.name : 'study',
+    study: link.study,
+    design,
+    weights: design.weights ? JSON.stringify(design.weights) : null,
+    glods_state: null,
+    evaluations,
+    status: link.status ?? 'finished',
+    finish_message: null,
+    workers: 0,
+    created: now,
+    updated: now,
+  };
 }

@@ -17,7 +17,7 @@ import {
   type ShareErrorKind,
 } from '../../web/share';
 
-const KINDS: ShareErrorKind[] = ['empty', 'foreign', 'version', 'too_large', 'base64', 'compression', 'checksum', 'utf8', 'json', 'not_object', 'unreadable'];
+const KINDS: ShareErrorKind[] = ['empty', 'foreign', 'version', 'too_large', 'base64', 'compression', 'checksum', 'utf8', 'json', 'not_object', 'schema', 'results', 'unreadable'];
 
 /** A decode result that is a typed error with a readable message. */
 function expectTypedError(result: DecodeResult): void {
@@ -177,7 +177,8 @@ describe('study links', () => {
     expect(kindOf('#')).toBe('empty');
     expect(kindOf('#/about')).toBe('foreign');
     expect(kindOf('#section-2')).toBe('foreign');
-    expect(kindOf('#s2.AAAA')).toBe('version');
+    expect(kindOf('#s3.AAAA')).toBe('version');
+    expect(kindOf('#s0.AAAA')).toBe('version');
     const good = encodeStudy('{"schema":1}');
     const bad = decodeStudy(good.slice(0, 5) + '*' + good.slice(6));
     expect(bad).toMatchObject({ ok: false, error: { kind: 'base64', message: expect.stringContaining('"*" at position 3') } });
