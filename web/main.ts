@@ -10,12 +10,15 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { decodeStudy, encodeStudy } from './share';
+import { MAX_LINK_CHARS, currentResults, decodeShare, encodeShare, encodeStudy, lastSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { StudyEditor } from './editor';
+import { registerServiceWorker } from './sw-register';
+import type { StudyRecord } from './records';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
 
-type Source = 'default' | 'link' | 'file' | 'scenario';
+type Source = 'default' | 'link' | 'file' | 'scenario' | 'editor';
 
 interface Shown {
   text: string;
@@ -48,6 +51,7 @@ let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
+let editor: StudyEditor | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -106,6 +110,7 @@ async function show(text: string, source: Source): Promise<void> {
   plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
   shown = { text, name: studyName(text), source };
   await contact?.setStudy(text);
+  editor?.load(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -138,13 +143,29 @@ async function adopt(text: string, source: Source, what: string): Promise<boolea
 
 /** Opens the study in the URL fragment; a damaged or foreign link leaves the default study. */
 async function openFragment(fragment: string): Promise<void> {
-  const decoded = decodeStudy(fragment);
+  const decoded = decodeShare(fragment);
   if (!decoded.ok) {
     showMessage(`This study link cannot be opened: ${decoded.error.message}. The default study is shown instead.`);
     await show(defaultStudy, 'default');
     return;
   }
-  if (!(await adopt(decoded.study, 'link', 'study in this link'))) await show(defaultStudy, 'default');
+  const { link } = decoded;
+  if (!(await adopt(link.study, 'link', 'study in this link'))) {
+    await show(defaultStudy, 'default');
+    return;
+  }
+  if (link.evaluations) {
+    // The evaluations go to the results view as they are: nothing is recomputed.
+    const design = await solver.call('study_design', { study: link.study });
+    publishSharedResults(sharedRecord(link, design));
+    ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
+  }
+}
+
+/** A fragment that names an element of the page (a nav link such as #editor), not a study link. */
+function isAnchor(fragment: string): boolean {
+  const id = fragment.replace(/^#/, '');
+  return id !== '' && document.getElementById(id) !== null;
 }
 
 function download(name: string, text: string): void {
@@ -195,7 +216,8 @@ function wireControls(): void {
     'click',
     guarded(async () => {
       if (!shown) return;
-      setFragment(encodeStudy(shown.text));
+      const link = encodeShare(shown.text, currentResults());
+      setFragment(link.fragment);
       ui.shareUrl.value = window.location.href;
       ui.shareUrl.hidden = false;
       ui.shareUrl.select();
@@ -205,13 +227,17 @@ function wireControls(): void {
       } catch {
         ui.status.textContent = 'Share link in the box below (copy it from there)';
       }
+      if (link.evaluations > 0) ui.status.textContent += ` with ${link.evaluations} evaluations`;
+      if (link.dropped) {
+        ui.status.textContent += ` — the study only: with the evaluations it would be ${link.fullLength} characters, over the ${MAX_LINK_CHARS} a link may have`;
+      }
     }),
   );
   window.addEventListener(
     'hashchange',
     guarded(async () => {
       const fragment = window.location.hash;
-      if (fragment.length > 1) await openFragment(fragment);
+      if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
     }),
   );
   for (const control of [ui.scenario, ui.importInput, ui.exportButton, ui.shareButton]) control.disabled = false;
@@ -246,11 +272,27 @@ async function boot(): Promise<void> {
     conicity: byId('conicity'),
     problem: byId('contact-problem'),
   });
+  editor = new StudyEditor(byId('editor-form'), {
+    validate,
+    apply: async (text) => {
+      if (!(await adopt(text, 'editor', 'edited study'))) return false;
+      setFragment(encodeStudy(text));
+      return true;
+    },
+  });
   wireControls();
   const fragment = window.location.hash;
-  if (fragment.length > 1) await openFragment(fragment);
+  if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
   else await show(defaultStudy, 'default');
 }
+
+/** Browser-test hook: the shared results that arrived, and a way to give the share button results. */
+(window as unknown as { __railopt: object }).__railopt = {
+  sharedResults: () => lastSharedResults(),
+  provideResults: (record: StudyRecord | null) => provideResults(() => record),
+};
+
+registerServiceWorker();
 
 boot().catch((error: unknown) => {
   console.error(error);

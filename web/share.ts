@@ -599,3 +599,51 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     updated: now,
   };
 }
+
+// ---------------------------------------------------------------------------------------------
+// the page's hooks: where shared results go, and where the results to share come from
+
+type SharedResultsListener = (record: StudyRecord) => void;
+const sharedListeners = new Set<SharedResultsListener>();
+let lastShared: StudyRecord | null = null;
+let resultsSource: (() => StudyRecord | null) | null = null;
+
+/**
+ * Calls `listener` with the StudyRecord of every opened #s2. link (at once with the last one,
+ * when a link was opened before the listener was added). Returns the function that removes it.
+ */
+export function onSharedResults(listener: SharedResultsListener): () => void {
+  sharedListeners.add(listener);
+  if (lastShared) listener(lastShared);
+  return () => sharedListeners.delete(listener);
+}
+
+/** Hands the record of an opened link to every listener (main.ts, after the study is shown). */
+export function publishSharedResults(record: StudyRecord): void {
+  lastShared = record;
+  for (const listener of sharedListeners) {
+    try {
+      listener(record);
+    } catch (error) {
+      console.error(error);
+    }
+  }
+}
+
+/** The record of the last opened #s2. link, if any. */
+export function lastSharedResults(): StudyRecord | null {
+  return lastShared;
+}
+
+/**
+ * Tells the share button where the current study's results are (the run controller or the
+ * results view calls this once); "Share link" then carries them when they fit.
+ */
+export function provideResults(source: () => StudyRecord | null): void {
+  resultsSource = source;
+}
+
+/** The results to share with the study on screen, or null. */
+export function currentResults(): StudyRecord | null {
+  return resultsSource?.() ?? lastShared;
+}
