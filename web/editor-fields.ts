@@ -177,8 +177,9 @@ export const IRREGULARITY_KINDS = choices(
   ['none', 'none (nominal geometry)'],
   ['synthetic', 'synthetic (PSD, seeded)'],
   ['samples', 'measured samples (imported file)'],
-  ['measured', 'measured file (native CLI only)'],
 );
+/** Labels of values a choice list does not offer but a document may hold (shown, not offered). */
+export const OTHER_CHOICES: Record<string, string> = { measured: 'measured file (native CLI only)' };
 export const SPECTRA = choices(
   ['erri_b176_low', 'ERRI B176 low'],
   ['erri_b176_high', 'ERRI B176 high'],

@@ -26,6 +26,7 @@ import {
   TRACK,
   WHEEL_RAIL,
   GROUP_LABELS,
+  OTHER_CHOICES,
   cellPath,
   designIndex,
   displayValue,
@@ -169,9 +170,13 @@ export class StudyEditor {
     return applied;
   }
 
+  /** The solver refused the study (e.g. a track it cannot compute): the message, in the card. */
   private fail(error: unknown): void {
-    console.error(error);
-    this.status.textContent = `Failed: ${error instanceof Error ? error.message : String(error)}`;
+    const message = error instanceof Error ? error.message : String(error);
+    this.status.textContent = `Not applied: ${message}`;
+    const p = el('p', `The solver could not use this study: ${message}`);
+    this.problems.replaceChildren(p);
+    this.problems.hidden = false;
   }
 
   // -------------------------------------------------------------------------------------------
@@ -215,6 +220,7 @@ export class StudyEditor {
   /** A labelled field: label, input, unit, hint, error. */
   private field(spec: FieldSpec): HTMLElement {
     const label = el('label', undefined, 'ed-field');
+    label.dataset.kind = spec.kind;
     label.append(el('span', spec.label + unitText(spec.unit), 'ed-label'));
     const row = el('span', undefined, 'ed-input');
     const { input, hint, error } = this.input(spec, spec.label + unitText(spec.unit));
@@ -236,7 +242,14 @@ export class StudyEditor {
         option.value = choice.value;
         select.append(option);
       }
-      select.value = displayValue(value);
+      const current = displayValue(value);
+      if (!options.some((o) => o.value === current)) {
+        // A value the list does not offer (a study's `measured` irregularities): shown as it is.
+        const option = el('option', OTHER_CHOICES[current] ?? current);
+        option.value = current;
+        select.append(option);
+      }
+      select.value = current;
       select.addEventListener('change', () => this.changed(spec, select.value));
       input = select;
     } else {

@@ -240,6 +240,13 @@ function wireControls(): void {
       if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
     }),
   );
+  // Nav links scroll to their card without replacing the study link in the URL.
+  document.addEventListener('click', (event) => {
+    const link = (event.target as Element | null)?.closest?.('a[href^="#"]') as HTMLAnchorElement | null;
+    if (!link || !isAnchor(link.hash)) return;
+    event.preventDefault();
+    document.getElementById(link.hash.slice(1))?.scrollIntoView({ block: 'start' });
+  });
   for (const control of [ui.scenario, ui.importInput, ui.exportButton, ui.shareButton]) control.disabled = false;
 }
 
@@ -287,10 +294,11 @@ async function boot(): Promise<void> {
 }
 
 /** Browser-test hook: the shared results that arrived, and a way to give the share button results. */
-(window as unknown as { __railopt: object }).__railopt = {
+const hooks = window as unknown as { __railopt?: Record<string, unknown> };
+hooks.__railopt = Object.assign(hooks.__railopt ?? {}, {
   sharedResults: () => lastSharedResults(),
   provideResults: (record: StudyRecord | null) => provideResults(() => record),
-};
+});
 
 registerServiceWorker();
 

@@ -118,6 +118,52 @@ function resultsFor(study: string, count: number): StudyRecord {
   return { key: 'k', name: 'n', study, design: null as never, weights: null, glods_state: null, evaluations, status: 'finished', finish_message: null, workers: 1, created: 0, updated: 0 };
 }
 
+describe('imported irregularities', () => {
+  it('embeds a measured irregularity CSV as samples, and the track summary uses it', async () => {
+    const { page, problems } = await open();
+    await page.selectOption(input('track.irregularities.kind'), 'samples');
+    // A measurement over the whole 2000 m track every 0.5 m: 1 mm lateral and vertical waves of
+    // 20 m wavelength on both rails (inside the D1 band, 3–25 m, of EN 13848).
+    const lines = ['# measured test record', 's,left_lateral,left_vertical,right_lateral,right_vertical'];
+    for (let i = 0; i <= 4000; i += 1) {
+      const s = i / 2;
+      const w = Math.sin((2 * Math.PI * s) / 20).toFixed(4);
+      lines.push(`${s},${w},${w},${w},${w}`);
+    }
+    await page.setInputFiles('#editor [data-import="irregularities"]', { name: 'measured.csv', mimeType: 'text/csv', buffer: Buffer.from(lines.join('\n')) });
+    await page.waitForFunction(() => document.querySelector('#editor .ed-import')?.textContent?.includes('4001 samples'));
+    const before = await shownCount(page);
+    await page.click('#editor-apply');
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
+    const summary = (await page.textContent('#summary')) ?? '';
+    expect(summary).toContain('measured, 4001 samples embedded in the study');
+    // The std of a 1 mm sine is 1/√2 = 0.707 mm where the record is faded in fully.
+    expect(summary).toMatch(/left lateral 0\.[67]\d* mm/);
+    // A damaged file: its line and column, next to the import control; the study stays.
+    await page.selectOption(input('track.irregularities.kind'), 'samples');
+    await page.setInputFiles('#editor [data-import="irregularities"]', {
+      name: 'broken.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from('s,left_lateral,left_vertical,right_lateral,right_vertical\n0,0,0,0,0\n1,0,zero,0,0\n'),
+    });
+    await page.waitForFunction(() => document.querySelector('#editor [data-error-for="track.irregularities.s"]:not([hidden])'));
+    expect(await fieldError(page, 'track.irregularities.s')).toBe('broken.csv: line 3, column "left_vertical": "zero" is not a number');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('scrolls to the editor from the nav bar without replacing the study link', async () => {
+    const { page, problems } = await open();
+    await page.click('#share');
+    const hash = new URL(page.url()).hash;
+    await page.click('nav a[href="#editor"]');
+    expect(new URL(page.url()).hash).toBe(hash);
+    expect(await page.evaluate(() => document.getElementById('editor')!.getBoundingClientRect().top)).toBeLessThan(50);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+});
+
 describe('share links', () => {
   it('restores the study and the evaluations of a copied #s2. link in a new page', async () => {
     const { page, problems } = await open();
