@@ -300,7 +300,9 @@ hooks.__railopt = Object.assign(hooks.__railopt ?? {}, {
   provideResults: (record: StudyRecord | null) => provideResults(() => record),
 });
 
-registerServiceWorker();
+registerServiceWorker(() => {
+  ui.status.textContent = 'A newer build of railopt is installed: reload the page to use it';
+});
 
 boot().catch((error: unknown) => {
   console.error(error);

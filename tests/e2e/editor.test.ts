@@ -5,7 +5,7 @@
 // recomputing; a damaged link shows its message; after one load the page starts offline.
 // Screenshots (laptop and phone widths) go to test-results/.
 
-import { readFileSync } from 'node:fs';
+import { readFileSync, readdirSync } from 'node:fs';
 import path from 'node:path';
 import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
@@ -231,6 +231,16 @@ describe('share links', () => {
 });
 
 describe('the static site', () => {
+  it('builds hashed file names and a service worker that lists every file of the build', () => {
+    const dist = path.resolve(import.meta.dirname, '../../dist');
+    const files = readdirSync(path.join(dist, 'assets')).map((name) => `./assets/${name}`);
+    for (const file of files) expect(file, 'an asset name carries a content hash').toMatch(/-[A-Za-z0-9_-]{8}\.(js|css|wasm)$/);
+    const sw = readFileSync(path.join(dist, 'sw.js'), 'utf8');
+    const listed = JSON.parse(/^const ASSETS = (\[.*\]);$/m.exec(sw)![1]!) as string[];
+    expect(listed.sort()).toEqual(['./', './index.html', ...files].sort());
+    expect(sw).toMatch(/^const CACHE = 'railopt-[0-9a-f]{16}';$/m);
+  });
+
   it('loads and starts the solver offline after a first load', async () => {
     const { page, problems } = await open();
     await page.evaluate(async () => {
@@ -260,6 +270,12 @@ describe('the static site', () => {
     await page.setViewportSize({ width: 390, height: 844 });
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
     expect(overflow, 'horizontal overflow of the page at 390 px').toBeLessThanOrEqual(0);
+    const table = await page.evaluate(() => {
+      const wrap = document.querySelector<HTMLElement>('#editor [data-table="quantities"]')!;
+      return { overflowX: getComputedStyle(wrap).overflowX, scrollWidth: wrap.scrollWidth, clientWidth: wrap.clientWidth };
+    });
+    expect(table.overflowX).toBe('auto');
+    expect(table.scrollWidth, 'the Table 3 editor is wider than the phone and scrolls').toBeGreaterThan(table.clientWidth);
     await page.locator('#editor').screenshot({ path: path.join(SHOTS, 'editor-phone.png') });
     expect(problems).toEqual([]);
     await page.close();
