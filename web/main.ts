@@ -10,7 +10,7 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { MAX_LINK_CHARS, currentResults, decodeShare, encodeShare, encodeStudy, lastSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { MAX_LINK_CHARS, checkEvaluations, currentResults, decodeShare, encodeShare, encodeStudy, lastSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
 import type { StudyRecord } from './records';
@@ -157,6 +157,11 @@ async function openFragment(fragment: string): Promise<void> {
   if (link.evaluations) {
     // The evaluations go to the results view as they are: nothing is recomputed.
     const design = await solver.call('study_design', { study: link.study });
+    const mismatch = checkEvaluations(link, design);
+    if (mismatch) {
+      showMessage(`The evaluations in this link cannot be shown: ${mismatch.message}. The study is shown without them.`);
+      return;
+    }
     publishSharedResults(sharedRecord(link, design));
     ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
   }

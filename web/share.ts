@@ -3,7 +3,7 @@
 //
 //   #s1.<payload>   payload = base64url, no padding, of  deflate-raw(utf8(study)) ‖ crc32(utf8(study))
 //   #s2.<payload>   the same packing of  utf8(JSON {"study": "<study text>", "status": …,
-//                   "evaluations": [compact rows]})
+//                   "weights": "<eq. 11 weights, JSON text>" (when known), "evaluations": [compact rows]})
 //
 // "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
@@ -50,6 +50,8 @@ export const STUDY_SCHEMA = 1;
 export const SHARE_DIGITS = 6;
 /** Longest derailment reason or failure message kept in an s2 row. */
 export const MAX_REASON_CHARS = 80;
+/** Longest weights text carried (the 16 × 2 weights of eq. 11 take about 700 characters). */
+export const MAX_WEIGHTS_CHARS = 8000;
 /** Longest fragment (without '#') that still carries the evaluations. */
 export const MAX_LINK_CHARS = 32_000;
 /** Largest study accepted from a link, after decompression (a guard against deflate bombs). */
@@ -302,6 +304,8 @@ export interface SharedLink {
   evaluations?: SharedEvaluation[];
   /** The study's run status when it was shared (s2 only). */
   status?: StudyStatus;
+  /** The eq. (11) weights the evaluations were scored with (JSON text), when the link has them. */
+  weights?: string;
 }
 
 export type ShareDecodeResult = { ok: true; link: SharedLink } | { ok: false; error: ShareError };
@@ -376,7 +380,8 @@ export function encodeShare(study: string, record?: StudyRecord | null, maxChars
   if (!record || minifyJson(record.study) !== minified) {
     return { fragment: studyOnly, evaluations: 0, dropped: false, fullLength: null };
   }
-  const payload = JSON.stringify({ study: minified, status: record.status, evaluations: record.evaluations.map(compactRow) });
+  const weights = record.weights !== null && record.weights.length <= MAX_WEIGHTS_CHARS ? record.weights : undefined;
+  const payload = JSON.stringify({ study: minified, status: record.status, weights, evaluations: record.evaluations.map(compactRow) });
   const full = packLink(RESULTS_LINK_VERSION, payload);
   if (full.length <= maxChars) return { fragment: full, evaluations: record.evaluations.length, dropped: false, fullLength: null };
   return { fragment: studyOnly, evaluations: 0, dropped: true, fullLength: full.length };
@@ -492,7 +497,14 @@ function decodeShareUnchecked(fragment: string): ShareDecodeResult {
     evaluations.push(read);
   }
   const status = STATUSES.find((s) => s === payload.status) ?? 'finished';
-  return { ok: true, link: { study: payload.study, evaluations, status } };
+  const link: SharedLink = { study: payload.study, evaluations, status };
+  if (payload.weights !== undefined) {
+    if (typeof payload.weights !== 'string' || payload.weights.length > MAX_WEIGHTS_CHARS || isError(parseJson(payload.weights, 'weights'))) {
+      return { ok: false, error: { kind: 'results', message: 'the evaluations in the link are damaged: their weights are not JSON text' } };
+    }
+    link.weights = payload.weights;
+  }
+  return { ok: true, link };
 }
 
 /**
@@ -558,10 +570,25 @@ function cvTableOf(values: number[] | null, quantities: unknown[]): CvTable | nu
 }
 
 /**
+ * Whether the evaluations of a link fit the study's design (one x value per design variable);
+ * a ShareError naming the first that does not.
+ */
+export function checkEvaluations(link: SharedLink, design: StudyDesign): ShareError | null {
+  const n = design.variables.length;
+  const index = (link.evaluations ?? []).findIndex((e) => e.x.length !== n);
+  if (index < 0) return null;
+  const count = link.evaluations![index]!.x.length;
+  return {
+    kind: 'results',
+    message: `the evaluations in the link do not fit the study: evaluation ${index + 1} has ${count} design value${count === 1 ? '' : 's'}, the study has ${n} design variable${n === 1 ? '' : 's'}`,
+  };
+}
+
+/**
  * The StudyRecord of a shared study and its evaluations: `design` from the solver's
  * `study_design(study)`, CV tables rebuilt with the study's limits (ratio = value / limit, pass =
- * value ≤ limit, as the crate's CvCell), wall time and steps 0 (not carried), weights the study's
- * fixed weights or null (the reference run's eq. 11 weights are not carried).
+ * value ≤ limit, as the crate's CvCell), wall time and steps 0 (not carried), weights those of
+ * the link, else the study's fixed weights, else null.
  */
 export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now()): StudyRecord {
   const study = studyObject(link.study);
@@ -589,7 +616,7 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     name: typeof parsed.name === 'string' ? parsed.name : 'study',
     study: link.study,
     design,
-    weights: design.weights ? JSON.stringify(design.weights) : null,
+    weights: link.weights ?? (design.weights ? JSON.stringify(design.weights) : null),
     glods_state: null,
     evaluations,
     status: link.status ?? 'finished',

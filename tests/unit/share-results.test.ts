@@ -14,6 +14,7 @@ import {
   RESULTS_LINK_PREFIX,
   SHARE_DIGITS,
   compactNumber,
+  checkEvaluations,
   cvValues,
   decodeShare,
   encodeShare,
@@ -265,6 +266,26 @@ describe('study links with evaluations (#s2.)', () => {
       kind: 'results',
       message: 'the evaluations in the link are damaged: evaluation 2, x[1]: not a number',
     });
+  });
+
+  it('carries the weights the evaluations were scored with, and checks x against the design', () => {
+    const study = studyText('weights');
+    const weights = JSON.stringify({ values: QUANTITIES.map(() => [0.0625, 0.0625]), groups: ['safety', 'ride'] });
+    const withWeights = { ...record(study, []), weights };
+    const link = decoded(decodeShare(encodeShare(study, withWeights).fragment));
+    expect(link.weights).toBe(weights);
+    expect(sharedRecord(link, DESIGN).weights).toBe(weights);
+    expect(decoded(decodeShare(encodeShare(study, record(study, [])).fragment)).weights).toBeUndefined();
+    const design = { ...DESIGN, variables: [1, 2, 3, 4].map((i) => ({ label: `v${i}`, unit: '', lower: 0, upper: 1, original: 0.5 })) };
+    const row = (x: number[]) => [1, 'g', x, 1, 2, 0.5, 30, 0, false, null, null, null];
+    const fits = decoded(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', evaluations: [row([1, 2, 3, 4])] }))));
+    expect(checkEvaluations(fits, design)).toBeNull();
+    const short = decoded(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', evaluations: [row([1, 2, 3, 4]), row([1, 2])] }))));
+    expect(checkEvaluations(short, design)).toEqual({
+      kind: 'results',
+      message: 'the evaluations in the link do not fit the study: evaluation 2 has 2 design values, the study has 4 design variables',
+    });
+    expect(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', weights: 7, evaluations: [] })))).toMatchObject({ ok: false, error: { kind: 'results' } });
   });
 
   it('builds the StudyRecord the results view draws, CV tables with the study limits', () => {
