@@ -196,6 +196,8 @@ export class StudyEditor {
     parts.push(this.part('Design variables (paper Table 6)', [this.designVariables()]));
     parts.push(this.part('Optimiser', [this.group(OPTIMISER)]));
     this.form.replaceChildren(...parts);
+    // A field that no longer exists (its variant changed, its row was removed) has no text left.
+    for (const path of [...this.raw.keys()]) if (!this.bound.has(path)) this.raw.delete(path);
     this.renderErrors();
   }
 
