@@ -51,7 +51,7 @@ describe('the study editor', () => {
     expect(await page.inputValue(input('vehicle.spring_dampers[0].k'))).toBe('1500000');
     await page.click('#editor-apply');
     await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
-    expect(await page.textContent('#editor-status')).toContain('Applied');
+    await page.waitForFunction(() => document.getElementById('editor-status')!.textContent!.startsWith('Applied'));
     const row = await page.locator('#summary tr', { hasText: 'ps_long (primary, longitudinal)' }).textContent();
     expect(row).toContain('1,500,000 N/m');
     const study = JSON.parse(await exported(page)) as Study;
@@ -178,9 +178,12 @@ describe('share links', () => {
     await page.click('#share');
     const hash = new URL(page.url()).hash;
     expect(hash.startsWith('#' + RESULTS_LINK_PREFIX)).toBe(true);
-    expect(await page.textContent('#status')).toContain('with 5 evaluations');
+    // The status line follows the clipboard write, which is asynchronous.
+    await page.waitForFunction(() => document.getElementById('status')!.textContent!.includes('with 5 evaluations'));
 
     const reopened = await open(hash);
+    // The page is ready once the study is shown; the evaluations follow (after study_design).
+    await reopened.page.waitForFunction(() => (window as unknown as { __railopt: { sharedResults(): unknown } }).__railopt.sharedResults() !== null);
     expect(await exported(reopened.page)).toBe(study);
     expect(await reopened.page.inputValue(input('name'))).toBe('Shared with results');
     expect(await reopened.page.textContent('#status')).toContain('5 evaluations from the link');
