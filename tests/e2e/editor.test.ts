@@ -271,6 +271,10 @@ describe('the static site', () => {
   it('is readable on a phone: the editor fits the width and its tables scroll', async () => {
     const { page, problems } = await open();
     await page.setViewportSize({ width: 390, height: 844 });
+    // The plots follow the new width through ResizeObservers, a frame or two later.
+    await page
+      .waitForFunction(() => document.documentElement.scrollWidth <= document.documentElement.clientWidth, undefined, { timeout: 5000 })
+      .catch(() => undefined);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
     expect(overflow, 'horizontal overflow of the page at 390 px').toBeLessThanOrEqual(0);
     const table = await page.evaluate(() => {
