@@ -86,6 +86,8 @@ export class StudyEditor {
   /** Fields whose text does not parse: path → the text and the message. */
   private readonly raw = new Map<string, { text: string; message: string }>();
   private validation: FieldError[] = [];
+  /** Files that could not be imported: the import control's path → the message (the study is unchanged). */
+  private readonly importErrors = new Map<string, string>();
   private readonly bound = new Map<string, Bound>();
   private readonly containers = new Map<string, HTMLElement>();
   /** Folded parts and the paths they hold (opened when one of their fields has an error). */
@@ -132,7 +134,10 @@ export class StudyEditor {
     } catch {
       this.doc = {};
     }
+    this.cancelTimer();
+    this.generation += 1;
     this.raw.clear();
+    this.importErrors.clear();
     this.validation = [];
     this.render();
     this.status.textContent = 'No changes';
@@ -402,10 +407,11 @@ export class StudyEditor {
       void chosen.text().then((text) => {
         const parsed = parseProfilePoints(text);
         if (!parsed.ok) {
-          error.textContent = `${chosen.name}: ${parsed.message}`;
-          error.hidden = false;
+          this.importErrors.set(`${base}.points_mm`, `${chosen.name}: ${parsed.message}`);
+          this.renderErrors();
           return;
         }
+        this.importErrors.delete(`${base}.points_mm`);
         setPath(this.doc, `${base}.points_mm`, parsed.value);
         this.edited();
         this.render();
@@ -475,10 +481,11 @@ export class StudyEditor {
         void chosen.text().then((text) => {
           const parsed = parseIrregularityCsv(text);
           if (!parsed.ok) {
-            error.textContent = `${chosen.name}: ${parsed.message}`;
-            error.hidden = false;
+            this.importErrors.set('track.irregularities.s', `${chosen.name}: ${parsed.message}`);
+            this.renderErrors();
             return;
           }
+          this.importErrors.delete('track.irregularities.s');
           Object.assign(irregularities, parsed.value);
           this.edited();
           this.render();
@@ -577,6 +584,8 @@ export class StudyEditor {
     }
     this.raw.delete(spec.path);
     if (spec.structural && spec.path.endsWith('.kind')) {
+      // Choosing the kind the object already has keeps it as it is.
+      if (getPath(this.doc, spec.path) === parsed.value) return;
       switchVariant(this.doc, spec.path, String(parsed.value));
       this.edited();
       this.render();
@@ -647,6 +656,7 @@ export class StudyEditor {
     const messages = new Map<string, string[]>();
     const add = (field: string, message: string) => messages.set(field, [...(messages.get(field) ?? []), message]);
     for (const [path, { message }] of this.raw) add(path, message);
+    for (const [path, message] of this.importErrors) add(path, message);
     const top: FieldError[] = [];
     const inputs = new Set(this.bound.keys());
     const containers = new Set(this.containers.keys());
