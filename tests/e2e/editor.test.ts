@@ -118,6 +118,35 @@ function resultsFor(study: string, count: number): StudyRecord {
   return { key: 'k', name: 'n', study, design: null as never, weights: null, glods_state: null, evaluations, status: 'finished', finish_message: null, workers: 1, created: 0, updated: 0 };
 }
 
+describe('design variables and profiles', () => {
+  it('picks a Table 6 variable with χ bounds, checks χ, and a points profile needs its points', async () => {
+    const { page, problems } = await open();
+    await page.check('#editor [data-design="ss_vert.c"]');
+    // Picked with the paper's χ = 0.1 (Table 7): bounds 0.1·v0 … 1.9·v0 around v0 = 50 000 N·s/m.
+    expect(await page.inputValue(input('design_variables[4].chi'))).toBe('0.1');
+    await page.fill(input('design_variables[4].chi'), '1.5');
+    await page.waitForFunction(() => document.querySelector('#editor [data-error-for="design_variables[4].chi"]:not([hidden])'));
+    expect(await fieldError(page, 'design_variables[4].chi')).toBe('must be > 0 and < 1 (got 1.5)');
+    await page.fill(input('design_variables[4].chi'), '0.1');
+    // A wheel profile of imported points without points: the message at its import control.
+    await page.selectOption(input('wheel_rail.wheel_profile.kind'), 'points');
+    await page.waitForFunction(() => document.querySelector('#editor [data-error-for="wheel_rail.wheel_profile.points_mm"]:not([hidden])'));
+    expect(await fieldError(page, 'wheel_rail.wheel_profile.points_mm')).toBe('needs at least 4 points (got 0)');
+    await page.selectOption(input('wheel_rail.wheel_profile.kind'), 's1002');
+    const before = await shownCount(page);
+    await page.click('#editor-apply');
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
+    const summary = (await page.textContent('#summary')) ?? '';
+    expect(summary).toContain('Design variables: 5');
+    const row = await page.locator('#summary tr', { hasText: 'ss_vert c' }).textContent();
+    expect(row).toContain('χ = 0.1');
+    expect(row).toContain('5,000');
+    expect(row).toContain('95,000');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+});
+
 describe('imported irregularities', () => {
   it('embeds a measured irregularity CSV as samples, and the track summary uses it', async () => {
     const { page, problems } = await open();
