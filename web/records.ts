@@ -56,6 +56,12 @@ export interface StudyRecord {
   workers: number;
   created: number;
   updated: number;
+  /** GLODS evaluation budget of the run (the reference run is outside it). */
+  budget?: number;
+  /** GLODS `min_poll_batch` of the run with complete polling; 0: the study's own polling. */
+  poll_batch?: number;
+  /** Time the run has been running, ms, summed over sessions (pauses and closed tabs excluded). */
+  elapsed_ms?: number;
 }
 
 /** A number from the solver's JSON: finite numbers as they are, "inf"/"-inf"/"nan"/null mapped. */
