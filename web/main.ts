@@ -14,6 +14,7 @@ import { decodeStudy, encodeStudy } from './share';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
+import { RunView } from './run-view';
 
 type Source = 'default' | 'link' | 'file' | 'scenario';
 
@@ -48,6 +49,7 @@ let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
+let run: RunView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -106,6 +108,7 @@ async function show(text: string, source: Source): Promise<void> {
   plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
   shown = { text, name: studyName(text), source };
   await contact?.setStudy(text);
+  await run?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -246,6 +249,7 @@ async function boot(): Promise<void> {
     conicity: byId('conicity'),
     problem: byId('contact-problem'),
   });
+  run = await RunView.create(module, byId('run'));
   wireControls();
   const fragment = window.location.hash;
   if (fragment.length > 1) await openFragment(fragment);

@@ -131,6 +131,8 @@ export interface RunStats {
   activePoints: number;
   /** Evaluations this controller sent to the pool (re-evaluations after a resume included). */
   launched: number;
+  /** GLODS evaluations the record held when this controller opened it from the store. */
+  opened: number;
   finishMessage: string | null;
   /** Why the run stopped short (the reference run failed, a write failed), or null. */
   problem: string | null;
@@ -223,6 +225,7 @@ export class StudyRun {
   private epoch = 0;
   private sessionStart: number | null = null;
   private launchedCount = 0;
+  private openedCount = 0;
   private problemText: string | null = null;
   private readonly listeners = new Set<() => void>();
   private waiters: (() => void)[] = [];
@@ -264,6 +267,8 @@ export class StudyRun {
     this.queue = [];
     const stored = await this.deps.store.get(studyKey(study));
     this.record = stored;
+    this.launchedCount = 0;
+    this.openedCount = stored?.evaluations.filter((e) => e.role === 'glods').length ?? 0;
     this.phaseNow = !stored ? 'idle' : stored.status === 'running' ? 'paused' : stored.status;
     if (stored) publish(stored);
     this.changed();
@@ -283,6 +288,7 @@ export class StudyRun {
     this.queue = [];
     this.problemText = null;
     this.launchedCount = 0;
+    this.openedCount = 0;
     this.record = {
       key: studyKey(study),
       name: studyName(study),
@@ -385,6 +391,7 @@ export class StudyRun {
       best,
       activePoints,
       launched: this.launchedCount,
+      opened: this.openedCount,
       finishMessage: record?.finish_message ?? null,
       problem: this.problemText,
     };

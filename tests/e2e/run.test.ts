@@ -1,0 +1,177 @@
+// End-to-end tests of the study run card (web/run-view.ts, web/study-run.ts) in the built page:
+// a small study (the default study on one T1 section, 250 m; budget 8; 2 workers) runs to
+// completion in the page's workers and is stored in IndexedDB; a reload mid-run resumes without
+// losing or repeating an evaluation (the stored ids and wall times before and after); cancel
+// terminates the busy workers (no further progress, none busy), and Resume finishes the run
+// (budget 6 there).
+// No console or worker errors throughout.
+
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import type { Page } from 'playwright-core';
+import { beforeAll, describe, expect, it } from 'vitest';
+import initWasm, { default_study } from '../../worker/pkg/railopt.js';
+import { encodeStudy } from '../../web/share';
+import { SHOTS, useBrowser } from './harness';
+
+const ROOT = path.resolve(import.meta.dirname, '../..');
+const { open } = useBrowser();
+
+/** The default study on one T1 section (250 m), named so each test has its own stored run. */
+let base: Record<string, unknown> & { name: string; track: { repeats: number } };
+
+beforeAll(async () => {
+  await initWasm({ module_or_path: readFileSync(path.join(ROOT, 'worker', 'pkg', 'railopt_bg.wasm')) });
+  base = JSON.parse(default_study());
+  base.track.repeats = 1;
+});
+
+function link(name: string): string {
+  return '#' + encodeStudy(JSON.stringify({ ...base, name }, null, 2));
+}
+
+interface Stored {
+  status: string;
+  finish_message: string | null;
+  reference: number;
+  ids: number[];
+  wall: Record<number, number>;
+  f: Record<number, number | null>;
+}
+
+/** The stored run of the study called `name`, read from IndexedDB in the page. */
+async function stored(page: Page, name: string): Promise<Stored | null> {
+  return page.evaluate(
+    (wanted) =>
+      new Promise<Stored | null>((resolve, reject) => {
+        const request = indexedDB.open('railopt');
+        request.onerror = () => reject(request.error);
+        request.onsuccess = () => {
+          const db = request.result;
+          const all = db.transaction('studies', 'readonly').objectStore('studies').getAll();
+          all.onerror = () => reject(all.error);
+          all.onsuccess = () => {
+            db.close();
+            type Entry = { id: number | null; role: string; wall_ms: number; f: number };
+            const record = (all.result as { name: string; status: string; finish_message: string | null; evaluations: Entry[] }[]).find(
+              (r) => r.name === wanted,
+            );
+            if (!record) return resolve(null);
+            const glods = record.evaluations.filter((e) => e.role === 'glods');
+            resolve({
+              status: record.status,
+              finish_message: record.finish_message,
+              reference: record.evaluations.filter((e) => e.role === 'reference').length,
+              ids: glods.map((e) => e.id!),
+              wall: Object.fromEntries(glods.map((e) => [e.id!, e.wall_ms])),
+              f: Object.fromEntries(glods.map((e) => [e.id!, Number.isFinite(e.f) ? e.f : null])),
+            });
+          };
+        };
+      }),
+    name,
+  );
+}
+
+async function card(page: Page): Promise<Record<string, string>> {
+  return page.evaluate(() => ({ ...document.getElementById('run')!.dataset }) as Record<string, string>);
+}
+
+async function startRun(page: Page, budget: number, workers: number): Promise<void> {
+  await page.waitForSelector('#run-start:not([disabled])');
+  await page.fill('#run-budget', String(budget));
+  await page.fill('#run-workers', String(workers));
+  await page.click('#run-start');
+}
+
+const sorted = (ids: number[]) => [...ids].sort((a, b) => a - b);
+const range = (n: number) => Array.from({ length: n }, (_, k) => k);
+
+describe('the study run', () => {
+  it('runs a small study to completion in two workers and stores every evaluation', async () => {
+    const { page, problems } = await open(link('e2e: complete run'));
+    await page.evaluate(() => {
+      const run = document.getElementById('run')!;
+      const w = window as unknown as { maxBusy: number };
+      w.maxBusy = 0;
+      new MutationObserver(() => (w.maxBusy = Math.max(w.maxBusy, Number(run.dataset.busy)))).observe(run, { attributes: true });
+    });
+    // The budget field shows the study's budget (Table 8's 431) and the poll batch 2n until changed.
+    expect(await page.inputValue('#run-budget')).toBe('431');
+    expect(await page.inputValue('#run-poll-batch')).toBe('8');
+    await startRun(page, 8, 2);
+    await page.waitForSelector('#run[data-phase="running"]');
+    // Progress bars move while it runs.
+    await page.waitForFunction(() => [...document.querySelectorAll<HTMLProgressElement>('#run-slots progress')].some((p) => p.value > 0));
+    await page.locator('#run').screenshot({ path: path.join(SHOTS, 'run-running.png') });
+    await page.waitForSelector('#run[data-status="finished"]', { timeout: 45_000 });
+    const record = (await stored(page, 'e2e: complete run'))!;
+    expect(record.status).toBe('finished');
+    expect(record.finish_message).toMatch(/budget of 8/);
+    expect(record.reference).toBe(1);
+    expect(sorted(record.ids)).toEqual(range(8));
+    expect(await page.evaluate(() => (window as unknown as { maxBusy: number }).maxBusy), 'workers busy at once').toBe(2);
+    const facts = await page.evaluate(() =>
+      Object.fromEntries([...document.querySelectorAll<HTMLElement>('#run-facts dd')].map((dd) => [dd.dataset.fact, dd.textContent])),
+    );
+    expect(facts.Evaluations).toMatch(/^8 \/ 8/);
+    expect(facts['Best f']).toMatch(/\(#\d+\) at k_PS,long = /);
+    expect(facts.GLODS).toMatch(/budget of 8/);
+    expect(Number(facts['Per minute'])).toBeGreaterThan(0);
+    expect(await card(page)).toMatchObject({ phase: 'finished', busy: '0', done: '8', launched: '9' });
+    await page.locator('#run').screenshot({ path: path.join(SHOTS, 'run-finished.png') });
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('resumes after a reload mid-run without losing or repeating an evaluation', async () => {
+    const name = 'e2e: reload mid-run';
+    const first = await open(link(name));
+    await startRun(first.page, 8, 2);
+    await first.page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 3, undefined, { timeout: 30_000 });
+    const before = (await stored(first.page, name))!;
+    expect(before.status).toBe('running');
+    await first.page.reload();
+    await first.page.waitForSelector('body[data-state="ready"]');
+    // The stored run resumed by itself.
+    await first.page.waitForSelector('#run[data-status="finished"]', { timeout: 45_000 });
+    const after = (await stored(first.page, name))!;
+    const resumed = await card(first.page);
+    // Every id once; what was stored before the reload is still there, from the same run (its
+    // wall time and value); the resumed page evaluated exactly the points not stored.
+    expect(sorted(after.ids)).toEqual(range(8));
+    expect(after.reference).toBe(1);
+    for (const id of before.ids) {
+      expect(after.wall[id], `#${id} wall time`).toBe(before.wall[id]);
+      expect(after.f[id], `#${id} f`).toBe(before.f[id]);
+    }
+    expect(Number(resumed.opened)).toBeGreaterThanOrEqual(before.ids.length);
+    expect(Number(resumed.launched) + Number(resumed.opened)).toBe(8);
+    expect(first.problems).toEqual([]);
+    await first.page.close();
+  });
+
+  it('cancels: the busy workers stop, nothing more arrives, and Resume finishes the run', async () => {
+    const name = 'e2e: cancel';
+    const { page, problems } = await open(link(name));
+    await startRun(page, 6, 2);
+    await page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 1, undefined, { timeout: 30_000 });
+    await page.waitForSelector('#run[data-busy="2"]');
+    await page.click('#run-cancel');
+    await page.waitForSelector('#run[data-phase="cancelled"][data-busy="0"]', { timeout: 2_000 });
+    const cancelled = (await stored(page, name))!;
+    expect(cancelled.status).toBe('cancelled');
+    const done = (await card(page)).done;
+    await page.waitForTimeout(1_500);
+    expect((await card(page)).done, 'no evaluation arrives after cancel').toBe(done);
+    expect((await stored(page, name))!.ids).toEqual(cancelled.ids);
+    expect(await page.$$eval('#run-slots .slot-label', (labels) => labels.map((l) => l.textContent))).toEqual(['idle', 'idle']);
+    await page.click('#run-resume');
+    await page.waitForSelector('#run[data-status="finished"]', { timeout: 45_000 });
+    const finished = (await stored(page, name))!;
+    expect(sorted(finished.ids)).toEqual(range(6));
+    for (const id of cancelled.ids) expect(finished.wall[id]).toBe(cancelled.wall[id]);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+});
