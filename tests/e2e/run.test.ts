@@ -99,7 +99,16 @@ describe('the study run', () => {
     // The budget field shows the study's budget (Table 8's 431) and the poll batch 2n until changed.
     expect(await page.inputValue('#run-budget')).toBe('431');
     expect(await page.inputValue('#run-poll-batch')).toBe('8');
+    // A bad setting is named next to its field and nothing starts.
+    await page.fill('#run-workers', '0');
+    await page.click('#run-start');
+    expect(await page.textContent('#run-workers-error')).toBe('must be from 1 to 64');
+    expect(await page.getAttribute('#run-workers', 'aria-invalid')).toBe('true');
+    await page.fill('#run-budget', '8.5');
+    expect(await page.textContent('#run-budget-error')).toBe('must be a whole number from 1 to 100000');
+    expect(await card(page)).toMatchObject({ phase: 'idle', status: 'none', launched: '0' });
     await startRun(page, 8, 2);
+    expect(await page.isHidden('#run-workers-error')).toBe(true);
     await page.waitForSelector('#run[data-phase="running"]');
     // Progress bars move while it runs.
     await page.waitForFunction(() => [...document.querySelectorAll<HTMLProgressElement>('#run-slots progress')].some((p) => p.value > 0));
@@ -120,6 +129,9 @@ describe('the study run', () => {
     expect(Number(facts['Per minute'])).toBeGreaterThan(0);
     expect(await card(page)).toMatchObject({ phase: 'finished', busy: '0', done: '8', launched: '9' });
     await page.locator('#run').screenshot({ path: path.join(SHOTS, 'run-finished.png') });
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.waitForTimeout(200);
+    await page.locator('#run').screenshot({ path: path.join(SHOTS, 'run-finished-phone.png') });
     expect(problems).toEqual([]);
     await page.close();
   });
