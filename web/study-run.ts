@@ -139,6 +139,7 @@ export interface RunStats {
 }
 
 const recordListeners = new Set<(record: StudyRecord) => void>();
+const clearedListeners = new Set<() => void>();
 let latestRecord: StudyRecord | null = null;
 
 /**
@@ -151,9 +152,30 @@ export function onRecordChange(listener: (record: StudyRecord) => void): () => v
   return () => recordListeners.delete(listener);
 }
 
-/** The record last published (the study on screen's run, if it has one). */
+/**
+ * Calls `listener` when the study on screen has no run (a study without a stored record was
+ * opened): the views drop what they drew from the previous record. Returns the remover.
+ */
+export function onRecordCleared(listener: () => void): () => void {
+  clearedListeners.add(listener);
+  return () => clearedListeners.delete(listener);
+}
+
+/** The record last published (the study on screen's run), or null when it has none. */
 export function currentRecord(): StudyRecord | null {
   return latestRecord;
+}
+
+function clearRecord(): void {
+  if (latestRecord === null) return;
+  latestRecord = null;
+  for (const listener of clearedListeners) {
+    try {
+      listener();
+    } catch (error) {
+      console.error(error);
+    }
+  }
 }
 
 function publish(record: StudyRecord): void {
@@ -271,6 +293,7 @@ export class StudyRun {
     this.openedCount = stored?.evaluations.filter((e) => e.role === 'glods').length ?? 0;
     this.phaseNow = !stored ? 'idle' : stored.status === 'running' ? 'paused' : stored.status;
     if (stored) publish(stored);
+    else clearRecord();
     this.changed();
     return stored;
   }
@@ -407,6 +430,7 @@ export class StudyRun {
     this.phaseNow = 'running';
     this.sessionStart = this.now();
     this.write();
+    publish(record);
     this.changed();
     this.pump();
   }

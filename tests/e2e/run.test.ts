@@ -186,4 +186,22 @@ describe('the study run', () => {
     expect(problems).toEqual([]);
     await page.close();
   });
+
+  it('keeps running when another study is shown, and takes that study when the run ends', async () => {
+    const name = 'e2e: switch while running';
+    const { page, problems } = await open(link(name));
+    await startRun(page, 1, 2);
+    await page.waitForSelector('#run[data-phase="running"]');
+    const shown = Number(await page.getAttribute('body', 'data-shown'));
+    await page.selectOption('#scenario', 'T2');
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, shown);
+    expect(await page.textContent('#run-status')).toContain('The study on screen changed');
+    expect((await card(page)).phase).toBe('running');
+    await page.waitForSelector('#run[data-status="none"]', { timeout: 45_000 });
+    expect((await stored(page, name))!).toMatchObject({ status: 'finished', reference: 1, ids: [0] });
+    expect(await page.textContent('#run-status')).toMatch(/^No run of this study yet/);
+    expect(await page.inputValue('#run-budget')).toBe('431');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
 });

@@ -15,7 +15,7 @@ import type { CaseCv, Evaluation, Method, Params, Request, Result, StudyDesign }
 import { WorkerPool, type TaskOptions } from '../../web/pool';
 import type { StudyRecord } from '../../web/records';
 import { MemoryStore, fnv1a64, studyKey } from '../../web/store';
-import { StudyRun, loadGlodsApi, onRecordChange, runConfig, toldIds, type GlodsApi, type PoolLike } from '../../web/study-run';
+import { StudyRun, currentRecord, loadGlodsApi, onRecordChange, onRecordCleared, runConfig, toldIds, type GlodsApi, type PoolLike } from '../../web/study-run';
 import { EMPTY_MODULE, LoopbackWorker, standIn } from './loopback';
 
 const ROOT = path.resolve(import.meta.dirname, '../..');
@@ -249,6 +249,33 @@ describe('a study run on the worker pool', () => {
     const stats = run.stats();
     expect(stats).toMatchObject({ done: BUDGET, budget: BUDGET, inFlight: 0, remainingMs: 0, launched: BUDGET + 1 });
     expect(stats.best?.f).toBe(Math.min(...record.evaluations.filter((e) => e.role === 'glods' && Number.isFinite(e.f)).map((e) => e.f)));
+  });
+
+  it('publishes the record to the views: at the start, with every evaluation, and cleared for a study without a run', async () => {
+    const { run } = newRun(2);
+    const seen: [string, number][] = [];
+    let cleared = 0;
+    const off = onRecordChange((record) => seen.push([record.status, record.evaluations.length]));
+    const offCleared = onRecordCleared(() => (cleared += 1));
+    try {
+      await run.start(study, { budget: 6, workers: 2, pollBatch: POLL_BATCH });
+      expect(seen[0]).toEqual(['running', 0]);
+      await run.settled();
+      // The start, the reference, six GLODS evaluations, the finish.
+      expect(seen.map((s) => s[1])).toEqual([0, 1, 2, 3, 4, 5, 6, 7, 7]);
+      expect(seen.at(-1)).toEqual(['finished', 7]);
+      expect(currentRecord()).toBe(run.current);
+      await run.open(JSON.stringify({ ...JSON.parse(study), name: 'another study' }));
+      expect(cleared).toBe(1);
+      expect(currentRecord()).toBeNull();
+      expect(run.phase).toBe('idle');
+      // Opening the first study again shows its stored run.
+      expect((await run.open(study))?.status).toBe('finished');
+      expect(currentRecord()?.evaluations).toHaveLength(7);
+    } finally {
+      off();
+      offCleared();
+    }
   });
 
   it('evaluates the same sequence with 1 and 3 workers, whatever order the results arrive in', async () => {
