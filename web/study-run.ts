@@ -42,6 +42,9 @@
 //   first record; it costs one run's time.
 // - Elapsed time counts only the time the run was running (across sessions), so evaluations per
 //   minute and the time left mean the machine's rate, not the time the tab was closed.
+// - One tab runs a study at a time: two tabs that open the same running study would both resume
+//   it and overwrite each other's record (each write stays consistent in itself: evaluations and
+//   GLODS state of one tab). Not guarded (no cross-tab lock yet).
 
 import initWasm, { GlodsOptimizer, study_design } from '../worker/pkg/railopt.js';
 import type { EvaluateResult, Method, Params, Result, StudyDesign } from '../worker/protocol';
