@@ -17,6 +17,7 @@ import type { StudyRecord } from './records';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
+import { RunView } from './run-view';
 
 type Source = 'default' | 'link' | 'file' | 'scenario' | 'editor';
 
@@ -52,6 +53,7 @@ let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
 let editor: StudyEditor | null = null;
+let run: RunView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -111,6 +113,7 @@ async function show(text: string, source: Source): Promise<void> {
   shown = { text, name: studyName(text), source };
   await contact?.setStudy(text);
   editor?.load(text);
+  await run?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -292,6 +295,7 @@ async function boot(): Promise<void> {
       return true;
     },
   });
+  run = await RunView.create(module, byId('run'));
   wireControls();
   const fragment = window.location.hash;
   if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
