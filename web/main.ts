@@ -14,6 +14,10 @@ import { decodeStudy, encodeStudy } from './share';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
+import { WorkerPool } from './pool';
+import type { StudyRecord } from './records';
+import { ResultsView } from './results';
+import { channelsSimulator } from './time-histories';
 
 type Source = 'default' | 'link' | 'file' | 'scenario';
 
@@ -48,6 +52,35 @@ let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
+let results: ResultsView | null = null;
+
+/** Shows a study's results (web/results.ts); the study run calls it after every evaluation. */
+export function showResults(record: StudyRecord): void {
+  results?.update(record);
+}
+
+/** The results card and the time-histories card; time histories run in a worker of their own. */
+function startResults(module: WebAssembly.Module): void {
+  let pool: WorkerPool | null = null;
+  const simulateChannels = channelsSimulator(
+    (method, params) => solver.call(method, params),
+    (params, onProgress) => {
+      pool ??= new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'time-histories' }), module, 1);
+      return pool.run('simulate_channels', params, { label: 'time histories', onProgress });
+    },
+  );
+  const view = new ResultsView(byId('results'), { simulateChannels, timeHistories: byId('time-histories') });
+  const asItStands = byId<HTMLButtonElement>('th-study');
+  asItStands.addEventListener(
+    'click',
+    guarded(async () => {
+      if (shown) await view.timeHistories.show({ title: `"${shown.name}" as it stands`, name: shown.name, study: shown.text, x: null });
+    }),
+  );
+  view.timeHistories.onBusy((busy) => (asItStands.disabled = busy));
+  asItStands.disabled = false;
+  results = view;
+}
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -247,6 +280,7 @@ async function boot(): Promise<void> {
     problem: byId('contact-problem'),
   });
   wireControls();
+  startResults(module);
   const fragment = window.location.hash;
   if (fragment.length > 1) await openFragment(fragment);
   else await show(defaultStudy, 'default');

@@ -1,0 +1,149 @@
+// End-to-end tests of the results views (web/results*.ts, web/time-histories.ts) in the built
+// page: the hand-made StudyRecord of tests/unit/results-fixture.ts (paper Table 5 and Table 8
+// numbers) opened through "Open results JSON…" fills the cost plot, the DP–NCA scatter and the
+// design-variable plot, the CV table of the selected point (16 rows, cells classed by CV/limit),
+// Table 8 and the exports; the time histories of the default study on one track repeat (a
+// short run in a worker) are drawn and their CSV has the contract's header. No console or
+// worker errors. Screenshots go to test-results/.
+
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import type { Page } from 'playwright-core';
+import { describe, expect, it } from 'vitest';
+import { ratioClass, recordJson } from '../../web/results-data';
+import { FIXTURE, fixtureRecord } from '../unit/results-fixture';
+import { SHOTS, ink, useBrowser } from './harness';
+
+const { open } = useBrowser({ acceptDownloads: true });
+
+async function downloaded(page: Page, selector: string): Promise<{ name: string; bytes: Buffer }> {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  return { name: download.suggestedFilename(), bytes: readFileSync(await download.path()) };
+}
+
+async function openFixture(page: Page): Promise<void> {
+  const text = recordJson(fixtureRecord());
+  await page.setInputFiles('#results-open', { name: 'fixture-results.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+  await page.waitForSelector(`#results[data-evaluations="${fixtureRecord().evaluations.length}"]`);
+}
+
+/** The class names of the ratio cells of the CV table on screen: [tangent, curve] per row. */
+async function ratioClasses(page: Page): Promise<string[][]> {
+  return page.$$eval('#results .cv-table tbody tr', (rows) =>
+    rows.map((row) => ['tangent', 'curve'].map((zone) => {
+      const cell = row.querySelector(`td.ratio.${zone}`);
+      return [...(cell?.classList ?? [])].find((c) => c.startsWith('cv-')) ?? '';
+    })),
+  );
+}
+
+/** The classes the fixture's CV table of evaluation `index` must show, from value / limit. */
+function expectedClasses(index: number): string[][] {
+  return fixtureRecord().evaluations[index]!.cv_table!.rows.map((row) => [ratioClass(row.tangent.value / row.tangent.limit), ratioClass(row.curve.value / row.curve.limit)]);
+}
+
+describe('the results views', () => {
+  it('draw a results JSON: plots inked, CV table of 16 rows classed by CV/limit, Table 8, exports', async () => {
+    const { page, problems } = await open();
+    await openFixture(page);
+    for (const plot of ['#results-cost', '#results-scatter', '#results-design']) {
+      const { width, inked, colours } = await ink(page, plot);
+      expect(width, `${plot} canvas width`).toBeGreaterThan(200);
+      expect(inked, `${plot}: inked pixels`).toBeGreaterThan(1500);
+      expect(colours, `${plot}: distinct colours`).toBeGreaterThan(3);
+    }
+    const caption = (await page.textContent('#results-cost + p')) ?? '';
+    expect(caption).toContain('1 derailed (f = +∞)');
+    expect(caption).toContain('1 failed');
+
+    // The best point (the paper's optimum, f = 0.237) is selected first.
+    expect(await page.inputValue('#results-pick')).toBe(String(FIXTURE.optimal));
+    expect(await page.locator('#results .cv-table tbody tr').count()).toBe(16);
+    expect(await ratioClasses(page)).toEqual(expectedClasses(FIXTURE.optimal));
+    // Row 4 (ÿ*s R) of the optimum: 0.836 · 0.8 · 1.2 / 3.0 = 0.268 tangent, 2.171 · 0.96 / 2.6 = 0.802 curve (amber).
+    expect(await page.getAttribute('#results .cv-table tr[data-i="4"] td.ratio.curve', 'class')).toContain('cv-near');
+    // The weights are Table 5's: w_3,1 = 0.378.
+    expect(await page.textContent('#results .cv-table tr[data-i="3"] td.weight.tangent')).toBe('0.378');
+
+    // The infeasible point: some cells red and marked "fail".
+    await page.selectOption('#results-pick', String(FIXTURE.infeasible));
+    expect(await ratioClasses(page)).toEqual(expectedClasses(FIXTURE.infeasible));
+    expect(await page.locator('#results .cv-table td.pass.cv-over', { hasText: 'fail' }).count()).toBeGreaterThan(0);
+    // The derailed point has no CV table, and says why.
+    await page.selectOption('#results-pick', String(FIXTURE.derailed));
+    expect(await page.locator('#results .cv-table').count()).toBe(0);
+    expect(await page.textContent('#results .selected-facts + .table-scroll')).toContain('flange climbing');
+
+    // Table 8: Initial, Optimal, Original with f, speed and x in units.
+    const table8 = (await page.textContent('#results .table8')) ?? '';
+    for (const text of ['Initial', 'Optimal', 'Original', '0.446', '0.237', '104.2', '36.88 m/s', '38.54 m/s', '29.30 m/s', '1.893 × 10⁶ N/m', '0.625 m/s²']) {
+      expect(table8, `Table 8 shows ${text}`).toContain(text);
+    }
+    await page.click('#results .table8 th[data-column="optimal"] button');
+    expect(await page.inputValue('#results-pick')).toBe(String(FIXTURE.optimal));
+    await page.locator('#results').screenshot({ path: path.join(SHOTS, 'results-fixture.png') });
+
+    // Exports: the CSV (header, 7 rows, 32 CV columns, inf), the JSON (the same record), a PNG.
+    const csv = (await downloaded(page, '#results-csv')).bytes.toString('utf8').trimEnd().split('\n');
+    expect(csv).toHaveLength(1 + fixtureRecord().evaluations.length);
+    expect(csv[0]!.split(',').filter((c) => /^CV\d+_(tangent|curve)$/.test(c))).toHaveLength(32);
+    expect(csv[1 + FIXTURE.derailed]).toContain(',inf,inf,');
+    const json = (await downloaded(page, '#results-json')).bytes.toString('utf8');
+    expect(JSON.parse(json)).toEqual(JSON.parse(recordJson(fixtureRecord())));
+    const png = await downloaded(page, '#results-cost-png');
+    expect(png.name).toMatch(/cost-distribution\.png$/);
+    expect([...png.bytes.subarray(0, 4)]).toEqual([0x89, 0x50, 0x4e, 0x47]);
+    expect(png.bytes.length).toBeGreaterThan(5000);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('select a point by clicking it in the cost plot', async () => {
+    const { page, problems } = await open();
+    await openFixture(page);
+    // Rank 4 of 4 drawn is the infeasible point (f = 12.5): the right-most point of the plot.
+    const over = page.locator('#results-cost .u-over');
+    await over.scrollIntoViewIfNeeded();
+    const box = (await over.boundingBox())!;
+    expect(box.width).toBeGreaterThan(100);
+    // Scan the right-hand edge for the point: x of rank 4 is 3.5 / 4 of the width (x range 0.5..4.5).
+    const x = box.x + (3.5 / 4) * box.width;
+    for (let y = box.y + 2; y < box.y + box.height; y += 8) {
+      await page.mouse.click(x, y);
+      if ((await page.inputValue('#results-pick')) === String(FIXTURE.infeasible)) break;
+    }
+    expect(await page.inputValue('#results-pick')).toBe(String(FIXTURE.infeasible));
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('simulate the default study (one track repeat) as it stands and download its channel CSV', async () => {
+    const { page, problems } = await open();
+    const [exported] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+    const study = JSON.parse(readFileSync(await exported.path(), 'utf8')) as { name: string; track: { repeats: number } };
+    study.name = 'one repeat';
+    study.track.repeats = 1;
+    const before = Number(await page.getAttribute('body', 'data-shown'));
+    await page.setInputFiles('#import', { name: 'one-repeat.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(study)) });
+    await page.waitForFunction((n) => Number(document.body.dataset.shown) > n, before);
+    await page.click('#th-study');
+    await page.waitForSelector('#time-histories[data-drawn="1"]', { timeout: 40_000 });
+    expect(await page.textContent('#time-histories .th-what')).toContain('"one repeat" as it stands');
+    const { inked, colours } = await ink(page, '#time-histories .th-plot');
+    expect(inked, 'acceleration plot: inked pixels').toBeGreaterThan(2000);
+    expect(colours, 'acceleration plot: distinct colours').toBeGreaterThan(5);
+    // The six Figure 8 accelerations are chosen by default.
+    const chosen = await page.$$eval('#time-histories .th-picker input:checked', (boxes) => boxes.map((b) => (b as HTMLInputElement).value));
+    expect(chosen.slice().sort()).toEqual(['ay_bogie_w1', 'ay_bogie_w4', 'ay_carbody_front', 'ay_carbody_rear', 'az_carbody_front', 'az_carbody_rear']);
+    const csv = (await downloaded(page, '#th-csv')).bytes.toString('utf8');
+    const lines = csv.split('\n').filter((line) => line && !line.startsWith('#'));
+    const header = lines[0]!.split(',');
+    expect(header.slice(0, 3)).toEqual(['s', 't', 'zone']);
+    for (const channel of chosen) expect(header).toContain(channel);
+    // 250 m at V(0.5 m/s²) ≈ 36.9 m/s, 200 Hz: about 6.8 s, 1360 samples (full resolution).
+    expect(lines.length - 1).toBeGreaterThan(1000);
+    await page.locator('#time-histories').screenshot({ path: path.join(SHOTS, 'time-histories.png') });
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+});

@@ -1,0 +1,172 @@
+// The tables of the study results (issue 7 §3), as DOM built from web/results-data.ts:
+//   - the CV table of one evaluation in paper Table 5's layout: i, quantity, group, then per
+//     zone (tangent j = 1, curve j = 2) CV, limit, CV/limit, weight w_ij (eq. 11) and pass/fail;
+//     the CV, ratio and pass cells coloured by closeness to the limit (green below 0.8 of the
+//     limit, amber 0.8–1, red above);
+//   - paper Table 8: the Initial, Optimal and Original designs (x with units, NCA, speed, f and
+//     the evaluation number);
+//   - the list of evaluations to pick from, sorted by f.
+// Every string from a record is inserted as text, never as HTML.
+
+import type { StudyDesign } from '../worker/protocol';
+import type { EvaluationRecord } from './records';
+import { classify, evaluationLabel, evaluationNumber, type CvTableRow, type CvZoneCell, type DesignColumn } from './results-data';
+
+const DASH = '—';
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, text?: string, className?: string): HTMLElementTagNameMap[K] {
+  const node = document.createElement(tag);
+  if (text !== undefined) node.textContent = text;
+  if (className) node.className = className;
+  return node;
+}
+
+/** A number with `digits` significant digits; ±∞ and NaN as words a reader understands. */
+export function num(value: number, digits = 4): string {
+  if (value === Infinity) return '+∞';
+  if (value === -Infinity) return '−∞';
+  if (Number.isNaN(value)) return DASH;
+  if (value === 0) return '0';
+  const magnitude = Math.abs(value);
+  if (magnitude >= 1e5 || magnitude < 1e-3) {
+    const exponent = Math.floor(Math.log10(magnitude));
+    const mantissa = value / 10 ** exponent;
+    const superscript = String(exponent).replace(/-/g, '⁻').replace(/\d/g, (d) => '⁰¹²³⁴⁵⁶⁷⁸⁹'[Number(d)]!);
+    return `${Number(mantissa.toPrecision(digits))} × 10${superscript}`;
+  }
+  return String(Number(value.toPrecision(digits)));
+}
+
+/** A design variable's value with its unit, e.g. "1.893 × 10⁶ N/m". */
+export function withUnit(value: number, unit: string): string {
+  return Number.isNaN(value) ? DASH : `${num(value)} ${unit}`;
+}
+
+function zoneCells(cell: CvZoneCell, zone: 'tangent' | 'curve'): HTMLTableCellElement[] {
+  const value = el('td', num(cell.value, 3), `num value ${zone} ${cell.className}`);
+  const limit = el('td', num(cell.limit, 3), `num limit ${zone}`);
+  const ratio = el('td', num(cell.ratio, 3), `num ratio ${zone} ${cell.className}`);
+  const weight = el('td', num(cell.weight, 3), `num weight ${zone}`);
+  const pass = el('td', Number.isNaN(cell.value) ? DASH : cell.pass ? 'pass' : 'fail', `pass ${zone} ${cell.className}`);
+  return [value, limit, ratio, weight, pass];
+}
+
+/** Table 5 of one evaluation. */
+export function cvTableElement(rows: CvTableRow[], caption: string): HTMLTableElement {
+  const table = el('table', undefined, 'cv-table');
+  table.append(el('caption', caption));
+  const head = el('thead');
+  const top = el('tr');
+  for (const [text, span] of [['i', 0], ['quantity', 0], ['group', 0]] as const) {
+    const th = el('th', text);
+    th.rowSpan = 2 + span;
+    top.append(th);
+  }
+  for (const text of ['tangent (j = 1)', 'curve (j = 2)']) {
+    const th = el('th', text, 'zone-head');
+    th.colSpan = 5;
+    top.append(th);
+  }
+  const second = el('tr');
+  for (let zone = 0; zone < 2; zone += 1) {
+    for (const [text, cls] of [['CV (m/s²)', 'num'], ['limit', 'num'], ['CV/limit', 'num'], ['w', 'num'], ['', '']] as const) {
+      second.append(el('th', text || 'pass / fail', cls));
+    }
+  }
+  head.append(top, second);
+  const body = el('tbody');
+  for (const row of rows) {
+    const tr = el('tr');
+    tr.dataset.i = String(row.i);
+    tr.append(el('td', String(row.i), 'num'), el('td', row.quantity), el('td', row.group));
+    tr.append(...zoneCells(row.tangent, 'tangent'), ...zoneCells(row.curve, 'curve'));
+    body.append(tr);
+  }
+  table.append(head, body);
+  return table;
+}
+
+/** Table 8: Initial, Optimal and Original designs; a column head button selects its evaluation. */
+export function table8Element(columns: DesignColumn[], design: StudyDesign, select: (index: number) => void): HTMLTableElement {
+  const table = el('table', undefined, 'table8');
+  table.append(el('caption', 'Initial, optimal and original designs (paper Table 8)'));
+  const head = el('tr');
+  head.append(el('th', 'parameter'));
+  for (const column of columns) {
+    const th = el('th', undefined, 'num');
+    th.dataset.column = column.title.toLowerCase();
+    if (column.index !== null) {
+      const button = el('button', column.title, 'link-button');
+      button.type = 'button';
+      button.title = `Select ${column.note}`;
+      const index = column.index;
+      button.addEventListener('click', () => select(index));
+      th.append(button);
+    } else th.textContent = column.title;
+    th.append(el('span', column.note, 'column-note'));
+    head.append(th);
+  }
+  const thead = el('thead');
+  thead.append(head);
+  const body = el('tbody');
+  const row = (label: string, cells: string[]) => {
+    const tr = el('tr');
+    tr.append(el('th', label));
+    for (const text of cells) tr.append(el('td', text, 'num'));
+    body.append(tr);
+  };
+  design.variables.forEach((variable, k) => {
+    row(variable.label, columns.map((c) => (c.x ? withUnit(c.x[k] ?? NaN, variable.unit) : DASH)));
+  });
+  if (design.nca_index === null) row('NCA', columns.map((c) => withUnit(c.nca, 'm/s²')));
+  row('velocity', columns.map((c) => (Number.isFinite(c.speed) ? `${c.speed.toFixed(2)} m/s (${(c.speed * 3.6).toFixed(1)} km/h)` : DASH)));
+  row('f(x)', columns.map((c) => (c.index === null ? 'not run' : num(c.f))));
+  row('number of evaluation', columns.map((c) => c.number));
+  table.append(thead, body);
+  return table;
+}
+
+/** The words for an evaluation's kind. */
+export function kindText(evaluation: EvaluationRecord): string {
+  switch (classify(evaluation)) {
+    case 'feasible':
+      return 'feasible';
+    case 'infeasible':
+      return 'infeasible (P > 0)';
+    case 'derailed':
+      return 'derailed';
+    case 'failed':
+      return 'failed';
+  }
+}
+
+/** One line per evaluation, best f first, for the evaluation picker. */
+export function pickerOptions(evaluations: readonly EvaluationRecord[]): { index: number; text: string }[] {
+  return evaluations
+    .map((evaluation, index) => ({ evaluation, index }))
+    .sort((a, b) => {
+      const fa = Number.isNaN(a.evaluation.f) ? Infinity : a.evaluation.f;
+      const fb = Number.isNaN(b.evaluation.f) ? Infinity : b.evaluation.f;
+      return fa - fb || (Number.isNaN(a.evaluation.f) ? 1 : 0) - (Number.isNaN(b.evaluation.f) ? 1 : 0) || a.index - b.index;
+    })
+    .map(({ evaluation, index }) => ({
+      index,
+      text: `${evaluation.id === null ? 'reference' : `no. ${evaluationNumber(evaluation)}`} — f = ${num(evaluation.f)} — ${kindText(evaluation)}`,
+    }));
+}
+
+/** The facts of one evaluation: x with units, f, DP, P, speed, derailment, failure. */
+export function evaluationFacts(evaluation: EvaluationRecord, design: StudyDesign): HTMLDListElement {
+  const list = el('dl', undefined, 'facts');
+  const add = (term: string, value: string) => list.append(el('dt', term), el('dd', value));
+  add('evaluation', `${evaluationLabel(evaluation)} — ${kindText(evaluation)}`);
+  design.variables.forEach((variable, k) => add(variable.label, withUnit(evaluation.x[k] ?? NaN, variable.unit)));
+  add('f(x)', num(evaluation.f));
+  add('DP', num(evaluation.dp));
+  add('penalty P', num(evaluation.penalty));
+  add('speed V', Number.isFinite(evaluation.speed) ? `${evaluation.speed.toFixed(2)} m/s (${(evaluation.speed * 3.6).toFixed(1)} km/h)` : DASH);
+  if (evaluation.derailed) add('derailed', evaluation.derailment_reason ?? 'yes');
+  if (evaluation.failed) add('failed', evaluation.failed);
+  add('run', evaluation.wall_ms > 0 ? `${(evaluation.wall_ms / 1000).toFixed(1)} s wall time, ${evaluation.steps} steps` : DASH);
+  return list;
+}
