@@ -53,10 +53,12 @@ let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
 let results: ResultsView | null = null;
+let pendingResults: StudyRecord | null = null;
 
 /** Shows a study's results (web/results.ts); the study run calls it after every evaluation. */
 export function showResults(record: StudyRecord): void {
-  results?.update(record);
+  if (results) results.update(record);
+  else pendingResults = record;
 }
 
 /** The results card and the time-histories card; time histories run in a worker of their own. */
@@ -80,6 +82,7 @@ function startResults(module: WebAssembly.Module): void {
   view.timeHistories.onBusy((busy) => (asItStands.disabled = busy));
   asItStands.disabled = false;
   results = view;
+  if (pendingResults) view.update(pendingResults);
 }
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {

@@ -136,7 +136,7 @@ export function drawCostDistribution(
     pick((p) => p.index === selected),
   ];
   const { plot, created } = slot.show(
-    `cost:${logarithmic}`,
+    `cost:${logarithmic}:${best.size}`,
     () => ({
       title: 'Cost f(x) of the evaluations, sorted ascending (paper Figure 22)',
       legend: { live: false },

@@ -213,7 +213,7 @@ export class ResultsView {
       `${infeasible} infeasible (P > 0, hollow). Not drawable on a logarithmic axis: ${distribution.derailed} derailed (f = +∞), ` +
       `${distribution.failed} failed (no value).` +
       (distribution.nonPositive > 0 ? ` ${distribution.nonPositive} with f ≤ 0: asinh axis (logarithmic away from 0).` : '') +
-      ` Ringed: the best ${Math.min(BEST_COUNT, best.length)}; dashed: the original design (reference run).`;
+      ` Ringed: the best ${Math.min(BEST_COUNT, best.length)}; dashed: the original design (reference run). Drag to zoom into a range of ranks, double-click to see all.`;
 
     const scatter = scatterData(record.evaluations);
     drawScatter(this.scatter, scatter, this.selected, select);

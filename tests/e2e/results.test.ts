@@ -21,10 +21,10 @@ async function downloaded(page: Page, selector: string): Promise<{ name: string;
   return { name: download.suggestedFilename(), bytes: readFileSync(await download.path()) };
 }
 
-async function openFixture(page: Page): Promise<void> {
-  const text = recordJson(fixtureRecord());
+async function openFixture(page: Page, record = fixtureRecord()): Promise<void> {
+  const text = recordJson(record);
   await page.setInputFiles('#results-open', { name: 'fixture-results.json', mimeType: 'application/json', buffer: Buffer.from(text) });
-  await page.waitForSelector(`#results[data-evaluations="${fixtureRecord().evaluations.length}"]`);
+  await page.waitForSelector(`#results[data-evaluations="${record.evaluations.length}"]`);
 }
 
 /** The class names of the ratio cells of the CV table on screen: [tangent, curve] per row. */
@@ -117,6 +117,37 @@ describe('the results views', () => {
     await page.close();
   });
 
+  it('refuse a damaged results file naming the field, and draw records with no GLODS point yet', async () => {
+    const { page, problems } = await open();
+    const damaged = JSON.parse(recordJson(fixtureRecord())) as { evaluations: { x: number[] }[] };
+    damaged.evaluations[3]!.x = [1, 2];
+    await page.setInputFiles('#results-open', { name: 'damaged.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(damaged)) });
+    await page.waitForSelector('#results .message:not([hidden])');
+    expect(await page.textContent('#results .message')).toContain(
+      'The file damaged.json cannot be opened as results: evaluations[3].x: expected 4 numbers (one per design variable), got 2',
+    );
+    // Only the reference run, then nothing at all: no plot point, no error.
+    const onlyReference = fixtureRecord();
+    onlyReference.evaluations = onlyReference.evaluations.slice(0, 1);
+    onlyReference.key = 'only-reference';
+    await openFixture(page, onlyReference);
+    expect(await page.locator('#results .message').isHidden()).toBe(true);
+    expect(await page.locator('#results .cv-table tbody tr').count()).toBe(16);
+    expect(await page.textContent('#results .table8')).toContain('104.2');
+    const empty = fixtureRecord();
+    empty.evaluations = [];
+    empty.key = 'empty';
+    empty.status = 'running';
+    await openFixture(page, empty);
+    expect(await page.textContent('#results .table8')).toContain('not run');
+    await page.setViewportSize({ width: 390, height: 844 });
+    await openFixture(page);
+    await page.waitForTimeout(300);
+    await page.locator('#results').screenshot({ path: path.join(SHOTS, 'results-phone.png') });
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('simulate the default study (one track repeat) as it stands and download its channel CSV', async () => {
     const { page, problems } = await open();
     const [exported] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
@@ -143,6 +174,22 @@ describe('the results views', () => {
     // 250 m at V(0.5 m/s²) ≈ 36.9 m/s, 200 Hz: about 6.8 s, 1360 samples (full resolution).
     expect(lines.length - 1).toBeGreaterThan(1000);
     await page.locator('#time-histories').screenshot({ path: path.join(SHOTS, 'time-histories.png') });
+
+    // The time histories of a selected point of a record of this study: re-simulated at its x.
+    const record = fixtureRecord();
+    record.study = JSON.stringify(study);
+    record.key = 'one-repeat-record';
+    await openFixture(page, record);
+    await page.selectOption('#results-pick', String(FIXTURE.good));
+    await page.click('#results-history');
+    await page.waitForSelector('#time-histories[data-drawn="2"]', { timeout: 40_000 });
+    expect(await page.textContent('#time-histories .th-what')).toContain('evaluation 6 of "Results fixture');
+    // x = [1.45e6, 0.55e6, 1e6, 0.25]: V(0.25 m/s²) differs from the study's V(0.5) = 36.88 m/s.
+    const facts = (await page.textContent('#time-histories .legend-note')) ?? '';
+    expect(facts).toContain('NCA 0.25 m/s²');
+    expect(facts).not.toContain('V = 36.88 m/s');
+    const again = (await downloaded(page, '#th-csv')).bytes.toString('utf8');
+    expect(again.split('\n').find((line) => line && !line.startsWith('#'))).toBe(lines[0]);
     expect(problems).toEqual([]);
     await page.close();
   });
