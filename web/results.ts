@@ -28,6 +28,7 @@ import {
 } from './results-data';
 import { PlotSlot, drawCostDistribution, drawDesignVariables, drawScatter, plotPng } from './results-plots';
 import { cvTableElement, evaluationFacts, num, pickerOptions, table8Element } from './results-tables';
+import { Throttle } from './results-throttle';
 import { TimeHistoriesView, downloadBlob, fileStem, type SimulateChannels } from './time-histories';
 
 /** How many best points are highlighted (Figure 22) and drawn (Figure 23). */
@@ -65,8 +66,7 @@ export class ResultsView {
   private record: StudyRecord | null = null;
   private selected: number | null = null;
   private pinned = false;
-  private lastDraw = 0;
-  private timer: ReturnType<typeof setTimeout> | null = null;
+  private readonly throttle = new Throttle(REDRAW_MS, () => this.draw());
 
   private readonly openInput = el('input');
   private readonly problem = el('div', '', 'message');
@@ -146,9 +146,7 @@ export class ResultsView {
       this.selected = null;
     }
     this.record = record;
-    const wait = this.lastDraw + REDRAW_MS - Date.now();
-    if (wait <= 0) this.draw();
-    else this.timer ??= setTimeout(() => this.draw(), wait);
+    this.throttle.request();
   }
 
   /** The record on screen. */
@@ -161,7 +159,7 @@ export class ResultsView {
     if (!this.record || !this.record.evaluations[index]) return;
     this.selected = index;
     this.pinned = true;
-    this.draw();
+    this.throttle.run();
   }
 
   private fail(message: string): void {
@@ -186,9 +184,6 @@ export class ResultsView {
   }
 
   private draw(): void {
-    if (this.timer !== null) clearTimeout(this.timer);
-    this.timer = null;
-    this.lastDraw = Date.now();
     const record = this.record;
     if (!record) return;
     const best = bestIndices(record.evaluations, BEST_COUNT);
