@@ -17,6 +17,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import type { ChannelsResult, Method, Params, Result, ZoneName } from '../worker/protocol';
+import { plotPng } from './results-plots';
 
 /** Re-simulates `study` at x (null: the study as it stands) in a worker, reporting progress 0..1. */
 export type SimulateChannels = (x: number[] | null, study: string, onProgress: (fraction: number) => void) => Promise<ChannelsResult>;
@@ -372,6 +373,18 @@ export class TimeHistoriesView {
         chart.setSize({ width: w, height: Math.round(Math.min(320, Math.max(200, w * 0.35))) });
       });
       observer.observe(box);
+      const saver = el('button', 'Save PNG', 'small');
+      saver.type = 'button';
+      saver.addEventListener('click', () => {
+        plotPng(chart).then(
+          (blob) => downloadBlob(`${fileStem(this.result?.request.name ?? 'railopt')}-${key}.png`, blob),
+          (error: unknown) => {
+            this.problem.textContent = error instanceof Error ? error.message : String(error);
+            this.problem.hidden = false;
+          },
+        );
+      });
+      this.plots.append(saver);
       this.charts.push(chart);
       this.observers.push(observer);
     }

@@ -11,7 +11,7 @@ import path from 'node:path';
 import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { ratioClass, recordJson } from '../../web/results-data';
-import { FIXTURE, fixtureRecord } from '../unit/results-fixture';
+import { FIXTURE, fixtureRecord, syntheticRecord } from '../unit/results-fixture';
 import { SHOTS, ink, useBrowser } from './harness';
 
 const { open } = useBrowser({ acceptDownloads: true });
@@ -94,6 +94,19 @@ describe('the results views', () => {
     expect(png.name).toMatch(/cost-distribution\.png$/);
     expect([...png.bytes.subarray(0, 4)]).toEqual([0x89, 0x50, 0x4e, 0x47]);
     expect(png.bytes.length).toBeGreaterThan(5000);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('draw a record of the paper\'s size (431 GLODS points)', async () => {
+    const { page, problems } = await open();
+    await openFixture(page, syntheticRecord(431));
+    for (const plot of ['#results-cost', '#results-scatter', '#results-design']) {
+      const { inked } = await ink(page, plot);
+      expect(inked, `${plot}: inked pixels`).toBeGreaterThan(3000);
+    }
+    expect(await page.locator('#results-pick option').count()).toBe(432);
+    await page.locator('#results').screenshot({ path: path.join(SHOTS, 'results-431.png') });
     expect(problems).toEqual([]);
     await page.close();
   });

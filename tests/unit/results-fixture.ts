@@ -114,3 +114,39 @@ export function fixtureRecord(): StudyRecord {
     updated: 1_765_700_600_000,
   };
 }
+
+/**
+ * A larger synthetic record for drawing checks: the fixture's reference run and `n` GLODS points
+ * drawn from a seeded generator (not physics: DP, P and f follow simple made-up shapes so that
+ * the plots have the spread of the paper's Figure 22 — most points penalised, a few derailed).
+ */
+export function syntheticRecord(n: number, seed = 7): StudyRecord {
+  const record = fixtureRecord();
+  let state = seed;
+  const next = () => ((state = (state * 1103515245 + 12345) % 2 ** 31) / 2 ** 31);
+  const evaluations: EvaluationRecord[] = [record.evaluations[FIXTURE.reference]!];
+  for (let id = 0; id < n; id += 1) {
+    const u = [next(), next(), next(), next()];
+    const x = [0.1e6 + 1.8e6 * u[0]!, 0.1e6 + 1.8e6 * u[1]!, 0.1e6 + 1.8e6 * u[2]!, u[3]!];
+    const nca = u[3]!;
+    const dp = 0.9 + 0.8 * (u[0]! - 0.9) ** 2 + 0.6 * (u[1]! - 0.2) ** 2 + 0.3 * nca ** 2 + 0.05 * next();
+    const scale = 0.55 + 0.35 * dp + 0.2 * nca;
+    const table = cvTable(scale);
+    // P: the sum of the excesses over the limits (a made-up shape, consistent with the table).
+    const penalty = table.rows.reduce((sum, row) => sum + Math.max(0, row.tangent.ratio - 1) + Math.max(0, row.curve.ratio - 1), 0) * 40;
+    const derailed = next() < 0.03;
+    const failed = !derailed && next() < 0.005;
+    const base = { id, role: 'glods' as const, x };
+    if (derailed) {
+      evaluations.push(evaluation({ ...base, f: Infinity, dp: Infinity, speed: 29.3 + 9.6 * nca, penalty: NaN, derailed: true, derailment_reason: 'wheel unloaded, wheelset 1 right' }));
+    } else if (failed) {
+      evaluations.push(evaluation({ ...base, failed: 'the solver crashed', wall_ms: 0, steps: 0 }));
+    } else {
+      evaluations.push(evaluation({ ...base, f: 0.5 * dp - 0.5 * nca + penalty * 1.17, dp, speed: 29.3 + 9.6 * nca, penalty, cv_table: table }));
+    }
+  }
+  record.evaluations = evaluations;
+  record.key = `synthetic-${n}-${seed}`;
+  record.name = `Synthetic record, ${n} GLODS points`;
+  return record;
+}
