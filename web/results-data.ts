@@ -380,13 +380,13 @@ export function evaluationsCsv(record: StudyRecord): string {
   return lines.join('\n') + '\n';
 }
 
-/** The StudyRecord as JSON text; ±Infinity and NaN written "inf" / "-inf" / "nan" (JSON has no such numbers). */
+/**
+ * The StudyRecord as JSON text; ±Infinity and NaN written "inf" / "-inf" / "nan" (JSON has no
+ * such numbers). Compact, one line: a study of the paper's 431 evaluations with their CV tables
+ * is a few MB, and the CSV is the readable form.
+ */
 export function recordJson(record: StudyRecord): string {
-  return JSON.stringify(
-    record,
-    (_key, value: unknown) => (typeof value === 'number' && !Number.isFinite(value) ? csvNumber(value) : value),
-    2,
-  ) + '\n';
+  return JSON.stringify(record, (_key, value: unknown) => (typeof value === 'number' && !Number.isFinite(value) ? csvNumber(value) : value)) + '\n';
 }
 
 /** Why a results file cannot be opened: the field and what is wrong with it. */

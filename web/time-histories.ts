@@ -160,6 +160,15 @@ function el<K extends keyof HTMLElementTagNameMap>(tag: K, text?: string, classN
   return node;
 }
 
+/** "Derailed at s = 212.4 m (t = 5.76 s): flange climbing …" from a run summary's derailment. */
+export function derailmentText(derailment: unknown): string {
+  const d = derailment as { reason?: unknown; distance_m?: unknown; time_s?: unknown } | null | undefined;
+  if (!d || typeof d !== 'object') return 'Derailed.';
+  const where = typeof d.distance_m === 'number' ? ` at s = ${d.distance_m.toFixed(1)} m` : '';
+  const when = typeof d.time_s === 'number' ? ` (t = ${d.time_s.toFixed(2)} s)` : '';
+  return `Derailed${where}${when}: ${typeof d.reason === 'string' ? d.reason : 'no reason given'}. The channels end there.`;
+}
+
 /** Saves `blob` as `name` through an <a download>. */
 export function downloadBlob(name: string, blob: Blob): void {
   const url = URL.createObjectURL(blob);
@@ -390,7 +399,7 @@ export class TimeHistoriesView {
     }
     if (names.length === 0) this.plots.append(el('p', 'No channel chosen: tick one or more above.', 'legend-note'));
     const samples = typeof summary.samples === 'number' ? summary.samples : channels.s_m.length * channels.step;
-    const derailment = summary.derailed ? ` Derailed: ${JSON.stringify((summary as { derailment?: unknown }).derailment ?? 'yes')}.` : '';
+    const derailment = summary.derailed ? ` ${derailmentText((summary as { derailment?: unknown }).derailment)}` : '';
     this.facts.textContent =
       `V = ${summary.speed_mps.toFixed(2)} m/s (${(summary.speed_mps * 3.6).toFixed(1)} km/h), NCA ${summary.nca_mps2} m/s², ` +
       `track ${summary.track_length_m.toFixed(0)} m; ${samples} samples per channel in the CSV` +

@@ -153,6 +153,13 @@ describe('the results views', () => {
     empty.status = 'running';
     await openFixture(page, empty);
     expect(await page.textContent('#results .table8')).toContain('not run');
+    // f ≤ 0 (μ·DP < (1 − μ)·NCA, no penalty) cannot go on a log axis: an asinh axis, and said so.
+    const negative = fixtureRecord();
+    negative.key = 'negative';
+    negative.evaluations[FIXTURE.optimal]!.f = -0.12;
+    await openFixture(page, negative);
+    expect(await page.textContent('#results-cost + p')).toContain('1 with f ≤ 0: asinh axis');
+    expect((await ink(page, '#results-cost')).inked).toBeGreaterThan(1500);
     await page.setViewportSize({ width: 390, height: 844 });
     await openFixture(page);
     await page.waitForTimeout(300);

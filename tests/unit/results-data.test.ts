@@ -251,8 +251,8 @@ describe('exports', () => {
   it('round-trips the StudyRecord through its JSON, ±∞ and NaN included', () => {
     const record = fixtureRecord();
     const text = recordJson(record);
-    expect(text).toContain('"f": "inf"');
-    expect(text).toContain('"f": "nan"');
+    expect(text).toContain('"f":"inf"');
+    expect(text).toContain('"f":"nan"');
     const back = parseStudyRecord(text);
     expect(back.evaluations[FIXTURE.derailed]!.f).toBe(Infinity);
     expect(back.evaluations[FIXTURE.failed]!.f).toBeNaN();

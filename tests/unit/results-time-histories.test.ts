@@ -5,7 +5,7 @@
 
 import { describe, expect, it } from 'vitest';
 import type { ChannelsResult, Method, Params, Result } from '../../worker/protocol';
-import { DEFAULT_CHANNELS, MAX_DRAWN, channelsSimulator, envelope, outputRate, unitGroup, workerDecimation, zoneSpans } from '../../web/time-histories';
+import { DEFAULT_CHANNELS, MAX_DRAWN, channelsSimulator, derailmentText, envelope, outputRate, unitGroup, workerDecimation, zoneSpans } from '../../web/time-histories';
 
 describe('workerDecimation', () => {
   it('keeps the full 200 Hz for the default 2000 m run and thins long runs to ≤ 20 000 samples', () => {
@@ -71,6 +71,13 @@ describe('zones, units and defaults', () => {
     expect(unitGroup('y_w3').key).toBe('displacement');
     expect(unitGroup('yaw_w1').key).toBe('yaw');
     expect(unitGroup('something_else').key).toBe('other');
+  });
+
+  it('says where and why a run derailed', () => {
+    expect(derailmentText({ reason: 'flange climbing, wheelset 1 left', distance_m: 212.43, time_s: 5.761 })).toBe(
+      'Derailed at s = 212.4 m (t = 5.76 s): flange climbing, wheelset 1 left. The channels end there.',
+    );
+    expect(derailmentText(null)).toBe('Derailed.');
   });
 
   it('reads the recording rate of a study, 200 Hz by default', () => {
