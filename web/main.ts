@@ -61,6 +61,12 @@ export function showResults(record: StudyRecord): void {
   else pendingResults = record;
 }
 
+/** Empties the results card (the study on screen has no run). */
+export function clearResults(): void {
+  pendingResults = null;
+  results?.clear();
+}
+
 /** The results card and the time-histories card; time histories run in a worker of their own. */
 function startResults(module: WebAssembly.Module): void {
   let pool: WorkerPool | null = null;

@@ -36,6 +36,8 @@ export const BEST_COUNT = 10;
 /** Shortest interval between two drawings, ms. */
 export const REDRAW_MS = 500;
 
+const NO_RESULTS = 'No results yet: run a study, or open a results JSON file saved earlier.';
+
 export interface ResultsOptions {
   /** Re-simulates the record's study at a design point in a worker (time histories on demand). */
   simulateChannels: SimulateChannels;
@@ -70,7 +72,7 @@ export class ResultsView {
 
   private readonly openInput = el('input');
   private readonly problem = el('div', '', 'message');
-  private readonly heading = el('p', 'No results yet: run a study, or open a results JSON file saved earlier.', 'results-status');
+  private readonly heading = el('p', NO_RESULTS, 'results-status');
   private readonly body = el('div', undefined, 'results-body');
   private readonly costCaption = el('p', '', 'legend-note');
   private readonly scatterCaption = el('p', '', 'legend-note');
@@ -147,6 +149,17 @@ export class ResultsView {
     }
     this.record = record;
     this.throttle.request();
+  }
+
+  /** Shows no record ("No results yet"), e.g. for a study that has no run. */
+  clear(): void {
+    this.record = null;
+    this.selected = null;
+    this.pinned = false;
+    this.body.hidden = true;
+    this.heading.textContent = NO_RESULTS;
+    delete this.container.dataset.evaluations;
+    this.updateHistoryButton();
   }
 
   /** The record on screen. */
