@@ -31,15 +31,28 @@ export function num(value: number, digits = 4): string {
   if (magnitude >= 1e5 || magnitude < 1e-3) {
     const exponent = Math.floor(Math.log10(magnitude));
     const mantissa = value / 10 ** exponent;
-    const superscript = String(exponent).replace(/-/g, '⁻').replace(/\d/g, (d) => '⁰¹²³⁴⁵⁶⁷⁸⁹'[Number(d)]!);
-    return `${Number(mantissa.toPrecision(digits))} × 10${superscript}`;
+    return `${Number(mantissa.toPrecision(digits))} × 10${superscript(exponent)}`;
   }
   return String(Number(value.toPrecision(digits)));
+}
+
+function superscript(exponent: number): string {
+  return String(exponent).replace(/-/g, '⁻').replace(/\d/g, (d) => '⁰¹²³⁴⁵⁶⁷⁸⁹'[Number(d)]!);
 }
 
 /** A design variable's value with its unit, e.g. "1.893 × 10⁶ N/m". */
 export function withUnit(value: number, unit: string): string {
   return Number.isNaN(value) ? DASH : `${num(value)} ${unit}`;
+}
+
+/**
+ * A value written with a given power of ten, as Table 8 writes a row (1.893 10⁶, 0.325 10⁶ N/m):
+ * the power of the variable's upper bound when that is 10⁵ or more, plain `withUnit` otherwise.
+ */
+export function withUnitAt(value: number, unit: string, upper: number): string {
+  if (!Number.isFinite(value) || !(Math.abs(upper) >= 1e5)) return withUnit(value, unit);
+  const exponent = Math.floor(Math.log10(Math.abs(upper)));
+  return `${Number((value / 10 ** exponent).toPrecision(4))} × 10${superscript(exponent)} ${unit}`;
 }
 
 function zoneCells(cell: CvZoneCell, zone: 'tangent' | 'curve'): HTMLTableCellElement[] {
@@ -116,7 +129,7 @@ export function table8Element(columns: DesignColumn[], design: StudyDesign, sele
     body.append(tr);
   };
   design.variables.forEach((variable, k) => {
-    row(variable.label, columns.map((c) => (c.x ? withUnit(c.x[k] ?? NaN, variable.unit) : DASH)));
+    row(variable.label, columns.map((c) => (c.x ? withUnitAt(c.x[k] ?? NaN, variable.unit, variable.upper) : DASH)));
   });
   if (design.nca_index === null) row('NCA', columns.map((c) => withUnit(c.nca, 'm/s²')));
   row('velocity', columns.map((c) => (Number.isFinite(c.speed) ? `${c.speed.toFixed(2)} m/s (${(c.speed * 3.6).toFixed(1)} km/h)` : DASH)));
