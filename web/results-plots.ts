@@ -82,26 +82,46 @@ interface Candidate {
 /** The points each plot currently draws, for the click handler. */
 const drawn = new WeakMap<uPlot, Candidate[]>();
 
-/** Calls `select(k)` with the k of the drawn point nearest a click (within 12 CSS px). */
-function clickToSelect(plot: uPlot, select: (k: number) => void): void {
-  plot.over.addEventListener('click', (event: MouseEvent) => {
-    // From the event rather than plot.cursor, which uPlot updates on the next animation frame.
-    const rect = plot.over.getBoundingClientRect();
-    const left = event.clientX - rect.left;
-    const top = event.clientY - rect.top;
-    let best = -1;
-    let bestDistance = 12 * 12;
-    for (const point of drawn.get(plot) ?? []) {
-      const dx = plot.valToPos(point.x, 'x') - left;
-      const dy = plot.valToPos(point.y, 'y') - top;
-      const distance = dx * dx + dy * dy;
-      if (distance <= bestDistance) {
-        bestDistance = distance;
-        best = point.k;
-      }
+/** What a plot's pointer does: select the point clicked, describe the point under the pointer. */
+export interface PointerActions {
+  select: (index: number) => void;
+  /** The evaluation under the pointer (within 12 CSS px), or null when there is none. */
+  hover?: (index: number | null) => void;
+}
+
+/** The k of the drawn point nearest the pointer event, within 12 CSS px, or -1. */
+function nearest(plot: uPlot, event: MouseEvent): number {
+  // From the event rather than plot.cursor, which uPlot updates on the next animation frame.
+  const rect = plot.over.getBoundingClientRect();
+  const left = event.clientX - rect.left;
+  const top = event.clientY - rect.top;
+  let best = -1;
+  let bestDistance = 12 * 12;
+  for (const point of drawn.get(plot) ?? []) {
+    const dx = plot.valToPos(point.x, 'x') - left;
+    const dy = plot.valToPos(point.y, 'y') - top;
+    const distance = dx * dx + dy * dy;
+    if (distance <= bestDistance) {
+      bestDistance = distance;
+      best = point.k;
     }
-    if (best >= 0) select(best);
+  }
+  return best;
+}
+
+function listen(plot: uPlot, actions: PointerActions): void {
+  plot.over.addEventListener('click', (event: MouseEvent) => {
+    const k = nearest(plot, event);
+    if (k >= 0) actions.select(k);
   });
+  if (actions.hover) {
+    const hover = actions.hover;
+    plot.over.addEventListener('mousemove', (event: MouseEvent) => {
+      const k = nearest(plot, event);
+      hover(k >= 0 ? k : null);
+    });
+    plot.over.addEventListener('mouseleave', () => hover(null));
+  }
 }
 
 function fmtAxis(value: number | null): string {
@@ -121,7 +141,7 @@ export function drawCostDistribution(
   distribution: CostDistribution,
   best: ReadonlySet<number>,
   selected: number | null,
-  select: (index: number) => void,
+  actions: PointerActions,
 ): uPlot {
   const { points } = distribution;
   const logarithmic = distribution.nonPositive === 0;
@@ -163,12 +183,12 @@ export function drawCostDistribution(
     data,
   );
   drawn.set(plot, points.map((p) => ({ x: p.rank, y: p.f, k: p.index })));
-  if (created) clickToSelect(plot, select);
+  if (created) listen(plot, actions);
   return plot;
 }
 
 /** The DP–NCA scatter with the non-dominated front as a step line. */
-export function drawScatter(slot: PlotSlot, scatter: ScatterData, selected: number | null, select: (index: number) => void): uPlot {
+export function drawScatter(slot: PlotSlot, scatter: ScatterData, selected: number | null, actions: PointerActions): uPlot {
   const sorted = scatter.points.slice().sort((a, b) => a.nca - b.nca || a.dp - b.dp || a.index - b.index);
   const onFront = new Set(scatter.front.map((p) => p.index));
   const pick = (test: (p: (typeof sorted)[number]) => boolean) => sorted.map((p) => (test(p) ? p.dp : null));
@@ -210,7 +230,7 @@ export function drawScatter(slot: PlotSlot, scatter: ScatterData, selected: numb
     data,
   );
   drawn.set(plot, sorted.map((p) => ({ x: p.nca, y: p.dp, k: p.index })));
-  if (created) clickToSelect(plot, select);
+  if (created) listen(plot, actions);
   return plot;
 }
 

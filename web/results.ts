@@ -82,6 +82,8 @@ export class ResultsView {
   private readonly cvBox = el('div', undefined, 'table-scroll');
   private readonly table8Box = el('div', undefined, 'table-scroll table8-box');
   private readonly historyButton: HTMLButtonElement;
+  private readonly costReadout: HTMLElement;
+  private readonly scatterReadout: HTMLElement;
   private readonly cost: PlotSlot;
   private readonly scatter: PlotSlot;
   private readonly design: PlotSlot;
@@ -109,10 +111,14 @@ export class ResultsView {
       const figure = el('figure', undefined, 'results-figure');
       const box = el('div', undefined, 'plot');
       box.id = id;
+      const readout = el('p', '', 'hover-readout');
+      readout.id = `${id}-hover`;
+      readout.setAttribute('aria-live', 'polite');
+      caption.id = `${id}-caption`;
       const saver = button('Save PNG', `${id}-png`, () => void this.savePng(id, png));
       saver.className = 'small';
-      figure.append(box, caption, saver);
-      return { figure, box };
+      figure.append(box, readout, caption, saver);
+      return { figure, box, readout };
     };
     const cost = plotBox('results-cost', this.costCaption, 'cost-distribution');
     const scatter = plotBox('results-scatter', this.scatterCaption, 'dp-nca-front');
@@ -133,6 +139,8 @@ export class ResultsView {
     this.container.append(tools, this.problem, this.heading, this.body);
     if (!options.timeHistories) this.container.append(historyBox);
 
+    this.costReadout = cost.readout;
+    this.scatterReadout = scatter.readout;
     this.cost = new PlotSlot(cost.box);
     this.scatter = new PlotSlot(scatter.box);
     this.design = new PlotSlot(design.box);
@@ -175,6 +183,14 @@ export class ResultsView {
     this.throttle.run();
   }
 
+  /** Names the evaluation under the pointer of a plot. */
+  private hover(readout: HTMLElement, index: number | null): void {
+    const evaluation = index === null ? undefined : this.record?.evaluations[index];
+    readout.textContent = evaluation
+      ? `${evaluationLabel(evaluation)}: f = ${num(evaluation.f)}, DP = ${num(evaluation.dp)}, NCA = ${num(evaluation.nca)} m/s², P = ${num(evaluation.penalty)} — click to select`
+      : '';
+  }
+
   private fail(message: string): void {
     this.problem.textContent = message;
     this.problem.hidden = false;
@@ -214,7 +230,7 @@ export class ResultsView {
     const distribution = costDistribution(record.evaluations);
     const bestSet = new Set(best);
     const select = (index: number) => this.select(index);
-    drawCostDistribution(this.cost, distribution, bestSet, this.selected, select);
+    drawCostDistribution(this.cost, distribution, bestSet, this.selected, { select, hover: (index) => this.hover(this.costReadout, index) });
     const infeasible = distribution.points.filter((p) => p.kind === 'infeasible').length;
     this.costCaption.textContent =
       `${distribution.points.length} of ${glods} GLODS evaluations drawn: ${distribution.points.length - infeasible} feasible, ` +
@@ -224,7 +240,7 @@ export class ResultsView {
       ` Ringed: the best ${Math.min(BEST_COUNT, best.length)}; dashed: the original design (reference run). Drag to zoom into a range of ranks, double-click to see all.`;
 
     const scatter = scatterData(record.evaluations);
-    drawScatter(this.scatter, scatter, this.selected, select);
+    drawScatter(this.scatter, scatter, this.selected, { select, hover: (index) => this.hover(this.scatterReadout, index) });
     this.scatterCaption.textContent =
       `${scatter.points.length} evaluations with a finite DP (${scatter.undrawn} derailed or failed not drawn). ` +
       (scatter.frontOf === 'feasible'

@@ -52,7 +52,7 @@ describe('the results views', () => {
       expect(inked, `${plot}: inked pixels`).toBeGreaterThan(1500);
       expect(colours, `${plot}: distinct colours`).toBeGreaterThan(3);
     }
-    const caption = (await page.textContent('#results-cost + p')) ?? '';
+    const caption = (await page.textContent('#results-cost-caption')) ?? '';
     expect(caption).toContain('1 derailed (f = +∞)');
     expect(caption).toContain('1 failed');
 
@@ -126,6 +126,8 @@ describe('the results views', () => {
       if ((await page.inputValue('#results-pick')) === String(FIXTURE.infeasible)) break;
     }
     expect(await page.inputValue('#results-pick')).toBe(String(FIXTURE.infeasible));
+    // The pointer is on the point: the readout names it.
+    expect(await page.textContent('#results-cost-hover')).toBe('evaluation 3: f = 12.5, DP = 1.6, NCA = 0.75 m/s², P = 10.2 — click to select');
     expect(problems).toEqual([]);
     await page.close();
   });
@@ -158,7 +160,7 @@ describe('the results views', () => {
     negative.key = 'negative';
     negative.evaluations[FIXTURE.optimal]!.f = -0.12;
     await openFixture(page, negative);
-    expect(await page.textContent('#results-cost + p')).toContain('1 with f ≤ 0: asinh axis');
+    expect(await page.textContent('#results-cost-caption')).toContain('1 with f ≤ 0: asinh axis');
     expect((await ink(page, '#results-cost')).inked).toBeGreaterThan(1500);
     await page.setViewportSize({ width: 390, height: 844 });
     await openFixture(page);
