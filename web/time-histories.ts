@@ -12,7 +12,9 @@
 //     them). The CSV is never reduced.
 // Channels are grouped by unit into one plot each: accelerations (m/s², the Figure 8 points
 // ÿ+ bogie, ÿ* and z̈* carbody, the default), wheel forces Q, Y, ΣY (kN), wheelset lateral
-// displacement (mm) and yaw (mrad). Zones are shaded as in the track plots.
+// displacement (mm) and yaw (mrad). Zones are shaded as in the track plots. Dragging across a
+// plot zooms into that stretch and draws its samples again (the full 200 Hz once fewer than
+// ~4000 are in view); a double click shows the whole run.
 
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
@@ -92,6 +94,33 @@ export function envelope(s: readonly number[], columns: readonly (readonly numbe
     });
   }
   return { s: outS, columns: out };
+}
+
+/**
+ * The envelope of the samples with min ≤ s ≤ max (and one more on each side, so the lines reach
+ * the edges of the view): what a zoomed view draws, at full resolution once few enough samples
+ * are in view. `s` must be ascending.
+ */
+export function visibleEnvelope(
+  s: readonly number[],
+  columns: readonly (readonly number[])[],
+  min: number,
+  max: number,
+  maxPoints = MAX_DRAWN,
+): { s: number[]; columns: number[][] } {
+  const lowerBound = (value: number) => {
+    let lo = 0;
+    let hi = s.length;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (s[mid]! < value) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  const start = Math.max(0, lowerBound(min) - 1);
+  const end = Math.min(s.length, lowerBound(max) + (s[lowerBound(max)] === max ? 2 : 1));
+  return envelope(s.slice(start, end), columns.map((c) => c.slice(start, end)), maxPoints);
 }
 
 /** Runs of equal zone along s: [{zone, start, end}]. */
@@ -335,6 +364,24 @@ export class TimeHistoriesView {
       const columns = members.map((name) => (channels.values[channels.names.indexOf(name)] ?? []).map((v) => v * group.scale));
       const reduced = envelope(channels.s_m, columns);
       drawnPoints = Math.max(drawnPoints, reduced.s.length);
+      const full: uPlot.AlignedData = [reduced.s, ...reduced.columns];
+      // Zooming (drag across the plot) draws the samples in view again, up to the full rate;
+      // a double click shows the whole run.
+      let drawnRange: [number, number] | null = null;
+      const zoomed = (u: uPlot) => {
+        const min = u.scales.x?.min;
+        const max = u.scales.x?.max;
+        if (min == null || max == null || (drawnRange && drawnRange[0] === min && drawnRange[1] === max)) return;
+        drawnRange = [min, max];
+        // After uPlot has finished this scale change: the samples in view, the same x range.
+        queueMicrotask(() => {
+          const view = visibleEnvelope(channels.s_m, columns, min, max);
+          u.batch(() => {
+            u.setData([view.s, ...view.columns], false);
+            u.setScale('x', { min, max });
+          });
+        });
+      };
       const box = el('div', undefined, 'plot th-plot');
       box.dataset.group = key;
       this.plots.append(box);
@@ -345,9 +392,20 @@ export class TimeHistoriesView {
           height: Math.round(Math.min(320, Math.max(200, width * 0.35))),
           title: `${group.title} against distance`,
           scales: { x: { time: false } },
+          cursor: {
+            bind: {
+              dblclick: (u: uPlot) => () => {
+                u.setData(full);
+                return null;
+              },
+            },
+          },
           plugins: [
             {
               hooks: {
+                setScale: (u: uPlot, key: string) => {
+                  if (key === 'x') zoomed(u);
+                },
                 drawClear: (u: uPlot) => {
                   const { ctx } = u;
                   const { top, height } = u.bbox;
@@ -355,8 +413,9 @@ export class TimeHistoriesView {
                   for (const span of spans) {
                     const fill = ZONE_FILL[span.zone];
                     if (!fill) continue;
-                    const x0 = u.valToPos(span.start, 'x', true);
-                    const x1 = u.valToPos(span.end, 'x', true);
+                    const x0 = Math.max(u.bbox.left, u.valToPos(span.start, 'x', true));
+                    const x1 = Math.min(u.bbox.left + u.bbox.width, u.valToPos(span.end, 'x', true));
+                    if (x1 <= x0) continue;
                     ctx.fillStyle = fill;
                     ctx.fillRect(x0, top, Math.max(x1 - x0, 1), height);
                   }
@@ -374,7 +433,7 @@ export class TimeHistoriesView {
             { ...AXIS, label: group.axis, size: 60 },
           ],
         },
-        [reduced.s, ...reduced.columns],
+        full,
         box,
       );
       const observer = new ResizeObserver(() => {
@@ -404,7 +463,7 @@ export class TimeHistoriesView {
       `V = ${summary.speed_mps.toFixed(2)} m/s (${(summary.speed_mps * 3.6).toFixed(1)} km/h), NCA ${summary.nca_mps2} m/s², ` +
       `track ${summary.track_length_m.toFixed(0)} m; ${samples} samples per channel in the CSV` +
       `${channels.step > 1 ? `, every ${channels.step}th transferred` : ''}, at most ${drawnPoints} drawn (min/max envelope); ` +
-      `wall time ${(wall_ms / 1000).toFixed(1)} s. Shaded: curve, transition.${derailment}`;
+      `wall time ${(wall_ms / 1000).toFixed(1)} s. Shaded: curve, transition. Drag to zoom (full resolution), double-click for the whole run.${derailment}`;
   }
 
   private downloadCsv(): void {

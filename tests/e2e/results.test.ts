@@ -188,6 +188,18 @@ describe('the results views', () => {
     // The six Figure 8 accelerations are chosen by default.
     const chosen = await page.$$eval('#time-histories .th-picker input:checked', (boxes) => boxes.map((b) => (b as HTMLInputElement).value));
     expect(chosen.slice().sort()).toEqual(['ay_bogie_w1', 'ay_bogie_w4', 'ay_carbody_front', 'ay_carbody_rear', 'az_carbody_front', 'az_carbody_rear']);
+    // Drag-zoom into a stretch (drawn again from the samples in view), double-click for the whole run.
+    const over = page.locator('#time-histories .th-plot .u-over').first();
+    await over.scrollIntoViewIfNeeded();
+    const area = (await over.boundingBox())!;
+    await page.mouse.move(area.x + area.width * 0.4, area.y + area.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(area.x + area.width * 0.45, area.y + area.height / 2, { steps: 5 });
+    await page.mouse.up();
+    expect((await ink(page, '#time-histories .th-plot')).inked, 'zoomed acceleration plot: inked pixels').toBeGreaterThan(2000);
+    await page.locator('#time-histories .th-plot').first().screenshot({ path: path.join(SHOTS, 'time-histories-zoom.png') });
+    await page.mouse.dblclick(area.x + area.width * 0.5, area.y + area.height / 2);
+    expect((await ink(page, '#time-histories .th-plot')).inked, 'whole run again: inked pixels').toBeGreaterThan(2000);
     const csv = (await downloaded(page, '#th-csv')).bytes.toString('utf8');
     const lines = csv.split('\n').filter((line) => line && !line.startsWith('#'));
     const header = lines[0]!.split(',');

@@ -5,7 +5,7 @@
 
 import { describe, expect, it } from 'vitest';
 import type { ChannelsResult, Method, Params, Result } from '../../worker/protocol';
-import { DEFAULT_CHANNELS, MAX_DRAWN, channelsSimulator, derailmentText, envelope, outputRate, unitGroup, workerDecimation, zoneSpans } from '../../web/time-histories';
+import { DEFAULT_CHANNELS, MAX_DRAWN, channelsSimulator, derailmentText, envelope, visibleEnvelope, outputRate, unitGroup, workerDecimation, zoneSpans } from '../../web/time-histories';
 
 describe('workerDecimation', () => {
   it('keeps the full 200 Hz for the default 2000 m run and thins long runs to ≤ 20 000 samples', () => {
@@ -51,6 +51,33 @@ describe('envelope', () => {
     for (let i = 1; i < out.s.length; i += 1) expect(out.s[i]!).toBeGreaterThanOrEqual(out.s[i - 1]!);
     expect(out.s[0]).toBe(0);
     expect(out.s[out.s.length - 1]).toBe(s[n - 1]);
+  });
+});
+
+describe('visibleEnvelope (a zoomed view)', () => {
+  // Samples every 0.25 m (exact in binary, so the edges are exact).
+  const n = 13_000;
+  const s = Array.from({ length: n }, (_v, i) => i * 0.25);
+  const a = s.map((_v, i) => Math.sin(i * 0.53));
+
+  it('draws every sample in view, one more on each side, once few enough are in view', () => {
+    // 100 m .. 120 m: samples 400 .. 480, and 399 and 481 around them.
+    const view = visibleEnvelope(s, [a], 100, 120);
+    expect(view.s.length).toBe(83);
+    expect(view.s[0]).toBe(99.75);
+    expect(view.s[view.s.length - 1]).toBe(120.25);
+    expect(view.columns[0]).toEqual(a.slice(399, 482));
+    // A view edge between samples: the samples just outside are drawn too.
+    const between = visibleEnvelope(s, [a], 100.1, 119.9);
+    expect([between.s[0], between.s[between.s.length - 1]]).toEqual([100, 120]);
+  });
+
+  it('stays an envelope for a wide view and clamps at the ends of the run', () => {
+    const view = visibleEnvelope(s, [a], -50, 1e6);
+    expect(view.s.length).toBeLessThanOrEqual(MAX_DRAWN);
+    expect(view.s[0]).toBe(0);
+    expect(view.s[view.s.length - 1]).toBe(s[n - 1]);
+    expect(visibleEnvelope(s, [a], 5000, 6000).s).toEqual([s[n - 1]]);
   });
 });
 
