@@ -380,6 +380,13 @@ export function evaluationsCsv(record: StudyRecord): string {
   return lines.join('\n') + '\n';
 }
 
+/** The GLODS budget of the run: the record's own (a run may set it), else the study's. */
+export function budgetOf(record: StudyRecord): number | null {
+  const own = (record as StudyRecord & { budget?: unknown }).budget;
+  const budget = typeof own === 'number' ? own : record.design.glods_config.budget;
+  return typeof budget === 'number' && Number.isFinite(budget) ? budget : null;
+}
+
 /**
  * The StudyRecord as JSON text; ±Infinity and NaN written "inf" / "-inf" / "nan" (JSON has no
  * such numbers). Compact, one line: a study of the paper's 431 evaluations with their CV tables
@@ -512,7 +519,12 @@ export function parseStudyRecord(text: string): StudyRecord {
   const evaluations = (r.evaluations as unknown[]).map((e, k) => readEvaluation(e, `evaluations[${k}]`, n));
   const status = r.status;
   want(['running', 'paused', 'finished', 'cancelled'].includes(status as string), 'status', `expected running, paused, finished or cancelled, got ${JSON.stringify(status)}`, null);
+  // Fields this reader does not know (added by later versions of the run, e.g. its budget) are
+  // kept as they are, so opening and exporting again loses nothing.
+  const known = new Set(['key', 'name', 'study', 'design', 'weights', 'glods_state', 'evaluations', 'status', 'finish_message', 'workers', 'created', 'updated']);
+  const extra = Object.fromEntries(Object.entries(r).filter(([key]) => !known.has(key)));
   return {
+    ...extra,
     key: textField(r, 'key', '', false)!,
     name: textField(r, 'name', '', false)!,
     study: textField(r, 'study', '', false)!,

@@ -15,6 +15,7 @@
 import type { StudyRecord } from './records';
 import {
   bestIndices,
+  budgetOf,
   costDistribution,
   cvRows,
   evaluationLabel,
@@ -222,7 +223,7 @@ export class ResultsView {
     const top = best[0] === undefined ? undefined : record.evaluations[best[0]];
     this.heading.textContent =
       `${record.name} — ${record.status}${record.finish_message ? ` (${record.finish_message})` : ''}: ` +
-      `${glods} GLODS evaluation${glods === 1 ? '' : 's'} of a budget of ${record.design.glods_config.budget ?? '?'}` +
+      `${glods} GLODS evaluation${glods === 1 ? '' : 's'} of a budget of ${budgetOf(record) ?? '?'}` +
       `${reference ? ', and the reference run' : ''}; best f = ${top ? `${num(top.f)} (${evaluationLabel(top)})` : '—'}.`;
     this.body.hidden = false;
     this.container.dataset.evaluations = String(record.evaluations.length);

@@ -5,6 +5,7 @@
 
 import { describe, expect, it } from 'vitest';
 import {
+  budgetOf,
   classify,
   costDistribution,
   cvColumns,
@@ -257,6 +258,14 @@ describe('exports', () => {
     expect(back.evaluations[FIXTURE.derailed]!.f).toBe(Infinity);
     expect(back.evaluations[FIXTURE.failed]!.f).toBeNaN();
     expect(back).toEqual(record);
+  });
+
+  it('keeps fields it does not know (a later run\'s budget) and reads the run\'s budget first', () => {
+    const record = Object.assign(fixtureRecord(), { budget: 20, elapsed_ms: 61_000 });
+    const back = parseStudyRecord(recordJson(record));
+    expect(back).toEqual(record);
+    expect(budgetOf(back)).toBe(20);
+    expect(budgetOf(fixtureRecord())).toBe(431);
   });
 
   it('refuses a damaged results file naming the field', () => {
