@@ -55,10 +55,20 @@ let contact: ContactView | null = null;
 let results: ResultsView | null = null;
 let pendingResults: StudyRecord | null = null;
 
-/** Shows a study's results (web/results.ts); the study run calls it after every evaluation. */
+/**
+ * Shows a study's results (web/results.ts): the study run calls it after every evaluation
+ * (web/study-run.ts onRecordChange), and so does an opened results link (web/share.ts
+ * onSharedResults); clearResults for a study without a run (onRecordCleared); currentResults
+ * is what a share link can carry (provideResults).
+ */
 export function showResults(record: StudyRecord): void {
   if (results) results.update(record);
   else pendingResults = record;
+}
+
+/** The record the results card shows, or null. */
+export function currentResults(): StudyRecord | null {
+  return results?.current ?? pendingResults;
 }
 
 /** Empties the results card (the study on screen has no run). */
