@@ -290,6 +290,12 @@ export class TimeHistoriesView {
       return true;
     } catch (error) {
       row.hidden = true;
+      // Nothing of an earlier run stays on screen under this heading.
+      this.result = null;
+      this.clearPlots();
+      this.picker.hidden = true;
+      this.facts.textContent = '';
+      this.csvButton.disabled = true;
       this.heading.textContent = `Time histories of ${request.title}: not simulated`;
       this.problem.textContent = `The run could not be made: ${error instanceof Error ? error.message : String(error)}`;
       this.problem.hidden = false;

@@ -141,6 +141,15 @@ describe('the results views', () => {
     expect(await page.textContent('#results .message')).toContain(
       'The file damaged.json cannot be opened as results: evaluations[3].x: expected 4 numbers (one per design variable), got 2',
     );
+    // The fixture's study is a stub the solver refuses: the time histories say so, nothing is drawn.
+    await openFixture(page);
+    await page.click('#results-history');
+    await page.waitForSelector('#time-histories .message:not([hidden])');
+    expect(await page.textContent('#time-histories .message')).toMatch(/^The run could not be made: .+/);
+    expect(await page.textContent('#time-histories .th-what')).toContain('not simulated');
+    expect(await page.locator('#time-histories .th-plot').count()).toBe(0);
+    expect(await page.isDisabled('#th-csv')).toBe(true);
+    expect(await page.isDisabled('#results-history')).toBe(false);
     // Only the reference run, then nothing at all: no plot point, no error.
     const onlyReference = fixtureRecord();
     onlyReference.evaluations = onlyReference.evaluations.slice(0, 1);
