@@ -160,6 +160,14 @@ export function drawCostDistribution(
     () => ({
       title: 'Cost f(x) of the evaluations, sorted ascending (paper Figure 22)',
       legend: { live: false },
+      // The ranks in view, on the container (for the browser tests and anyone inspecting the page).
+      hooks: {
+        setScale: [
+          (u: uPlot, key: string) => {
+            if (key === 'x') slot.container.dataset.ranks = `${Math.ceil(u.scales.x?.min ?? 0)}-${Math.floor(u.scales.x?.max ?? 0)}`;
+          },
+        ],
+      },
       cursor: { drag: { x: true, y: false }, points: { show: false } },
       scales: {
         x: { time: false, range: (_u, min, max) => [Math.min(min ?? 1, 1) - 0.5, Math.max(max ?? 1, 1) + 0.5] },

@@ -34,6 +34,8 @@ import { TimeHistoriesView, downloadBlob, fileStem, type SimulateChannels } from
 
 /** How many best points are highlighted (Figure 22) and drawn (Figure 23). */
 export const BEST_COUNT = 10;
+/** Ranks of the cost plot's "best" view (the paper's Figure 22, lower panel: the best 250). */
+export const BEST_ZOOM = 250;
 /** Shortest interval between two drawings, ms. */
 export const REDRAW_MS = 500;
 
@@ -122,6 +124,11 @@ export class ResultsView {
       return { figure, box, readout };
     };
     const cost = plotBox('results-cost', this.costCaption, 'cost-distribution');
+    // Figure 22's lower panel: the best 250 points (the axes follow the points in view).
+    const best250 = button(`Best ${BEST_ZOOM}`, 'results-cost-best', () => this.zoomCost(BEST_ZOOM));
+    const all = button('All', 'results-cost-all', () => this.zoomCost(null));
+    best250.className = all.className = 'small';
+    cost.figure.append(' ', best250, ' ', all);
     const scatter = plotBox('results-scatter', this.scatterCaption, 'dp-nca-front');
     const design = plotBox('results-design', this.designCaption, 'best-design-variables');
 
@@ -184,6 +191,15 @@ export class ResultsView {
     this.throttle.run();
   }
 
+  /** Shows the best `count` ranks of the cost plot, or every rank (null). */
+  private zoomCost(count: number | null): void {
+    const plot = this.cost.current;
+    const drawn = plot?.data[0]?.length ?? 0;
+    if (!plot || drawn === 0) return;
+    // The x range function adds half a rank each side.
+    plot.setScale('x', { min: 1, max: count === null ? drawn : Math.min(count, drawn) });
+  }
+
   /** Names the evaluation under the pointer of a plot. */
   private hover(readout: HTMLElement, index: number | null): void {
     const evaluation = index === null ? undefined : this.record?.evaluations[index];
@@ -238,7 +254,7 @@ export class ResultsView {
       `${infeasible} infeasible (P > 0, hollow). Not drawable on a logarithmic axis: ${distribution.derailed} derailed (f = +∞), ` +
       `${distribution.failed} failed (no value).` +
       (distribution.nonPositive > 0 ? ` ${distribution.nonPositive} with f ≤ 0: asinh axis (logarithmic away from 0).` : '') +
-      ` Ringed: the best ${Math.min(BEST_COUNT, best.length)}; dashed: the original design (reference run). Drag to zoom into a range of ranks, double-click to see all.`;
+      ` Ringed: the best ${Math.min(BEST_COUNT, best.length)}; dashed: the original design (reference run). Drag to zoom into a range of ranks (or "Best ${BEST_ZOOM}", the paper's lower panel), double-click or "All" to see all.`;
 
     const scatter = scatterData(record.evaluations);
     drawScatter(this.scatter, scatter, this.selected, { select, hover: (index) => this.hover(this.scatterReadout, index) });

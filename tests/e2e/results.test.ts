@@ -106,6 +106,15 @@ describe('the results views', () => {
       expect(inked, `${plot}: inked pixels`).toBeGreaterThan(3000);
     }
     expect(await page.locator('#results-pick option').count()).toBe(432);
+    // Figure 22's lower panel: the best 250 (rank axis up to 250), then all again.
+    // 431 − 9 derailed − 3 failed = 419 ranks drawn.
+    expect(await page.getAttribute('#results-cost', 'data-ranks')).toBe('1-419');
+    await page.click('#results-cost-best');
+    expect(await page.getAttribute('#results-cost', 'data-ranks')).toBe('1-250');
+    expect((await ink(page, '#results-cost')).inked).toBeGreaterThan(3000);
+    await page.locator('#results-cost').screenshot({ path: path.join(SHOTS, 'results-431-best-250.png') });
+    await page.click('#results-cost-all');
+    expect(await page.getAttribute('#results-cost', 'data-ranks')).toBe('1-419');
     await page.locator('#results').screenshot({ path: path.join(SHOTS, 'results-431.png') });
     expect(problems).toEqual([]);
     await page.close();
