@@ -72,6 +72,8 @@ export class ResultsView {
   private selected: number | null = null;
   private pinned = false;
   private readonly throttle = new Throttle(REDRAW_MS, () => this.draw());
+  /** The cost plot's "Best 250" view, kept while new evaluations arrive; null: all ranks. */
+  private costZoom: number | null = null;
 
   private readonly openInput = el('input');
   private readonly problem = el('div', '', 'message');
@@ -125,8 +127,8 @@ export class ResultsView {
     };
     const cost = plotBox('results-cost', this.costCaption, 'cost-distribution');
     // Figure 22's lower panel: the best 250 points (the axes follow the points in view).
-    const best250 = button(`Best ${BEST_ZOOM}`, 'results-cost-best', () => this.zoomCost(BEST_ZOOM));
-    const all = button('All', 'results-cost-all', () => this.zoomCost(null));
+    const best250 = button(`Best ${BEST_ZOOM}`, 'results-cost-best', () => this.zoomCost((this.costZoom = BEST_ZOOM)));
+    const all = button('All', 'results-cost-all', () => this.zoomCost((this.costZoom = null)));
     best250.className = all.className = 'small';
     cost.figure.append(' ', best250, ' ', all);
     const scatter = plotBox('results-scatter', this.scatterCaption, 'dp-nca-front');
@@ -170,6 +172,7 @@ export class ResultsView {
   /** Shows no record ("No results yet"), e.g. for a study that has no run. */
   clear(): void {
     this.record = null;
+    this.costZoom = null;
     this.selected = null;
     this.pinned = false;
     this.body.hidden = true;
@@ -248,6 +251,7 @@ export class ResultsView {
     const bestSet = new Set(best);
     const select = (index: number) => this.select(index);
     drawCostDistribution(this.cost, distribution, bestSet, this.selected, { select, hover: (index) => this.hover(this.costReadout, index) });
+    if (this.costZoom !== null) this.zoomCost(this.costZoom);
     const infeasible = distribution.points.filter((p) => p.kind === 'infeasible').length;
     this.costCaption.textContent =
       `${distribution.points.length} of ${glods} GLODS evaluations drawn: ${distribution.points.length - infeasible} feasible, ` +
