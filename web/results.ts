@@ -164,6 +164,7 @@ export class ResultsView {
     if (this.record && this.record.key !== record.key) {
       this.pinned = false;
       this.selected = null;
+      this.costZoom = null;
     }
     this.record = record;
     this.throttle.request();
