@@ -10,14 +10,18 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { MAX_LINK_CHARS, checkEvaluations, currentResults, decodeShare, encodeShare, encodeStudy, lastSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { MAX_LINK_CHARS, checkEvaluations, decodeShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
-import type { StudyRecord } from './records';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
 import { RunView } from './run-view';
+import { onRecordChange, onRecordCleared } from './study-run';
+import { WorkerPool } from './pool';
+import type { StudyRecord } from './records';
+import { ResultsView } from './results';
+import { channelsSimulator } from './time-histories';
 
 type Source = 'default' | 'link' | 'file' | 'scenario' | 'editor';
 
@@ -54,6 +58,54 @@ let plots: Plots | null = null;
 let contact: ContactView | null = null;
 let editor: StudyEditor | null = null;
 let run: RunView | null = null;
+let results: ResultsView | null = null;
+let pendingResults: StudyRecord | null = null;
+
+/**
+ * Shows a study's results (web/results.ts): the study run calls it after every evaluation
+ * (web/study-run.ts onRecordChange), and so does an opened results link (web/share.ts
+ * onSharedResults); clearResults for a study without a run (onRecordCleared); currentResults
+ * is what a share link can carry (provideResults).
+ */
+export function showResults(record: StudyRecord): void {
+  if (results) results.update(record);
+  else pendingResults = record;
+}
+
+/** The record the results card shows, or null. */
+export function currentResults(): StudyRecord | null {
+  return results?.current ?? pendingResults;
+}
+
+/** Empties the results card (the study on screen has no run). */
+export function clearResults(): void {
+  pendingResults = null;
+  results?.clear();
+}
+
+/** The results card and the time-histories card; time histories run in a worker of their own. */
+function startResults(module: WebAssembly.Module): void {
+  let pool: WorkerPool | null = null;
+  const simulateChannels = channelsSimulator(
+    (method, params) => solver.call(method, params),
+    (params, onProgress) => {
+      pool ??= new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'time-histories' }), module, 1);
+      return pool.run('simulate_channels', params, { label: 'time histories', onProgress });
+    },
+  );
+  const view = new ResultsView(byId('results'), { simulateChannels, timeHistories: byId('time-histories') });
+  const asItStands = byId<HTMLButtonElement>('th-study');
+  asItStands.addEventListener(
+    'click',
+    guarded(async () => {
+      if (shown) await view.timeHistories.show({ title: `"${shown.name}" as it stands`, name: shown.name, study: shown.text, x: null });
+    }),
+  );
+  view.timeHistories.onBusy((busy) => (asItStands.disabled = busy));
+  asItStands.disabled = false;
+  results = view;
+  if (pendingResults) view.update(pendingResults);
+}
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -297,6 +349,13 @@ async function boot(): Promise<void> {
   });
   run = await RunView.create(module, byId('run'));
   wireControls();
+  startResults(module);
+  // The results card follows the study run, and an opened results link; the share button carries
+  // what the card shows.
+  onRecordChange(showResults);
+  onRecordCleared(clearResults);
+  onSharedResults(showResults);
+  provideResults(currentResults);
   const fragment = window.location.hash;
   if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
   else await show(defaultStudy, 'default');
