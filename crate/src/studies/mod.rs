@@ -111,6 +111,8 @@ pub enum StudiesError {
     BadBand { band: f64 },
     #[error("reference: has {found} values, but the study has {expected} design variables")]
     ReferenceLength { found: usize, expected: usize },
+    #[error("runs: {found} results for the plan's {expected} cases")]
+    MissingRuns { expected: usize, found: usize },
     #[error("{path}: {message}")]
     BadStudy { path: String, message: String },
     #[error("{context}: {source}")]
@@ -212,6 +214,31 @@ impl CaseCv {
             CaseCv::Derailed { .. } => None,
         }
     }
+}
+
+/// One independent run of a study, as its plan lists it: a name that identifies it in the
+/// plan (`T1`, `sensitivity point 3`, `track of 30 sections`) and the study document to run,
+/// design point already applied. The page runs these in its Web Workers, the native code on
+/// threads ([`run_cases`]); both hand the results back to the same aggregation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyCase {
+    pub name: String,
+    pub study: Study,
+}
+
+/// A case reduced to what the aggregations need: its CVs (or derailment) and its cost.
+pub type CaseRun = (CaseCv, RunCost);
+
+/// Runs every case of a plan with `runner` on up to `workers` threads (0 = one per core), each
+/// post-processed with its own study's homologation settings; result k belongs to case k.
+pub fn run_cases(
+    cases: &[StudyCase],
+    runner: &dyn RunCase,
+    workers: usize,
+) -> Vec<Result<CaseRun, StudiesError>> {
+    run_parallel(cases, workers, &|case| {
+        run_cv(runner, &case.study, &case.name)
+    })
 }
 
 /// Runs one case and post-processes it with the study's homologation settings.

@@ -10,7 +10,7 @@
 //! (`repeats: 1`) or on the 8-section optimisation track. A derailed scenario is reported as
 //! such, without percentages.
 
-use super::{effective_workers, run_cv, run_parallel, CaseCv, RunCase, StudiesError};
+use super::{effective_workers, run_cases, CaseCv, CaseRun, RunCase, StudiesError, StudyCase};
 use crate::homologation::Group;
 use crate::objective::RunCost;
 use crate::study::{scenario_study, Study, StudyError, SCENARIOS};
@@ -75,19 +75,30 @@ pub fn scenario_case(study: &Study, name: &str) -> Result<Study, StudiesError> {
     Ok(case)
 }
 
-/// Runs the scenarios (all six of Table 4 when `scenarios` is None) with `workers` threads.
-pub fn screening(
+/// The screening's cases: one per scenario, in the order asked (all six of Table 4 when
+/// `scenarios` is None), each with its V(NCA = 0.5) on the scenario's curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScreeningPlan {
+    /// Case k is scenario `cases[k].name` (T1 … T6).
+    pub cases: Vec<StudyCase>,
+    /// V(NCA = 0.5) of case k, m/s (eq. 6).
+    pub speeds_mps: Vec<f64>,
+    /// The study's `track.repeats`.
+    pub repeats: u32,
+}
+
+/// The cases of the screening (no run yet).
+pub fn screening_plan(
     study: &Study,
     scenarios: Option<&[String]>,
-    runner: &dyn RunCase,
-    workers: usize,
-) -> Result<ScreeningResult, StudiesError> {
+) -> Result<ScreeningPlan, StudiesError> {
     let names: Vec<String> = match scenarios {
         Some([]) => return Err(StudiesError::NoScenarios),
         Some(list) => list.iter().map(|n| n.trim().to_ascii_uppercase()).collect(),
         None => SCENARIOS.iter().map(|(n, _)| n.to_string()).collect(),
     };
     let mut cases = Vec::with_capacity(names.len());
+    let mut speeds_mps = Vec::with_capacity(names.len());
     for name in &names {
         let case = scenario_case(study, name)?;
         let speed = case
@@ -96,13 +107,35 @@ pub fn screening(
                 context: format!("scenario {name}: speed"),
                 source,
             })?;
-        cases.push((name.clone(), case, speed));
+        cases.push(StudyCase {
+            name: name.clone(),
+            study: case,
+        });
+        speeds_mps.push(speed);
     }
-    let results = run_parallel(&cases, workers, &|(name, case, _)| {
-        run_cv(runner, case, name)
-    });
-    let mut out = Vec::with_capacity(cases.len());
-    for ((name, _, speed), result) in cases.iter().zip(results) {
+    Ok(ScreeningPlan {
+        cases,
+        speeds_mps,
+        repeats: study.track.repeats,
+    })
+}
+
+/// Figures 11 and 12 from the runs of the plan's cases (`runs[k]` of case k; the first failed
+/// case, in plan order, is the error); `workers` is what ran them (0 = one per core).
+pub fn screening_result(
+    plan: &ScreeningPlan,
+    runs: Vec<Result<CaseRun, StudiesError>>,
+    workers: usize,
+) -> Result<ScreeningResult, StudiesError> {
+    if runs.len() != plan.cases.len() {
+        return Err(StudiesError::MissingRuns {
+            expected: plan.cases.len(),
+            found: runs.len(),
+        });
+    }
+    let mut out = Vec::with_capacity(plan.cases.len());
+    for ((case, speed), result) in plan.cases.iter().zip(&plan.speeds_mps).zip(runs) {
+        let name = &case.name;
         let (cv, cost) = result?;
         let percent = cv
             .table()
@@ -136,10 +169,23 @@ pub fn screening(
     }
     Ok(ScreeningResult {
         nca: SCREENING_NCA,
-        repeats: study.track.repeats,
-        workers: effective_workers(workers).min(cases.len().max(1)),
+        repeats: plan.repeats,
+        workers: effective_workers(workers).min(plan.cases.len().max(1)),
         scenarios: out,
     })
+}
+
+/// Runs the scenarios (all six of Table 4 when `scenarios` is None) with `workers` threads:
+/// [`screening_plan`], [`run_cases`], [`screening_result`].
+pub fn screening(
+    study: &Study,
+    scenarios: Option<&[String]>,
+    runner: &dyn RunCase,
+    workers: usize,
+) -> Result<ScreeningResult, StudiesError> {
+    let plan = screening_plan(study, scenarios)?;
+    let runs = run_cases(&plan.cases, runner, workers);
+    screening_result(&plan, runs, workers)
 }
 
 impl ScreeningResult {

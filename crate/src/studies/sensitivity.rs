@@ -23,10 +23,10 @@
 
 use super::weights::{reference_table, weights_of_table};
 use super::{
-    effective_workers, evaluation_of, homologation_settings, objective_settings, outcome_cv,
-    run_parallel, study_weights, CaseCv, RunCase, StudiesError,
+    effective_workers, evaluation_of, homologation_settings, objective_settings, run_cases,
+    study_weights, CaseRun, RunCase, StudiesError, StudyCase,
 };
-use crate::objective::{Evaluation, RunCost};
+use crate::objective::{Evaluation, Weights};
 use crate::study::{
     DesignVariable, DesignVariableKind, Study, SuspensionGroup, SuspensionProperty,
 };
@@ -144,17 +144,49 @@ pub struct SensitivityResult {
     pub workers: usize,
 }
 
-/// Runs the sensitivity study of §4.4 with `workers` threads.
+/// The sensitivity study's cases: the distinct design points (in order of first appearance)
+/// and, with reference-design weights, the reference run, plus what the aggregation needs to
+/// put their DPs back in Table 6's rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityPlan {
+    pub chi: f64,
+    pub values: Vec<f64>,
+    /// The 13 variables of Table 6.
+    pub variables: Vec<DesignVariable>,
+    /// 0-based indices of the variables varied.
+    pub varied: Vec<usize>,
+    /// Bounds of each variable, SI units.
+    pub bounds: Vec<(f64, f64)>,
+    /// Distinct design points (13 values each, SI units); case k runs point k.
+    pub points: Vec<Vec<f64>>,
+    /// `run_index[k][m]`: the point of variable k at `values[m]`.
+    pub run_index: Vec<Vec<usize>>,
+    /// One per point, then the reference design when it is not one of the points.
+    pub cases: Vec<StudyCase>,
+    /// The case whose CVs give eq. (11)'s weights (None with the study's fixed weights).
+    pub reference_case: Option<usize>,
+    /// The study's fixed weights.
+    pub fixed_weights: Option<Weights>,
+}
+
+impl SensitivityPlan {
+    fn physical(&self, k: usize, x: f64) -> f64 {
+        self.bounds
+            .get(k)
+            .map(|(l, u)| (l + x * (u - l)).clamp(*l, *u))
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// The cases of the sensitivity study of §4.4 (no run yet).
 /// `only`: the variables to vary (k = 1..13, Table 6 order; None: all 13); the others stay at
 /// x = 0.5 and are not reported.
-pub fn sensitivity(
+pub fn sensitivity_plan(
     study: &Study,
     chi: f64,
     values: &[f64],
     only: Option<&[usize]>,
-    runner: &dyn RunCase,
-    workers: usize,
-) -> Result<SensitivityResult, StudiesError> {
+) -> Result<SensitivityPlan, StudiesError> {
     let variables = table6_variables(study, chi)?;
     let varied: Vec<usize> = match only {
         None => (0..variables.len()).collect(),
@@ -192,8 +224,8 @@ pub fn sensitivity(
             message: format!("x = {x}: must be within [0, 1] (eq. 12)"),
         });
     }
-    let homologation = homologation_settings(study)?;
-    let objective = objective_settings(study)?;
+    homologation_settings(study)?;
+    objective_settings(study)?;
     let mut table6 = study.clone();
     table6.design_variables = variables.clone();
     let bounds = table6
@@ -236,7 +268,7 @@ pub fn sensitivity(
             };
         }
     }
-    let mut cases: Vec<(String, Study)> = Vec::with_capacity(points.len() + 1);
+    let mut cases: Vec<StudyCase> = Vec::with_capacity(points.len() + 1);
     for (index, point) in points.iter().enumerate() {
         let mut case = table6
             .with_design_point(point)
@@ -245,35 +277,67 @@ pub fn sensitivity(
                 source,
             })?;
         case.design_variables = study.design_variables.clone();
-        cases.push((format!("sensitivity point {index}"), case));
+        cases.push(StudyCase {
+            name: format!("sensitivity point {index}"),
+            study: case,
+        });
     }
     let fixed = study_weights(study)?;
     let reference_index = match fixed {
         Some(_) => None,
-        None => Some(match cases.iter().position(|(_, case)| case == study) {
+        None => Some(match cases.iter().position(|case| case.study == *study) {
             Some(index) => index,
             None => {
-                cases.push(("reference design".into(), study.clone()));
+                cases.push(StudyCase {
+                    name: "reference design".into(),
+                    study: study.clone(),
+                });
                 cases.len() - 1
             }
         }),
     };
-    let outcomes = run_parallel(&cases, workers, &|(name, case)| -> Result<
-        (CaseCv, RunCost),
-        StudiesError,
-    > {
-        let outcome = runner.run(case).map_err(|source| StudiesError::Case {
-            case: name.clone(),
-            source,
-        })?;
-        Ok((outcome_cv(&outcome, &homologation, name)?, outcome.cost))
-    });
-    let outcomes: Vec<(CaseCv, RunCost)> = outcomes.into_iter().collect::<Result<_, _>>()?;
+    Ok(SensitivityPlan {
+        chi,
+        values: values.to_vec(),
+        variables,
+        varied,
+        bounds,
+        points,
+        run_index,
+        cases,
+        reference_case: reference_index,
+        fixed_weights: fixed,
+    })
+}
+
+/// Figures 18 and 19 from the runs of the plan's cases (`runs[k]` of case k; the first failed
+/// case, in plan order, is the error); `workers` is what ran them (0 = one per core).
+pub fn sensitivity_result(
+    study: &Study,
+    plan: &SensitivityPlan,
+    runs: Vec<Result<CaseRun, StudiesError>>,
+    workers: usize,
+) -> Result<SensitivityResult, StudiesError> {
+    if runs.len() != plan.cases.len() {
+        return Err(StudiesError::MissingRuns {
+            expected: plan.cases.len(),
+            found: runs.len(),
+        });
+    }
+    let objective = objective_settings(study)?;
+    let outcomes: Vec<CaseRun> = runs.into_iter().collect::<Result<_, _>>()?;
+    let (cases, points, values, variables) = (&plan.cases, &plan.points, &plan.values, &plan.variables);
+    let (varied, run_index, bounds, chi) = (&plan.varied, &plan.run_index, &plan.bounds, plan.chi);
+    let physical = |k: usize, x: f64| plan.physical(k, x);
+    let (fixed, reference_index) = (plan.fixed_weights.clone(), plan.reference_case);
     let (weights, weights_source) =
         match (fixed, reference_index) {
             (Some(weights), _) => (weights, "fixed"),
             (None, Some(index)) => {
-                let name = cases.get(index).map(|(n, _)| n.clone()).unwrap_or_default();
+                let name = cases
+                    .get(index)
+                    .map(|c| c.name.clone())
+                    .unwrap_or_default();
                 let cv = outcomes.get(index).map(|(cv, _)| cv.clone()).ok_or(
                     StudiesError::BadStudy {
                         path: "objective.weights".into(),
@@ -294,7 +358,9 @@ pub fn sensitivity(
         };
     let mut evaluations = Vec::with_capacity(points.len());
     for (index, point) in points.iter().enumerate() {
-        let (Some((name, case)), Some((cv, cost))) = (cases.get(index), outcomes.get(index)) else {
+        let (Some(StudyCase { name, study: case }), Some((cv, cost))) =
+            (cases.get(index), outcomes.get(index))
+        else {
             continue;
         };
         evaluations.push(evaluation_of(
@@ -375,6 +441,21 @@ pub fn sensitivity(
         evaluations,
         workers: effective_workers(workers).min(cases.len().max(1)),
     })
+}
+
+/// Runs the sensitivity study of §4.4 with `workers` threads: [`sensitivity_plan`],
+/// [`run_cases`], [`sensitivity_result`].
+pub fn sensitivity(
+    study: &Study,
+    chi: f64,
+    values: &[f64],
+    only: Option<&[usize]>,
+    runner: &dyn RunCase,
+    workers: usize,
+) -> Result<SensitivityResult, StudiesError> {
+    let plan = sensitivity_plan(study, chi, values, only)?;
+    let runs = run_cases(&plan.cases, runner, workers);
+    sensitivity_result(study, &plan, runs, workers)
 }
 
 impl SensitivityResult {

@@ -11,7 +11,7 @@
 //! length is n times the length of one repetition. n = N means the CV agrees only with itself,
 //! i.e. it had not settled before the end of the run; `settled` is false then (unless N = 1).
 
-use super::{homologation_settings, outcome_cv, CaseCv, RunCase, StudiesError};
+use super::{homologation_settings, run_cases, CaseCv, CaseRun, RunCase, StudiesError, StudyCase};
 use crate::homologation::{CvTable, Group};
 use crate::objective::RunCost;
 use crate::study::{Study, TrackSection};
@@ -96,31 +96,65 @@ pub fn section_length(study: &Study) -> f64 {
         .sum()
 }
 
-/// Runs the study's track section repeated `sections` times and tracks every CV over the first
-/// 1..N sections.
-pub fn track_length(
+/// The track-length study's one case: the study's track section repeated `sections` times
+/// (one run, cut into its first 1..N sections afterwards, not N runs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackLengthPlan {
+    pub sections: u32,
+    pub band: f64,
+    /// Length of one repetition of the track section, m.
+    pub section_length_m: f64,
+    /// One case: the study with `track.repeats = sections`.
+    pub cases: Vec<StudyCase>,
+}
+
+/// The case of the track-length study (no run yet); refuses N = 0 and a band that is not a
+/// finite fraction > 0.
+pub fn track_length_plan(
     study: &Study,
     sections: u32,
     band: f64,
-    runner: &dyn RunCase,
-) -> Result<TrackLengthResult, StudiesError> {
+) -> Result<TrackLengthPlan, StudiesError> {
     if sections == 0 {
         return Err(StudiesError::BadSectionCount { sections });
     }
     if !(band.is_finite() && band > 0.0) {
         return Err(StudiesError::BadBand { band });
     }
-    let settings = homologation_settings(study)?;
+    homologation_settings(study)?;
     let mut case = study.clone();
     case.track.repeats = sections;
     case.name = format!("{} / {sections} sections", study.name);
-    let case_name = format!("track of {sections} sections");
-    let outcome = runner.run(&case).map_err(|source| StudiesError::Case {
-        case: case_name.clone(),
-        source,
-    })?;
-    let cv = outcome_cv(&outcome, &settings, &case_name)?;
-    let section_length_m = section_length(study);
+    Ok(TrackLengthPlan {
+        sections,
+        band,
+        section_length_m: section_length(study),
+        cases: vec![StudyCase {
+            name: format!("track of {sections} sections"),
+            study: case,
+        }],
+    })
+}
+
+/// Figures 14–17 from the run of the plan's case (`runs` holds its one result).
+pub fn track_length_result(
+    plan: &TrackLengthPlan,
+    runs: Vec<Result<CaseRun, StudiesError>>,
+) -> Result<TrackLengthResult, StudiesError> {
+    let found = runs.len();
+    let (Some(case), Ok::<[Result<CaseRun, StudiesError>; 1], _>([run])) =
+        (plan.cases.first(), runs.try_into())
+    else {
+        return Err(StudiesError::MissingRuns {
+            expected: plan.cases.len(),
+            found,
+        });
+    };
+    let (cv, cost) = run?;
+    let settings = homologation_settings(&case.study)?;
+    let sections = plan.sections;
+    let band = plan.band;
+    let section_length_m = plan.section_length_m;
     let counts = sections as usize;
     let length_m: Vec<f64> = (1..=counts).map(|n| n as f64 * section_length_m).collect();
     let mut series = Vec::new();
@@ -169,8 +203,21 @@ pub fn track_length(
         ride_settling_length_m: longest(Group::Ride),
         series,
         cv,
-        cost: outcome.cost,
+        cost,
     })
+}
+
+/// Runs the study's track section repeated `sections` times and tracks every CV over the first
+/// 1..N sections: [`track_length_plan`], one run, [`track_length_result`].
+pub fn track_length(
+    study: &Study,
+    sections: u32,
+    band: f64,
+    runner: &dyn RunCase,
+) -> Result<TrackLengthResult, StudiesError> {
+    let plan = track_length_plan(study, sections, band)?;
+    let runs = run_cases(&plan.cases, runner, 1);
+    track_length_result(&plan, runs)
 }
 
 impl TrackLengthResult {
