@@ -326,7 +326,8 @@ pub fn sensitivity_result(
     }
     let objective = objective_settings(study)?;
     let outcomes: Vec<CaseRun> = runs.into_iter().collect::<Result<_, _>>()?;
-    let (cases, points, values, variables) = (&plan.cases, &plan.points, &plan.values, &plan.variables);
+    let (cases, points, values, variables) =
+        (&plan.cases, &plan.points, &plan.values, &plan.variables);
     let (varied, run_index, bounds, chi) = (&plan.varied, &plan.run_index, &plan.bounds, plan.chi);
     let physical = |k: usize, x: f64| plan.physical(k, x);
     let (fixed, reference_index) = (plan.fixed_weights.clone(), plan.reference_case);
@@ -334,10 +335,7 @@ pub fn sensitivity_result(
         match (fixed, reference_index) {
             (Some(weights), _) => (weights, "fixed"),
             (None, Some(index)) => {
-                let name = cases
-                    .get(index)
-                    .map(|c| c.name.clone())
-                    .unwrap_or_default();
+                let name = cases.get(index).map(|c| c.name.clone()).unwrap_or_default();
                 let cv = outcomes.get(index).map(|(cv, _)| cv.clone()).ok_or(
                     StudiesError::BadStudy {
                         path: "objective.weights".into(),

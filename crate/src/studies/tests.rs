@@ -771,3 +771,200 @@ fn parallel_results_keep_the_case_order() {
     }
     assert!(run_parallel(&Vec::<u64>::new(), 4, &|k: &u64| *k).is_empty());
 }
+
+// ---- The plan / run / aggregation split (the page runs the plan's cases in Web Workers and
+// hands their CaseCvs back as JSON; crate/src/wasm/studies.rs) ----
+
+/// Runs a plan's cases one by one with `runner`, each CaseCv and cost through JSON text and
+/// back, as the page's workers return them.
+fn runs_through_json(
+    cases: &[StudyCase],
+    runner: &dyn RunCase,
+) -> Vec<Result<CaseRun, StudiesError>> {
+    cases
+        .iter()
+        .map(|case| {
+            let (cv, cost) = run_cv(runner, &case.study, &case.name)?;
+            let text = serde_json::to_string(&(&cv, &cost)).unwrap();
+            Ok(serde_json::from_str::<(CaseCv, RunCost)>(&text).unwrap())
+        })
+        .collect()
+}
+
+// The page's path (plan, CaseCvs from elsewhere through JSON, aggregation) gives exactly the
+// native screening, bit for bit.
+#[test]
+fn screening_plan_and_aggregation_equal_the_native_screening() {
+    let study = short_study(2);
+    let runner = fixture(COEFFICIENTS);
+    let plan = screening::screening_plan(&study, None).unwrap();
+    let names: Vec<&str> = plan.cases.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["T1", "T2", "T3", "T4", "T5", "T6"]);
+    let paged =
+        screening::screening_result(&plan, runs_through_json(&plan.cases, &runner), 3).unwrap();
+    let native = screening(&study, None, &runner, 3).unwrap();
+    assert_eq!(paged, native);
+}
+
+#[test]
+fn track_length_plan_is_one_run_and_its_aggregation_equals_the_native_study() {
+    let study = short_study(1);
+    let runner = fixture([0.0; 13]);
+    let plan = track_length::track_length_plan(&study, 5, DEFAULT_SETTLING_BAND).unwrap();
+    assert_eq!(
+        plan.cases.len(),
+        1,
+        "one run of N sections, cut into 1..N afterwards"
+    );
+    assert_eq!(plan.cases[0].study.track.repeats, 5);
+    let paged =
+        track_length::track_length_result(&plan, runs_through_json(&plan.cases, &runner)).unwrap();
+    let native = track_length(&study, 5, DEFAULT_SETTLING_BAND, &runner).unwrap();
+    assert_eq!(paged, native);
+}
+
+#[test]
+fn sensitivity_plan_and_aggregation_equal_the_native_sensitivity() {
+    // Reference-design weights: the plan's reference case is the study itself (a point of the
+    // plan when every variable at x = 0.5 reproduces it, else one more case).
+    let mut study = short_study(1);
+    study.objective.weights = crate::study::Weights::ReferenceDesign;
+    let runner = fixture(COEFFICIENTS);
+    let plan = sensitivity::sensitivity_plan(&study, 0.1, &SENSITIVITY_VALUES, None).unwrap();
+    // 13 variables × 5 values, the all-at-0.5 point shared: 13 × 4 + 1 distinct points.
+    assert_eq!(plan.points.len(), 53, "distinct points");
+    assert!(
+        plan.cases.len() == 53 || plan.cases.len() == 54,
+        "{} cases",
+        plan.cases.len()
+    );
+    assert!(plan.reference_case.is_some());
+    let paged =
+        sensitivity::sensitivity_result(&study, &plan, runs_through_json(&plan.cases, &runner), 2)
+            .unwrap();
+    let native = sensitivity(&study, 0.1, &SENSITIVITY_VALUES, None, &runner, 2).unwrap();
+    assert_eq!(paged, native);
+}
+
+/// A completed CaseCv whose every CV is `fraction` of its limit.
+fn table_at(settings: &Settings, fraction: f64) -> CaseCv {
+    let values: Vec<[f64; 2]> = settings
+        .quantities
+        .iter()
+        .map(|q| [fraction * q.limit_tangent, fraction * q.limit_curve])
+        .collect();
+    CaseCv::Completed {
+        table: CvTable::from_values(settings, &values).unwrap(),
+    }
+}
+
+// Hand-made CaseCvs: a table at 40 % of every limit gives 40 % bars (Figures 11-12 plot
+// 100·CV/limit), a derailed case no bars and its derailment.
+#[test]
+fn screening_aggregation_of_hand_made_case_cvs() {
+    let study = short_study(1);
+    let settings = homologation_settings(&study).unwrap();
+    let names: Vec<String> = ["T1", "T4"].iter().map(|s| s.to_string()).collect();
+    let plan = screening::screening_plan(&study, Some(&names)).unwrap();
+    let derailment = Derailment {
+        reason: "flange climb".into(),
+        distance_m: 123.0,
+        time_s: 4.0,
+    };
+    let runs = vec![
+        Ok((table_at(&settings, 0.4), RunCost::default())),
+        Ok((
+            CaseCv::Derailed {
+                derailment: derailment.clone(),
+            },
+            RunCost::default(),
+        )),
+    ];
+    let result = screening::screening_result(&plan, runs, 2).unwrap();
+    assert_eq!(result.scenarios.len(), 2);
+    let t1 = &result.scenarios[0];
+    assert_eq!(t1.percent.len(), 16);
+    for p in &t1.percent {
+        assert!(
+            close(p.tangent_percent, 40.0, 1e-12) && close(p.curve_percent, 40.0, 1e-12),
+            "i = {}: {} / {} %, expected 40 %",
+            p.i,
+            p.tangent_percent,
+            p.curve_percent
+        );
+    }
+    let t4 = &result.scenarios[1];
+    assert!(t4.percent.is_empty());
+    assert_eq!(t4.cv, CaseCv::Derailed { derailment });
+    // A run missing is refused with the counts.
+    let error = screening::screening_result(
+        &plan,
+        vec![Ok((table_at(&settings, 0.4), RunCost::default()))],
+        1,
+    )
+    .unwrap_err();
+    assert_eq!(
+        error,
+        StudiesError::MissingRuns {
+            expected: 2,
+            found: 1
+        }
+    );
+}
+
+// Hand-made CaseCvs for the sensitivity: every point at 50 % of the limits except the runs of
+// variable k = 3 (k_PS,vert) at x ≠ 0.5, at 60 %: only variable 3 changes DP, so its ΔDP is the
+// DP difference of the two tables and every other ΔDP is exactly 0; it ranks first.
+#[test]
+fn sensitivity_aggregation_of_hand_made_case_cvs() {
+    let study = short_study(1);
+    let settings = homologation_settings(&study).unwrap();
+    let values = [0.4, 0.5, 0.6];
+    let plan = sensitivity::sensitivity_plan(&study, 0.1, &values, None).unwrap();
+    assert!(
+        plan.reference_case.is_none(),
+        "the default study has fixed weights"
+    );
+    let varied_points: Vec<usize> = [0usize, 2].iter().map(|&m| plan.run_index[2][m]).collect();
+    let runs: Vec<Result<CaseRun, StudiesError>> = (0..plan.cases.len())
+        .map(|index| {
+            let fraction = if varied_points.contains(&index) {
+                0.6
+            } else {
+                0.5
+            };
+            Ok((table_at(&settings, fraction), RunCost::default()))
+        })
+        .collect();
+    let result = sensitivity::sensitivity_result(&study, &plan, runs, 1).unwrap();
+    let dp = |fraction: f64| {
+        let weights = study_weights(&study).unwrap().unwrap();
+        let objective = objective_settings(&study).unwrap();
+        evaluation_of(
+            &study,
+            vec![],
+            &table_at(&settings, fraction),
+            RunCost::default(),
+            &weights,
+            &objective,
+            "hand",
+        )
+        .unwrap()
+        .dp
+    };
+    let expected = dp(0.6) - dp(0.5);
+    assert!(expected > 0.0);
+    for v in &result.variables {
+        if v.k == 3 {
+            assert!(
+                close(v.delta_dp, expected, 1e-12),
+                "ΔDP_3 = {} vs {expected}",
+                v.delta_dp
+            );
+            assert_eq!(v.rank, 1);
+        } else {
+            assert_eq!(v.delta_dp, 0.0, "ΔDP of k = {}", v.k);
+        }
+    }
+    assert_eq!(result.ranking[0], plan.variables[2].label());
+}

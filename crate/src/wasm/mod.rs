@@ -7,6 +7,7 @@ pub mod contact;
 pub mod evaluate;
 pub mod glods;
 pub mod simulate;
+pub mod studies;
 pub mod study;
 pub mod track;
 
