@@ -18,6 +18,12 @@ import {
   type RollingRadiusCurve,
   type TrackSamples,
   type TrackSummary,
+  type CaseCvResult,
+  type CaseRunInput,
+  type ScreeningResult,
+  type SensitivityResult,
+  type StudyCasePlan,
+  type TrackLengthResult,
 } from './protocol';
 
 /** The wasm functions the worker calls (CONTRACTS.md, crate/src/wasm/*.rs). */
@@ -34,6 +40,19 @@ export interface SolverApi {
   speed_for_nca(json: string, nca: number): number;
   weights_from_case_cv(caseCv: CaseCv): string;
   SimulationRun: new (json: string, x: Float64Array | undefined) => SimulationRunApi;
+  screening_plan(json: string, scenarios: string[] | null): StudyCasePlan[];
+  screening_result(json: string, scenarios: string[] | null, cases: CaseRunInput[], workers: number): ScreeningResult;
+  track_length_plan(json: string, sections: number, band: number): StudyCasePlan[];
+  track_length_result(json: string, sections: number, band: number, cases: CaseRunInput[]): TrackLengthResult;
+  sensitivity_plan(json: string, chi: number, values: number[] | null, variables: number[] | null): StudyCasePlan[];
+  sensitivity_result(
+    json: string,
+    chi: number,
+    values: number[] | null,
+    variables: number[] | null,
+    cases: CaseRunInput[],
+    workers: number,
+  ): SensitivityResult;
 }
 
 /** crate/src/wasm/simulate.rs + evaluate.rs: one run advanced in chunks. */
@@ -110,6 +129,25 @@ function finite(params: Record<string, unknown>, key: string): number {
   return value;
 }
 
+function optionalList<T extends 'string' | 'number'>(
+  params: Record<string, unknown>,
+  key: string,
+  kind: T,
+): (T extends 'string' ? string : number)[] | null {
+  const value = params[key];
+  if (value === null || value === undefined) return null;
+  if (!Array.isArray(value) || !value.every((v) => typeof v === kind)) {
+    throw new Error(`params.${key}: must be null or an array of ${kind}s`);
+  }
+  return value as (T extends 'string' ? string : number)[];
+}
+
+function caseRuns(params: Record<string, unknown>): CaseRunInput[] {
+  const value = params.cases;
+  if (!Array.isArray(value)) throw new Error('params.cases: must be an array of {name, case_cv, cost}');
+  return value as CaseRunInput[];
+}
+
 export class Dispatcher {
   private solver: SolverApi | null = null;
   private loading: Promise<SolverApi> | null = null;
@@ -166,6 +204,42 @@ export class Dispatcher {
         return evaluate(solver, params, progress);
       case 'simulate_channels':
         return simulateChannels(solver, params, progress);
+      case 'run_case_cv':
+        return runCaseCv(solver, params, progress);
+      case 'screening_plan':
+        return solver.screening_plan(text(params, 'study'), optionalList(params, 'scenarios', 'string'));
+      case 'screening_result':
+        return solver.screening_result(
+          text(params, 'study'),
+          optionalList(params, 'scenarios', 'string'),
+          caseRuns(params),
+          positive(params, 'workers'),
+        );
+      case 'track_length_plan':
+        return solver.track_length_plan(text(params, 'study'), positive(params, 'sections'), positive(params, 'band'));
+      case 'track_length_result':
+        return solver.track_length_result(
+          text(params, 'study'),
+          positive(params, 'sections'),
+          positive(params, 'band'),
+          caseRuns(params),
+        );
+      case 'sensitivity_plan':
+        return solver.sensitivity_plan(
+          text(params, 'study'),
+          positive(params, 'chi'),
+          optionalList(params, 'values', 'number'),
+          optionalList(params, 'variables', 'number'),
+        );
+      case 'sensitivity_result':
+        return solver.sensitivity_result(
+          text(params, 'study'),
+          positive(params, 'chi'),
+          optionalList(params, 'values', 'number'),
+          optionalList(params, 'variables', 'number'),
+          caseRuns(params),
+          positive(params, 'workers'),
+        );
     }
   }
 }
@@ -203,6 +277,25 @@ function simulateChannels(solver: SolverApi, params: Record<string, unknown>, pr
   const { run, wall_ms } = runToEnd(solver, params, progress);
   try {
     return { summary: run.summary(), channels: run.channels_decimated(Math.round(decimate)), csv: run.channels_csv(), wall_ms };
+  } finally {
+    run.free();
+  }
+}
+
+/** One case of a study's plan run as it stands (no design point) and post-processed. */
+function runCaseCv(solver: SolverApi, params: Record<string, unknown>, progress: (p: number) => void): CaseCvResult {
+  const name = text(params, 'name');
+  const { run, wall_ms } = runToEnd(solver, { study: params.study }, progress);
+  try {
+    const case_cv = run.case_cv();
+    const summary = run.summary() as RunSummary & { steps: number; rhs_evaluations: number; simulated_time_s: number };
+    const cost = {
+      steps: summary.steps,
+      rhs_evaluations: summary.rhs_evaluations,
+      simulated_time_s: summary.simulated_time_s,
+      wall_time_s: wall_ms / 1000,
+    };
+    return { name, case_cv, cost, wall_ms };
   } finally {
     run.free();
   }

@@ -18,6 +18,12 @@ const REQUIRED: (keyof SolverApi)[] = [
   'speed_for_nca',
   'weights_from_case_cv',
   'SimulationRun',
+  'screening_plan',
+  'screening_result',
+  'track_length_plan',
+  'track_length_result',
+  'sensitivity_plan',
+  'sensitivity_result',
 ];
 
 export async function loadSolver(module: WebAssembly.Module): Promise<SolverApi> {

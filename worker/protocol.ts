@@ -209,6 +209,105 @@ export interface ChannelsResult {
   wall_ms: number;
 }
 
+/** One case of a preliminary study's plan (crate/src/wasm/studies.rs): a study document to run as it stands. */
+export interface StudyCasePlan {
+  name: string;
+  /** JSON text of the case's study (design point already applied). */
+  study: string;
+  /** Track length (section list × repeats), m. */
+  length_m: number;
+  /** V(NCA) of the case, m/s. */
+  speed_mps: number;
+  /** length_m / speed_mps, s. */
+  simulated_s: number;
+}
+
+/** crate objective::RunCost. */
+export interface RunCost {
+  steps: number;
+  rhs_evaluations: number;
+  simulated_time_s: number;
+  wall_time_s: number | null;
+}
+
+/** `run_case_cv`: one case run to the end of its track and post-processed (Table 3). */
+export interface CaseCvResult {
+  name: string;
+  case_cv: CaseCv;
+  cost: RunCost;
+  wall_ms: number;
+}
+
+/** A finished case as the `*_result` aggregations take it (matched to the plan by name). */
+export interface CaseRunInput {
+  name: string;
+  case_cv: CaseCv;
+  cost: RunCost;
+}
+
+/** Infinite or undefined numbers arrive as the strings "inf" / "-inf" / "nan" (json_f64). */
+export type JsonNumber = number | string;
+
+/** crate studies::screening::ScreeningResult (Figures 11, 12). */
+export interface ScreeningResult {
+  nca: number;
+  repeats: number;
+  workers: number;
+  scenarios: {
+    name: string;
+    description: string;
+    speed_mps: number;
+    percent: { i: number; name: string; group: 'safety' | 'ride'; tangent_percent: JsonNumber; curve_percent: JsonNumber }[];
+    cv: CaseCv;
+    cost: RunCost;
+  }[];
+}
+
+/** crate studies::track_length::TrackLengthResult (Figures 14–17). */
+export interface TrackLengthResult {
+  sections: number;
+  section_length_m: number;
+  band: number;
+  length_m: number[];
+  series: {
+    i: number;
+    j: number;
+    name: string;
+    group: 'safety' | 'ride';
+    limit: number;
+    values: (number | null)[];
+    settling_sections: number | null;
+    settling_length_m: number | null;
+    settled: boolean;
+  }[];
+  safety_settling_length_m: number | null;
+  ride_settling_length_m: number | null;
+  cv: CaseCv;
+  cost: RunCost;
+}
+
+/** crate studies::sensitivity::SensitivityResult (Figures 18, 19). */
+export interface SensitivityResult {
+  chi: number;
+  values: number[];
+  weights_source: string;
+  highest_dp: JsonNumber;
+  variables: {
+    k: number;
+    label: string;
+    lower: number;
+    original: number;
+    upper: number;
+    runs: { x: number; value: number; dp: JsonNumber; derailed: boolean; evaluation: number }[];
+    delta_dp: JsonNumber;
+    delta_dp_percent: JsonNumber;
+    rank: number;
+  }[];
+  ranking: string[];
+  evaluations: Evaluation[];
+  workers: number;
+}
+
 export interface Methods {
   init: { params: { module: WebAssembly.Module }; result: { version: string } };
   version: { params: Record<string, never>; result: string };
@@ -232,6 +331,29 @@ export interface Methods {
   };
   /** Runs the study at x and returns its channels (every `decimate`-th sample, and the CSV). */
   simulate_channels: { params: { study: string; x: number[] | null; decimate: number }; result: ChannelsResult };
+  /** Runs one case of a study's plan as it stands and returns its CVs and cost. Sends progress. */
+  run_case_cv: { params: { name: string; study: string }; result: CaseCvResult };
+  /** §4.1: the screening's cases (scenarios null: T1–T6). */
+  screening_plan: { params: { study: string; scenarios: string[] | null }; result: StudyCasePlan[] };
+  screening_result: {
+    params: { study: string; scenarios: string[] | null; cases: CaseRunInput[]; workers: number };
+    result: ScreeningResult;
+  };
+  /** §4.2: one case, the track section × sections. */
+  track_length_plan: { params: { study: string; sections: number; band: number }; result: StudyCasePlan[] };
+  track_length_result: {
+    params: { study: string; sections: number; band: number; cases: CaseRunInput[] };
+    result: TrackLengthResult;
+  };
+  /** §4.4: Table 6 with chi at values (null: 0.40…0.60), variables k = 1..13 (null: all). */
+  sensitivity_plan: {
+    params: { study: string; chi: number; values: number[] | null; variables: number[] | null };
+    result: StudyCasePlan[];
+  };
+  sensitivity_result: {
+    params: { study: string; chi: number; values: number[] | null; variables: number[] | null; cases: CaseRunInput[]; workers: number };
+    result: SensitivityResult;
+  };
 }
 
 export type Method = keyof Methods;
@@ -278,6 +400,13 @@ export const METHODS: readonly Method[] = [
   'speed_for_nca',
   'evaluate',
   'simulate_channels',
+  'run_case_cv',
+  'screening_plan',
+  'screening_result',
+  'track_length_plan',
+  'track_length_result',
+  'sensitivity_plan',
+  'sensitivity_result',
 ];
 
 export function isMethod(value: unknown): value is Method {

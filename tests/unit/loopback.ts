@@ -46,6 +46,10 @@ class StandInRun implements SimulationRunApi {
 /** The smallest valid WebAssembly module (magic number and version only). */
 export const EMPTY_MODULE = new WebAssembly.Module(new Uint8Array([0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00]));
 
+function notInStandIn(method: string): never {
+  throw new Error(`${method}: not in the stand-in solver`);
+}
+
 export const standIn: SolverApi = {
   solver_version: () => '9.9.9',
   default_study: () => '{"schema":1}',
@@ -73,6 +77,14 @@ export const standIn: SolverApi = {
   speed_for_nca: (_json, nca) => 10 + nca,
   weights_from_case_cv: () => '{"values":[],"groups":[]}',
   SimulationRun: StandInRun,
+  // The preliminary studies' plans and aggregations (crate/src/wasm/studies.rs) are tested on
+  // the real wasm (tests/unit/studies-wasm.test.ts); the stand-in has none.
+  screening_plan: () => notInStandIn('screening_plan'),
+  screening_result: () => notInStandIn('screening_result'),
+  track_length_plan: () => notInStandIn('track_length_plan'),
+  track_length_result: () => notInStandIn('track_length_result'),
+  sensitivity_plan: () => notInStandIn('sensitivity_plan'),
+  sensitivity_result: () => notInStandIn('sensitivity_result'),
 };
 
 type Listener = (event: never) => void;
