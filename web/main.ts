@@ -14,6 +14,8 @@ import { decodeStudy, encodeStudy } from './share';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
+import { WorkerPool } from './pool';
+import { StudiesView } from './studies';
 
 type Source = 'default' | 'link' | 'file' | 'scenario';
 
@@ -48,6 +50,7 @@ let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
+let studies: StudiesView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -106,6 +109,7 @@ async function show(text: string, source: Source): Promise<void> {
   plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
   shown = { text, name: studyName(text), source };
   await contact?.setStudy(text);
+  studies?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -246,6 +250,9 @@ async function boot(): Promise<void> {
     conicity: byId('conicity'),
     problem: byId('contact-problem'),
   });
+  // The page's worker pool: the preliminary studies run their cases on it.
+  const pool = new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'pool' }), module, WorkerPool.defaultSize());
+  studies = new StudiesView(byId('studies-view'), { pool, solver: () => solver });
   wireControls();
   const fragment = window.location.hash;
   if (fragment.length > 1) await openFragment(fragment);
