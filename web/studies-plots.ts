@@ -108,7 +108,14 @@ export function drawBars(container: HTMLElement, options: BarOptions): StudyPlot
       },
       series,
       axes: [
-        { ...AXIS, splits: () => options.categories.map((_c, i) => i), values: () => options.categories, grid: { show: false } },
+        {
+          ...AXIS,
+          splits: () => options.categories.map((_c, i) => i),
+          values: () => options.categories,
+          grid: { show: false },
+          // Slanted names when they would not fit side by side.
+          ...(n > 6 ? { rotate: -35, size: 70 } : {}),
+        },
         { ...AXIS, label: options.yLabel },
       ],
       legend: { live: false },

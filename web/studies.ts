@@ -343,6 +343,8 @@ class Panel<R> {
       this.clear();
       this.spec.render(result, this);
       this.setState('done');
+      // The estimate again, now at the rate measured on this run.
+      this.estimate.textContent = this.describe(cases);
     } catch (error) {
       console.warn(error);
       this.fail(error);
@@ -557,22 +559,49 @@ function trackLengthStudy(): Study<TrackLengthResult> {
   };
 }
 
+/** A comma-separated list of numbers; blank gives null (the default). Throws naming the field. */
+function listOf(input: HTMLInputElement, name: string, check: (v: number) => boolean, expected: string): number[] | null {
+  const text = input.value.trim();
+  if (text === '') {
+    input.removeAttribute('aria-invalid');
+    return null;
+  }
+  const values = text.split(',').map((part) => part.trim());
+  const bad = values.find((part) => part === '' || !check(Number(part)));
+  if (bad !== undefined) {
+    input.setAttribute('aria-invalid', 'true');
+    throw new Error(`${name}: "${bad}" is not ${expected}`);
+  }
+  input.removeAttribute('aria-invalid');
+  return values.map(Number);
+}
+
+function textField(label: string, placeholder: string): { wrap: HTMLLabelElement; input: HTMLInputElement } {
+  const input = element('input', { type: 'text', placeholder });
+  input.size = 22;
+  return { wrap: element('label', { className: 'studies-field wide' }, element('span', {}, label), input), input };
+}
+
 function sensitivityStudy(): Study<SensitivityResult> {
   const repeats = numberField('Track repeats', 1, { min: 1, max: 100, step: 1 });
   const chi = numberField('χ (Table 6)', 0.1, { min: 0.01, max: 0.99, step: 0.01 });
+  const values = textField('Values of x_k (blank: 0.40 … 0.60)', '0.40, 0.45, 0.50, 0.55, 0.60');
+  const variables = textField('Variables k (blank: all 13 of Table 6)', 'e.g. 1, 2, 8, 13');
   return {
     kind: 'sensitivity',
     title: 'Sensitivity',
-    controls: [repeats.wrap, chi.wrap],
+    controls: [repeats.wrap, chi.wrap, values.wrap, variables.wrap],
     adopt: (study) => (repeats.input.value = String(repeatsOf(study))),
     async plan(solver, study) {
       const text = withRepeats(study, integerOf(repeats.input, 'track repeats', 1, 100));
       const value = realOf(chi.input, 'χ', 0, 1);
-      const cases = await solver.call('sensitivity_plan', { study: text, chi: value, values: null, variables: null });
+      const xs = listOf(values.input, 'values of x_k', (v) => Number.isFinite(v) && v >= 0 && v <= 1, 'a number within [0, 1]');
+      const ks = listOf(variables.input, 'variables k', (v) => Number.isInteger(v) && v >= 1 && v <= 13, 'a whole number from 1 to 13');
+      const cases = await solver.call('sensitivity_plan', { study: text, chi: value, values: xs, variables: ks });
       return {
         cases,
         aggregate: (runs, workers) =>
-          solver.call('sensitivity_result', { study: text, chi: value, values: null, variables: null, cases: runs, workers }),
+          solver.call('sensitivity_result', { study: text, chi: value, values: xs, variables: ks, cases: runs, workers }),
       };
     },
     render(result, panel) {

@@ -58,6 +58,7 @@ describe('the preliminary studies', () => {
     // The sensitivity: 53 runs, far too long for a test; cancel it once a case is in flight.
     await page.click('[data-tab="sensitivity"]');
     await page.fill('#studies-sensitivity .studies-field input', '1');
+    await page.fill('#studies-sensitivity .studies-field.wide input >> nth=1', '');
     await page.click('#studies-sensitivity .studies-run');
     await page.waitForSelector('#studies-sensitivity[data-run="running"] .studies-workers li.mine', { timeout: 10_000 });
     await page.click('#studies-sensitivity .studies-cancel');
@@ -71,6 +72,46 @@ describe('the preliminary studies', () => {
     await page.waitForSelector(`${SCREENING}[data-run="done"]`, { timeout: 30_000 });
     expect(await page.textContent(`${SCREENING} .studies-count`)).toMatch(/^1 \/ 1 cases done/);
 
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 90_000);
+
+  it('runs a track length of two sections and a sensitivity of the NCA alone, and draws both', async () => {
+    const { page, problems } = await open();
+    await page.click('[data-tab="track_length"]');
+    const TRACK = '#studies-track_length';
+    await page.fill(`${TRACK} .studies-field input >> nth=0`, '2');
+    await page.waitForFunction((selector) => /^1 run, 0\.50 km/.test(document.querySelector(`${selector} .studies-estimate`)?.textContent ?? ''), TRACK, { timeout: 10_000 });
+    await page.click(`${TRACK} .studies-run`);
+    await page.waitForSelector(`${TRACK}[data-run="done"]`, { timeout: 30_000 });
+    expect(await page.$$(`${TRACK} .studies-plot`)).toHaveLength(4);
+    for (const index of [1, 2, 3, 4]) {
+      const { inked, colours } = await ink(page, `${TRACK} .studies-plot:nth-child(${index})`);
+      expect(inked, `track-length plot ${index}: inked pixels`).toBeGreaterThan(2000);
+      expect(colours, `track-length plot ${index}: distinct colours`).toBeGreaterThan(3);
+    }
+    // 16 quantities × 2 zones, CVs after n = 1 and 2 sections.
+    expect(await page.$$(`${TRACK} .studies-table tbody tr`)).toHaveLength(32);
+    const header = await page.$$eval(`${TRACK} .studies-table thead th`, (ths) => ths.map((th) => th.textContent));
+    expect(header.slice(-2)).toEqual(['n=1', 'n=2']);
+
+    const SENS = '#studies-sensitivity';
+    await page.click('[data-tab="sensitivity"]');
+    await page.fill(`${SENS} .studies-field input >> nth=0`, '1');
+    await page.fill(`${SENS} .studies-field.wide input >> nth=1`, '13');
+    // NCA at the five values of x (its x = 0.5 is the original design): 5 runs.
+    await page.waitForFunction((selector) => /^5 runs/.test(document.querySelector(`${selector} .studies-estimate`)?.textContent ?? ''), SENS, { timeout: 10_000 });
+    await page.click(`${SENS} .studies-run`);
+    await page.waitForSelector(`${SENS}[data-run="done"]`, { timeout: 45_000 });
+    for (const index of [1, 2]) {
+      const { inked } = await ink(page, `${SENS} .studies-plot:nth-child(${index})`);
+      expect(inked, `sensitivity plot ${index}: inked pixels`).toBeGreaterThan(1000);
+    }
+    const row = await page.$$eval(`${SENS} .studies-table tbody tr`, (trs) => trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+    expect(row).toHaveLength(1);
+    expect(row[0]![1]).toBe('nca');
+    expect(row[0]!.at(-1)).toBe('1');
+    await page.locator('#studies').screenshot({ path: path.join(SHOTS, 'studies-sensitivity.png') });
     expect(problems).toEqual([]);
     await page.close();
   }, 90_000);
