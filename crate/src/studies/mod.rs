@@ -19,6 +19,14 @@
 //!   [`ObjectiveSettings`](crate::objective::ObjectiveSettings) and
 //!   [`Weights`](crate::objective::Weights).
 //!
+//! Each study is a plan, the runs of its cases, and an aggregation: `screening_plan` /
+//! `screening_result`, `track_length_plan` / `track_length_result`, `sensitivity_plan` /
+//! `sensitivity_result`. A plan lists [`StudyCase`]s (a name and the study document to run as
+//! it stands); [`run_cases`] runs them here, the page runs them in its Web Workers
+//! (crate/src/wasm/studies.rs, `run_case_cv`), and both hand the [`CaseRun`]s to the same
+//! aggregation, so the page's result is the native one. The track-length study has one case
+//! (one run over N sections, cut into 1..N afterwards).
+//!
 //! Independent cases run in parallel on native threads ([`run_parallel`]: `std::thread::scope`,
 //! W workers taking cases in order from a shared counter, every result stored at its case's
 //! index), so the result does not depend on W. On wasm32 `std::thread` is not available and
