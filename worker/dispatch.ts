@@ -142,6 +142,14 @@ function optionalList<T extends 'string' | 'number'>(
   return value as (T extends 'string' ? string : number)[];
 }
 
+function wholeNumber(params: Record<string, unknown>, key: string): number {
+  const value = params[key];
+  if (typeof value !== 'number' || !Number.isInteger(value) || value < 1) {
+    throw new Error(`params.${key}: must be a whole number >= 1`);
+  }
+  return value;
+}
+
 function caseRuns(params: Record<string, unknown>): CaseRunInput[] {
   const value = params.cases;
   if (!Array.isArray(value)) throw new Error('params.cases: must be an array of {name, case_cv, cost}');
@@ -213,14 +221,14 @@ export class Dispatcher {
           text(params, 'study'),
           optionalList(params, 'scenarios', 'string'),
           caseRuns(params),
-          positive(params, 'workers'),
+          wholeNumber(params, 'workers'),
         );
       case 'track_length_plan':
-        return solver.track_length_plan(text(params, 'study'), positive(params, 'sections'), positive(params, 'band'));
+        return solver.track_length_plan(text(params, 'study'), wholeNumber(params, 'sections'), positive(params, 'band'));
       case 'track_length_result':
         return solver.track_length_result(
           text(params, 'study'),
-          positive(params, 'sections'),
+          wholeNumber(params, 'sections'),
           positive(params, 'band'),
           caseRuns(params),
         );
@@ -238,7 +246,7 @@ export class Dispatcher {
           optionalList(params, 'values', 'number'),
           optionalList(params, 'variables', 'number'),
           caseRuns(params),
-          positive(params, 'workers'),
+          wholeNumber(params, 'workers'),
         );
     }
   }

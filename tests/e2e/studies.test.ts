@@ -94,6 +94,7 @@ describe('the preliminary studies', () => {
     expect(await page.$$(`${TRACK} .studies-table tbody tr`)).toHaveLength(32);
     const header = await page.$$eval(`${TRACK} .studies-table thead th`, (ths) => ths.map((th) => th.textContent));
     expect(header.slice(-2)).toEqual(['n=1', 'n=2']);
+    await page.locator('#studies').screenshot({ path: path.join(SHOTS, 'studies-track-length.png') });
 
     const SENS = '#studies-sensitivity';
     await page.click('[data-tab="sensitivity"]');

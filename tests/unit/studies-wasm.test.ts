@@ -115,6 +115,18 @@ describe('the preliminary studies split into plans and aggregations (real wasm)'
     expect(document.track.repeats).toBe(4);
   });
 
+  it('refuses bad arguments with their name', async () => {
+    await expect(call('track_length_plan', { study, sections: 2.5, band: 0.05 })).rejects.toThrow(/params\.sections: must be a whole number/);
+    await expect(call('track_length_plan', { study, sections: 3, band: 0 })).rejects.toThrow(/params\.band/);
+    await expect(
+      call('screening_result', { study, scenarios: null, cases: 'x' as unknown as CaseRunInput[], workers: 1 }),
+    ).rejects.toThrow(/params\.cases/);
+    await expect(
+      call('screening_result', { study, scenarios: ['T1'], cases: [{ name: 'T1', case_cv: { kind: 'bogus' } as unknown as CaseCv, cost: NO_COST }], workers: 1 }),
+    ).rejects.toThrow(/cases: .*bogus/);
+    await expect(call('sensitivity_plan', { study, chi: 0.1, values: null, variables: [14] })).rejects.toThrow(/k = 14/);
+  });
+
   it('aggregates hand-made CaseCvs of the screening: 40 % bars, a derailed scenario without bars', async () => {
     const derailed: CaseCv = { kind: 'derailed', derailment: { reason: 'flange climb', distance_m: 120, time_s: 3.5 } };
     // Any order: the aggregation matches the cases to the plan by name.
