@@ -7,7 +7,7 @@
 // The first request is always `init`, which hands the worker the compiled WebAssembly.Module
 // (compiled once by the page and shared by every worker it starts). Requests are answered
 // one at a time in order; each carries an id so the page can have several in flight.
-// Long requests (evaluate, simulate_channels) also send `{ id, progress }` messages before their
+// Long requests (evaluate, simulate_channels, run_case_cv) also send `{ id, progress }` messages before their
 // reply, so the page can show the share of the track simulated.
 
 /** One validation error of a study: the field path (`vehicle.bodies[2].mass`) and what is wrong. */
