@@ -76,7 +76,7 @@ export function drawBars(container: HTMLElement, options: BarOptions): StudyPlot
       options.series.forEach((series, t) => columns[t]!.push(t === s ? (series.values[c] ?? null) : null));
     });
   });
-  const bars = uPlot.paths.bars!({ size: [0.9, Infinity, 1], align: 0 });
+  const bars = uPlot.paths.bars!({ size: [0.9, 64, 1], align: 0 });
   const series: uPlot.Series[] = [
     { label: 'category', value: (_u, v) => (v == null ? '—' : (options.categories[Math.round(v)] ?? '')) },
     ...options.series.map((s) => ({
