@@ -10,14 +10,18 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { decodeStudy, encodeStudy } from './share';
+import { MAX_LINK_CHARS, checkEvaluations, currentResults, decodeShare, encodeShare, encodeStudy, lastSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { StudyEditor } from './editor';
+import { registerServiceWorker } from './sw-register';
+import type { StudyRecord } from './records';
 import { SolverClient, SolverError } from './solver';
 import { renderSummary } from './summary';
 import { ContactView } from './contact';
+import { RunView } from './run-view';
 import { WorkerPool } from './pool';
 import { StudiesView } from './studies';
 
-type Source = 'default' | 'link' | 'file' | 'scenario';
+type Source = 'default' | 'link' | 'file' | 'scenario' | 'editor';
 
 interface Shown {
   text: string;
@@ -50,6 +54,8 @@ let defaultStudy = '';
 let shown: Shown | null = null;
 let plots: Plots | null = null;
 let contact: ContactView | null = null;
+let editor: StudyEditor | null = null;
+let run: RunView | null = null;
 let studies: StudiesView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
@@ -109,6 +115,8 @@ async function show(text: string, source: Source): Promise<void> {
   plots = drawTrackPlots(ui.geometry, ui.irregularities, samples, summary);
   shown = { text, name: studyName(text), source };
   await contact?.setStudy(text);
+  editor?.load(text);
+  await run?.setStudy(text);
   studies?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
@@ -142,13 +150,34 @@ async function adopt(text: string, source: Source, what: string): Promise<boolea
 
 /** Opens the study in the URL fragment; a damaged or foreign link leaves the default study. */
 async function openFragment(fragment: string): Promise<void> {
-  const decoded = decodeStudy(fragment);
+  const decoded = decodeShare(fragment);
   if (!decoded.ok) {
     showMessage(`This study link cannot be opened: ${decoded.error.message}. The default study is shown instead.`);
     await show(defaultStudy, 'default');
     return;
   }
-  if (!(await adopt(decoded.study, 'link', 'study in this link'))) await show(defaultStudy, 'default');
+  const { link } = decoded;
+  if (!(await adopt(link.study, 'link', 'study in this link'))) {
+    await show(defaultStudy, 'default');
+    return;
+  }
+  if (link.evaluations) {
+    // The evaluations go to the results view as they are: nothing is recomputed.
+    const design = await solver.call('study_design', { study: link.study });
+    const mismatch = checkEvaluations(link, design);
+    if (mismatch) {
+      showMessage(`The evaluations in this link cannot be shown: ${mismatch.message}. The study is shown without them.`);
+      return;
+    }
+    publishSharedResults(sharedRecord(link, design));
+    ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
+  }
+}
+
+/** A fragment that names an element of the page (a nav link such as #editor), not a study link. */
+function isAnchor(fragment: string): boolean {
+  const id = fragment.replace(/^#/, '');
+  return id !== '' && document.getElementById(id) !== null;
 }
 
 function download(name: string, text: string): void {
@@ -199,7 +228,8 @@ function wireControls(): void {
     'click',
     guarded(async () => {
       if (!shown) return;
-      setFragment(encodeStudy(shown.text));
+      const link = encodeShare(shown.text, currentResults());
+      setFragment(link.fragment);
       ui.shareUrl.value = window.location.href;
       ui.shareUrl.hidden = false;
       ui.shareUrl.select();
@@ -209,15 +239,26 @@ function wireControls(): void {
       } catch {
         ui.status.textContent = 'Share link in the box below (copy it from there)';
       }
+      if (link.evaluations > 0) ui.status.textContent += ` with ${link.evaluations} evaluations`;
+      if (link.dropped) {
+        ui.status.textContent += ` — the study only: with the evaluations it would be ${link.fullLength} characters, over the ${MAX_LINK_CHARS} a link may have`;
+      }
     }),
   );
   window.addEventListener(
     'hashchange',
     guarded(async () => {
       const fragment = window.location.hash;
-      if (fragment.length > 1) await openFragment(fragment);
+      if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
     }),
   );
+  // Nav links scroll to their card without replacing the study link in the URL.
+  document.addEventListener('click', (event) => {
+    const link = (event.target as Element | null)?.closest?.('a[href^="#"]') as HTMLAnchorElement | null;
+    if (!link || !isAnchor(link.hash)) return;
+    event.preventDefault();
+    document.getElementById(link.hash.slice(1))?.scrollIntoView({ block: 'start' });
+  });
   for (const control of [ui.scenario, ui.importInput, ui.exportButton, ui.shareButton]) control.disabled = false;
 }
 
@@ -250,14 +291,34 @@ async function boot(): Promise<void> {
     conicity: byId('conicity'),
     problem: byId('contact-problem'),
   });
+  editor = new StudyEditor(byId('editor-form'), {
+    validate,
+    apply: async (text) => {
+      if (!(await adopt(text, 'editor', 'edited study'))) return false;
+      setFragment(encodeStudy(text));
+      return true;
+    },
+  });
+  run = await RunView.create(module, byId('run'));
   // The page's worker pool: the preliminary studies run their cases on it.
   const pool = new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'pool' }), module, WorkerPool.defaultSize());
   studies = new StudiesView(byId('studies-view'), { pool, solver: () => solver });
   wireControls();
   const fragment = window.location.hash;
-  if (fragment.length > 1) await openFragment(fragment);
+  if (fragment.length > 1 && !isAnchor(fragment)) await openFragment(fragment);
   else await show(defaultStudy, 'default');
 }
+
+/** Browser-test hook: the shared results that arrived, and a way to give the share button results. */
+const hooks = window as unknown as { __railopt?: Record<string, unknown> };
+hooks.__railopt = Object.assign(hooks.__railopt ?? {}, {
+  sharedResults: () => lastSharedResults(),
+  provideResults: (record: StudyRecord | null) => provideResults(() => record),
+});
+
+registerServiceWorker(() => {
+  ui.status.textContent = 'A newer build of railopt is installed: reload the page to use it';
+});
 
 boot().catch((error: unknown) => {
   console.error(error);
