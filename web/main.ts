@@ -22,6 +22,7 @@ import { WorkerPool } from './pool';
 import type { StudyRecord } from './records';
 import { ResultsView } from './results';
 import { channelsSimulator } from './time-histories';
+import { StudiesView } from './studies';
 
 type Source = 'default' | 'link' | 'file' | 'scenario' | 'editor';
 
@@ -106,6 +107,7 @@ function startResults(module: WebAssembly.Module): void {
   results = view;
   if (pendingResults) view.update(pendingResults);
 }
+let studies: StudiesView | null = null;
 
 function setState(state: 'loading' | 'ready' | 'failed'): void {
   document.body.dataset.state = state;
@@ -166,6 +168,7 @@ async function show(text: string, source: Source): Promise<void> {
   await contact?.setStudy(text);
   editor?.load(text);
   await run?.setStudy(text);
+  studies?.setStudy(text);
   ui.status.textContent = `${shown.name}: ${samples.s_m.length} track samples every ${plotStep(summary.length_m)} m`;
   ui.shareUrl.hidden = true;
   // Tells observers (and the browser tests) that a new study is on screen.
@@ -348,6 +351,9 @@ async function boot(): Promise<void> {
     },
   });
   run = await RunView.create(module, byId('run'));
+  // The page's worker pool: the preliminary studies run their cases on it.
+  const pool = new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'pool' }), module, WorkerPool.defaultSize());
+  studies = new StudiesView(byId('studies-view'), { pool, solver: () => solver });
   wireControls();
   startResults(module);
   // The results card follows the study run, and an opened results link; the share button carries
