@@ -10,7 +10,7 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { MAX_LINK_CHARS, checkEvaluations, decodeShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { MAX_LINK_CHARS, checkEvaluations, currentResults as resultsToShare, decodeShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
 import { SolverClient, SolverError } from './solver';
@@ -279,7 +279,7 @@ function wireControls(): void {
     'click',
     guarded(async () => {
       if (!shown) return;
-      const link = encodeShare(shown.text, currentResults());
+      const link = encodeShare(shown.text, resultsToShare());
       setFragment(link.fragment);
       ui.shareUrl.value = window.location.href;
       ui.shareUrl.hidden = false;
