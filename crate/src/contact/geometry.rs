@@ -198,23 +198,43 @@ impl WheelFrame {
     /// The silhouette point of the wheel at profile coordinate `s` and its gap to the rail.
     #[inline]
     pub fn silhouette(&self, wheel: &WheelProfile, rail: &RailProfile, s: f64) -> SilhouettePoint {
-        let profile = wheel.curve.eval(s);
+        self.silhouette_of(wheel.curve.eval(s), rail, s)
+    }
+
+    /// Silhouette angle θ(s) (sin, cos) and the wheel radius for the profile point at `s`.
+    #[inline(always)]
+    fn silhouette_angle(&self, profile: &ProfilePoint) -> (f64, f64, f64) {
         let radius = self.nominal_radius + profile.z;
         let radius_slope = profile.slope; // dρ/dy_w for a wheel whose flange faces −y
         let q = (self.c2 * radius_slope / self.c_norm).clamp(-0.999, 0.999);
         let cq = (1.0 - q * q).sqrt();
         let sin_t = (self.c3 * cq + self.c1 * q) / self.c_norm;
         let cos_t = (self.c1 * cq - self.c3 * q) / self.c_norm;
+        (sin_t, cos_t, radius)
+    }
+
+    /// The silhouette point at `s` in side coordinates and its (y, z) in the canted rail frame.
+    #[inline(always)]
+    fn silhouette_position(&self, s: f64, sin_t: f64, cos_t: f64, radius: f64) -> ([f64; 3], f64, f64) {
         let local = [radius * sin_t, self.tape_circle + s, -radius * cos_t];
-        let inv = 1.0 / (1.0 + radius_slope * radius_slope).sqrt();
-        let normal_local = [sin_t * inv, -radius_slope * inv, -cos_t * inv];
         let offset = self.rotate(local);
         let point = [self.centre[0] + offset[0], self.centre[1] + offset[1], self.centre[2] + offset[2]];
-        let wheel_normal = self.rotate(normal_local);
         let dy = point[1] - self.rail_origin.0;
         let dz = point[2] - self.rail_origin.1;
         let rail_y = self.cant_cos * dy + self.cant_sin * dz;
         let rail_z = -self.cant_sin * dy + self.cant_cos * dz;
+        (point, rail_y, rail_z)
+    }
+
+    /// As [`Self::silhouette`] with the wheel profile point at `s` already evaluated.
+    #[inline]
+    pub fn silhouette_of(&self, profile: ProfilePoint, rail: &RailProfile, s: f64) -> SilhouettePoint {
+        let (sin_t, cos_t, radius) = self.silhouette_angle(&profile);
+        let radius_slope = profile.slope;
+        let (point, rail_y, rail_z) = self.silhouette_position(s, sin_t, cos_t, radius);
+        let inv = 1.0 / (1.0 + radius_slope * radius_slope).sqrt();
+        let normal_local = [sin_t * inv, -radius_slope * inv, -cos_t * inv];
+        let wheel_normal = self.rotate(normal_local);
         let normal_y = self.cant_cos * wheel_normal[1] + self.cant_sin * wheel_normal[2];
         let normal_z = -self.cant_sin * wheel_normal[1] + self.cant_cos * wheel_normal[2];
         let rail_point = rail.curve.eval(rail_y);
@@ -229,6 +249,15 @@ impl WheelFrame {
             gap: rail_z - rail_point.z,
             mismatch: wheel_slope - rail_point.slope,
         }
+    }
+
+    /// Only the gap of [`Self::silhouette_of`] (the same operations, so the same bits), for
+    /// the sampling of the global search.
+    #[inline]
+    fn silhouette_gap(&self, profile: &ProfilePoint, rail: &RailProfile, s: f64) -> f64 {
+        let (sin_t, cos_t, radius) = self.silhouette_angle(profile);
+        let (_, rail_y, rail_z) = self.silhouette_position(s, sin_t, cos_t, radius);
+        rail_z - rail.curve.eval(rail_y).z
     }
 }
 
@@ -308,16 +337,59 @@ pub(crate) struct Competition {
     pub lowest_gap: f64,
 }
 
+/// The sample points of one region's global search and the wheel profile at each: a function
+/// of the wheel profile and the region alone, so a contact model computes it once (the
+/// profile fields of a [`super::ContactModel`] are not changed after construction).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RegionSamples {
+    lo: f64,
+    count: usize,
+    step: f64,
+    /// Wheel profile at `lo + step·i`, i = 0..=count.
+    profile: Vec<ProfilePoint>,
+}
+
+impl RegionSamples {
+    /// Samples every [`GLOBAL_STEP`] (at most [`MAXIMUM_SAMPLES`]) over `[lo, hi]`.
+    pub fn new(wheel: &WheelProfile, lo: f64, hi: f64) -> RegionSamples {
+        let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
+        let step = (hi - lo) / count as f64;
+        let profile = (0..=count).map(|i| wheel.curve.eval(lo + step * i as f64)).collect();
+        RegionSamples { lo, count, step, profile }
+    }
+
+    #[inline]
+    fn at(&self, i: usize) -> f64 {
+        self.lo + self.step * i as f64
+    }
+
+    /// The full silhouette point at sample `i` (wheel profile from the table).
+    #[inline]
+    fn silhouette(&self, frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, i: usize) -> SilhouettePoint {
+        let s = self.at(i);
+        match self.profile.get(i) {
+            Some(profile) => frame.silhouette_of(*profile, rail, s),
+            None => frame.silhouette(wheel, rail, s),
+        }
+    }
+}
+
 /// As [`global_minimum`], also telling how close a competing contact is. Every sampled local
 /// minimum is refined (a sharp, conformal basin — the throat on the gauge corner — may hide
 /// its bottom between samples), and the lowest refined gap wins.
 pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, Competition) {
-    let count = (((hi - lo) / GLOBAL_STEP).ceil() as usize).clamp(2, MAXIMUM_SAMPLES - 1);
-    let step = (hi - lo) / count as f64;
+    global_minimum_sampled(frame, wheel, rail, &RegionSamples::new(wheel, lo, hi), allow_boundary)
+}
+
+/// As [`global_minimum_with_margin`] on a region sampled beforehand: only the gap is computed
+/// at the samples (same bits as the full silhouette point), the full point where a sample
+/// starts a refinement.
+pub(crate) fn global_minimum_sampled(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, samples: &RegionSamples, allow_boundary: bool) -> (Option<Minimum>, Competition) {
+    let count = samples.count;
     let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
     let mut lowest_gap = f64::INFINITY;
-    for (i, slot) in gaps.iter_mut().enumerate().take(count + 1) {
-        *slot = frame.silhouette(wheel, rail, lo + step * i as f64).gap;
+    for (i, (slot, profile)) in gaps.iter_mut().zip(&samples.profile).enumerate() {
+        *slot = frame.silhouette_gap(profile, rail, samples.at(i));
         lowest_gap = lowest_gap.min(*slot);
     }
     // refine each sampled local minimum (boundaries included: an interior minimum may lie
@@ -328,7 +400,7 @@ pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfil
         let left_ok = i == 0 || gaps[i] <= gaps[i - 1];
         let right_ok = i == count || gaps[i] <= gaps[i + 1];
         if left_ok && right_ok && n < found.len() {
-            if let Some(m) = global_refine(frame, wheel, rail, lo, step, count, i, allow_boundary) {
+            if let Some(m) = global_refine(frame, wheel, rail, samples, i, allow_boundary) {
                 // the same minimum reached from two neighbouring samples counts once
                 if !found[..n].iter().flatten().any(|other| (other.s - m.s).abs() < 1e-7) {
                     found[n] = Some(m);
@@ -357,16 +429,17 @@ pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfil
     (best, Competition { margin, lateral_allowance, lowest_gap })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, step: f64, count: usize, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
-    let at = |i: usize| lo + step * i as f64;
+fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, samples: &RegionSamples, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
+    let count = samples.count;
+    let at = |i: usize| samples.at(i);
     if best_index == 0 || best_index == count {
         let s = at(best_index);
-        let p = frame.silhouette(wheel, rail, s);
+        let p = samples.silhouette(frame, wheel, rail, best_index);
         // the smallest sample on the boundary may still have an interior minimum within the
         // first step: the gap falls into the region there (mismatch < 0 at lo, > 0 at hi)
-        let inner = if best_index == 0 { at(1) } else { at(count - 1) };
-        let q = frame.silhouette(wheel, rail, inner);
+        let inner_index = if best_index == 0 { 1 } else { count - 1 };
+        let inner = at(inner_index);
+        let q = samples.silhouette(frame, wheel, rail, inner_index);
         if best_index == 0 && p.mismatch < 0.0 && q.mismatch > 0.0 {
             return Some(refine(frame, wheel, rail, s, p.mismatch, inner, q.mismatch));
         }
@@ -380,7 +453,7 @@ fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, l
     if let Some(found) = local_minimum(frame, wheel, rail, a, b, at(best_index)) {
         return Some(found);
     }
-    let (pa, pb) = (frame.silhouette(wheel, rail, a), frame.silhouette(wheel, rail, b));
+    let (pa, pb) = (samples.silhouette(frame, wheel, rail, best_index - 1), samples.silhouette(frame, wheel, rail, best_index + 1));
     if pa.mismatch < 0.0 && pb.mismatch > 0.0 {
         Some(refine(frame, wheel, rail, a, pa.mismatch, b, pb.mismatch))
     } else {

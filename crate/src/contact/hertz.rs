@@ -57,7 +57,6 @@ impl HertzShape {
 /// B/A as a function of the axis ratio k' = b/a ≤ 1 (e² = 1 − k'²), with K(e) and E(e).
 #[inline]
 fn curvature_ratio(axis_ratio: f64) -> (f64, f64, f64) {
-    AGM.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
     let e = (1.0 - axis_ratio * axis_ratio).max(0.0).sqrt();
     let (k, ek) = complete_elliptic_integrals(e);
     ((ek / (axis_ratio * axis_ratio) - k) / (k - ek), k, ek)
@@ -284,5 +283,3 @@ mod tests {
         assert_eq!(normal_force(k, -1e-6, 0.0, 0.5, 0.1), 0.0);
     }
 }
-
-pub static AGM: core::sync::atomic::AtomicU64 = core::sync::atomic::AtomicU64::new(0);

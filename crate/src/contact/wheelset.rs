@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::geometry::{global_minimum_with_margin, local_minimum, Minimum, RailPlacement, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::geometry::{global_minimum_sampled, local_minimum, Minimum, RailPlacement, RegionSamples, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
 use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
 use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
@@ -292,6 +292,8 @@ pub struct ContactModel {
     e_star: f64,
     shear_modulus: f64,
     kalker: KalkerTable,
+    /// The tread and flange regions' global-search samples (see [`Self::regions`]).
+    region_samples: [RegionSamples; 2],
 }
 
 #[inline]
@@ -321,7 +323,10 @@ impl ContactModel {
         }
         settings.validate()?;
         let placement = RailPlacement::new(&rail, &geometry);
+        let (lo, hi) = wheel.search_range;
+        let region_samples = [RegionSamples::new(&wheel, wheel.flange_split, hi), RegionSamples::new(&wheel, lo, wheel.flange_split)];
         Ok(ContactModel {
+            region_samples,
             e_star: combined_modulus(settings.youngs_modulus, settings.poisson_ratio),
             shear_modulus: settings.shear_modulus(),
             kalker: KalkerTable::for_poisson(settings.poisson_ratio),
@@ -416,8 +421,8 @@ impl ContactModel {
                 let mut margin = f64::INFINITY;
                 let mut lateral = f64::INFINITY;
                 let mut lowest = [f64::INFINITY; 2];
-                for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    let (found, competition) = global_minimum_with_margin(&frame, &self.wheel, &self.rail, lo, hi, false);
+                for (k, samples) in self.region_samples.iter().enumerate() {
+                    let (found, competition) = global_minimum_sampled(&frame, &self.wheel, &self.rail, samples, false);
                     results[k] = found;
                     lowest[k] = competition.lowest_gap;
                     margin = margin.min(competition.margin);
