@@ -392,7 +392,8 @@ impl ContactModel {
         let rolling_speed = velocity_centre[0].abs().max(self.settings.minimum_rolling_speed);
         let kinematics = Kinematics { centre: [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical], velocity_centre, angular_velocity, rolling_speed };
 
-        let mut wheels = [WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) }; 2];
+        let empty_wheel = WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) };
+        let mut result = WheelsetContact { left: empty_wheel, right: empty_wheel, force: Vector3::zeros(), moment: Vector3::zeros() };
         for (index, right) in [false, true].into_iter().enumerate() {
             let pose = Self::side_pose(state, right);
             // mirrored side: yaw and roll change sign, so their sines do
@@ -448,31 +449,32 @@ impl ContactModel {
             for k in 0..2 {
                 wheel_cache.candidates[k].s = results[k].map(|m| m.s);
             }
-            let candidates = [Candidate::Tread, Candidate::Flange];
-            let mut points = [ContactPoint::empty(Candidate::Tread), ContactPoint::empty(Candidate::Flange)];
-            for k in 0..2 {
+            // written in place: a WheelsetContact is about 1.5 kB
+            let wheel = if right { &mut result.right } else { &mut result.left };
+            for (k, point) in [&mut wheel.tread, &mut wheel.flange].into_iter().enumerate() {
                 if let Some(minimum) = results[k] {
                     let previous = wheel_cache.candidates[k].hertz;
-                    let (point, memory) = self.contact_point(candidates[k], &minimum, right, rail_state, &kinematics, previous);
-                    wheel_cache.candidates[k].hertz = memory;
-                    points[k] = point;
+                    wheel_cache.candidates[k].hertz = self.contact_point(point, &minimum, right, rail_state, &kinematics, previous);
                 }
             }
-            wheels[index] = WheelContact { tread: points[0], flange: points[1] };
         }
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
-        for wheel in &wheels {
+        for wheel in [&result.left, &result.right] {
             for point in [&wheel.tread, &wheel.flange] {
                 force += point.force;
                 moment += point.moment;
             }
         }
-        WheelsetContact { left: wheels[0], right: wheels[1], force, moment }
+        result.force = force;
+        result.moment = moment;
+        result
     }
 
-    /// Geometry, normal and creep forces at one located gap minimum.
-    fn contact_point(&self, candidate: Candidate, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> (ContactPoint, Option<HertzMemory>) {
+    /// Geometry, normal and creep forces at one located gap minimum, written into `point` (whose
+    /// candidate it is); returns the Hertz memory for the next evaluation.
+    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> Option<HertzMemory> {
+        let candidate = point.candidate;
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
         let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
@@ -509,7 +511,7 @@ impl ContactModel {
         // the lateral relative curvature is held at ≥ 5 % of the longitudinal one (b/a ≲ 10)
         let curvature_lateral = lateral_sum.max(0.05 * curvature_longitudinal);
 
-        let mut point = ContactPoint {
+        *point = ContactPoint {
             candidate,
             found: true,
             in_contact: indentation > 0.0,
@@ -529,7 +531,7 @@ impl ContactModel {
             ..ContactPoint::empty(candidate)
         };
         if indentation <= 0.0 {
-            return (point, previous);
+            return previous;
         }
         let (shape, memory) = hertz_shape_predicted(curvature_longitudinal, curvature_lateral, self.e_star, previous.as_ref());
         let elastic = shape.stiffness * indentation * indentation.sqrt();
@@ -555,7 +557,7 @@ impl ContactModel {
         point.creep_forces = creep;
         point.force = Vector3::from(force);
         point.moment = Vector3::from(moment);
-        (point, Some(memory))
+        Some(memory)
     }
 }
 

@@ -154,8 +154,9 @@ impl WheelRailForces {
         (s, v)
     }
 
-    /// The wheelset's state relative to the track frame at its projected s.
-    fn evaluate_link(track: &Track, contact: &ContactModel, link: &mut WheelsetLink, body: &BodyState, warm_start: bool) -> Option<(ReferenceFrame, WheelsetContact)> {
+    /// The wheelset's state relative to the track frame at its projected s; the contact result
+    /// is stored in the link (it is large: only the frame and the resultant are returned).
+    fn evaluate_link(track: &Track, contact: &ContactModel, link: &mut WheelsetLink, body: &BodyState, warm_start: bool) -> Option<(ReferenceFrame, Vector3<f64>, Vector3<f64>)> {
         if !warm_start {
             link.cache = WheelsetContactCache::default();
         }
@@ -200,13 +201,13 @@ impl WheelRailForces {
                 vertical_rate: s_rate * deviations.right_vertical_slope,
             },
         };
-        let result = contact.evaluate(&state, &mut link.cache);
+        let result = link.contact.insert(contact.evaluate(&state, &mut link.cache));
+        let (force, moment) = (result.force, result.moment);
         link.s = s;
         link.s_rate = s_rate;
         link.track_point = Some(point);
         link.state = state;
-        link.contact = Some(result);
-        Some((frame, result))
+        Some((frame, force, moment))
     }
 }
 
@@ -219,8 +220,8 @@ impl ExternalForces for WheelRailForces {
         for link in self.links.iter_mut() {
             let (Some(body), true) = (bodies.get(link.body), link.body < loads.len()) else { continue };
             match Self::evaluate_link(&self.track, &self.contact, link, body, self.warm_start) {
-                Some((frame, contact)) => {
-                    let load = frame.load_to_global(&contact.force, &contact.moment);
+                Some((frame, force, moment)) => {
+                    let load = frame.load_to_global(&force, &moment);
                     loads[link.body].force += load.force;
                     loads[link.body].moment += load.moment;
                     self.wheelset_evaluations += 1;
