@@ -106,12 +106,21 @@
 //!   milliseconds; that is below the 0.1 s wheel-lift limit.
 //!
 //! # Benchmark (`railopt bench`, `scripts/bench_wasm.sh`; T1 × 8, 2000 m, NCA 0.5, 54.04 s)
-//! 46 287 steps (+8 941 rejected), 342 286 right-hand sides. Native release: 4.4 s median of
-//! 3 (12.3 simulated s per wall s) on the shared 2-core machine at load ≈ 4.8; wasm in Node 20:
-//! 5.14 / 5.60 / 7.15 s, median 5.6 s (9.7 simulated s per wall s), the same steps and bits.
-//! About 70 % of the time is the contact evaluation (`perf`: `ContactModel::evaluate`,
-//! `WheelFrame::silhouette`, profile evaluation), 6 % the multibody right-hand side, 2.5 %
-//! the track lookups of the track following.
+//! 46 287 steps (+8 941 rejected), 342 286 right-hand sides (6 per step attempt, the FSAL
+//! derivative reused, plus one per 200 Hz output sample). CPU time of one run, median of 3,
+//! measured side by side on the shared 2-core machine (wall time is CPU time plus waiting
+//! when other builds run): native release 3.2 s (16.9 simulated s per CPU s), wasm in Node 20
+//! after `wasm-opt -O3` 4.2 s (12.9 per s) — before the contact's global search sampled only
+//! the gap from a wheel-profile table (see [`crate::contact`]) and the contact result was
+//! written in place, 4.2 s and 5.1 s. Native and wasm record the same bits (the channels'
+//! sha256 printed by `scripts/bench_wasm.mjs` equals the native CSV's).
+//! The step-size controller is Hairer's (safety 0.9, PI β = 0.04), and the rejections are
+//! the contact's (flange contact and jumps of the hunting cycle), not the controller's: β = 0
+//! gives 333 988 right-hand sides, β = 0.08 372 652, safety 0.8 365 320, safety 0.95 348 016,
+//! a growth limit of 2 or 5 instead of 10 342 988 / 342 286 (all at the same tolerances).
+//! About 70 % of the time is the contact evaluation (`perf`: `ContactModel::evaluate` with
+//! the Hertz shape and Polach forces, the global search, the warm-started local search),
+//! 10 % the multibody right-hand side, 8 % the track following.
 
 // `!(a < b)` is meant: it also rejects NaN, which `a >= b` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
