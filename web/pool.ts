@@ -1,6 +1,7 @@
 // A pool of solver workers (issue 7 §2): one request in flight per worker — for a study, one
 // design point per worker — queued in the order they are submitted. Every worker is started from
-// the one compiled WebAssembly.Module the page holds. A worker that crashes rejects its task
+// the one compiled WebAssembly.Module the page holds, when the pool first needs it (a pool
+// costs nothing until its first task). A worker that crashes rejects its task
 // with the worker's message and is replaced, so the study goes on; `cancelAll` terminates the
 // busy workers (a wasm run cannot be interrupted any other way), rejects their tasks and queued
 // tasks with a CancelledError and starts fresh workers in their place.
@@ -44,7 +45,8 @@ interface Task {
 
 interface Slot {
   state: SlotState;
-  client: Promise<SolverClient>;
+  /** The slot's worker, started by its first task (null until then). */
+  client: Promise<SolverClient> | null;
   task: Task | null;
 }
 
@@ -63,8 +65,7 @@ export class WorkerPool {
   ) {
     const workers = Math.max(1, Math.floor(size));
     for (let index = 0; index < workers; index += 1) {
-      this.slots.push({ state: { index, label: null, progress: 0, done: 0, generation: 0 }, client: this.start(), task: null });
-      this.slots[index]!.state.generation = 1;
+      this.slots.push({ state: { index, label: null, progress: 0, done: 0, generation: 1 }, client: null, task: null });
     }
   }
 
@@ -119,7 +120,7 @@ export class WorkerPool {
   dispose(): void {
     this.cancelAll();
     this.disposed = true;
-    for (const slot of this.slots) void slot.client.then((client) => client.terminate(), () => undefined);
+    for (const slot of this.slots) void slot.client?.then((client) => client.terminate(), () => undefined);
   }
 
   private start(): Promise<SolverClient> {
@@ -131,7 +132,7 @@ export class WorkerPool {
   private replace(slot: Slot, reason: Error): void {
     const task = slot.task;
     slot.task = null;
-    void slot.client.then((client) => client.terminate(), () => undefined);
+    void slot.client?.then((client) => client.terminate(), () => undefined);
     slot.client = this.start();
     slot.state.generation += 1;
     slot.state.label = null;
@@ -155,6 +156,7 @@ export class WorkerPool {
     this.changed();
     const generation = slot.state.generation;
     const current = () => slot.task === task && slot.state.generation === generation;
+    slot.client ??= this.start();
     slot.client
       .then((client) =>
         client.call(task.method, task.params as Params<Method>, (fraction) => {

@@ -9,13 +9,14 @@ import { EMPTY_MODULE, LoopbackWorker, standIn } from './loopback';
 const evaluate = (x: number[]) => ({ study: '{}', x, weights: null, derive_weights: false });
 
 describe('worker pool', () => {
-  it('runs tasks on every worker, one in flight each, and reports progress', async () => {
+  it('starts its workers with the first tasks, runs them one in flight each, and reports progress', async () => {
     const started: LoopbackWorker[] = [];
     const pool = new WorkerPool(() => {
       const worker = new LoopbackWorker(standIn);
       started.push(worker);
       return worker;
     }, EMPTY_MODULE, 2);
+    expect(started).toHaveLength(0); // no worker until the first task
     const progress: number[] = [];
     let maxBusy = 0;
     pool.onChange(() => (maxBusy = Math.max(maxBusy, pool.busy)));
