@@ -229,12 +229,15 @@ export class RunView {
       'click',
       act(() => {
         const settings = this.settings();
-        if (settings) this.run.resume(settings.workers);
+        if (settings) this.run.resume(settings.workers, settings.budget);
       }),
     );
     this.ui.cancel.addEventListener('click', act(() => this.run.cancel()));
     for (const input of [this.ui.budget, this.ui.workers, this.ui.pollBatch]) {
-      input.addEventListener('input', () => this.settings());
+      input.addEventListener('input', () => {
+        this.settings();
+        this.render();
+      });
     }
     // Nav links scroll to their card without touching the URL fragment, which holds study links.
     for (const link of document.querySelectorAll<HTMLAnchorElement>('nav a[href^="#"]')) {
@@ -276,13 +279,15 @@ export class RunView {
     const record = this.run.current;
     const { ui } = this;
     const active = this.run.active;
-    const resumable = !!record && !active && record.status !== 'finished';
+    // A finished run goes on when the budget field is raised above the run's budget.
+    const budgetRaised = !!record && Number(ui.budget.value) > (record.budget ?? record.design.glods_config.budget);
+    const resumable = !!record && !active && (record.status !== 'finished' || budgetRaised);
     ui.start.disabled = active || !this.study;
     ui.start.textContent = record && !active ? 'Start again (replaces this run)' : 'Start';
     ui.pause.disabled = stats.phase !== 'running';
     ui.resume.disabled = !(resumable || stats.phase === 'pausing');
     ui.cancel.disabled = !active;
-    // A started run's budget and poll batch are part of its GLODS state.
+    // A started run's poll batch is part of its GLODS state; its budget can change between sessions.
     ui.budget.disabled = active;
     ui.pollBatch.disabled = active;
     ui.workers.disabled = active;

@@ -69,6 +69,8 @@ export interface GlodsLike {
   finish_message(): string | undefined;
   evaluations_used(): number;
   fingerprint(): string;
+  /** Raises (or lowers, not below the evaluations asked) the budget; a run ended on its budget goes on. */
+  set_budget(budget: number): void;
   free(): void;
 }
 
@@ -336,7 +338,7 @@ export class StudyRun {
   }
 
   /** Goes on with the opened run (paused, cancelled, or interrupted by a reload). */
-  resume(workers?: number): void {
+  resume(workers?: number, budget?: number): void {
     const record = this.record;
     if (!record) throw new Error('no run to resume: start one');
     if (this.phaseNow === 'pausing') {
@@ -347,10 +349,24 @@ export class StudyRun {
       return;
     }
     if (this.active) return;
-    if (record.status === 'finished') throw new Error('the run is finished: start a new one');
+    const current = record.budget ?? record.design.glods_config.budget;
+    const raise = budget !== undefined && Math.floor(budget) !== current;
+    if (record.status === 'finished' && !(raise && Math.floor(budget!) > current)) {
+      throw new Error('the run is finished: raise the budget to go on, or start a new one');
+    }
     if (!this.optimizer) {
       if (!record.glods_state) throw new Error('the stored run has no GLODS state: start a new one');
       this.optimizer = this.deps.glods.restore(record.glods_state);
+    }
+    if (raise) {
+      this.optimizer.set_budget(Math.floor(budget!));
+      record.budget = Math.floor(budget!);
+      record.glods_state = this.optimizer.state_json();
+      if (record.status === 'finished') {
+        if (this.optimizer.is_finished()) throw new Error(`GLODS does not go on: ${this.optimizer.finish_message() ?? 'it has ended'}`);
+        record.status = 'paused';
+        record.finish_message = null;
+      }
     }
     this.problemText = null;
     this.run(workers ?? record.workers);

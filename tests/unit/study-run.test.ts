@@ -320,6 +320,27 @@ describe('a study run on the worker pool', () => {
     expect(fingerprintOf(run.current!)).toBe(direct(runConfig(design, { budget: BUDGET, pollBatch: POLL_BATCH })).fingerprint);
   });
 
+  it('goes on past its budget when the budget is raised on resume, evaluating only the new points', async () => {
+    const { run, log, store } = newRun(2);
+    await run.start(study, { budget: 20, workers: 2, pollBatch: POLL_BATCH });
+    await run.settled();
+    expect(run.current!.status).toBe('finished');
+    expect(() => run.resume(2)).toThrow(/raise the budget/);
+    expect(() => run.resume(2, 20)).toThrow(/raise the budget/);
+    run.resume(2, BUDGET);
+    await run.settled();
+    const record = run.current!;
+    expect(record.status).toBe('finished');
+    expect(record.budget).toBe(BUDGET);
+    expect(record.finish_message).toMatch(/budget of 40/);
+    // Ids 0..39, each launched once: the first 20 were not evaluated again.
+    expect(evaluateIds(log).filter((id) => id === null)).toHaveLength(1);
+    expect(sorted(evaluateIds(log).slice(1) as number[])).toEqual(range(BUDGET));
+    expect(sorted(glodsIds(record))).toEqual(range(BUDGET));
+    expect(sorted(toldIds(record.glods_state!))).toEqual(range(BUDGET));
+    expect(await store.get(studyKey(study))).toEqual(record);
+  });
+
   it('cancels: terminates the busy workers, does not tell their points, and re-evaluates them on resume', async () => {
     const { run, pool, store, log } = newRun(3);
     const reached = when((r) => glodsIds(r).length >= 3);

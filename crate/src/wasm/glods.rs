@@ -81,6 +81,12 @@ impl GlodsOptimizer {
             .map_err(|e| JsError::new(&format!("glods tell: {e}")))
     }
 
+    /// Changes the budget (at least the evaluations already asked); a run that ended on its
+    /// budget goes on when the new one is larger.
+    pub fn set_budget(&mut self, budget: usize) -> Result<(), JsError> {
+        self.inner.set_budget(budget).map_err(|e| JsError::new(&format!("glods budget: {e}")))
+    }
+
     /// The full state as JSON.
     pub fn state_json(&self) -> String {
         self.inner.state_json()
