@@ -129,14 +129,19 @@ export class WorkerPool {
     return started;
   }
 
+  /** Marks the slot idle. */
+  private release(slot: Slot): void {
+    slot.task = null;
+    slot.state.label = null;
+    slot.state.progress = 0;
+  }
+
   private replace(slot: Slot, reason: Error): void {
     const task = slot.task;
-    slot.task = null;
+    this.release(slot);
     void slot.client?.then((client) => client.terminate(), () => undefined);
     slot.client = this.start();
     slot.state.generation += 1;
-    slot.state.label = null;
-    slot.state.progress = 0;
     task?.reject(reason);
   }
 
@@ -169,9 +174,7 @@ export class WorkerPool {
       .then(
         (value) => {
           if (!current()) return;
-          slot.task = null;
-          slot.state.label = null;
-          slot.state.progress = 0;
+          this.release(slot);
           slot.state.done += 1;
           task.resolve(value);
           this.changed();
@@ -185,9 +188,7 @@ export class WorkerPool {
             // it, and report the task as failed.
             this.replace(slot, failure);
           } else {
-            slot.task = null;
-            slot.state.label = null;
-            slot.state.progress = 0;
+            this.release(slot);
             task.reject(failure);
           }
           this.changed();

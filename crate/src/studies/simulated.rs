@@ -7,7 +7,7 @@
 
 use super::{CaseError, CaseOutcome, CaseResult, Derailment, RunCase};
 use crate::objective::RunCost;
-use crate::simulate::{Scenario, Simulation, SimulationSettings};
+use crate::simulate::{Scenario, SimulateError, Simulation, SimulationSettings};
 use crate::study::Study;
 
 /// Steps per [`Simulation::advance`] call.
@@ -41,25 +41,28 @@ impl RunCase for SimulatedRun<'_> {
         let mut simulation = Simulation::new(scenario, &self.settings)
             .map_err(|e| CaseError::Failed(e.to_string()))?;
         simulation.run_to_end(CHUNK_STEPS);
-        let summary = simulation.summary();
-        let cost = RunCost {
-            steps: summary.steps,
-            rhs_evaluations: summary.rhs_evaluations,
-            simulated_time_s: summary.simulated_time_s,
-            wall_time_s: None,
-        };
-        let result = match simulation.derailment() {
-            Some(d) => CaseResult::Derailed(Derailment {
-                reason: d.message.clone(),
-                distance_m: d.distance_m,
-                time_s: d.time_s,
-            }),
-            None => CaseResult::Completed(
-                simulation
-                    .recording()
-                    .map_err(|e| CaseError::Failed(e.to_string()))?,
-            ),
-        };
-        Ok(CaseOutcome { result, cost })
+        outcome_of(&simulation).map_err(|e| CaseError::Failed(e.to_string()))
     }
+}
+
+/// A finished simulation as a case outcome: its recording, or the derailment it reported, and
+/// the integrator's cost (no wall time). Shared with the wasm `SimulationRun`, which advances
+/// the run itself in chunks.
+pub fn outcome_of(simulation: &Simulation) -> Result<CaseOutcome, SimulateError> {
+    let summary = simulation.summary();
+    let cost = RunCost {
+        steps: summary.steps,
+        rhs_evaluations: summary.rhs_evaluations,
+        simulated_time_s: summary.simulated_time_s,
+        wall_time_s: None,
+    };
+    let result = match simulation.derailment() {
+        Some(d) => CaseResult::Derailed(Derailment {
+            reason: d.message.clone(),
+            distance_m: d.distance_m,
+            time_s: d.time_s,
+        }),
+        None => CaseResult::Completed(simulation.recording()?),
+    };
+    Ok(CaseOutcome { result, cost })
 }

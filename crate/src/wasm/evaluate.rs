@@ -18,7 +18,7 @@ use wasm_bindgen::prelude::*;
 use super::simulate::SimulationRun;
 use crate::objective::{RunCost, Weights};
 use crate::simulate::current_design_point;
-use crate::studies::{self, CaseCv, CaseOutcome, CaseResult, Derailment};
+use crate::studies::{self, CaseCv, CaseOutcome};
 use crate::study::{self, DesignVariableKind};
 use crate::study_optimization::glods_config;
 
@@ -152,22 +152,7 @@ impl SimulationRun {
                 "the run has not finished yet (advance it to the end of the track first)",
             ));
         }
-        let summary = simulation.summary();
-        let cost = RunCost {
-            steps: summary.steps,
-            rhs_evaluations: summary.rhs_evaluations,
-            simulated_time_s: summary.simulated_time_s,
-            wall_time_s: None,
-        };
-        let result = match simulation.derailment() {
-            Some(d) => CaseResult::Derailed(Derailment {
-                reason: d.message.clone(),
-                distance_m: d.distance_m,
-                time_s: d.time_s,
-            }),
-            None => CaseResult::Completed(simulation.recording().map_err(js_error)?),
-        };
-        Ok(CaseOutcome { result, cost })
+        studies::simulated::outcome_of(simulation).map_err(js_error)
     }
 
     fn cv(&self) -> Result<(CaseCv, RunCost), JsError> {
