@@ -2,7 +2,11 @@
 // the URL fragment) as a summary with the track plots, and imports, exports and shares studies.
 //
 // The wasm is compiled once here (WebAssembly.compileStreaming) and the compiled module is handed
-// to the worker, so later pools of workers share one compilation. Every study goes through the
+// to the page's solver worker and to the page's one WorkerPool (web/pool.ts), so every worker
+// shares one compilation. The one pool runs the study run's design points (group "study run"),
+// the preliminary studies' cases (group "studies: <kind>") and the time histories (group "time
+// histories"), so the worker count of the run card is what the page uses of the machine; each
+// cancels only its own group. Every study goes through the
 // solver's validate_study before it is shown; a study that does not validate, or a link that
 // cannot be read, leaves the study on screen in place and says what is wrong.
 
@@ -61,6 +65,7 @@ let editor: StudyEditor | null = null;
 let run: RunView | null = null;
 let results: ResultsView | null = null;
 let pendingResults: StudyRecord | null = null;
+let poolInUse: WorkerPool | null = null;
 
 /**
  * Shows a study's results (web/results.ts): the study run calls it after every evaluation
@@ -84,15 +89,14 @@ export function clearResults(): void {
   results?.clear();
 }
 
-/** The results card and the time-histories card; time histories run in a worker of their own. */
-function startResults(module: WebAssembly.Module): void {
-  let pool: WorkerPool | null = null;
+/** The pool group of the time histories. */
+const TIME_HISTORIES_GROUP = 'time histories';
+
+/** The results card and the time-histories card; time histories run in the page's pool. */
+function startResults(pool: WorkerPool): void {
   const simulateChannels = channelsSimulator(
     (method, params) => solver.call(method, params),
-    (params, onProgress) => {
-      pool ??= new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'time-histories' }), module, 1);
-      return pool.run('simulate_channels', params, { label: 'time histories', onProgress });
-    },
+    (params, onProgress) => pool.run('simulate_channels', params, { label: 'time histories', group: TIME_HISTORIES_GROUP, onProgress }),
   );
   const view = new ResultsView(byId('results'), { simulateChannels, timeHistories: byId('time-histories') });
   const asItStands = byId<HTMLButtonElement>('th-study');
@@ -350,12 +354,13 @@ async function boot(): Promise<void> {
       return true;
     },
   });
-  run = await RunView.create(module, byId('run'));
-  // The page's worker pool: the preliminary studies run their cases on it.
+  // The page's one worker pool (workers start with their first task), sized by the run card.
   const pool = new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'pool' }), module, WorkerPool.defaultSize());
+  poolInUse = pool;
+  run = await RunView.create(module, byId('run'), pool);
   studies = new StudiesView(byId('studies-view'), { pool, solver: () => solver });
   wireControls();
-  startResults(module);
+  startResults(pool);
   // The results card follows the study run, and an opened results link; the share button carries
   // what the card shows.
   onRecordChange(showResults);
@@ -371,6 +376,8 @@ async function boot(): Promise<void> {
 const hooks = window as unknown as { __railopt?: Record<string, unknown> };
 hooks.__railopt = Object.assign(hooks.__railopt ?? {}, {
   sharedResults: () => lastSharedResults(),
+  /** The page's pool: its size, the tasks queued, and per worker what it does and has done. */
+  pool: () => (poolInUse ? { size: poolInUse.size, busy: poolInUse.busy, queued: poolInUse.queued, states: poolInUse.states() } : null),
   provideResults: (record: StudyRecord | null) => provideResults(() => record),
 });
 

@@ -11,12 +11,20 @@
 // going, showing another study does not stop it: the card stays on the running study and takes
 // the new one when the run is paused, cancelled or finished.
 //
+// The pool is the page's one WorkerPool (web/pool.ts), shared with the preliminary studies and
+// the time histories: the card's worker count sizes it (`resize`, when a valid count is typed,
+// when a stored run's count is shown, and at Start / Resume), the run's points go in under the
+// StudyRun's group, and the worker list shows every worker of the pool, whatever it is doing
+// (a preliminary study's case carries its study's name in its label).
+//
 // The card exposes its state to observers and the browser tests as data attributes of
 // `section#run`: data-phase (StudyRun phase), data-status (stored status), data-done (GLODS
-// evaluations recorded), data-busy (workers busy), data-launched (evaluations sent this session), data-opened (GLODS evaluations stored when the
-// run was opened from the store).
+// evaluations recorded), data-busy (workers busy with this run's points), data-pool-busy
+// (workers of the pool busy with anything), data-pool-size (workers of the pool), data-launched
+// (evaluations sent this session), data-opened (GLODS evaluations stored when the run was opened
+// from the store).
 
-import { WorkerPool } from './pool';
+import type { WorkerPool } from './pool';
 import type { StudyRecord } from './records';
 import { IndexedDbStore, MemoryStore, type StudyStore } from './store';
 import { StudyRun, loadGlodsApi, type GlodsApi, type RunPhase, type RunSettings, type RunStats } from './study-run';
@@ -79,7 +87,6 @@ function wholeNumber(input: HTMLInputElement, min: number, max: number): number 
 
 export class RunView {
   private readonly run: StudyRun;
-  private pool: WorkerPool | null = null;
   private study: string | null = null;
   /** A study shown while another one runs: taken when the run stops. */
   private waiting: string | null = null;
@@ -89,19 +96,24 @@ export class RunView {
   private actionProblem: string | null = null;
 
   private constructor(
-    private readonly module: WebAssembly.Module,
+    private readonly pool: WorkerPool,
     private readonly glods: GlodsApi,
     store: StudyStore,
     private readonly ui: Elements,
   ) {
     this.run = new StudyRun({ glods, store, pool: (workers) => this.poolOf(workers) });
     this.run.onChange(() => this.changed());
+    pool.onChange(() => this.changed());
     this.wire();
     this.render();
   }
 
-  /** Loads GLODS into the page's thread, opens the IndexedDB store and wires the card `root`. */
-  static async create(module: WebAssembly.Module, root: HTMLElement): Promise<RunView> {
+  /**
+   * Loads GLODS into the page's thread (from the compiled `module`), opens the IndexedDB store
+   * and wires the card `root`; the run evaluates on `pool`, the page's one pool, which the
+   * card's worker count sizes.
+   */
+  static async create(module: WebAssembly.Module, root: HTMLElement, pool: WorkerPool): Promise<RunView> {
     const glods = await loadGlodsApi(module);
     let store: StudyStore;
     let note: string | null = null;
@@ -128,9 +140,9 @@ export class RunView {
       slots: within(root, 'run-slots'),
       problem: within(root, 'run-problem'),
     };
-    const view = new RunView(module, glods, store, ui);
+    const view = new RunView(pool, glods, store, ui);
     view.storeNote = note;
-    ui.workers.value = String(WorkerPool.defaultSize());
+    ui.workers.value = String(pool.size);
     return view;
   }
 
@@ -174,6 +186,14 @@ export class RunView {
     this.ui.budget.value = String(record?.budget ?? design?.glods_config.budget ?? 100);
     this.ui.pollBatch.value = String(record?.poll_batch ?? 2 * n);
     if (record && record.status !== 'finished' && record.workers > 0) this.ui.workers.value = String(record.workers);
+    this.sizePool();
+  }
+
+  /** Sizes the shared pool to the worker count in the field, when it is valid and no run is going. */
+  private sizePool(): void {
+    if (this.run.active) return;
+    const workers = wholeNumber(this.ui.workers, 1, 64);
+    if (typeof workers === 'number' && workers !== this.pool.size) this.pool.resize(workers);
   }
 
   /** The settings in the fields, or null (with the messages next to the fields). */
@@ -195,17 +215,10 @@ export class RunView {
     return { budget: checks[0]![2] as number, workers: checks[1]![2] as number, pollBatch: checks[2]![2] as number };
   }
 
+  /** The shared pool, sized to the run's worker count (tasks in flight are not lost). */
   private poolOf(workers: number): WorkerPool {
-    if (this.pool && this.pool.size === workers) return this.pool;
-    this.pool?.dispose();
-    const pool = new WorkerPool(
-      () => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'study worker' }),
-      this.module,
-      workers,
-    );
-    pool.onChange(() => this.changed());
-    this.pool = pool;
-    return pool;
+    if (this.pool.size !== workers) this.pool.resize(workers);
+    return this.pool;
   }
 
   private wire(): void {
@@ -236,6 +249,7 @@ export class RunView {
     for (const input of [this.ui.budget, this.ui.workers, this.ui.pollBatch]) {
       input.addEventListener('input', () => {
         this.settings();
+        if (input === this.ui.workers) this.sizePool();
         this.render();
       });
     }
@@ -292,12 +306,13 @@ export class RunView {
     ui.pollBatch.disabled = active;
     ui.workers.disabled = active;
 
-    const busy = this.pool?.busy ?? 0;
     Object.assign(ui.root.dataset, {
       phase: stats.phase,
       status: record?.status ?? 'none',
       done: String(stats.done),
-      busy: String(busy),
+      busy: String(this.pool.busyIn(this.run.group)),
+      poolBusy: String(this.pool.busy),
+      poolSize: String(this.pool.size),
       launched: String(stats.launched),
       opened: String(stats.opened),
     });
@@ -350,7 +365,7 @@ export class RunView {
   }
 
   private renderSlots(): void {
-    const states = this.pool?.states() ?? [];
+    const states = this.pool.states();
     const items = states.map((slot) => {
       const item = document.createElement('li');
       item.className = slot.label ? 'slot busy' : 'slot';
@@ -366,7 +381,7 @@ export class RunView {
       share.textContent = slot.label ? `${Math.round(slot.progress * 100)} %` : '';
       const label = document.createElement('span');
       label.className = 'slot-label';
-      label.textContent = slot.label ?? 'idle';
+      label.textContent = (slot.label ?? 'idle') + (slot.retiring ? ' (leaves the pool after this task)' : '');
       item.append(name, bar, share, label);
       return item;
     });

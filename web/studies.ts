@@ -2,14 +2,20 @@
 // Figures 11, 12), track length (§4.2, Figures 14–17) and sensitivity (§4.4, Table 6, Figures 18,
 // 19). Each study is planned by the solver (crate/src/wasm/studies.rs: the same plan as the
 // native `railopt screening|track-length|sensitivity`), its independent cases run in parallel in
-// the page's worker pool (`run_case_cv`, one case per worker), and the solver aggregates the
+// the page's one worker pool (`run_case_cv`, one case per worker; the pool the study run uses,
+// sized by the run card's worker count), and the solver aggregates the
 // CaseCvs into the native result, which is drawn (uPlot) and tabulated (CSV and PNG exports).
 //
 // The run is of the study on screen, with the number of track repeats chosen here (default the
 // study's) for the screening and the sensitivity, and N sections for the track length. The time
 // estimate is the plan's simulated time (track length / V(NCA) per case) over a simulation rate
 // measured on this page's runs (simulated seconds per wall second per worker), starting from
-// DEFAULT_RATE until a run has finished. Cancel stops every task of the pool (pool.cancelAll()).
+// DEFAULT_RATE until a run has finished.
+//
+// Each study's cases go into the pool under the group `studies: <kind>` (studyGroup): a study
+// started while the optimisation runs shares the workers with it (web/pool.ts gives each active
+// group about an equal share), and its Cancel stops only its own cases
+// (pool.cancelGroup(group)); the run and the other studies go on.
 
 import type {
   CaseRunInput,
@@ -31,6 +37,11 @@ import { drawBars, drawLines, PALETTE, plotPng, type StudyPlot } from './studies
 export const DEFAULT_RATE = 6.5;
 
 type Kind = 'screening' | 'track_length' | 'sensitivity';
+
+/** The pool group of a preliminary study's cases. */
+export function studyGroup(kind: Kind): string {
+  return `studies: ${kind}`;
+}
 type RunState = 'idle' | 'running' | 'done' | 'cancelled' | 'failed';
 
 export interface StudiesContext {
@@ -228,7 +239,7 @@ class Panel<R> {
     const progress = element('div', { className: 'studies-progress' }, this.bar, this.count);
     this.root.append(controls, this.estimate, progress, this.workers, this.problem, this.plots, this.notes, this.table, this.exports);
     this.run.addEventListener('click', () => void this.start());
-    this.cancel.addEventListener('click', () => this.context.pool.cancelAll());
+    this.cancel.addEventListener('click', () => this.context.pool.cancelGroup(studyGroup(spec.kind)));
     for (const control of spec.controls) control.addEventListener('input', () => this.replan());
     this.context.pool.onChange(() => this.showWorkers());
   }
@@ -279,7 +290,7 @@ class Panel<R> {
   private showWorkers(): void {
     const prefix = `${this.spec.title}: `;
     const items = this.context.pool.states().map((slot) => {
-      const mine = slot.label?.startsWith(prefix) ?? false;
+      const mine = slot.group === studyGroup(this.spec.kind) && slot.label !== null;
       const what = slot.label === null ? 'idle' : mine ? `${slot.label.slice(prefix.length)} — ${Math.round(slot.progress * 100)} %` : `busy (${slot.label})`;
       const item = element('li', { className: mine ? 'mine' : '' }, `worker ${slot.index + 1}: ${what}`);
       if (mine) item.append(element('progress', { max: 1, value: slot.progress }));
@@ -310,6 +321,7 @@ class Panel<R> {
           pool
             .run('run_case_cv', { name: c.name, study: c.study }, {
               label: `${this.spec.title}: ${c.name}`,
+              group: studyGroup(this.spec.kind),
               onProgress: (p) => {
                 share.set(c.name, Math.min(p, 0.999));
                 update();

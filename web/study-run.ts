@@ -25,8 +25,10 @@
 //     written in one transaction, so what GLODS was told and what is stored always agree.
 //
 // Pause: no new point is fed; the points in flight finish and are stored; then status paused.
-// Cancel: `pool.cancelAll()` terminates the busy workers (they are replaced); their points are
-// not told; status cancelled. Resume (after pause, cancel, a reload or a closed tab): GLODS is
+// Cancel: `pool.cancelGroup(group)` terminates the workers busy with this run's points (they are
+// replaced) and drops its queued points; their points are not told; status cancelled. The pool
+// is the page's one pool (web/pool.ts): the preliminary studies and the time histories share it
+// under their own groups, and the run's cancel leaves their tasks running. Resume (after pause, cancel, a reload or a closed tab): GLODS is
 // restored from the stored state and `ask()` returns exactly the points of the pending batch
 // that were not told yet, which are evaluated again; nothing told is evaluated twice.
 //
@@ -85,8 +87,11 @@ export interface GlodsApi {
 export interface PoolLike {
   readonly size: number;
   readonly busy: number;
+  /** Tasks of `group` in flight. */
+  busyIn(group: string): number;
   run<M extends Method>(method: M, params: Params<M>, options: TaskOptions): Promise<Result<M>>;
-  cancelAll(): void;
+  /** Cancels only the tasks of `group` (the run's own points). */
+  cancelGroup(group: string): void;
   states(): SlotState[];
   onChange(listener: () => void): () => void;
 }
@@ -233,11 +238,16 @@ export function runConfig(design: StudyDesign, settings: Pick<RunSettings, 'budg
 export interface StudyRunDeps {
   glods: GlodsApi;
   store: StudyStore;
-  /** The pool to evaluate on, of `workers` workers (may return the same pool again). */
+  /** The pool to evaluate on, of `workers` workers (the page's one pool, resized). */
   pool(workers: number): PoolLike;
+  /** The pool group of this run's tasks (RUN_GROUP when absent): cancel cancels only these. */
+  group?: string;
   /** Clock in ms (Date.now). */
   now?: () => number;
 }
+
+/** The pool group of a study run's evaluations. */
+export const RUN_GROUP = 'study run';
 
 /** One study's run: start, pause, resume, cancel; the record and the live figures. */
 export class StudyRun {
@@ -257,9 +267,12 @@ export class StudyRun {
   private readonly listeners = new Set<() => void>();
   private waiters: (() => void)[] = [];
   private readonly now: () => number;
+  /** The pool group of this run's evaluations. */
+  readonly group: string;
 
   constructor(private readonly deps: StudyRunDeps) {
     this.now = deps.now ?? Date.now;
+    this.group = deps.group ?? RUN_GROUP;
   }
 
   get phase(): RunPhase {
@@ -380,13 +393,13 @@ export class StudyRun {
     this.pump();
   }
 
-  /** Terminates the busy workers (replaced by fresh ones); their points are not told. */
+  /** Terminates the workers busy with this run's points (replaced by fresh ones); their points are not told. */
   cancel(): void {
     if (!this.active || !this.poolInUse) return;
     this.epoch += 1;
     this.queue = [];
     this.inFlight.clear();
-    this.poolInUse.cancelAll();
+    this.poolInUse.cancelGroup(this.group);
     this.settle('cancelled');
   }
 
@@ -509,7 +522,7 @@ export class StudyRun {
       .run(
         'evaluate',
         { study: record.study, x: null, weights: derive ? null : record.weights, derive_weights: derive },
-        { label: pointLabel(null, null) },
+        { label: pointLabel(null, null), group: this.group },
       )
       .then(
         (result) => this.referenceArrived(epoch, result, null),
@@ -550,7 +563,7 @@ export class StudyRun {
       .run(
         'evaluate',
         { study: record.study, x: point.x, weights: record.weights, derive_weights: false },
-        { label: pointLabel(point.id, point.x) },
+        { label: pointLabel(point.id, point.x), group: this.group },
       )
       .then(
         (result) => this.arrived(epoch, point, result, null),

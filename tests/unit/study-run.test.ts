@@ -4,7 +4,8 @@
 // evaluated exactly once, the evaluations are those of GLODS driven directly (bit for bit, the
 // same fingerprint) whatever the worker count and the order results arrive in, failed and
 // derailed runs are recorded and the study goes on, and pause, cancel and resume from a stored
-// state re-evaluate exactly the points GLODS was not told.
+// state re-evaluate exactly the points GLODS was not told; on a pool shared with a preliminary
+// study, cancel stops only the run's points and the study's case completes.
 
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -15,7 +16,7 @@ import type { CaseCv, Evaluation, Method, Params, Request, Result, StudyDesign }
 import { WorkerPool, type TaskOptions } from '../../web/pool';
 import type { StudyRecord } from '../../web/records';
 import { MemoryStore, fnv1a64, studyKey } from '../../web/store';
-import { StudyRun, currentRecord, loadGlodsApi, onRecordChange, onRecordCleared, runConfig, toldIds, type GlodsApi, type PoolLike } from '../../web/study-run';
+import { RUN_GROUP, StudyRun, currentRecord, loadGlodsApi, onRecordChange, onRecordCleared, runConfig, toldIds, type GlodsApi, type PoolLike } from '../../web/study-run';
 import { EMPTY_MODULE, LoopbackWorker, standIn } from './loopback';
 
 const ROOT = path.resolve(import.meta.dirname, '../..');
@@ -370,6 +371,51 @@ describe('a study run on the worker pool', () => {
     for (const id of told) expect(after).not.toContain(id);
     expect(sorted(glodsIds(run.current!))).toEqual(range(BUDGET));
     expect(fingerprintOf(run.current!)).toBe(direct(runConfig(design, { budget: BUDGET, pollBatch: POLL_BATCH })).fingerprint);
+  });
+
+  it('shares its pool: cancel stops only the run\'s points, another group\'s case completes, resume resizes the pool', async () => {
+    // A preliminary study's case (tagged by its x, not a point GLODS asks for) that waits for a gate.
+    const CASE_X = [0.5e6, 0.5e6, 0.5e6, 0.123];
+    let openGate!: () => void;
+    const gate = new Promise<void>((resolve) => (openGate = resolve));
+    class SharedWorker extends BowlWorker {
+      override postMessage(message: unknown): void {
+        const request = message as Request;
+        const x = request.method === 'evaluate' ? (request.params as Params<'evaluate'>).x : null;
+        if (x && x.every((v, i) => v === CASE_X[i])) void gate.then(() => super.postMessage(message));
+        else super.postMessage(message);
+      }
+    }
+    const pool = new WorkerPool(() => new SharedWorker(), EMPTY_MODULE, 3);
+    const store = new MemoryStore();
+    const run = new StudyRun({ glods, store, pool: (workers) => (pool.resize(workers), pool) });
+    const SCREENING = 'studies: screening';
+    const other = pool.run('evaluate', { study, x: CASE_X, weights: null, derive_weights: false }, { label: 'Screening: T1', group: SCREENING });
+    const reached = when((r) => glodsIds(r).length >= 3);
+    await run.start(study, { budget: BUDGET, workers: 3, pollBatch: POLL_BATCH });
+    await reached;
+    expect(pool.busyIn(SCREENING)).toBe(1);
+    expect(pool.busyIn(RUN_GROUP) + pool.queuedIn(RUN_GROUP), 'run points in the pool').toBeGreaterThan(0);
+    const screeningSlot = pool.states().find((s) => s.group === SCREENING)!;
+    run.cancel();
+    expect(run.phase).toBe('cancelled');
+    expect(pool.busyIn(RUN_GROUP)).toBe(0);
+    expect(pool.queuedIn(RUN_GROUP)).toBe(0);
+    // The screening case's worker was neither terminated nor replaced.
+    expect(pool.busyIn(SCREENING)).toBe(1);
+    expect(pool.states()[screeningSlot.index]!.generation).toBe(screeningSlot.generation);
+    openGate();
+    const result = await other;
+    expect(result.evaluation.f, 'the case\'s value (the stand-in bowl at CASE_X)').toBe(toldValue(CASE_X));
+    // Resume on 2 workers: the shared pool is resized, and the run is still GLODS' own run.
+    run.resume(2);
+    await run.settled();
+    expect(run.phase).toBe('finished');
+    expect(pool.size).toBe(2);
+    expect(run.current!.workers).toBe(2);
+    expect(sorted(glodsIds(run.current!))).toEqual(range(BUDGET));
+    expect(fingerprintOf(run.current!)).toBe(direct(runConfig(design, { budget: BUDGET, pollBatch: POLL_BATCH })).fingerprint);
+    pool.dispose();
   });
 
   it('resumes a run from its stored state (a closed tab) and re-evaluates only the untold points', async () => {
