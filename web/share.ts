@@ -3,7 +3,11 @@
 //
 //   #s1.<payload>   payload = base64url, no padding, of  deflate-raw(utf8(study)) ‖ crc32(utf8(study))
 //   #s2.<payload>   the same packing of  utf8(JSON {"study": "<study text>", "status": …,
-//                   "weights": "<eq. 11 weights, JSON text>" (when known), "evaluations": [compact rows]})
+//                   "weights": "<eq. 11 weights, JSON text>" (when known), "budget": <the run's
+//                   GLODS budget> (when known), "finish_message": "<GLODS' finish message>"
+//                   (when known), "evaluations": [compact rows]})
+//                   `budget` and `finish_message` came later within s2: links without them are read
+//                   as before (the results then count against the study's own budget).
 //
 // "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
@@ -50,6 +54,8 @@ export const STUDY_SCHEMA = 1;
 export const SHARE_DIGITS = 6;
 /** Longest derailment reason or failure message kept in an s2 row. */
 export const MAX_REASON_CHARS = 80;
+/** Longest GLODS finish message carried (e.g. "evaluation budget of 8 spent"). */
+export const MAX_FINISH_CHARS = 200;
 /** Longest weights text carried (the 16 × 2 weights of eq. 11 take about 700 characters). */
 export const MAX_WEIGHTS_CHARS = 8000;
 /** Longest fragment (without '#') that still carries the evaluations. */
@@ -306,6 +312,10 @@ export interface SharedLink {
   status?: StudyStatus;
   /** The eq. (11) weights the evaluations were scored with (JSON text), when the link has them. */
   weights?: string;
+  /** The run's GLODS budget, when the link has it (the study's own budget may differ). */
+  budget?: number;
+  /** GLODS' finish message of the run, when the link has it. */
+  finishMessage?: string;
 }
 
 export type ShareDecodeResult = { ok: true; link: SharedLink } | { ok: false; error: ShareError };
@@ -381,7 +391,16 @@ export function encodeShare(study: string, record?: StudyRecord | null, maxChars
     return { fragment: studyOnly, evaluations: 0, dropped: false, fullLength: null };
   }
   const weights = record.weights !== null && record.weights.length <= MAX_WEIGHTS_CHARS ? record.weights : undefined;
-  const payload = JSON.stringify({ study: minified, status: record.status, weights, evaluations: record.evaluations.map(compactRow) });
+  const budget = Number.isSafeInteger(record.budget) && record.budget! >= 1 ? record.budget : undefined;
+  const finish = record.finish_message ? [...record.finish_message].slice(0, MAX_FINISH_CHARS).join('') : undefined;
+  const payload = JSON.stringify({
+    study: minified,
+    status: record.status,
+    weights,
+    budget,
+    finish_message: finish,
+    evaluations: record.evaluations.map(compactRow),
+  });
   const full = packLink(RESULTS_LINK_VERSION, payload);
   if (full.length <= maxChars) return { fragment: full, evaluations: record.evaluations.length, dropped: false, fullLength: null };
   return { fragment: studyOnly, evaluations: 0, dropped: true, fullLength: full.length };
@@ -504,6 +523,18 @@ function decodeShareUnchecked(fragment: string): ShareDecodeResult {
     }
     link.weights = payload.weights;
   }
+  if (payload.budget !== undefined) {
+    if (typeof payload.budget !== 'number' || !Number.isSafeInteger(payload.budget) || payload.budget < 1) {
+      return { ok: false, error: { kind: 'results', message: `the evaluations in the link are damaged: their budget ${JSON.stringify(payload.budget)} is not a whole number ≥ 1` } };
+    }
+    link.budget = payload.budget;
+  }
+  if (payload.finish_message !== undefined && payload.finish_message !== null) {
+    if (typeof payload.finish_message !== 'string') {
+      return { ok: false, error: { kind: 'results', message: 'the evaluations in the link are damaged: their finish message is not a text' } };
+    }
+    link.finishMessage = [...payload.finish_message].slice(0, MAX_FINISH_CHARS).join('');
+  }
   return { ok: true, link };
 }
 
@@ -588,7 +619,8 @@ export function checkEvaluations(link: SharedLink, design: StudyDesign): ShareEr
  * The StudyRecord of a shared study and its evaluations: `design` from the solver's
  * `study_design(study)`, CV tables rebuilt with the study's limits (ratio = value / limit, pass =
  * value ≤ limit, as the crate's CvCell), wall time and steps 0 (not carried), weights those of
- * the link, else the study's fixed weights, else null.
+ * the link, else the study's fixed weights, else null; the run's budget and finish message
+ * when the link has them.
  */
 export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now()): StudyRecord {
   const study = studyObject(link.study);
@@ -620,10 +652,11 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     glods_state: null,
     evaluations,
     status: link.status ?? 'finished',
-    finish_message: null,
+    finish_message: link.finishMessage ?? null,
     workers: 0,
     created: now,
     updated: now,
+    ...(link.budget === undefined ? {} : { budget: link.budget }),
   };
 }
 

@@ -2,13 +2,15 @@
 // evaluation within the stated rounding (SHARE_DIGITS = 6 significant digits, relative error
 // ≤ 5·10⁻⁶ of a decimal rounding), the evaluations are dropped — the study kept — beyond
 // MAX_LINK_CHARS, and damaged links, unknown format versions and foreign schemas give typed
-// errors naming what is wrong.
+// errors naming what is wrong; the run's GLODS budget and finish message travel with the
+// evaluations (and s2 links without them still open).
 
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { minifyJson } from '../../web/json-text';
 import type { EvaluationRecord, StudyRecord } from '../../web/records';
 import {
+  MAX_FINISH_CHARS,
   MAX_LINK_CHARS,
   MAX_REASON_CHARS,
   RESULTS_LINK_PREFIX,
@@ -286,6 +288,38 @@ describe('study links with evaluations (#s2.)', () => {
       message: 'the evaluations in the link do not fit the study: evaluation 2 has 2 design values, the study has 4 design variables',
     });
     expect(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', weights: 7, evaluations: [] })))).toMatchObject({ ok: false, error: { kind: 'results' } });
+  });
+
+  it('carries the run\'s GLODS budget and finish message; reads s2 links that have neither', () => {
+    const study = studyText('budget');
+    // A run of budget 8 of a study whose own budget is 431 (DESIGN.glods_config.budget).
+    const run = { ...record(study, []), budget: 8, finish_message: 'evaluation budget of 8 spent' };
+    const link = decoded(decodeShare(encodeShare(study, run).fragment));
+    expect(link.budget).toBe(8);
+    expect(link.finishMessage).toBe('evaluation budget of 8 spent');
+    const rebuilt = sharedRecord(link, DESIGN);
+    expect(rebuilt.budget).toBe(8);
+    expect(rebuilt.finish_message).toBe('evaluation budget of 8 spent');
+    // A long message is cut to MAX_FINISH_CHARS characters.
+    const long = decoded(decodeShare(encodeShare(study, { ...run, finish_message: 'é'.repeat(MAX_FINISH_CHARS + 50) }).fragment));
+    expect([...long.finishMessage!]).toHaveLength(MAX_FINISH_CHARS);
+    // An s2 link from before: no budget, no message; the record has no budget of its own.
+    const older = decoded(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', status: 'finished', evaluations: [] }))));
+    expect(older.budget).toBeUndefined();
+    expect(older.finishMessage).toBeUndefined();
+    const olderRecord = sharedRecord(older, DESIGN);
+    expect('budget' in olderRecord).toBe(false);
+    expect(olderRecord.finish_message).toBeNull();
+    for (const budget of [0, 2.5, '8', -1]) {
+      expect(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', budget, evaluations: [] })))).toEqual({
+        ok: false,
+        error: { kind: 'results', message: `the evaluations in the link are damaged: their budget ${JSON.stringify(budget)} is not a whole number ≥ 1` },
+      });
+    }
+    expect(decodeShare(packLink(2, JSON.stringify({ study: '{"schema":1}', finish_message: 3, evaluations: [] })))).toMatchObject({
+      ok: false,
+      error: { kind: 'results', message: 'the evaluations in the link are damaged: their finish message is not a text' },
+    });
   });
 
   it('builds the StudyRecord the results view draws, CV tables with the study limits', () => {
