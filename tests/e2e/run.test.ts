@@ -3,7 +3,9 @@
 // completion in the page's workers and is stored in IndexedDB; a reload mid-run resumes without
 // losing or repeating an evaluation (the stored ids and wall times before and after); cancel
 // terminates the busy workers (no further progress, none busy), and Resume finishes the run
-// (budget 6 there).
+// (budget 6 there); a sensitivity study started while the run is in flight runs in the same pool
+// (never more pool workers than the run card's count), the run's Cancel leaves the study's case
+// running, the study's Cancel leaves the run running to completion.
 // No console or worker errors throughout.
 
 import { readFileSync } from 'node:fs';
@@ -71,6 +73,18 @@ async function stored(page: Page, name: string): Promise<Stored | null> {
       }),
     name,
   );
+}
+
+interface PoolView {
+  size: number;
+  busy: number;
+  queued: number;
+  states: { index: number; group: string | null; done: number; generation: number }[];
+}
+
+/** The page's one pool, through the page's test hook. */
+async function poolOf(page: Page): Promise<PoolView> {
+  return page.evaluate(() => (window as unknown as { __railopt: { pool(): PoolView } }).__railopt.pool());
 }
 
 async function card(page: Page): Promise<Record<string, string>> {
@@ -204,4 +218,70 @@ describe('the study run', () => {
     expect(problems).toEqual([]);
     await page.close();
   });
+
+  it('runs a preliminary study in the run\'s pool while the run is in flight; each Cancel stops only its own tasks', async () => {
+    const name = 'e2e: shared pool';
+    const { page, problems } = await open(link(name));
+    const SENS = '#studies-sensitivity';
+    const SENS_GROUP = 'studies: sensitivity';
+    const RUN_GROUP = 'study run';
+    await startRun(page, 6, 2);
+    await page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 1, undefined, { timeout: 30_000 });
+    expect(await card(page)).toMatchObject({ poolSize: '2' });
+    // The sensitivity of every design variable (53 runs): far longer than the test; it only has to be in flight.
+    await page.click('[data-tab="sensitivity"]');
+    await page.fill(`${SENS} .studies-field input >> nth=0`, '1');
+    await page.fill(`${SENS} .studies-field.wide input >> nth=1`, '');
+    await page.click(`${SENS} .studies-run`);
+    await page.waitForSelector(`${SENS}[data-run="running"] .studies-workers li.mine`, { timeout: 20_000 });
+    const shared = await poolOf(page);
+    expect(shared.size, 'the studies run in the run card\'s pool').toBe(2);
+    expect(shared.states.map((s) => s.group)).toContain(SENS_GROUP);
+    expect((await card(page)).phase, 'the run goes on beside the study').toBe('running');
+    // The solver worker and the two of the pool: no pool of its own for the studies (a terminated
+    // worker leaves Playwright's list when its close event arrives, hence the poll).
+    await expect.poll(() => page.workers().length, { timeout: 2_000 }).toBeLessThanOrEqual(3);
+
+    // Cancel the run: the sensitivity's case in flight keeps its worker and finishes.
+    await page.waitForFunction(
+      () => (window as unknown as { __railopt: { pool(): PoolView } }).__railopt.pool().states.some((s) => s.group === 'studies: sensitivity'),
+    );
+    const before = (await poolOf(page)).states.find((s) => s.group === SENS_GROUP)!;
+    await page.click('#run-cancel');
+    await page.waitForSelector('#run[data-phase="cancelled"][data-busy="0"]', { timeout: 2_000 });
+    const afterCancel = await poolOf(page);
+    expect(afterCancel.states.some((s) => s.group === RUN_GROUP), 'no run point left in the pool').toBe(false);
+    expect(afterCancel.states[before.index]!.generation, 'the study\'s worker was not replaced').toBe(before.generation);
+    expect(await page.getAttribute(SENS, 'data-run')).toBe('running');
+    await page.waitForFunction(
+      ({ index, done }) => (window as unknown as { __railopt: { pool(): PoolView } }).__railopt.pool().states[index]!.done > done,
+      { index: before.index, done: before.done },
+      { timeout: 30_000 },
+    );
+    expect((await poolOf(page)).states[before.index]!.generation).toBe(before.generation);
+
+    // Resume the run: both share the two workers; then cancel the study, and the run finishes.
+    await page.click('#run-resume');
+    await page.waitForFunction(
+      () => {
+        const groups = (window as unknown as { __railopt: { pool(): PoolView } }).__railopt.pool().states.map((s) => s.group);
+        return groups.includes('study run') && groups.includes('studies: sensitivity');
+      },
+      undefined,
+      { timeout: 30_000 },
+    );
+    await expect.poll(() => page.workers().length, { timeout: 2_000 }).toBeLessThanOrEqual(3);
+    const running = (await card(page)).done;
+    await page.click(`${SENS} .studies-cancel`);
+    await page.waitForSelector(`${SENS}[data-run="cancelled"]`, { timeout: 5_000 });
+    expect((await poolOf(page)).states.some((s) => s.group === SENS_GROUP), 'no sensitivity case left').toBe(false);
+    expect((await card(page)).phase).toBe('running');
+    await page.waitForSelector('#run[data-status="finished"]', { timeout: 45_000 });
+    expect(Number((await card(page)).done)).toBeGreaterThan(Number(running));
+    const finished = (await stored(page, name))!;
+    expect(sorted(finished.ids)).toEqual(range(6));
+    expect(finished.reference).toBe(1);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 120_000);
 });
