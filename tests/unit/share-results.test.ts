@@ -237,7 +237,11 @@ describe('study links with evaluations (#s2.)', () => {
         const i = at % data.length;
         const damaged = RESULTS_LINK_PREFIX + data.slice(0, i) + ch + data.slice(i + 1);
         const result = decodeShare(damaged);
-        if (result.ok) expect(damaged.slice(0, -1)).toBe(fragment.slice(0, -1));
+        // A changed character may leave the decoded text as it was (the last character's padding
+        // bits; bits of the deflate stream that do not change its output, seed 35783403 of
+        // fast-check hit one): the CRC-32 then matches, and the link must give exactly the
+        // original study and evaluations. Any other change is a typed error.
+        if (result.ok) expect(result.link).toEqual(decoded(decodeShare(fragment)));
         else expect(result.error.message.length).toBeGreaterThan(10);
         const truncated = decodeShare(fragment.slice(0, RESULTS_LINK_PREFIX.length + i));
         expect(truncated.ok).toBe(false);
