@@ -207,10 +207,10 @@ export class WorkerPool {
     this.pump();
   }
 
-  /** Stops every worker for good. */
+  /** Stops every worker for good (tasks in flight and queued reject with CancelledError). */
   dispose(): void {
-    this.cancelAll();
     this.disposed = true;
+    this.cancelAll();
     for (const slot of this.slots) void slot.client?.then((client) => client.terminate(), () => undefined);
   }
 
@@ -267,12 +267,18 @@ export class WorkerPool {
     }
   }
 
-  /** Terminates the slot's worker and rejects its task; a fresh worker takes its place (unless the slot retires). */
+  /**
+   * Terminates the slot's worker and rejects its task; a fresh worker takes its place (unless the
+   * slot retires, or the pool is disposed).
+   */
   private replace(slot: Slot, reason: Error): void {
     const task = slot.task;
     this.release(slot);
     if (slot.state.retiring) {
       this.remove(slot);
+    } else if (this.disposed) {
+      void slot.client?.then((client) => client.terminate(), () => undefined);
+      slot.client = null;
     } else {
       void slot.client?.then((client) => client.terminate(), () => undefined);
       slot.client = this.start();

@@ -142,7 +142,11 @@ describe('worker pool', () => {
     await expect(queued).rejects.toThrow('queued: cancelled');
     expect(count).toBe(2);
     expect(pool.states()[0]!.generation).toBe(2);
+    // Disposing with a task in flight rejects it and starts no worker in its place.
+    const last = pool.run('evaluate', evaluate([3]), { label: 'last' });
     pool.dispose();
+    await expect(last).rejects.toBeInstanceOf(CancelledError);
+    expect(count).toBe(2);
     await expect(pool.run('version', {}, { label: 'late' })).rejects.toBeInstanceOf(CancelledError);
   });
 
