@@ -10,7 +10,8 @@
 // study's) for the screening and the sensitivity, and N sections for the track length. The time
 // estimate is the plan's simulated time (track length / V(NCA) per case) over a simulation rate
 // measured on this page's runs (simulated seconds per wall second per worker), starting from
-// DEFAULT_RATE until a run has finished.
+// DEFAULT_RATE until a run has finished; it follows the pool's size (the run card's worker
+// count).
 //
 // Each study's cases go into the pool under the group `studies: <kind>` (studyGroup): a study
 // started while the optimisation runs shares the workers with it (web/pool.ts gives each active
@@ -241,7 +242,15 @@ class Panel<R> {
     this.run.addEventListener('click', () => void this.start());
     this.cancel.addEventListener('click', () => this.context.pool.cancelGroup(studyGroup(spec.kind)));
     for (const control of spec.controls) control.addEventListener('input', () => this.replan());
-    this.context.pool.onChange(() => this.showWorkers());
+    let size = this.context.pool.size;
+    this.context.pool.onChange(() => {
+      this.showWorkers();
+      // The run card resized the shared pool: the estimate is for the new worker count.
+      if (this.context.pool.size !== size) {
+        size = this.context.pool.size;
+        this.replan();
+      }
+    });
   }
 
   setStudy(study: string): void {

@@ -3,7 +3,8 @@
 // completion in the page's workers and is stored in IndexedDB; a reload mid-run resumes without
 // losing or repeating an evaluation (the stored ids and wall times before and after); cancel
 // terminates the busy workers (no further progress, none busy), and Resume finishes the run
-// (budget 6 there); a sensitivity study started while the run is in flight runs in the same pool
+// (budget 6 there); the run card's worker count sizes the page's one pool (the studies' estimate
+// follows it); a sensitivity study started while the run is in flight runs in the same pool
 // (never more pool workers than the run card's count), the run's Cancel leaves the study's case
 // running, the study's Cancel leaves the run running to completion.
 // No console or worker errors throughout.
@@ -225,13 +226,24 @@ describe('the study run', () => {
     const SENS = '#studies-sensitivity';
     const SENS_GROUP = 'studies: sensitivity';
     const RUN_GROUP = 'study run';
-    await startRun(page, 6, 2);
-    await page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 1, undefined, { timeout: 30_000 });
-    expect(await card(page)).toMatchObject({ poolSize: '2' });
     // The sensitivity of every design variable (53 runs): far longer than the test; it only has to be in flight.
     await page.click('[data-tab="sensitivity"]');
     await page.fill(`${SENS} .studies-field input >> nth=0`, '1');
     await page.fill(`${SENS} .studies-field.wide input >> nth=1`, '');
+    // The run card's worker count sizes the pool the studies use, and their estimate follows it.
+    await page.waitForSelector('#run-start:not([disabled])');
+    for (const workers of ['3', '2']) {
+      await page.fill('#run-workers', workers);
+      expect(await card(page)).toMatchObject({ poolSize: workers });
+      await page.waitForFunction(
+        ({ selector, n }) => new RegExp(`^53 runs.* on ${n} workers`).test(document.querySelector(`${selector} .studies-estimate`)?.textContent ?? ''),
+        { selector: SENS, n: workers },
+        { timeout: 10_000 },
+      );
+    }
+    await startRun(page, 6, 2);
+    await page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 1, undefined, { timeout: 30_000 });
+    expect(await card(page)).toMatchObject({ poolSize: '2' });
     await page.click(`${SENS} .studies-run`);
     await page.waitForSelector(`${SENS}[data-run="running"] .studies-workers li.mine`, { timeout: 20_000 });
     const shared = await poolOf(page);
