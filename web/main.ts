@@ -6,9 +6,9 @@
 // shares one compilation. The one pool runs the study run's design points (group "study run"),
 // the preliminary studies' cases (group "studies: <kind>") and the time histories (group "time
 // histories"), so the worker count of the run card is what the page uses of the machine; each
-// cancels only its own group. Every study goes through the
-// solver's validate_study before it is shown; a study that does not validate, or a link that
-// cannot be read, leaves the study on screen in place and says what is wrong.
+// cancels only its own group. Every study goes through the solver's validate_study before it is
+// shown; a study that does not validate, or a link that cannot be read, leaves the study on
+// screen in place and says what is wrong.
 
 import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';

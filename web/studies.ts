@@ -3,8 +3,8 @@
 // 19). Each study is planned by the solver (crate/src/wasm/studies.rs: the same plan as the
 // native `railopt screening|track-length|sensitivity`), its independent cases run in parallel in
 // the page's one worker pool (`run_case_cv`, one case per worker; the pool the study run uses,
-// sized by the run card's worker count), and the solver aggregates the
-// CaseCvs into the native result, which is drawn (uPlot) and tabulated (CSV and PNG exports).
+// sized by the run card's worker count), and the solver aggregates the CaseCvs into the native
+// result, which is drawn (uPlot) and tabulated (CSV and PNG exports).
 //
 // The run is of the study on screen, with the number of track repeats chosen here (default the
 // study's) for the screening and the sensitivity, and N sections for the track length. The time
@@ -15,7 +15,7 @@
 //
 // Each study's cases go into the pool under the group `studies: <kind>` (studyGroup): a study
 // started while the optimisation runs shares the workers with it (web/pool.ts gives each active
-// group about an equal share), and its Cancel stops only its own cases
+// group an equal share), and its Cancel stops only its own cases
 // (pool.cancelGroup(group)); the run and the other studies go on.
 
 import type {
@@ -43,6 +43,7 @@ type Kind = 'screening' | 'track_length' | 'sensitivity';
 export function studyGroup(kind: Kind): string {
   return `studies: ${kind}`;
 }
+
 type RunState = 'idle' | 'running' | 'done' | 'cancelled' | 'failed';
 
 export interface StudiesContext {
