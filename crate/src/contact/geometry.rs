@@ -316,26 +316,11 @@ pub(crate) const GLOBAL_STEP: f64 = 2.0e-3;
 /// local minimum inside: the contact, if any, belongs to the neighbouring region) unless
 /// `allow_boundary`.
 pub(crate) fn global_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> Option<Minimum> {
-    global_minimum_with_margin(frame, wheel, rail, lo, hi, allow_boundary).0
+    global_minima_sampled(frame, wheel, rail, &RegionSamples::new(wheel, lo, hi), allow_boundary).deepest()
 }
 
 /// Most samples of one global search.
 const MAXIMUM_SAMPLES: usize = 128;
-
-/// How close the competition of a global search is.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Competition {
-    /// Smallest gap difference (m) between the chosen minimum and another sampled local minimum
-    /// of the region (infinite when there is none).
-    pub margin: f64,
-    /// Relative lateral motion (m) that could close that margin: margin / |slope difference|
-    /// (a lateral shift Δy changes a gap by about −slope·Δy in the rail frame), the slope
-    /// difference taken at least 0.1.
-    pub lateral_allowance: f64,
-    /// The lowest sampled gap of the region (m), also when it lies on the boundary: a minimum
-    /// born later inside the region cannot start below it.
-    pub lowest_gap: f64,
-}
 
 /// The sample points of one region's global search and the wheel profile at each: a function
 /// of the wheel profile and the region alone, so a contact model computes it once (the
@@ -374,17 +359,42 @@ impl RegionSamples {
     }
 }
 
-/// As [`global_minimum`], also telling how close a competing contact is. Every sampled local
-/// minimum is refined (a sharp, conformal basin — the throat on the gauge corner — may hide
-/// its bottom between samples), and the lowest refined gap wins.
-pub(crate) fn global_minimum_with_margin(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, lo: f64, hi: f64, allow_boundary: bool) -> (Option<Minimum>, Competition) {
-    global_minimum_sampled(frame, wheel, rail, &RegionSamples::new(wheel, lo, hi), allow_boundary)
+/// Most local gap minima one region's global search keeps.
+pub(crate) const MAXIMUM_MINIMA: usize = 8;
+
+/// Every refined local gap minimum of one region (in the order of their samples, so by
+/// increasing `s`). Every sampled local minimum is refined (a sharp, conformal basin — the
+/// throat on the gauge corner — may hide its bottom between samples).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RegionSearch {
+    pub minima: [Option<Minimum>; MAXIMUM_MINIMA],
+    /// The lowest sampled gap of the region (m), also when it lies on the boundary: a minimum
+    /// born later inside the region cannot start below it.
+    pub lowest_gap: f64,
 }
 
-/// As [`global_minimum_with_margin`] on a region sampled beforehand: only the gap is computed
-/// at the samples (same bits as the full silhouette point), the full point where a sample
-/// starts a refinement.
-pub(crate) fn global_minimum_sampled(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, samples: &RegionSamples, allow_boundary: bool) -> (Option<Minimum>, Competition) {
+impl RegionSearch {
+    /// The minimum with the lowest gap (the first of equal ones).
+    pub fn deepest(&self) -> Option<Minimum> {
+        deepest_of(&self.minima)
+    }
+}
+
+/// The minimum with the lowest gap among `minima` (the first of equal ones).
+pub(crate) fn deepest_of(minima: &[Option<Minimum>]) -> Option<Minimum> {
+    let mut best: Option<Minimum> = None;
+    for m in minima.iter().flatten() {
+        if best.map_or(true, |b| m.point.gap < b.point.gap) {
+            best = Some(*m);
+        }
+    }
+    best
+}
+
+/// The global search of one region sampled beforehand ([`RegionSamples`]): only the gap is
+/// computed at the samples (same bits as the full silhouette point), the full point where a
+/// sample starts a refinement.
+pub(crate) fn global_minima_sampled(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, samples: &RegionSamples, allow_boundary: bool) -> RegionSearch {
     let count = samples.count;
     let mut gaps = [f64::INFINITY; MAXIMUM_SAMPLES];
     let mut lowest_gap = f64::INFINITY;
@@ -394,7 +404,7 @@ pub(crate) fn global_minimum_sampled(frame: &WheelFrame, wheel: &WheelProfile, r
     }
     // refine each sampled local minimum (boundaries included: an interior minimum may lie
     // within the first step)
-    let mut found: [Option<Minimum>; 8] = [None; 8];
+    let mut found: [Option<Minimum>; MAXIMUM_MINIMA] = [None; MAXIMUM_MINIMA];
     let mut n = 0;
     for i in 0..=count {
         let left_ok = i == 0 || gaps[i] <= gaps[i - 1];
@@ -409,24 +419,7 @@ pub(crate) fn global_minimum_sampled(frame: &WheelFrame, wheel: &WheelProfile, r
             }
         }
     }
-    let mut best: Option<Minimum> = None;
-    for m in found[..n].iter().flatten() {
-        if best.map_or(true, |b| m.point.gap < b.point.gap) {
-            best = Some(*m);
-        }
-    }
-    let mut margin = f64::INFINITY;
-    let mut lateral_allowance = f64::INFINITY;
-    if let Some(b) = best {
-        for m in found[..n].iter().flatten() {
-            if (m.s - b.s).abs() >= 1e-7 {
-                let difference = (m.point.gap - b.point.gap).max(0.0);
-                margin = margin.min(difference);
-                lateral_allowance = lateral_allowance.min(difference / (m.point.rail.slope - b.point.rail.slope).abs().max(0.1));
-            }
-        }
-    }
-    (best, Competition { margin, lateral_allowance, lowest_gap })
+    RegionSearch { minima: found, lowest_gap }
 }
 
 fn global_refine(frame: &WheelFrame, wheel: &WheelProfile, rail: &RailProfile, samples: &RegionSamples, best_index: usize, allow_boundary: bool) -> Option<Minimum> {
@@ -519,4 +512,127 @@ pub(crate) fn local_minimum(frame: &WheelFrame, wheel: &WheelProfile, rail: &Rai
         s += step;
     }
     None
+}
+
+
+/// The fixed nodes `s_j = lo + j·step` of a region of the wheel profile at which the
+/// interpenetration of a contact patch is sampled, and the wheel profile at each (computed
+/// once per contact model).
+///
+/// A contact's point is the centre of its patch: the average of the nodes where the rigid
+/// interpenetration d = −gap exceeds (1 − ε) δ, δ the deepest interpenetration (Kik and
+/// Piotrowski's virtual penetration, ε = 0.55), weighted by (d − (1 − ε) δ)³. On S1002 against
+/// 54E1 at 1:40 the gap function of the tread region has two or three local minima within a
+/// few µm of each other over 10 mm (lateral shifts of 0.6–0.7 mm and 4.3 mm): the deepest of
+/// them jumps by up to 10 mm, while the loaded patch, whose interpenetration (≈ 50 µm) covers
+/// them all, moves smoothly. Weighted over fixed nodes, the centre is a continuous function of
+/// the wheelset pose (a node enters and leaves the patch with weight zero), so the equations
+/// of motion have no jump there and the step-size control converges. The cube makes the
+/// weight C² where a node enters: for a Hertz patch of half-width w sampled every h, the
+/// centre's error against the exact one is below 0.3 µm at w/h = 3.4 and below 0.01 µm at
+/// w/h = 11. The patch's second moment gives its lateral curvature (see [`PatchAverage`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PatchNodes {
+    lo: f64,
+    /// Node spacing (m).
+    step: f64,
+    /// Wheel profile at node j.
+    profile: Vec<ProfilePoint>,
+}
+
+/// Most nodes one patch average visits on either side of a seed (40 mm of profile).
+const MAXIMUM_PATCH_HALF_NODES: usize = 80;
+
+/// The interpenetration-weighted averages of one contact patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PatchAverage {
+    /// Profile coordinate of the patch's centre (m): Σ w s / Σ w.
+    pub s: f64,
+    /// Weighted second moment of the profile coordinate about the centre (m²): for the
+    /// interpenetration of a Hertz patch, d(s) = δ − B_s (s − s0)², it is ε δ / (9 B_s) with the
+    /// weight (d − (1 − ε) δ)³, so it measures the patch's lateral curvature also where the
+    /// profiles are nearly conformal or their curvature jumps (joints of the profile arcs).
+    pub second_moment: f64,
+    /// Node spacing (m), for the resolution of the moment.
+    pub step: f64,
+}
+
+impl PatchNodes {
+    /// Nodes every `step` over `[lo, hi]`.
+    pub fn new(wheel: &WheelProfile, lo: f64, hi: f64, step: f64) -> PatchNodes {
+        let count = ((hi - lo) / step).floor().max(0.0) as usize;
+        let profile = (0..=count).map(|j| wheel.curve.eval(lo + step * j as f64)).collect();
+        PatchNodes { lo, step, profile }
+    }
+
+    #[inline]
+    fn at(&self, j: usize) -> f64 {
+        self.lo + self.step * j as f64
+    }
+
+    /// The patch around the penetrating minima `seeds` (gap < 0), restricted to the region
+    /// `[lo, hi]`: from each seed the nodes on both sides are visited while their
+    /// interpenetration exceeds `threshold` (m); the union of those node runs is averaged with
+    /// the weights (d − threshold)³. `None` when no node qualifies (a patch narrower than the
+    /// node spacing: the caller then takes the deepest point).
+    pub fn average(&self, frame: &WheelFrame, rail: &RailProfile, region: (f64, f64), seeds: &[f64], threshold: f64) -> Option<PatchAverage> {
+        let last = self.profile.len().checked_sub(1)?;
+        let index_of = |s: f64| ((s - self.lo) / self.step).floor().clamp(0.0, last as f64) as usize;
+        let first_node = if region.0 <= self.lo { 0 } else { (((region.0 - self.lo) / self.step).ceil() as usize).min(last) };
+        let last_node = index_of(region.1);
+        // node runs already visited, as inclusive index ranges
+        let mut runs: [(usize, usize); 4] = [(1, 0); 4];
+        let mut run_count = 0;
+        // moments about the first seed (less cancellation in the second moment)
+        let origin = seeds.first().copied().unwrap_or(0.0);
+        let (mut total, mut sum_s, mut sum_s2) = (0.0, 0.0, 0.0);
+        let mut visit = |j: usize| -> bool {
+            let s = self.at(j);
+            let gap = frame.silhouette_gap(&self.profile[j], rail, s);
+            let d = -gap - threshold;
+            if !(d > 0.0) {
+                return false;
+            }
+            let w = d * d * d;
+            let x = s - origin;
+            total += w;
+            sum_s += w * x;
+            sum_s2 += w * x * x;
+            true
+        };
+        for &seed in seeds {
+            let start = index_of(seed).clamp(first_node, last_node.max(first_node));
+            if runs[..run_count].iter().any(|&(a, b)| start >= a && start <= b) {
+                continue;
+            }
+            // downwards from the node at or below the seed, upwards from the one above
+            let mut low = start + 1;
+            let mut j = start;
+            let mut steps = 0;
+            while j >= first_node && steps < MAXIMUM_PATCH_HALF_NODES && !runs[..run_count].iter().any(|&(a, b)| j >= a && j <= b) && visit(j) {
+                low = j;
+                steps += 1;
+                if j == 0 {
+                    break;
+                }
+                j -= 1;
+            }
+            let mut high = start;
+            let mut j = start + 1;
+            let mut steps = 0;
+            while j <= last_node && steps < MAXIMUM_PATCH_HALF_NODES && !runs[..run_count].iter().any(|&(a, b)| j >= a && j <= b) && visit(j) {
+                high = j;
+                steps += 1;
+                j += 1;
+            }
+            if low <= high && run_count < runs.len() {
+                runs[run_count] = (low, high);
+                run_count += 1;
+            }
+        }
+        (total > 0.0).then(|| {
+            let centre = sum_s / total;
+            PatchAverage { s: origin + centre, second_moment: (sum_s2 / total - centre * centre).max(0.0), step: self.step }
+        })
+    }
 }

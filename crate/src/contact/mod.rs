@@ -56,23 +56,35 @@
 //! * **Search**: the silhouette reduction of [`geometry`] solves eq. (2) exactly for a rail
 //!   that is straight along x over the contact (irregularity wavelengths ≥ 1 m are far longer
 //!   than a contact patch). A wheel profile is split at `flange_split` (S1002: −35 mm, where
-//!   the flange root begins); each region holds at most one candidate, the local minimum of the gap
-//!   inside it (a minimum on the region boundary belongs to the other region). S1002 on 54E1
-//!   at 1:40 has a second, smaller jump inside the tread region (tread → throat, y ≈ 4.5 mm,
-//!   contact angle 0.12 → 0.30 rad): there the candidate switches to the deeper minimum, a
-//!   one-point model of that short two-point episode. Each
-//!   evaluation warm-starts from the previous contact coordinate (cache per wheelset) and
+//!   the flange root begins); each region holds at most one candidate contact (a minimum on
+//!   the region boundary belongs to the other region). Its point is not the deepest gap
+//!   minimum but the centre of the loaded patch (see [`geometry::PatchNodes`]): S1002 on 54E1
+//!   at 1:40 has two or three tread minima within a few µm of each other, whose deepest jumps
+//!   by up to 10 mm at lateral shifts of 0.66 mm (Δr 0.14 → 0.61 mm) and 4.3 mm (tread →
+//!   throat, contact angle 0.12 → 0.30 rad), while the loaded patch covers them all. The patch
+//!   is where the rigid interpenetration exceeds (1 − ε) of the deepest one (ε = 0.55, the
+//!   virtual penetration of Kik & Piotrowski, Proc. IMechE F 222, 2008), sampled on fixed nodes
+//!   every 1 mm (tread) or 0.5 mm (flange) and weighted by the cube of the excess; its centre
+//!   gives the point, normal, rolling radius and creepages, its second moment Hertz's lateral
+//!   curvature B, and the deepest interpenetration the indentation δ of eq. (3–4). All of it
+//!   is continuous in the wheelset pose, so the integrator's error control converges through
+//!   the jumps (with the deepest point, a tolerance change moved the lateral channels by up to
+//!   30 %). EN 15302's Δr(y) and equivalent conicity ([`conicity`]) stay rigid (unloaded), as
+//!   the standard defines them. Every
+//!   local gap minimum of a region (the four deepest) is tracked between evaluations, each
+//!   warm-started from its previous coordinate (cache per wheelset); the search
 //!   falls back to a global search (2 mm sampling — S1002's distinct gap minima lie several mm
 //!   apart — then every sampled local minimum refined to
-//!   a root of the slope mismatch within 1 nm, the lowest winning)
+//!   a root of the slope mismatch within 1 nm)
 //!   when the warm start fails or the wheel has moved relative to its rail by more than 0.25 mm
 //!   laterally or vertically, 0.5 mrad in roll or 2 mrad in yaw since the last global search —
 //!   so a flange minimum that appears while the tread is tracked is found within 0.25 mm of
-//!   lateral motion. Near a competing minimum of the same region — or a region without a
-//!   minimum whose lowest gap lies close above the wheel's contact, where a new one may be born —
-//!   the limits shrink with the gap margin (down to 5 µm and 5 µrad), so the warm start neither
-//!   keeps a minimum that another has overtaken nor misses a flange contact being born (property
-//!   test: warm start = global search over lateral ±15 mm, yaw ±25 mrad).
+//!   lateral motion. Near an untracked minimum of the same region (beyond the four deepest) —
+//!   or a region without a minimum whose lowest gap lies close above the wheel's contact,
+//!   where a new one may be born — the limits shrink with the gap margin (down to 5 µm and
+//!   5 µrad), so the warm start neither misses a minimum that overtakes the tracked ones nor a
+//!   flange contact being born (property test: warm start = global search over lateral
+//!   ±15 mm, yaw ±25 mrad).
 //! * **δ̇⁻ for rolling contact** (eq. 4): a rolling contact has no single impact, and an
 //!   impact velocity taken from the contact's onset would make the force depend on history
 //!   (and be infinite for a wheel placed at rest). δ̇⁻ is therefore a constant characteristic
@@ -82,8 +94,10 @@
 //!   zero (no adhesion while separating).
 //! * **Ellipse and friction load**: the semi-axes follow the elastic part K δ^1.5 (the
 //!   indentation geometry); Polach's Q is the damped normal force.
-//! * **Curvatures**: A = cos γ_w / (2ρ) (Meusnier), B = (κ_wheel + κ_rail)/2 from the profile
-//!   curvatures; in conformal or saddle contact B is held at ≥ 0.05 A.
+//! * **Curvatures**: A = cos γ_w / (2ρ) (Meusnier) at the patch centre; B from the patch's
+//!   second moment, which for a Hertz patch equals (κ_wheel + κ_rail)/2 of the profile
+//!   curvatures (those are taken where the patch spans fewer than about three nodes); in
+//!   conformal or saddle contact B is held at ≥ 0.05 A.
 
 pub mod conicity;
 pub mod geometry;

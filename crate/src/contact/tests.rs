@@ -51,6 +51,54 @@ fn total_normal_force(wheel: &WheelContact) -> f64 {
     wheel.tread.normal_force + wheel.flange.normal_force
 }
 
+/// As [`loaded_state`], with the height and roll then adjusted (Newton, finite-difference
+/// Jacobian) until both wheels carry the load the centred wheelset carries at `indentation` —
+/// the axle loads a vehicle's suspension imposes. The loaded contact's stiffness changes with
+/// the lateral shift (conformal patches, see `geometry::PatchNodes`), so the rigid rest pose
+/// plus a fixed indentation would load the two wheels unequally.
+fn equally_loaded_state(model: &ContactModel, lateral: f64, yaw: f64, indentation: f64, speed: f64) -> WheelsetState {
+    let loads = |state: &WheelsetState| {
+        let c = model.evaluate(state, &mut WheelsetContactCache::default());
+        [total_normal_force(&c.left), total_normal_force(&c.right)]
+    };
+    let target = loads(&loaded_state(model, 0.0, 0.0, indentation, 0.0))[0];
+    let mut state = loaded_state(model, lateral, yaw, indentation, speed);
+    for _ in 0..30 {
+        let q = loads(&state);
+        let residual = [q[0] - target, q[1] - target];
+        if residual[0].abs().max(residual[1].abs()) < 1e-6 * target {
+            break;
+        }
+        let h = 1e-7;
+        let dq_dz = loads(&WheelsetState { vertical: state.vertical + h, ..state });
+        let dq_dphi = loads(&WheelsetState { roll: state.roll + h / 0.75, ..state });
+        let j = [[(dq_dz[0] - q[0]) / h, (dq_dphi[0] - q[0]) / (h / 0.75)], [(dq_dz[1] - q[1]) / h, (dq_dphi[1] - q[1]) / (h / 0.75)]];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let dz = (residual[0] * j[1][1] - residual[1] * j[0][1]) / det;
+        let dphi = (j[0][0] * residual[1] - j[1][0] * residual[0]) / det;
+        state.vertical -= dz;
+        state.roll -= dphi;
+    }
+    state
+}
+
+/// The extra indentation of the centred wheelset below its rigid rest height at which each
+/// wheel carries `wheel_load` (N), by bisection.
+fn indentation_for_wheel_load(model: &ContactModel, wheel_load: f64) -> f64 {
+    let mut cache = WheelsetContactCache::default();
+    let (mut lo, mut hi) = (0.0, 200e-6);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let contact = model.evaluate(&loaded_state(model, 0.0, 0.0, mid, 0.0), &mut cache);
+        if total_normal_force(&contact.left) < wheel_load {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// The paper's static wheel load 36.8 kN (30 000 kg × g / 8) on S1002/54E1 at 1:40: Hertz
 /// predicts δ = (Q/K_H)^(2/3) with K_H ≈ 9e10 N/m^1.5 for these radii — tens of µm (the
 /// reference §4 gives 66 µm at 50 kN, so ≈ 54 µm at 36.8 kN). Bisection on the height.
@@ -59,20 +107,8 @@ fn static_wheel_load_gives_tens_of_micrometres() {
     let model = s1002_on_54e1(40.0);
     let mut cache = WheelsetContactCache::default();
     let wheel_load = 30_000.0 * 9.81 / 8.0;
-    let (mut lo, mut hi) = (0.0, 200e-6);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        let contact = model.evaluate(&loaded_state(&model, 0.0, 0.0, mid, 0.0), &mut cache);
-        if total_normal_force(&contact.left) < wheel_load {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let contact = model.evaluate(
-        &loaded_state(&model, 0.0, 0.0, 0.5 * (lo + hi), 0.0),
-        &mut cache,
-    );
+    let indentation = indentation_for_wheel_load(&model, wheel_load);
+    let contact = model.evaluate(&loaded_state(&model, 0.0, 0.0, indentation, 0.0), &mut cache);
     let tread = contact.left.tread;
     assert!((total_normal_force(&contact.left) / wheel_load - 1.0).abs() < 1e-6);
     let predicted = libm::pow(wheel_load / tread.hertz_stiffness, 2.0 / 3.0);
@@ -399,20 +435,27 @@ fn creepages_follow_rigid_body_kinematics() {
 /// stiffness 2·k_x·b² = 0.556 MN·m/rad); per bogie side 1 MN/m lateral with 50 kN·s/m, and
 /// 1 MN/m with 500 kN·s/m longitudinal at ±0.5275 m.
 ///
+/// The wheelset is linearised at equal wheel loads (the loaded contact's stiffness depends on
+/// the lateral shift, see [`equally_loaded_state`]).
+///
 /// Finding (issue: the simulated vehicle's lateral motion grows at 20 m/s and hunts at
-/// 36.88 m/s): the linear critical speed of the whole vehicle is about 14 m/s, a carbody
-/// lateral mode (≈ 1.7 Hz at 20 m/s, bogies and wheelsets in phase) driven by the wheelsets'
+/// 36.88 m/s): the linear critical speed of the whole vehicle is 9.5 m/s, a carbody
+/// lateral mode (bogies and wheelsets in phase) driven by the wheelsets'
 /// kinematic motion through the very soft primary yaw stiffness; a single bogie under a
-/// carbody held fixed is stable to about 43 m/s, and ten times the primary stiffness
-/// (10 MN/m) lifts the vehicle's critical speed far above 36.88 m/s. So the instability the
-/// simulation shows is the genuine behaviour of these parameters, not a sign error.
+/// carbody held fixed is stable to 29.5 m/s, and ten times the primary stiffness
+/// (10 MN/m) lifts the vehicle's critical speed to 44.5 m/s, above 36.88 m/s. So the
+/// instability the simulation shows is the genuine behaviour of these parameters, not a sign
+/// error. (With the one-point contact of the deepest gap minimum, before the contact patch
+/// averages of `geometry::PatchNodes`, the three were 13.75, 42.75 and 78.25 m/s: the loaded
+/// S1002/54E1 contact is near two-point on the tread, which raises its small-amplitude
+/// conicity.)
 #[test]
 fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
     use nalgebra::{DMatrix, SMatrix};
     let model = s1002_on_54e1(40.0);
     let speed = 20.0;
-    let indentation = 61e-6; // gives ≈ 36.8 kN per wheel (checked below)
-    let centred = loaded_state(&model, 0.0, 0.0, indentation, speed);
+    let indentation = indentation_for_wheel_load(&model, 36.8e3); // checked below
+    let centred = equally_loaded_state(&model, 0.0, 0.0, indentation, speed);
     let radius = model
         .evaluate(&centred, &mut WheelsetContactCache::default())
         .left
@@ -441,7 +484,7 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
             };
             WheelsetState {
                 spin,
-                ..loaded_state(&model, y, psi, indentation, speed)
+                ..equally_loaded_state(&model, y, psi, indentation, speed)
             }
         };
         let rate = |sign: f64| {
@@ -579,12 +622,14 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
         "vehicle linear critical speed {vehicle:?} m/s vs 20 m/s where the simulation grows"
     );
     let nca_speed = 36.88;
+    // the carbody mode goes first: a bogie under a carbody held fixed is stable to a higher speed
     assert!(
-        bogie_under_fixed_carbody.is_some_and(|v| v > nca_speed),
-        "bogie under a fixed carbody: {bogie_under_fixed_carbody:?} m/s vs {nca_speed} m/s"
+        bogie_under_fixed_carbody.is_some_and(|v| vehicle.is_some_and(|w| v > w)),
+        "bogie under a fixed carbody: {bogie_under_fixed_carbody:?} m/s vs the vehicle {vehicle:?} m/s"
     );
     assert!(
         stiff_primary.is_none_or(|v| v > nca_speed),
         "10 MN/m primary: {stiff_primary:?} m/s vs {nca_speed} m/s"
     );
 }
+

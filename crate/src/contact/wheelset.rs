@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::geometry::{global_minimum_sampled, local_minimum, Minimum, RailPlacement, RegionSamples, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry};
+use super::geometry::{deepest_of, global_minima_sampled, local_minimum, Minimum, PatchAverage, PatchNodes, RailPlacement, RegionSamples, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry, MAXIMUM_MINIMA};
 use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
 use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
@@ -224,9 +224,23 @@ pub struct WheelsetContact {
     pub moment: Vector3<f64>,
 }
 
+/// Node spacing of the contact patch averages (m) in the tread region, where a Hertz patch is
+/// 10–14 mm wide, and in the flange region, where it is about 3.5 mm wide (see [`PatchNodes`]).
+const TREAD_PATCH_STEP: f64 = 1.0e-3;
+const FLANGE_PATCH_STEP: f64 = 0.5e-3;
+
+/// Share ε of the deepest interpenetration that spans a contact patch: the patch is where the
+/// rigid interpenetration exceeds (1 − ε) δ (Kik & Piotrowski's virtual penetration, ε = 0.55,
+/// fitted there to the Hertz ellipse). See [`PatchNodes`].
+const VIRTUAL_PENETRATION: f64 = 0.55;
+
+/// Local gap minima tracked per region between global searches (the deepest ones).
+const TRACKED_MINIMA: usize = 4;
+
 #[derive(Debug, Clone, Copy, Default)]
 struct CandidateCache {
-    s: Option<f64>,
+    /// Profile coordinates of the region's tracked local gap minima (by increasing s).
+    minima: [Option<f64>; TRACKED_MINIMA],
     hertz: Option<HertzMemory>,
 }
 
@@ -250,10 +264,10 @@ pub struct WheelsetContactCache {
 
 /// Changes of the wheel's pose relative to its rail beyond which its regions are searched
 /// globally again (a new local gap minimum — the flange — may have appeared): lateral and
-/// vertical (m, wheel relative to rail), roll and yaw (rad). Near a competing minimum the
-/// limits shrink so that the competitor cannot overtake the tracked minimum unseen: the gap
-/// margin G between them allows a lateral motion G/|slope difference| (see
-/// [`super::geometry::Competition`]), a roll G / 0.05 m (two points of one wheel lie at most
+/// vertical (m, wheel relative to rail), roll and yaw (rad). Near an untracked minimum the
+/// limits shrink so that it cannot overtake the tracked ones unseen: the gap margin G between
+/// them allows a lateral motion G/|slope difference| (a lateral shift Δy changes a gap by
+/// about −slope·Δy in the rail frame; the slope difference taken at least 0.1), a roll G / 0.05 m (two points of one wheel lie at most
 /// 50 mm apart laterally) and a yaw G / 1.3 m (flange lead r·tan γ ≤ 0.47 m × 2.7); a region
 /// without a minimum, whose lowest gap lies G above the contact, allows G/3 laterally (a born
 /// minimum's slope is unknown; 3 bounds the tangent of a flange angle). Lower limits 5 µm and
@@ -294,6 +308,8 @@ pub struct ContactModel {
     kalker: KalkerTable,
     /// The tread and flange regions' global-search samples (see [`Self::regions`]).
     region_samples: [RegionSamples; 2],
+    /// The nodes of the tread and flange regions' contact patch averages.
+    patch_nodes: [PatchNodes; 2],
 }
 
 #[inline]
@@ -327,6 +343,7 @@ impl ContactModel {
         let region_samples = [RegionSamples::new(&wheel, wheel.flange_split, hi), RegionSamples::new(&wheel, lo, wheel.flange_split)];
         Ok(ContactModel {
             region_samples,
+            patch_nodes: [PatchNodes::new(&wheel, wheel.flange_split, hi, TREAD_PATCH_STEP), PatchNodes::new(&wheel, lo, wheel.flange_split, FLANGE_PATCH_STEP)],
             e_star: combined_modulus(settings.youngs_modulus, settings.poisson_ratio),
             shear_modulus: settings.shear_modulus(),
             kalker: KalkerTable::for_poisson(settings.poisson_ratio),
@@ -406,13 +423,21 @@ impl ContactModel {
             };
             let rail_state = if right { &state.right_rail } else { &state.left_rail };
             let regions = self.regions();
-            let mut results: [Option<Minimum>; 2] = [None, None];
+            let mut minima: [[Option<Minimum>; TRACKED_MINIMA]; 2] = [[None; TRACKED_MINIMA]; 2];
             let mut need_global = stale;
             if !stale {
-                for (k, (lo, hi)) in regions.into_iter().enumerate() {
-                    if let Some(s) = wheel_cache.candidates[k].s {
-                        results[k] = local_minimum(&frame, &self.wheel, &self.rail, lo, hi, s);
-                        need_global |= results[k].is_none();
+                'regions: for (k, (lo, hi)) in regions.into_iter().enumerate() {
+                    for (slot, tracked) in wheel_cache.candidates[k].minima.iter().enumerate() {
+                        if let Some(s) = *tracked {
+                            let found = local_minimum(&frame, &self.wheel, &self.rail, lo, hi, s);
+                            // two tracked minima that meet have merged (a maximum between them vanished)
+                            let merged = found.is_some_and(|m| minima[k][..slot].iter().flatten().any(|other| (other.s - m.s).abs() < 1e-7));
+                            if found.is_none() || merged {
+                                need_global = true;
+                                break 'regions;
+                            }
+                            minima[k][slot] = found;
+                        }
                     }
                 }
             }
@@ -422,16 +447,21 @@ impl ContactModel {
                 let mut margin = f64::INFINITY;
                 let mut lateral = f64::INFINITY;
                 let mut lowest = [f64::INFINITY; 2];
+                let mut deepest: [Option<Minimum>; 2] = [None, None];
                 for (k, samples) in self.region_samples.iter().enumerate() {
-                    let (found, competition) = global_minimum_sampled(&frame, &self.wheel, &self.rail, samples, false);
-                    results[k] = found;
-                    lowest[k] = competition.lowest_gap;
-                    margin = margin.min(competition.margin);
-                    lateral = lateral.min(competition.lateral_allowance);
+                    let search = global_minima_sampled(&frame, &self.wheel, &self.rail, samples, false);
+                    minima[k] = tracked_minima(&search.minima);
+                    deepest[k] = search.deepest();
+                    lowest[k] = search.lowest_gap;
+                    // every tracked minimum is followed at each evaluation: only an untracked
+                    // one can overtake unseen
+                    let (untracked_margin, untracked_lateral) = untracked_competition(&search.minima, &minima[k]);
+                    margin = margin.min(untracked_margin);
+                    lateral = lateral.min(untracked_lateral);
                 }
-                let contact_gap = results.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
+                let contact_gap = deepest.iter().flatten().map(|m| m.point.gap).fold(f64::INFINITY, f64::min);
                 for k in 0..2 {
-                    if results[k].is_none() && contact_gap.is_finite() {
+                    if deepest[k].is_none() && contact_gap.is_finite() {
                         let birth = (lowest[k] - contact_gap).max(0.0);
                         margin = margin.min(birth);
                         lateral = lateral.min(birth / 3.0);
@@ -447,15 +477,31 @@ impl ContactModel {
                 cache.global_searches += 1;
             }
             for k in 0..2 {
-                wheel_cache.candidates[k].s = results[k].map(|m| m.s);
+                wheel_cache.candidates[k].minima = minima[k].map(|m| m.map(|m| m.s));
             }
             // written in place: a WheelsetContact is about 1.5 kB
             let wheel = if right { &mut result.right } else { &mut result.left };
             for (k, point) in [&mut wheel.tread, &mut wheel.flange].into_iter().enumerate() {
-                if let Some(minimum) = results[k] {
-                    let previous = wheel_cache.candidates[k].hertz;
-                    wheel_cache.candidates[k].hertz = self.contact_point(point, &minimum, right, rail_state, &kinematics, previous);
+                let Some(deepest) = deepest_of(&minima[k]) else { continue };
+                let previous = wheel_cache.candidates[k].hertz;
+                let mut seeds = [0.0; TRACKED_MINIMA];
+                let mut seed_count = 0;
+                for m in minima[k].iter().flatten().filter(|m| m.point.gap < 0.0) {
+                    seeds[seed_count] = m.s;
+                    seed_count += 1;
                 }
+                // the virtual interpenetration of Kik and Piotrowski: ε of the deepest one
+                let threshold = (1.0 - VIRTUAL_PENETRATION) * -deepest.point.gap;
+                let patch = if seed_count > 0 { self.patch_nodes[k].average(&frame, &self.rail, regions[k], &seeds[..seed_count], threshold) } else { None };
+                wheel_cache.candidates[k].hertz = match patch {
+                    Some(patch) => {
+                        // the patch's centre, at the deepest interpenetration (module docs)
+                        let mut centre = frame.silhouette(&self.wheel, &self.rail, patch.s);
+                        centre.gap = deepest.point.gap;
+                        self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, &kinematics, previous)
+                    }
+                    None => self.contact_point(point, &deepest, None, right, rail_state, &kinematics, previous),
+                };
             }
         }
         let mut force = Vector3::zeros();
@@ -473,7 +519,7 @@ impl ContactModel {
 
     /// Geometry, normal and creep forces at one located gap minimum, written into `point` (whose
     /// candidate it is); returns the Hertz memory for the next evaluation.
-    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> Option<HertzMemory> {
+    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> Option<HertzMemory> {
         let candidate = point.candidate;
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
@@ -506,7 +552,10 @@ impl ContactModel {
         // curvatures of wheel and rail (convex positive); the rail is straight along x.
         let wheel_longitudinal = 1.0 / (p.radius * (1.0 + p.wheel.slope * p.wheel.slope).sqrt());
         let curvature_longitudinal = 0.5 * wheel_longitudinal;
-        let lateral_sum = 0.5 * (p.wheel.convex_curvature() + p.rail.convex_curvature());
+        let lateral_sum = match patch {
+            Some(patch) => patch_lateral_curvature(patch, minimum, slope_cos),
+            None => 0.5 * (p.wheel.convex_curvature() + p.rail.convex_curvature()),
+        };
         // conformal (concave wheel hugging the rail) or saddle contacts leave Hertz theory:
         // the lateral relative curvature is held at ≥ 5 % of the longitudinal one (b/a ≲ 10)
         let curvature_lateral = lateral_sum.max(0.05 * curvature_longitudinal);
@@ -559,6 +608,65 @@ impl ContactModel {
         point.moment = Vector3::from(moment);
         Some(memory)
     }
+}
+
+/// Hertz's lateral relative curvature B of a contact patch (1/m). From the patch's second
+/// moment (see [`PatchAverage`]): the interpenetration measured along the rail's z axis is
+/// g = B s² / cos³α in the profile coordinate s (the normal interpenetration is g cos α and the
+/// arc length s / cos α, α the rail's slope angle at the patch centre), so
+/// B = ε δ_z cos³α / (9 m₂). A patch that spans two tread minima is wide and B small: the
+/// near-two-point contact is stiffer than a Hertz contact of the deepest point's curvatures. Where the patch spans fewer than about three nodes the moment is
+/// not resolved and B blends (smoothstep in the resolved half-width √(9 m₂) between 1.5 and
+/// 2.5 node spacings) into the profiles' curvatures at the patch centre,
+/// B = (κ_wheel + κ_rail) / 2. `centre` carries the deepest gap (see `evaluate`).
+fn patch_lateral_curvature(patch: &PatchAverage, centre: &Minimum, slope_cos: f64) -> f64 {
+    let p = &centre.point;
+    let at_point = 0.5 * (p.wheel.convex_curvature() + p.rail.convex_curvature());
+    let depth = -p.gap;
+    let half_width = (9.0 * patch.second_moment).sqrt();
+    let resolution = ((half_width / patch.step - 1.5) / 1.0).clamp(0.0, 1.0);
+    if resolution == 0.0 {
+        return at_point;
+    }
+    let from_moment = VIRTUAL_PENETRATION * depth * slope_cos * slope_cos * slope_cos / (9.0 * patch.second_moment);
+    let blend = resolution * resolution * (3.0 - 2.0 * resolution);
+    blend * from_moment + (1.0 - blend) * at_point
+}
+
+/// How close the region's untracked minima come to its deepest tracked one: the gap margin (m)
+/// and the lateral motion that could close it (m), see [`STALE_LIMITS`].
+fn untracked_competition(found: &[Option<Minimum>; MAXIMUM_MINIMA], tracked: &[Option<Minimum>; TRACKED_MINIMA]) -> (f64, f64) {
+    let Some(deepest) = deepest_of(tracked) else { return (f64::INFINITY, f64::INFINITY) };
+    let (mut margin, mut lateral) = (f64::INFINITY, f64::INFINITY);
+    for m in found.iter().flatten() {
+        if tracked.iter().flatten().any(|t| t.s == m.s) {
+            continue;
+        }
+        let difference = (m.point.gap - deepest.point.gap).max(0.0);
+        margin = margin.min(difference);
+        lateral = lateral.min(difference / (m.point.rail.slope - deepest.point.rail.slope).abs().max(0.1));
+    }
+    (margin, lateral)
+}
+
+/// The deepest [`TRACKED_MINIMA`] of a region's minima, by increasing s.
+fn tracked_minima(found: &[Option<Minimum>; MAXIMUM_MINIMA]) -> [Option<Minimum>; TRACKED_MINIMA] {
+    let mut all: [Option<Minimum>; MAXIMUM_MINIMA] = *found;
+    all.sort_by(|a, b| match (a, b) {
+        (Some(a), Some(b)) => a.point.gap.total_cmp(&b.point.gap),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => std::cmp::Ordering::Equal,
+    });
+    let mut kept: [Option<Minimum>; TRACKED_MINIMA] = [None; TRACKED_MINIMA];
+    kept.copy_from_slice(&all[..TRACKED_MINIMA]);
+    kept.sort_by(|a, b| match (a, b) {
+        (Some(a), Some(b)) => a.s.total_cmp(&b.s),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => std::cmp::Ordering::Equal,
+    });
+    kept
 }
 
 struct Kinematics {

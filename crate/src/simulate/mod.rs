@@ -71,13 +71,24 @@
 //!
 //! # Tolerances (convergence study)
 //! Dormand–Prince 5(4) with per-kind absolute tolerances ([`StateTolerances`]): positions and
-//! Euler parameters 4e-8, velocities 4e-5 m/s, angular velocities 4e-3 rad/s, relative 4e-4 on
-//! velocities, largest step 5 ms. The position tolerance is set by the wheel loads: a Hertz
-//! contact at 36.8 kN has about 1e9 N/m, so 4e-8 m is 40 N (0.1 % of Q); at 1e-6 m the dense
-//! output alone put ±50 % noise on Q. Halving all tolerances changes the rms of every excited
-//! channel by at most 0.036 % (test `halving_the_tolerance_…`, symmetric vertical excitation);
-//! cost of the 2000 m benchmark against the factor on these tolerances: ×0.25 62 251 steps,
-//! ×0.5 53 853, ×1 46 287, ×2 40 286 (`railopt bench --tolerance-factor F`).
+//! Euler parameters 2.5e-9, velocities 1e-5 m/s, angular velocities 1e-3 rad/s, relative 1e-4
+//! on velocities, largest step 5 ms. The position tolerance is set by the wheel loads: a Hertz
+//! contact at 36.8 kN has about 1e9 N/m, so 2.5e-9 m is 2.5 N. The study
+//! (`cargo run --release --example tolerance_study`; factors on these tolerances, rms change
+//! of every recorded channel between a factor and its half):
+//! - the paper's optimisation track, one T1 section, at the design GLODS found (it does not
+//!   hunt; 30.14 m/s): halving changes every channel's rms by at most 0.66 % (az_bogie_w1;
+//!   ΣY 0.55 %, wheelset yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`); at 4×
+//!   these tolerances (the earlier default) up to 2.1 %, at 16× (before the contact patch
+//!   averages of [`crate::contact`]) wheelset 3's yaw 23–31 %;
+//! - the same on T4 (ERRI B176 high irregularities): at most 0.07 %;
+//! - symmetric vertical excitation at 36.88 m/s: at most 0.0074 % (test `halving_the_tolerance_…`);
+//! - the paper's own design hunts at the NCA 0.5 speed (below): a limit cycle with flange
+//!   impacts whose phase drifts with any change, so its channels change by up to 14 % on T1
+//!   and 6.5 % on T4 between tolerances — the CVs of a hunting design carry that uncertainty.
+//! The bogie frames' vertical accelerations converge last: they carry the impacts of the
+//! wheels at the kinks of the linear cant ramps (below). Cost on one T1 section: 5 951 steps
+//! (4 678 with 16× the tolerances and the one-point contact); 2000 m benchmark below.
 //!
 //! # Measured behaviour of the paper's vehicle as modelled (reported, not tuned)
 //! - It is above its critical speed at the NCA 0.5 speed: released 2 mm off centre on tangent
@@ -88,16 +99,17 @@
 //!   This is the genuine behaviour of the Table 2 suspension, not a sign error (test
 //!   `contact::tests::paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second`):
 //!   a linear lateral/yaw model of the 4 wheelsets, 2 bogie frames and the carbody, with the
-//!   wheelset forces linearised from this contact model (2f22 = 11.4 MN, 2f11·b0² = 6.5 MN·m²,
-//!   effective conicity ≈ 0.12 at zero amplitude, gravitational minus spin stiffness
-//!   0.15 MN/m), is unstable above 13.75 m/s — a carbody lateral mode (≈ 1.7 Hz at 20 m/s, bogies
-//!   and wheelsets in phase) fed by the wheelsets' kinematic motion through the very soft
-//!   primary yaw stiffness 2·k_x·b² = 0.556 MN·m/rad (1 MN/m springs at ±0.5275 m). A bogie
-//!   under a carbody held fixed is stable to 42.75 m/s; a 10 MN/m primary lifts the vehicle's
-//!   critical speed to 78.25 m/s. The larger conicity at larger amplitude (0.20 at 3 mm, the
-//!   tread → throat jump at 4.5 mm) makes the 36.88 m/s case settle into the flange-contact
-//!   limit cycle. At 10 m/s the linear model is only weakly damped (−0.16 1/s), so small
-//!   differences between runs decay slowly.
+//!   wheelset forces linearised from this contact model at equal wheel loads (2f22 = 12.6 MN,
+//!   gravitational minus spin stiffness 0.16 MN/m), is unstable above 9.5 m/s — a carbody
+//!   lateral mode (bogies and wheelsets in phase) fed by the wheelsets' kinematic motion through
+//!   the very soft primary yaw stiffness 2·k_x·b² = 0.556 MN·m/rad (1 MN/m springs at
+//!   ±0.5275 m). A bogie under a carbody held fixed is stable to 29.5 m/s; a 10 MN/m primary
+//!   lifts the vehicle's critical speed to 44.5 m/s. The loaded S1002/54E1 tread contact is
+//!   near two-point (its patch spans two gap minima, [`crate::contact`]), which raises the
+//!   small-amplitude conicity above the rigid 0.12 (with the one-point contact the three
+//!   speeds were 13.75, 42.75 and 78.25 m/s). The larger conicity at larger amplitude (0.20 at
+//!   3 mm, the tread → throat jump at 4.5 mm) makes the 36.88 m/s case settle into the
+//!   flange-contact limit cycle.
 //! - Its carbody roll is soft (secondary springs ±0.53 m apart, centre of gravity 0.65 m above
 //!   the lateral springs): at NCA 0.5 on R = 1000 m it rolls 108 mrad outward and the
 //!   quasi-static ÿ* is 1.54 m/s² = 0.5 + 1.06 (g·φ) — the paper's Table 5 gives 1.33.
@@ -106,18 +118,19 @@
 //!   milliseconds; that is below the 0.1 s wheel-lift limit.
 //!
 //! # Benchmark (`railopt bench`, `scripts/bench_wasm.sh`; T1 × 8, 2000 m, NCA 0.5, 54.04 s)
-//! 46 287 steps (+8 941 rejected), 342 286 right-hand sides (6 per step attempt, the FSAL
-//! derivative reused, plus one per 200 Hz output sample). CPU time of one run, median of 3,
-//! measured side by side on the shared 2-core machine (wall time is CPU time plus waiting
-//! when other builds run): native release 3.2 s (16.9 simulated s per CPU s), wasm in Node 20
-//! after `wasm-opt -O3` 4.2 s (12.9 per s) — before the contact's global search sampled only
-//! the gap from a wheel-profile table (see [`crate::contact`]) and the contact result was
-//! written in place, 4.2 s and 5.1 s. Native and wasm record the same bits (the channels'
-//! sha256 printed by `scripts/bench_wasm.mjs` equals the native CSV's).
+//! 64 948 steps (+8 314 rejected), 450 455 right-hand sides (6 per step attempt, the FSAL
+//! derivative reused, plus one per 200 Hz output sample). Wall time of one run, median of 3, on
+//! the shared 2-core machine: native release 5.06 s (10.7 simulated s per s), wasm in Node 20
+//! after `wasm-opt -O3` 6.39 s (CPU 6.40 s, 8.5 simulated s per s). Before the convergence
+//! study of this module tightened the tolerances fourfold and the contact took patch averages
+//! (above), 46 287 steps and 342 286 right-hand sides took 3.27 s natively and 4.44 s as wasm:
+//! the patch costs 18 % per right-hand side (11.2 against 9.5 µs) and the tolerances 40 % more
+//! steps. Native and wasm record the same bits (the channels' sha256 printed by
+//! `scripts/bench_wasm.mjs` equals the native CSV's).
 //! The step-size controller is Hairer's (safety 0.9, PI β = 0.04), and the rejections are
 //! the contact's (flange contact and jumps of the hunting cycle), not the controller's: β = 0
 //! gives 333 988 right-hand sides, β = 0.08 372 652, safety 0.8 365 320, safety 0.95 348 016,
-//! a growth limit of 2 or 5 instead of 10 342 988 / 342 286 (all at the same tolerances).
+//! a growth limit of 2 or 5 instead of 10 342 988 / 342 286 (all at the earlier tolerances).
 //! About 70 % of the time is the contact evaluation (`perf`: `ContactModel::evaluate` with
 //! the Hertz shape and Polach forces, the global search, the warm-started local search),
 //! 10 % the multibody right-hand side, 8 % the track following.
@@ -198,11 +211,11 @@ impl Default for SimulationSettings {
     fn default() -> Self {
         SimulationSettings {
             tolerances: StateTolerances {
-                relative: 4e-4,
-                position: 4e-8,
-                orientation: 4e-8,
-                velocity: 4e-5,
-                angular_velocity: 4e-3,
+                relative: 1e-4,
+                position: 2.5e-9,
+                orientation: 2.5e-9,
+                velocity: 1e-5,
+                angular_velocity: 1e-3,
             },
             max_step: 5e-3,
             min_step: 1e-8,

@@ -357,6 +357,49 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
     );
 }
 
+/// The lateral dynamics converge too: halving the tolerances of
+/// [`SimulationSettings::default`] changes the rms of every recorded channel by less than 1 %
+/// on the paper's optimisation track (one T1 section: 50 m tangent, 25 m transition, 100 m of
+/// R = 1000 m with 5° cant, 25 m transition, 50 m tangent, §4.2), where the curving drives the
+/// lateral motion, the wheel forces and the transition kinks drive the vertical. The design is
+/// the one GLODS found for the default study (k_PS,long 1.855 MN/m, k_PS,lat 0.190 MN/m,
+/// k_SS,vert 0.865 MN/m, NCA 0.05 m/s² → 30.14 m/s), which does not hunt: the paper's own
+/// design does, and a limit cycle with flange impacts has no tolerance-converged time history
+/// (module docs). Before the contact patch averages (`contact::geometry::PatchNodes`) the
+/// jumps of S1002's tread contact put this case's wheelset yaw 23–31 % apart between tolerances.
+#[test]
+fn halving_the_tolerance_changes_lateral_channel_rms_by_less_than_one_percent() {
+    let study = crate::study::scenario_study("T1").expect("T1");
+    let mut study = study;
+    study.track.repeats = 1;
+    let x = [1.855e6, 0.190e6, 0.865e6, 0.05];
+    let run = |factor: f64| {
+        let mut settings = SimulationSettings::default();
+        settings.tolerances = settings.tolerances.scaled(factor);
+        let scenario = Scenario::build(&study, Some(&x), &no_files).expect("scenario");
+        let mut sim = Simulation::new(scenario, &settings).expect("simulation");
+        sim.run_to_end(1000);
+        assert!(sim.derailment().is_none(), "{:?}", sim.derailment());
+        sim
+    };
+    let coarse = run(1.0);
+    let fine = run(0.5);
+    let mut worst = (String::new(), 0.0f64);
+    for name in coarse.channel_names() {
+        let a = coarse.channel(name).expect("channel");
+        let b = fine.channel(name).expect("channel");
+        let n = a.len().min(b.len());
+        let (ra, rb) = (rms(&a[..n]), rms(&b[..n]));
+        let change = (ra - rb).abs() / rb.max(1e-300);
+        println!("{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)", change * 100.0);
+        if change > worst.1 {
+            worst = (name.clone(), change);
+        }
+    }
+    println!("steps {} vs {} (speed {:.2} m/s)", coarse.summary().steps, fine.summary().steps, coarse.speed());
+    assert!(worst.1 < 0.01, "channel {} changes its rms by {:.3} %", worst.0, worst.1 * 100.0);
+}
+
 /// Eq. (18) needs a derailment as a result: the paper's vehicle at NCA 3 m/s² on an uncanted
 /// R = 200 m curve (24.5 m/s) overturns on its soft secondary roll — the inner wheels unload —
 /// and the run ends with `derailed`, the reason, the distance and the time, not a panic.
