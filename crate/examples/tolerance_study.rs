@@ -7,7 +7,8 @@
 //! cargo run --release --example tolerance_study -- [--x k1,k2,k3,nca] [--scenario T1..T6]
 //!     [--repeats N] [--factors 1,0.5,0.25]
 //! ```
-//! Defaults: the GLODS optimum of the default study (1.855e6,0.190e6,0.865e6,0.05), T1 once,
+//! Defaults: a design GLODS found for the default study (1.855e6,0.190e6,0.865e6,0.05: k_PS,long,
+//! k_PS,lat, k_SS,lat, NCA), T1 once,
 //! factors 1, 0.5, 0.25.
 
 use railopt::simulate::{Scenario, Simulation, SimulationSettings};

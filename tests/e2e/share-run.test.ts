@@ -73,6 +73,7 @@ describe('a shared link of a finished run', () => {
     await page.waitForTimeout(700);
     const ran = await printed(page);
     const bestFact = await page.textContent('#run-facts dd[data-fact="Best f"]');
+    const referenceFact = await page.textContent('#run-facts dd[data-fact="Reference run"]');
 
     await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin: browser.base() });
     await page.click('#share');
@@ -97,12 +98,21 @@ describe('a shared link of a finished run', () => {
       expect(ran.evaluations).toBe('9');
       // The results' best f is the run card's: the same point, the same 4 significant digits
       // (the run card prints "154.0 (#3)", the results "best f = 154 (evaluation 4)": ids from 1).
+      // The card's "Best f" is GLODS's best; the results rank the reference run too, and when
+      // it is the lowest they name it, with the f of the card's "Reference run" row.
       const card = /^(-?\d+(?:\.\d+)?) \(#(\d+)\)/.exec(bestFact ?? '');
-      const heading = /best f = (-?\d+(?:\.\d+)?) \(evaluation (\d+)\)\.$/.exec((ran.heading as string | null) ?? '');
+      const heading = /best f = (-?\d+(?:\.\d+)?) \((?:evaluation (\d+)|(reference run) \(original design\))\)\.$/.exec((ran.heading as string | null) ?? '');
       expect(card, `run card: ${bestFact}`).not.toBeNull();
       expect(heading, `results heading: ${ran.heading as string}`).not.toBeNull();
-      expect(Number(heading![1]), `best f: results ${heading![1]}, run card ${card![1]}`).toBe(Number(card![1]));
-      expect(Number(heading![2])).toBe(Number(card![2]) + 1);
+      if (heading![3]) {
+        const reference = /f = (-?\d+(?:\.\d+)?) /.exec(referenceFact ?? '');
+        expect(reference, `run card: ${referenceFact}`).not.toBeNull();
+        expect(Number(heading![1]), `best f: results ${heading![1]}, reference run ${reference![1]}`).toBe(Number(reference![1]));
+        expect(Number(card![1])).toBeGreaterThanOrEqual(Number(heading![1]));
+      } else {
+        expect(Number(heading![1]), `best f: results ${heading![1]}, run card ${card![1]}`).toBe(Number(card![1]));
+        expect(Number(heading![2])).toBe(Number(card![2]) + 1);
+      }
       // Not a comparison of empty views: the list names all 9, the facts give x, f, DP, P and V.
       expect(ran.list as string[]).toHaveLength(9);
       expect((ran.facts as string[][]).map(([term]) => term)).toEqual(expect.arrayContaining(['f(x)', 'DP', 'penalty P', 'speed V', 'NCA']));

@@ -76,8 +76,8 @@
 //! contact at 36.8 kN has about 1e9 N/m, so 2.5e-9 m is 2.5 N. The study
 //! (`cargo run --release --example tolerance_study`; factors on these tolerances, rms change
 //! of every recorded channel between a factor and its half):
-//! - the paper's optimisation track, one T1 section, at the design GLODS found (it does not
-//!   hunt; 30.14 m/s): halving changes every channel's rms by at most 0.66 % (az_bogie_w1;
+//! - the paper's optimisation track, one T1 section, at a design GLODS found (k_PS,long
+//!   1.855, k_PS,lat 0.190, k_SS,lat 0.865 MN/m, NCA 0.05: it does not hunt; 30.14 m/s): halving changes every channel's rms by at most 0.66 % (az_bogie_w1;
 //!   ΣY 0.55 %, wheelset yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`); at 4×
 //!   these tolerances (the earlier default) up to 2.1 %, at 16× (before the contact patch
 //!   averages of [`crate::contact`]) wheelset 3's yaw 23–31 %;

@@ -362,8 +362,9 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
 /// on the paper's optimisation track (one T1 section: 50 m tangent, 25 m transition, 100 m of
 /// R = 1000 m with 5° cant, 25 m transition, 50 m tangent, §4.2), where the curving drives the
 /// lateral motion, the wheel forces and the transition kinks drive the vertical. The design is
-/// the one GLODS found for the default study (k_PS,long 1.855 MN/m, k_PS,lat 0.190 MN/m,
-/// k_SS,vert 0.865 MN/m, NCA 0.05 m/s² → 30.14 m/s), which does not hunt: the paper's own
+/// one GLODS found for the default study (k_PS,long 1.855 MN/m, k_PS,lat 0.190 MN/m,
+/// k_SS,lat 0.865 MN/m, NCA 0.05 m/s² → 30.14 m/s; f = 0.156, every CV within its limit), which
+/// does not hunt: the paper's own
 /// design does, and a limit cycle with flange impacts has no tolerance-converged time history
 /// (module docs). Before the contact patch averages (`contact::geometry::PatchNodes`) the
 /// jumps of S1002's tread contact put this case's wheelset yaw 23–31 % apart between tolerances.
