@@ -77,10 +77,12 @@
 //! (`cargo run --release --example tolerance_study`; factors on these tolerances, rms change
 //! of every recorded channel between a factor and its half):
 //! - the paper's optimisation track, one T1 section, at a design GLODS found (k_PS,long
-//!   1.855, k_PS,lat 0.190, k_SS,lat 0.865 MN/m, NCA 0.05: it does not hunt; 30.14 m/s): halving changes every channel's rms by at most 0.66 % (az_bogie_w1;
-//!   ΣY 0.55 %, wheelset yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`); at 4×
-//!   these tolerances (the earlier default) up to 2.1 %, at 16× (before the contact patch
-//!   averages of [`crate::contact`]) wheelset 3's yaw 23–31 %;
+//!   1.855, k_PS,lat 0.190, k_SS,lat 0.865 MN/m, NCA 0.05: it does not hunt; 30.14 m/s):
+//!   halving changes every channel's rms by at most 0.66 % (az_bogie_w1; ΣY 0.55 %, wheelset
+//!   yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`); at 4× these tolerances up to
+//!   2.1 %; with the earlier default (4e-8 m on positions, 4× these on the rest) and the
+//!   one-point contact before the patch averages of [`crate::contact`], wheelset 3's yaw
+//!   23–35 % at successive halvings;
 //! - the same on T4 (ERRI B176 high irregularities): at most 0.07 %;
 //! - symmetric vertical excitation at 36.88 m/s: at most 0.0074 % (test `halving_the_tolerance_…`);
 //! - the paper's own design hunts at the NCA 0.5 speed (below): a limit cycle with flange
