@@ -600,16 +600,17 @@ impl PatchNodes {
             sum_s2 += w * x * x;
             true
         };
+        let covered = |runs: &[(usize, usize)], j: usize| runs.iter().any(|&(a, b)| j >= a && j <= b);
         for &seed in seeds {
             let start = index_of(seed).clamp(first_node, last_node.max(first_node));
-            if runs[..run_count].iter().any(|&(a, b)| start >= a && start <= b) {
+            if covered(&runs[..run_count], start) {
                 continue;
             }
             // downwards from the node at or below the seed, upwards from the one above
             let mut low = start + 1;
             let mut j = start;
             let mut steps = 0;
-            while j >= first_node && steps < MAXIMUM_PATCH_HALF_NODES && !runs[..run_count].iter().any(|&(a, b)| j >= a && j <= b) && visit(j) {
+            while j >= first_node && steps < MAXIMUM_PATCH_HALF_NODES && !covered(&runs[..run_count], j) && visit(j) {
                 low = j;
                 steps += 1;
                 if j == 0 {
@@ -620,7 +621,7 @@ impl PatchNodes {
             let mut high = start;
             let mut j = start + 1;
             let mut steps = 0;
-            while j <= last_node && steps < MAXIMUM_PATCH_HALF_NODES && !runs[..run_count].iter().any(|&(a, b)| j >= a && j <= b) && visit(j) {
+            while j <= last_node && steps < MAXIMUM_PATCH_HALF_NODES && !covered(&runs[..run_count], j) && visit(j) {
                 high = j;
                 steps += 1;
                 j += 1;

@@ -651,21 +651,18 @@ fn untracked_competition(found: &[Option<Minimum>; MAXIMUM_MINIMA], tracked: &[O
 
 /// The deepest [`TRACKED_MINIMA`] of a region's minima, by increasing s.
 fn tracked_minima(found: &[Option<Minimum>; MAXIMUM_MINIMA]) -> [Option<Minimum>; TRACKED_MINIMA] {
-    let mut all: [Option<Minimum>; MAXIMUM_MINIMA] = *found;
-    all.sort_by(|a, b| match (a, b) {
-        (Some(a), Some(b)) => a.point.gap.total_cmp(&b.point.gap),
+    // minima first (by `key`), empty slots last
+    let order = |key: fn(&Minimum) -> f64| move |a: &Option<Minimum>, b: &Option<Minimum>| match (a, b) {
+        (Some(a), Some(b)) => key(a).total_cmp(&key(b)),
         (Some(_), None) => std::cmp::Ordering::Less,
         (None, Some(_)) => std::cmp::Ordering::Greater,
         (None, None) => std::cmp::Ordering::Equal,
-    });
+    };
+    let mut all: [Option<Minimum>; MAXIMUM_MINIMA] = *found;
+    all.sort_by(order(|m| m.point.gap));
     let mut kept: [Option<Minimum>; TRACKED_MINIMA] = [None; TRACKED_MINIMA];
     kept.copy_from_slice(&all[..TRACKED_MINIMA]);
-    kept.sort_by(|a, b| match (a, b) {
-        (Some(a), Some(b)) => a.s.total_cmp(&b.s),
-        (Some(_), None) => std::cmp::Ordering::Less,
-        (None, Some(_)) => std::cmp::Ordering::Greater,
-        (None, None) => std::cmp::Ordering::Equal,
-    });
+    kept.sort_by(order(|m| m.s));
     kept
 }
 

@@ -236,6 +236,29 @@ fn rms(values: &[f64]) -> f64 {
     (values.iter().map(|v| v * v).sum::<f64>() / values.len().max(1) as f64).sqrt()
 }
 
+/// The channel whose rms changes most (relative) between two runs of one case, and that change;
+/// both rms printed for every channel. Channels whose rms stays below `noise_floor` in both runs
+/// (SI units) are printed, not compared.
+fn largest_rms_change(coarse: &Simulation, fine: &Simulation, noise_floor: f64) -> (String, f64) {
+    let mut worst = (String::new(), 0.0f64);
+    for name in coarse.channel_names() {
+        let a = coarse.channel(name).expect("channel");
+        let b = fine.channel(name).expect("channel");
+        let n = a.len().min(b.len());
+        let (ra, rb) = (rms(&a[..n]), rms(&b[..n]));
+        let change = (ra - rb).abs() / rb.max(1e-300);
+        println!("{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)", change * 100.0);
+        if ra.max(rb) < noise_floor {
+            continue;
+        }
+        if change > worst.1 {
+            worst = (name.clone(), change);
+        }
+    }
+    println!("steps {} vs {} (speed {:.2} m/s)", coarse.summary().steps, fine.summary().steps, coarse.speed());
+    worst
+}
+
 /// Paper eq. (5): at NCA = 0 (balance speed 29.30 m/s) the carbody's quasi-static lateral
 /// acceleration is near zero; at NCA = 0.5 (36.88 m/s) it is the NCA plus the carbody's roll
 /// contribution g·φ: the carbody rolls outward on its suspension (the paper's secondary
@@ -323,32 +346,7 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
         assert!(sim.derailment().is_none(), "{:?}", sim.derailment());
         sim
     };
-    let coarse = run(1.0);
-    let fine = run(0.5);
-    let mut worst = (String::new(), 0.0f64);
-    for name in coarse.channel_names() {
-        let a = coarse.channel(name).expect("channel");
-        let b = fine.channel(name).expect("channel");
-        let n = a.len().min(b.len());
-        let (ra, rb) = (rms(&a[..n]), rms(&b[..n]));
-        let change = (ra - rb).abs() / rb.max(1e-300);
-        println!(
-            "{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)",
-            change * 100.0
-        );
-        if ra.max(rb) < 1e-6 {
-            continue;
-        }
-        if change > worst.1 {
-            worst = (name.clone(), change);
-        }
-    }
-    println!(
-        "steps {} vs {} (speed {:.2} m/s)",
-        coarse.summary().steps,
-        fine.summary().steps,
-        coarse.speed()
-    );
+    let worst = largest_rms_change(&run(1.0), &run(0.5), 1e-6);
     assert!(
         worst.1 < 0.01,
         "channel {} changes its rms by {:.3} %",
@@ -367,11 +365,10 @@ fn halving_the_tolerance_changes_channel_rms_by_less_than_one_percent() {
 /// does not hunt: the paper's own
 /// design does, and a limit cycle with flange impacts has no tolerance-converged time history
 /// (module docs). Before the contact patch averages (`contact::geometry::PatchNodes`) the
-/// jumps of S1002's tread contact put this case's wheelset yaw 23–31 % apart between tolerances.
+/// jumps of S1002's tread contact put this case's wheelset yaw 23–35 % apart between tolerances.
 #[test]
 fn halving_the_tolerance_changes_lateral_channel_rms_by_less_than_one_percent() {
-    let study = crate::study::scenario_study("T1").expect("T1");
-    let mut study = study;
+    let mut study = crate::study::scenario_study("T1").expect("T1");
     study.track.repeats = 1;
     let x = [1.855e6, 0.190e6, 0.865e6, 0.05];
     let run = |factor: f64| {
@@ -383,21 +380,7 @@ fn halving_the_tolerance_changes_lateral_channel_rms_by_less_than_one_percent() 
         assert!(sim.derailment().is_none(), "{:?}", sim.derailment());
         sim
     };
-    let coarse = run(1.0);
-    let fine = run(0.5);
-    let mut worst = (String::new(), 0.0f64);
-    for name in coarse.channel_names() {
-        let a = coarse.channel(name).expect("channel");
-        let b = fine.channel(name).expect("channel");
-        let n = a.len().min(b.len());
-        let (ra, rb) = (rms(&a[..n]), rms(&b[..n]));
-        let change = (ra - rb).abs() / rb.max(1e-300);
-        println!("{name}: rms {ra:.6e} vs {rb:.6e} (change {:.4} %)", change * 100.0);
-        if change > worst.1 {
-            worst = (name.clone(), change);
-        }
-    }
-    println!("steps {} vs {} (speed {:.2} m/s)", coarse.summary().steps, fine.summary().steps, coarse.speed());
+    let worst = largest_rms_change(&run(1.0), &run(0.5), 0.0);
     assert!(worst.1 < 0.01, "channel {} changes its rms by {:.3} %", worst.0, worst.1 * 100.0);
 }
 
