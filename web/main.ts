@@ -15,6 +15,7 @@ import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
 import { MAX_LINK_CHARS, checkEvaluations, currentResults as resultsToShare, decodeShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { downloadBlob } from './download';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
 import { SolverClient, SolverError } from './solver';
@@ -236,15 +237,7 @@ function isAnchor(fragment: string): boolean {
 }
 
 function download(name: string, text: string): void {
-  const blob = new Blob([text], { type: 'application/json' });
-  const url = URL.createObjectURL(blob);
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = `${name.replace(/[^\w.-]+/g, '_') || 'study'}.json`;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+  downloadBlob(`${name.replace(/[^\w.-]+/g, '_') || 'study'}.json`, new Blob([text], { type: 'application/json' }));
 }
 
 /** Runs a user action, turning an unexpected failure into a visible message and a console error. */

@@ -30,7 +30,8 @@ import {
 import { PlotSlot, drawCostDistribution, drawDesignVariables, drawScatter, plotPng } from './results-plots';
 import { cvTableElement, evaluationFacts, num, pickerOptions, table8Element } from './results-tables';
 import { Throttle } from './results-throttle';
-import { TimeHistoriesView, downloadBlob, fileStem, type SimulateChannels } from './time-histories';
+import { downloadBlob } from './download';
+import { TimeHistoriesView, fileStem, type SimulateChannels } from './time-histories';
 
 /** How many best points are highlighted (Figure 22) and drawn (Figure 23). */
 export const BEST_COUNT = 10;

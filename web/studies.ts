@@ -26,6 +26,7 @@ import type {
   StudyCasePlan,
   TrackLengthResult,
 } from '../worker/protocol';
+import { downloadBlob } from './download';
 import { CancelledError, type WorkerPool } from './pool';
 import type { SolverClient } from './solver';
 import { drawBars, drawLines, PALETTE, plotPng, type StudyPlot } from './studies-plots';
@@ -127,17 +128,6 @@ function tableElement(table: Table, caption: string): HTMLTableElement {
     });
   }
   return element;
-}
-
-function save(name: string, blob: Blob): void {
-  const url = URL.createObjectURL(blob);
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
 function element<K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
@@ -394,7 +384,7 @@ class Panel<R> {
     const button = element('button', { type: 'button', textContent: `PNG: ${plot.title}` });
     button.dataset.export = 'png';
     button.addEventListener('click', () => {
-      plotPng(plot).then((blob) => save(`${file}.png`, blob), (error: unknown) => this.fail(error));
+      plotPng(plot).then((blob) => downloadBlob(`${file}.png`, blob), (error: unknown) => this.fail(error));
     });
     this.exports.append(button);
   }
@@ -403,7 +393,7 @@ class Panel<R> {
     this.table.replaceChildren(tableElement(table, caption));
     const button = element('button', { type: 'button', textContent: 'CSV of the table' });
     button.dataset.export = 'csv';
-    button.addEventListener('click', () => save(`${file}.csv`, new Blob([tableCsv(table)], { type: 'text/csv' })));
+    button.addEventListener('click', () => downloadBlob(`${file}.csv`, new Blob([tableCsv(table)], { type: 'text/csv' })));
     this.exports.prepend(button);
   }
 }

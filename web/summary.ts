@@ -5,6 +5,7 @@
 // study-provided string is inserted as text, never as HTML.
 
 import type { TrackSummary } from '../worker/protocol';
+import { GROUP_LABELS } from './editor-fields';
 
 type Json = Record<string, unknown>;
 
@@ -33,14 +34,7 @@ export function fmt(value: number | null, digits = 4): string {
 }
 
 const DEG = 180 / Math.PI;
-const GROUP_NAMES: Record<string, string> = {
-  ps_long: 'primary, longitudinal',
-  ps_lat: 'primary, lateral',
-  ps_vert: 'primary, vertical',
-  ss_long: 'secondary, longitudinal',
-  ss_lat: 'secondary, lateral',
-  ss_vert: 'secondary, vertical',
-};
+const GROUP_NAMES: Record<string, string> = GROUP_LABELS;
 
 function el<K extends keyof HTMLElementTagNameMap>(
   tag: K,

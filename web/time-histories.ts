@@ -20,6 +20,7 @@ import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import type { ChannelsResult, Method, Params, Result, ZoneName } from '../worker/protocol';
 import { plotPng } from './results-plots';
+import { downloadBlob } from './download';
 
 /** Re-simulates `study` at x (null: the study as it stands) in a worker, reporting progress 0..1. */
 export type SimulateChannels = (x: number[] | null, study: string, onProgress: (fraction: number) => void) => Promise<ChannelsResult>;
@@ -196,18 +197,6 @@ export function derailmentText(derailment: unknown): string {
   const where = typeof d.distance_m === 'number' ? ` at s = ${d.distance_m.toFixed(1)} m` : '';
   const when = typeof d.time_s === 'number' ? ` (t = ${d.time_s.toFixed(2)} s)` : '';
   return `Derailed${where}${when}: ${typeof d.reason === 'string' ? d.reason : 'no reason given'}. The channels end there.`;
-}
-
-/** Saves `blob` as `name` through an <a download>. */
-export function downloadBlob(name: string, blob: Blob): void {
-  const url = URL.createObjectURL(blob);
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
 /** A file name stem made of letters, digits, '.', '-' and '_'. */
