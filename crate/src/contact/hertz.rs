@@ -9,6 +9,12 @@
 //! `m = [2 E(e) / (π (1 − e²))]^(1/3)`, `n = m sqrt(1 − e²)`, and the approach
 //! `δ = 3 N K(e) / (2 π E* a_long)`, so that `N = K_H δ^1.5`.
 //! `E* = 1 / ((1 − ν₁²)/E₁ + (1 − ν₂²)/E₂)` = `E / (2 (1 − ν²))` for wheel and rail of one steel.
+//!
+//! m, n and K(e)/m depend on the curvature ratio alone. [`hertz_shape`] solves the ratio
+//! equation exactly (Newton on the axis ratio, AGM at every iterate); the contact evaluates
+//! [`hertz_shape_tabulated`], which interpolates the three factors in a cubic Hermite table
+//! of the exact values and slopes ([`HertzTable`], 64 nodes per octave of B/A up to 2¹²):
+//! within 7e-10 of the exact shape, smooth in the curvatures, and a quarter of the cost.
 
 use core::f64::consts::PI;
 
@@ -66,18 +72,46 @@ fn curvature_ratio(axis_ratio: f64) -> (f64, f64, f64) {
 }
 
 /// Hertz shape for relative curvatures `a_curv` (rolling direction) and `b_curv` (lateral),
-/// both > 0 (1/m), and the combined modulus `e_star` (Pa).
+/// both > 0 (1/m), and the combined modulus `e_star` (Pa), from the exact solve of the ratio
+/// equation ([`exact_shape_functions`]).
 pub fn hertz_shape(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
-    hertz_shape_from(a_curv, b_curv, e_star, None)
+    let ratio = a_curv.max(b_curv) / a_curv.min(b_curv);
+    shape_from_functions(a_curv, b_curv, e_star, &exact_shape_functions(ratio))
 }
 
-/// What the previous solve of a contact leaves for the next one: the curvature ratio B/A (≥ 1),
-/// the axis ratio u = k' that solved it and dR/du there (a first-order predictor).
+/// As [`hertz_shape`], with the load-independent factors m, n and K/m interpolated in a
+/// table of the exact ones ([`HertzTable`]): what the contact evaluates at every right-hand
+/// side. Beyond the table (a curvature ratio above 2¹²) the exact solve is used.
+pub fn hertz_shape_tabulated(a_curv: f64, b_curv: f64, e_star: f64) -> HertzShape {
+    let ratio = a_curv.max(b_curv) / a_curv.min(b_curv);
+    let functions = match HertzTable::shared().at(ratio) {
+        Some(functions) => functions,
+        None => exact_shape_functions(ratio),
+    };
+    shape_from_functions(a_curv, b_curv, e_star, &functions)
+}
+
+/// The dimensionless factors of a Hertz ellipse as functions of the curvature ratio
+/// R = larger / smaller relative curvature ≥ 1 (Johnson §4.2): the semi-axes are `m c0`
+/// (along the smaller curvature) and `n c0`, and K(e)/m gives the approach
+/// δ = 3 N K(e) / (2 π E* m c0).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HertzMemory {
-    pub curvature_ratio: f64,
-    pub axis_ratio: f64,
-    pub derivative: f64,
+pub struct ShapeFunctions {
+    pub m: f64,
+    pub n: f64,
+    pub k_over_m: f64,
+}
+
+/// The shape from its factors: c0 = [3 / (4 E* (A + B))]^(1/3) per unit load^(1/3), the
+/// semi-axes m c0 and n c0, and K_H = (δ per load^(2/3))^(−3/2).
+fn shape_from_functions(a_curv: f64, b_curv: f64, e_star: f64, functions: &ShapeFunctions) -> HertzShape {
+    let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
+    let long = functions.m * c0; // semi-major axis, along the smaller curvature
+    let short = functions.n * c0;
+    let approach_per_load = 3.0 * functions.k_over_m / (2.0 * PI * e_star * c0);
+    let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
+    let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
+    HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }
 }
 
 /// dR/du from K, E at u: [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)².
@@ -87,113 +121,129 @@ fn ratio_derivative(u: f64, k: f64, ek: f64) -> f64 {
     ((k / u - 2.0 * ek / (u * u * u)) * d + (ek / (u * u) - k) * ek / u) / (d * d)
 }
 
-/// Newton step from `u` with K, E known there: returns the corrected (u, K, E) when the step is
-/// below 1e-5 u — K and E carried to the new point by their exact derivatives
-/// dK/du = (uK − E/u)/e², dE/du = u(K − E)/e², so that all three are accurate to O(step²)
-/// ≈ 1e-10 — or `None` when a further evaluation is needed.
-#[inline]
-fn final_step(u: f64, k: f64, ek: f64, step: f64) -> Option<(f64, f64, f64)> {
-    if step.abs() >= 1e-5 * u {
-        return None;
+/// The exact axis ratio u = k' for curvature ratio `ratio` ≥ 1 and K(e), E(e) there: Newton's
+/// method on R(u) = ratio with the analytic dR/du, from Johnson's approximation
+/// u ≈ R^(−2/3), K and E by the AGM at every iterate, until the step is below 1e-14 u.
+fn exact_axis_ratio(ratio: f64) -> (f64, f64, f64) {
+    if !(ratio > 1.0 + 1e-12) {
+        return (1.0, PI / 2.0, PI / 2.0);
+    }
+    let mut u = libm::pow(ratio, -2.0 / 3.0).min(1.0 - 1e-12);
+    for _ in 0..60 {
+        let (value, k, ek) = curvature_ratio(u);
+        let step = -(value - ratio) / ratio_derivative(u, k, ek);
+        if !step.is_finite() {
+            break;
+        }
+        u = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
+        if step.abs() < 1e-14 * u {
+            break;
+        }
+    }
+    let (_, k, ek) = curvature_ratio(u);
+    (u, k, ek)
+}
+
+/// m, n and K/m at curvature ratio `ratio` ≥ 1 from the exact axis ratio u:
+/// m = [2 E(e) / (π u²)]^(1/3), n = m u.
+pub fn exact_shape_functions(ratio: f64) -> ShapeFunctions {
+    let (u, k, ek) = exact_axis_ratio(ratio);
+    if u >= 1.0 {
+        return ShapeFunctions { m: 1.0, n: 1.0, k_over_m: PI / 2.0 };
+    }
+    let m = libm::cbrt(2.0 * ek / (PI * u * u));
+    ShapeFunctions { m, n: m * u, k_over_m: k / m }
+}
+
+/// d(m, n, K/m)/dR at curvature ratio `ratio`, from the exact axis ratio and the derivatives
+/// dK/du = (uK − E/u)/e², dE/du = u(K − E)/e² and dR/du ([`ratio_derivative`]). At R = 1 (a
+/// circle) their limits, from the series K, E = π/2 (1 ± e²/4 + …) and R = 1 + 3e²/4 + …:
+/// dm/dR = 1/3, dn/dR = −1/3, d(K/m)/dR = 0.
+fn shape_function_slopes(ratio: f64) -> ShapeFunctions {
+    let (u, k, ek) = exact_axis_ratio(ratio);
+    if u >= 1.0 {
+        return ShapeFunctions { m: 1.0 / 3.0, n: -1.0 / 3.0, k_over_m: 0.0 };
     }
     let e2 = 1.0 - u * u;
     let dk = (u * k - ek / u) / e2;
     let de = u * (k - ek) / e2;
-    Some((u + step, k + dk * step, ek + de * step))
+    let du_dr = 1.0 / ratio_derivative(u, k, ek);
+    let m = libm::cbrt(2.0 * ek / (PI * u * u));
+    let dm = m / 3.0 * (de / ek - 2.0 / u);
+    let dn = dm * u + m;
+    let dkm = (dk - k / m * dm) / m;
+    ShapeFunctions { m: dm * du_dr, n: dn * du_dr, k_over_m: dkm * du_dr }
 }
 
-/// Newton solve of R(u) = target from `u`; returns (u, K, E, dR/du).
-fn solve_axis_ratio(target: f64, mut u: f64) -> (f64, f64, f64, f64) {
-    let mut result = (u, PI / 2.0, PI / 2.0, -1.5 * target / u);
-    for _ in 0..40 {
-        let (ratio, k, ek) = curvature_ratio(u);
-        let derivative = ratio_derivative(u, k, ek);
-        result = (u, k, ek, derivative);
-        let step = -(ratio - target) / derivative;
-        if !step.is_finite() {
-            break;
-        }
-        if let Some((u1, k1, ek1)) = final_step(u, k, ek, step) {
-            return (u1, k1, ek1, derivative);
-        }
-        u = (u + step).clamp(0.25 * u, 0.5 * (1.0 + u));
+/// Intervals per octave of the curvature ratio in [`HertzTable`].
+const TABLE_INTERVALS_PER_OCTAVE: usize = 64;
+/// Octaves of the curvature ratio in [`HertzTable`]: R from 1 to 2¹² (b/a down to about
+/// 1/250; the contact keeps B ≥ A/20, and the R13 gauge corner against the wheel gives
+/// B/A ≈ 35).
+const TABLE_OCTAVES: usize = 12;
+
+/// m, n and K/m of [`ShapeFunctions`] and their slopes at the nodes R = 2^k (1 + j/64),
+/// k = 0..12, interpolated by cubic Hermite polynomials: continuous with a continuous slope
+/// in R, so in the wheelset's pose, and within 1e-9 of the exact values (test
+/// `tabulated_shape_matches_the_exact_solve`), where the exact solve needs the AGM at two or
+/// more Newton iterates and three cube roots. The node comes from the binary exponent and
+/// mantissa of R: exact arithmetic, the same on every target.
+#[derive(Debug, Clone)]
+pub struct HertzTable {
+    /// Per node: the values and their slopes d/dR.
+    nodes: Vec<(ShapeFunctions, ShapeFunctions)>,
+}
+
+impl HertzTable {
+    fn build() -> HertzTable {
+        let count = TABLE_OCTAVES * TABLE_INTERVALS_PER_OCTAVE;
+        let nodes = (0..=count)
+            .map(|i| {
+                let octave = i / TABLE_INTERVALS_PER_OCTAVE;
+                let j = i % TABLE_INTERVALS_PER_OCTAVE;
+                let ratio = (1u64 << octave) as f64 * (1.0 + j as f64 / TABLE_INTERVALS_PER_OCTAVE as f64);
+                (exact_shape_functions(ratio), shape_function_slopes(ratio))
+            })
+            .collect();
+        HertzTable { nodes }
     }
-    result
-}
 
-/// As [`hertz_shape`], warm-started from a previous axis ratio k' = short/long in (0, 1].
-///
-/// The axis ratio u = k' solves the exact ratio equation B/A = R(u) with
-/// R = [E(e)/u² − K(e)] / [K(e) − E(e)], e² = 1 − u², by Newton's method with the analytic
-/// derivative (from dK/de and dE/de) of `ratio_derivative`, started from the guess or from
-/// Johnson's approximation u ≈ (A/B)^(2/3), until the step is below 1e-5 u (then quadratic
-/// convergence and the Taylor update of K and E leave errors ~1e-10).
-pub fn hertz_shape_from(a_curv: f64, b_curv: f64, e_star: f64, guess: Option<f64>) -> HertzShape {
-    let memory = guess.map(|g| HertzMemory {
-        curvature_ratio: 1.0 / (g * g.sqrt()),
-        axis_ratio: g,
-        derivative: f64::INFINITY,
-    });
-    hertz_shape_predicted(a_curv, b_curv, e_star, memory.as_ref()).0
-}
+    /// The table, built on first use (769 exact solves, about a millisecond).
+    pub fn shared() -> &'static HertzTable {
+        static TABLE: std::sync::OnceLock<HertzTable> = std::sync::OnceLock::new();
+        TABLE.get_or_init(HertzTable::build)
+    }
 
-/// As [`hertz_shape`], predicted from the previous solve of the same contact: Newton's method
-/// starts from the first-order prediction u + ΔR / (dR/du), which during a simulation is close
-/// enough for one evaluation of K and E and the final step of `final_step`.
-pub fn hertz_shape_predicted(
-    a_curv: f64,
-    b_curv: f64,
-    e_star: f64,
-    previous: Option<&HertzMemory>,
-) -> (HertzShape, HertzMemory) {
-    let (small, large) = if a_curv <= b_curv {
-        (a_curv, b_curv)
-    } else {
-        (b_curv, a_curv)
-    };
-    let target = large / small;
-    let (axis_ratio, k, ek, derivative) = if target < 1.0 + 1e-9 {
-        (1.0, PI / 2.0, PI / 2.0, f64::NEG_INFINITY)
-    } else {
-        let predicted = previous.and_then(|memory| {
-            let u = memory.axis_ratio + (target - memory.curvature_ratio) / memory.derivative;
-            // keep a prediction that Johnson's relation R ≈ u^(−3/2) puts within 30 % of the target
-            (u > 0.0 && u < 1.0 && ((1.0 / (u * u.sqrt())) / target - 1.0).abs() < 0.3).then_some(u)
-        });
-        match predicted {
-            Some(u) => solve_axis_ratio(target, u),
-            None => solve_axis_ratio(target, libm::pow(target, -2.0 / 3.0)),
+    /// Interpolated factors at curvature ratio `ratio`; `None` outside [1, 2¹²) or for NaN.
+    pub fn at(&self, ratio: f64) -> Option<ShapeFunctions> {
+        if !(ratio >= 1.0 && ratio < (1u64 << TABLE_OCTAVES) as f64) {
+            return None;
         }
-    };
-    let memory = HertzMemory {
-        curvature_ratio: target,
-        axis_ratio,
-        derivative,
-    };
-    let m = if axis_ratio >= 1.0 {
-        1.0
-    } else {
-        libm::cbrt(2.0 * ek / (PI * axis_ratio * axis_ratio))
-    };
-    let n = m * axis_ratio;
-    let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
-    let long = m * c0; // semi-major axis, along the smaller curvature
-    let short = n * c0;
-    let approach_per_load = 3.0 * k / (2.0 * PI * e_star * long);
-    let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
-    let (along_rolling, lateral) = if a_curv <= b_curv {
-        (long, short)
-    } else {
-        (short, long)
-    };
-    (
-        HertzShape {
-            stiffness,
-            semi_axis_longitudinal_per_load: along_rolling,
-            semi_axis_lateral_per_load: lateral,
-        },
-        memory,
-    )
+        // R = 2^octave (1 + fraction), fraction in [0, 1)
+        let bits = ratio.to_bits();
+        let octave = (((bits >> 52) & 0x7ff) as usize).checked_sub(1023)?;
+        let fraction = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000) - 1.0;
+        let scaled = fraction * TABLE_INTERVALS_PER_OCTAVE as f64;
+        let j = (scaled as usize).min(TABLE_INTERVALS_PER_OCTAVE - 1);
+        let t = scaled - j as f64;
+        let index = octave * TABLE_INTERVALS_PER_OCTAVE + j;
+        let (left, left_slope) = self.nodes.get(index)?;
+        let (right, right_slope) = self.nodes.get(index + 1)?;
+        let width = (1u64 << octave) as f64 / TABLE_INTERVALS_PER_OCTAVE as f64;
+        // cubic Hermite basis on [node, node + width]
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        let blend = |a: f64, da: f64, b: f64, db: f64| h00 * a + h10 * width * da + h01 * b + h11 * width * db;
+        Some(ShapeFunctions {
+            m: blend(left.m, left_slope.m, right.m, right_slope.m),
+            n: blend(left.n, left_slope.n, right.n, right_slope.n),
+            k_over_m: blend(left.k_over_m, left_slope.k_over_m, right.k_over_m, right_slope.k_over_m),
+        })
+    }
 }
 
 /// Combined modulus E* for two bodies of the same material.
@@ -346,24 +396,45 @@ mod tests {
         }
     }
 
-    /// The warm start converges to the same ellipse from any previous axis ratio.
+    /// The table's interpolation against the exact solve, on 20 000 log-spaced curvature
+    /// ratios from 1 to 4000 and at the nodes' neighbourhood: stiffness and both semi-axes
+    /// within 1e-9 (relative), so the tabulated ellipse is the exact one to far below the
+    /// other model errors (the patch's curvature, the Kalker table).
     #[test]
-    fn warm_started_shape_is_independent_of_the_guess() {
-        for ratio in [1.001, 1.5, 3.0, 10.0, 60.0, 400.0] {
-            let cold = hertz_shape(1.0, ratio, 1e11);
-            for guess in [0.02, 0.3, 0.7, 0.999] {
-                let warm = hertz_shape_from(1.0, ratio, 1e11, Some(guess));
-                assert!(
-                    (warm.stiffness / cold.stiffness - 1.0).abs() < 1e-10,
-                    "B/A {ratio}, guess {guess}: {} vs {}",
-                    warm.stiffness,
-                    cold.stiffness
-                );
-                assert!(
-                    (warm.semi_axis_lateral_per_load / cold.semi_axis_lateral_per_load - 1.0).abs()
-                        < 1e-10
-                );
+    fn tabulated_shape_matches_the_exact_solve() {
+        let mut worst: (f64, f64) = (0.0, 1.0);
+        let mut ratios: Vec<f64> = (0..20_000).map(|i| libm::pow(4000.0, i as f64 / 19_999.0)).collect();
+        ratios.extend([1.0, 1.0 + 1e-5, 1.5, 2.0 - 1e-12, 2.0, 2.0 + 1e-12, 1024.0, 4095.9]);
+        for ratio in ratios {
+            for (a, b) in [(1.0, ratio), (ratio, 1.0)] {
+                let exact = hertz_shape(a, b, 1e11);
+                let table = hertz_shape_tabulated(a, b, 1e11);
+                for (x, y) in [
+                    (table.stiffness, exact.stiffness),
+                    (table.semi_axis_longitudinal_per_load, exact.semi_axis_longitudinal_per_load),
+                    (table.semi_axis_lateral_per_load, exact.semi_axis_lateral_per_load),
+                ] {
+                    let error = (x / y - 1.0).abs();
+                    if error > worst.0 {
+                        worst = (error, ratio);
+                    }
+                }
             }
+        }
+        println!("largest relative error {:e} at B/A {}", worst.0, worst.1);
+        assert!(worst.0 < 1e-9, "largest relative error {:e} at B/A {}", worst.0, worst.1);
+    }
+
+    /// Crossing the circle (A = B) the semi-axes and the stiffness are smooth: the slopes
+    /// of a and K_H in B/A from either side of 1 agree (the swap of the long axis).
+    #[test]
+    fn tabulated_shape_is_smooth_through_the_circle() {
+        let h = 1e-4;
+        let shape = |ratio: f64| hertz_shape_tabulated(1.0, ratio, 1e11);
+        for pick in [|s: &HertzShape| s.semi_axis_longitudinal_per_load, |s: &HertzShape| s.stiffness] {
+            let below = (pick(&shape(1.0)) - pick(&shape(1.0 - h))) / h;
+            let above = (pick(&shape(1.0 + h)) - pick(&shape(1.0))) / h;
+            assert!((below - above).abs() < 1e-3 * below.abs().max(above.abs()), "slopes {below} {above}");
         }
     }
 

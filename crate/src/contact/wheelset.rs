@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::geometry::{deepest_of, global_minima_sampled, local_minimum, Minimum, PatchAverage, PatchNodes, RailPlacement, RegionSamples, SidePose, SilhouettePoint, WheelFrame, WheelsetGeometry, MAXIMUM_MINIMA};
-use super::hertz::{combined_modulus, hertz_shape_predicted, normal_force, HertzMemory};
+use super::hertz::{combined_modulus, hertz_shape_tabulated, normal_force};
 use super::kalker::KalkerTable;
 use super::polach::{kalker_linear_forces, polach_forces, CreepForces, CreepInput};
 use super::ContactError;
@@ -241,7 +241,6 @@ const TRACKED_MINIMA: usize = 4;
 struct CandidateCache {
     /// Profile coordinates of the region's tracked local gap minima (by increasing s).
     minima: [Option<f64>; TRACKED_MINIMA],
-    hertz: Option<HertzMemory>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -391,14 +390,20 @@ impl ContactModel {
 
     /// Evaluates both wheels of a wheelset. `cache` carries the previous solution (warm start).
     pub fn evaluate(&self, state: &WheelsetState, cache: &mut WheelsetContactCache) -> WheelsetContact {
+        let trig = (libm::sin(state.yaw), libm::cos(state.yaw), libm::sin(state.roll), libm::cos(state.roll));
+        self.evaluate_with_trig(state, trig, cache)
+    }
+
+    /// As [`Self::evaluate`] with (sin ψ, cos ψ, sin φ, cos φ) of the state's yaw and roll
+    /// known (the multibody side has them).
+    pub fn evaluate_with_trig(&self, state: &WheelsetState, trig: (f64, f64, f64, f64), cache: &mut WheelsetContactCache) -> WheelsetContact {
         let velocity_centre = {
             let centre = [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical];
             let carried = cross(state.track_angular_velocity, centre);
             [state.forward_speed + carried[0], state.lateral_rate + carried[1], state.vertical_rate + carried[2]]
         };
         // absolute angular velocity: ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y (R = Rz Rx)
-        let (sy, cy) = (libm::sin(state.yaw), libm::cos(state.yaw));
-        let (sr, cr) = (libm::sin(state.roll), libm::cos(state.roll));
+        let (sy, cy, sr, cr) = trig;
         let axle = [-sy * cr, cy * cr, sr];
         let w = state.track_angular_velocity;
         let angular_velocity = [
@@ -483,7 +488,6 @@ impl ContactModel {
             let wheel = if right { &mut result.right } else { &mut result.left };
             for (k, point) in [&mut wheel.tread, &mut wheel.flange].into_iter().enumerate() {
                 let Some(deepest) = deepest_of(&minima[k]) else { continue };
-                let previous = wheel_cache.candidates[k].hertz;
                 let mut seeds = [0.0; TRACKED_MINIMA];
                 let mut seed_count = 0;
                 for m in minima[k].iter().flatten().filter(|m| m.point.gap < 0.0) {
@@ -493,15 +497,15 @@ impl ContactModel {
                 // the virtual interpenetration of Kik and Piotrowski: ε of the deepest one
                 let threshold = (1.0 - VIRTUAL_PENETRATION) * -deepest.point.gap;
                 let patch = if seed_count > 0 { self.patch_nodes[k].average(&frame, &self.rail, regions[k], &seeds[..seed_count], threshold) } else { None };
-                wheel_cache.candidates[k].hertz = match patch {
+                match patch {
                     Some(patch) => {
                         // the patch's centre, at the deepest interpenetration (module docs)
                         let mut centre = frame.silhouette(&self.wheel, &self.rail, patch.s);
                         centre.gap = deepest.point.gap;
-                        self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, &kinematics, previous)
+                        self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, &kinematics);
                     }
-                    None => self.contact_point(point, &deepest, None, right, rail_state, &kinematics, previous),
-                };
+                    None => self.contact_point(point, &deepest, None, right, rail_state, &kinematics),
+                }
             }
         }
         let mut force = Vector3::zeros();
@@ -518,8 +522,8 @@ impl ContactModel {
     }
 
     /// Geometry, normal and creep forces at one located gap minimum, written into `point` (whose
-    /// candidate it is); returns the Hertz memory for the next evaluation.
-    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, kinematics: &Kinematics, previous: Option<HertzMemory>) -> Option<HertzMemory> {
+    /// candidate it is).
+    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, kinematics: &Kinematics) {
         let candidate = point.candidate;
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
@@ -580,9 +584,9 @@ impl ContactModel {
             ..ContactPoint::empty(candidate)
         };
         if indentation <= 0.0 {
-            return previous;
+            return;
         }
-        let (shape, memory) = hertz_shape_predicted(curvature_longitudinal, curvature_lateral, self.e_star, previous.as_ref());
+        let shape = hertz_shape_tabulated(curvature_longitudinal, curvature_lateral, self.e_star);
         let elastic = shape.stiffness * indentation * indentation.sqrt();
         let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
         let (a, b) = shape.semi_axes(elastic);
@@ -606,7 +610,6 @@ impl ContactModel {
         point.creep_forces = creep;
         point.force = Vector3::from(force);
         point.moment = Vector3::from(moment);
-        Some(memory)
     }
 }
 
