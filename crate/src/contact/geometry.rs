@@ -74,7 +74,8 @@ pub(crate) struct WheelFrame {
     c1: f64,
     c2: f64,
     c3: f64,
-    c_norm: f64,
+    /// 1 / √(c1² + c3²).
+    inverse_c_norm: f64,
     pub rail_origin: (f64, f64),
     cant_cos: f64,
     cant_sin: f64,
@@ -176,7 +177,7 @@ impl WheelFrame {
             c1,
             c2,
             c3,
-            c_norm: (c1 * c1 + c3 * c3).sqrt(),
+            inverse_c_norm: 1.0 / (c1 * c1 + c3 * c3).sqrt(),
             rail_origin: (placement.origin.0 + pose.rail_lateral, placement.origin.1 + pose.rail_vertical),
             cant_cos: placement.cant_cos,
             cant_sin: placement.cant_sin,
@@ -206,10 +207,10 @@ impl WheelFrame {
     fn silhouette_angle(&self, profile: &ProfilePoint) -> (f64, f64, f64) {
         let radius = self.nominal_radius + profile.z;
         let radius_slope = profile.slope; // dρ/dy_w for a wheel whose flange faces −y
-        let q = (self.c2 * radius_slope / self.c_norm).clamp(-0.999, 0.999);
+        let q = (self.c2 * radius_slope * self.inverse_c_norm).clamp(-0.999, 0.999);
         let cq = (1.0 - q * q).sqrt();
-        let sin_t = (self.c3 * cq + self.c1 * q) / self.c_norm;
-        let cos_t = (self.c1 * cq - self.c3 * q) / self.c_norm;
+        let sin_t = (self.c3 * cq + self.c1 * q) * self.inverse_c_norm;
+        let cos_t = (self.c1 * cq - self.c3 * q) * self.inverse_c_norm;
         (sin_t, cos_t, radius)
     }
 
@@ -257,7 +258,7 @@ impl WheelFrame {
     fn silhouette_gap(&self, profile: &ProfilePoint, rail: &RailProfile, s: f64) -> f64 {
         let (sin_t, cos_t, radius) = self.silhouette_angle(profile);
         let (_, rail_y, rail_z) = self.silhouette_position(s, sin_t, cos_t, radius);
-        rail_z - rail.curve.eval(rail_y).z
+        rail_z - rail.curve.height(rail_y)
     }
 }
 

@@ -15,7 +15,7 @@
 //! Forces computed in the frame go back with [`ReferenceFrame::vector_to_global`] and are applied
 //! at a global point with [`super::BodyLoad::add_force_at_point`].
 
-use super::state::{quaternion_from_rotation_vector, rotation_matrix, BodyState};
+use super::state::BodyState;
 use super::system::BodyLoad;
 use crate::track::TrackPoint;
 use nalgebra::{Matrix3, Vector3};
@@ -56,6 +56,9 @@ pub struct RelativeMotion {
     pub roll_rate: f64,
     /// β̇ (wheelset spin relative to the frame), rad/s.
     pub pitch_rate: f64,
+    /// (sin ψ, cos ψ, sin φ, cos φ), for consumers that need them (the contact's wheel
+    /// frames) without evaluating them again.
+    pub yaw_roll_trig: (f64, f64, f64, f64),
 }
 
 impl ReferenceFrame {
@@ -76,10 +79,21 @@ impl ReferenceFrame {
     /// A = Rz(θ) Rx(−φ); the origin moves at V t, and the frame turns at
     /// ω = V κ e_z − V φ' Rz(θ) e_x (κ = dθ/ds, φ' = dφ/ds).
     pub fn on_track(point: &TrackPoint, speed: f64) -> Self {
-        let heading = quaternion_from_rotation_vector(&Vector3::new(0.0, 0.0, point.heading));
-        let cant = quaternion_from_rotation_vector(&Vector3::new(-point.cant, 0.0, 0.0));
-        let rotation = rotation_matrix(&(heading * cant));
-        let tangent = Vector3::new(libm::cos(point.heading), libm::sin(point.heading), 0.0);
+        Self::on_track_with_heading_trig(point, speed, (libm::sin(point.heading), libm::cos(point.heading)))
+    }
+
+    /// As [`Self::on_track`] with (sin θ, cos θ) of the point's heading known.
+    pub fn on_track_with_heading_trig(point: &TrackPoint, speed: f64, heading_trig: (f64, f64)) -> Self {
+        let (sin_heading, cos_heading) = heading_trig;
+        let (sin_cant, cos_cant) = (libm::sin(point.cant), libm::cos(point.cant));
+        // Rz(θ) Rx(−φ)
+        #[rustfmt::skip]
+        let rotation = Matrix3::new(
+            cos_heading, -sin_heading * cos_cant, -sin_heading * sin_cant,
+            sin_heading, cos_heading * cos_cant, cos_heading * sin_cant,
+            0.0, -sin_cant, cos_cant,
+        );
+        let tangent = Vector3::new(cos_heading, sin_heading, 0.0);
         Self {
             origin: Vector3::new(point.x, point.y, 0.0),
             rotation,
@@ -132,7 +146,8 @@ impl ReferenceFrame {
         let rotation = to_local * body.rotation;
         let angular_velocity = to_local * (body.angular_velocity_global() - self.angular_velocity);
         let (yaw, roll, pitch) = yaw_roll_pitch(&rotation);
-        let (yaw_rate, roll_rate, pitch_rate) = yaw_roll_pitch_rates(yaw, roll, &angular_velocity);
+        let trig = (libm::sin(yaw), libm::cos(yaw), libm::sin(roll), libm::cos(roll));
+        let (yaw_rate, roll_rate, pitch_rate) = rates_from_trig(trig, &angular_velocity);
         RelativeMotion {
             position,
             velocity,
@@ -144,6 +159,7 @@ impl ReferenceFrame {
             yaw_rate,
             roll_rate,
             pitch_rate,
+            yaw_roll_trig: trig,
         }
     }
 }
@@ -163,8 +179,14 @@ pub fn yaw_roll_pitch_rates(
     roll: f64,
     angular_velocity: &Vector3<f64>,
 ) -> (f64, f64, f64) {
-    let (sin_yaw, cos_yaw) = (libm::sin(yaw), libm::cos(yaw));
-    let (sin_roll, cos_roll) = (libm::sin(roll), libm::cos(roll));
+    let trig = (libm::sin(yaw), libm::cos(yaw), libm::sin(roll), libm::cos(roll));
+    rates_from_trig(trig, angular_velocity)
+}
+
+/// As [`yaw_roll_pitch_rates`] with (sin ψ, cos ψ, sin φ, cos φ) given.
+#[inline]
+fn rates_from_trig(trig: (f64, f64, f64, f64), angular_velocity: &Vector3<f64>) -> (f64, f64, f64) {
+    let (sin_yaw, cos_yaw, sin_roll, cos_roll) = trig;
     let w = angular_velocity;
     let roll_rate = cos_yaw * w.x + sin_yaw * w.y;
     let pitch_rate = (-sin_yaw * w.x + cos_yaw * w.y) / cos_roll;

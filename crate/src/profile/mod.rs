@@ -133,6 +133,15 @@ impl ProfileCurve {
         }
     }
 
+    /// The height of [`Self::eval`] alone (same bits), cheaper for a rail head.
+    #[inline]
+    pub fn height(&self, y: f64) -> f64 {
+        match self {
+            ProfileCurve::RailHead(head) => head.height(y),
+            _ => self.eval(y).z,
+        }
+    }
+
     /// Lateral range (m) over which the curve is defined by data.
     pub fn range(&self) -> (f64, f64) {
         match self {

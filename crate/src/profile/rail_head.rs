@@ -79,6 +79,26 @@ impl RailHead {
         }
     }
 
+    /// Only the height of [`Self::eval`] (the same operations, so the same bits): the gap
+    /// samples of the contact search need no slope.
+    #[inline]
+    pub fn height(&self, y: f64) -> f64 {
+        let u = y.abs();
+        let arc_height = |centre: (f64, f64), radius: f64| {
+            let d = u - centre.0;
+            centre.1 + (radius * radius - d * d).max(1e-18).sqrt()
+        };
+        if u <= self.crown_end {
+            arc_height((0.0, -self.crown_radius), self.crown_radius)
+        } else if u <= self.middle_end {
+            arc_height(self.middle_centre, self.middle_radius)
+        } else if u <= self.corner_end {
+            arc_height(self.corner_centre, self.corner_radius)
+        } else {
+            self.eval_half(u).0
+        }
+    }
+
     /// Height, slope and second derivative at lateral coordinate `y` (m).
     #[inline]
     pub fn eval(&self, y: f64) -> ProfilePoint {

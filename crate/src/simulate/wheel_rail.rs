@@ -95,11 +95,12 @@ pub fn project_onto_centreline(track: &Track, x: f64, y: f64, guess: f64) -> (f6
         let across = -dx * sin + dy * cos;
         let denominator = 1.0 - point.curvature * across;
         let step = if denominator > 0.1 { along / denominator } else { along };
-        s += step;
-        point = track.at(s);
+        // converged: the point at s is within 1 nm of the projection
         if step.abs() < 1e-9 {
             break;
         }
+        s += step;
+        point = track.at(s);
     }
     (s, point)
 }
@@ -172,7 +173,7 @@ impl WheelRailForces {
         let along_velocity = body.velocity.x * cos + body.velocity.y * sin;
         let denominator = 1.0 - point.curvature * across;
         let s_rate = if denominator > 0.1 { along_velocity / denominator } else { along_velocity };
-        let frame = ReferenceFrame::on_track(&point, s_rate);
+        let frame = ReferenceFrame::on_track_with_heading_trig(&point, s_rate, (sin, cos));
         let motion = frame.relative_motion(body);
         let deviations = track.irregularities_at(s);
         let omega_track = frame.vector_to_local(&frame.angular_velocity);
@@ -201,7 +202,7 @@ impl WheelRailForces {
                 vertical_rate: s_rate * deviations.right_vertical_slope,
             },
         };
-        let result = link.contact.insert(contact.evaluate(&state, &mut link.cache));
+        let result = link.contact.insert(contact.evaluate_with_trig(&state, motion.yaw_roll_trig, &mut link.cache));
         let (force, moment) = (result.force, result.moment);
         link.s = s;
         link.s_rate = s_rate;
