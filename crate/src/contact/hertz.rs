@@ -14,7 +14,8 @@
 //! equation exactly (Newton on the axis ratio, AGM at every iterate); the contact evaluates
 //! [`hertz_shape_tabulated`], which interpolates the three factors in a cubic Hermite table
 //! of the exact values and slopes ([`HertzTable`], 64 nodes per octave of B/A up to 2¹²):
-//! within 7e-10 of the exact shape, smooth in the curvatures, and a quarter of the cost.
+//! within 7e-10 of the exact shape and smooth in the curvatures. K_H needs only a square root
+//! of the curvature sum and the semi-axes one cube root of the load.
 
 use core::f64::consts::PI;
 
@@ -46,20 +47,29 @@ pub fn complete_elliptic_integrals(k: f64) -> (f64, f64) {
 pub struct HertzShape {
     /// Stiffness K_H of `N = K_H δ^1.5` (N/m^1.5).
     pub stiffness: f64,
-    /// Semi-axis in the rolling direction (a) and lateral (b) per unit load^(1/3): a = a1 N^(1/3).
-    pub semi_axis_longitudinal_per_load: f64,
-    pub semi_axis_lateral_per_load: f64,
+    /// m or n of the semi-axis in the rolling direction (a) and the lateral one (b).
+    factor_longitudinal: f64,
+    factor_lateral: f64,
+    /// 3 / (4 E* (A + B)) (1/N): a = factor · (N · load_scale)^(1/3).
+    load_scale: f64,
 }
 
 impl HertzShape {
-    /// Semi-axes (a along rolling, b lateral), m, for a normal load N ≥ 0.
+    /// Semi-axes (a along rolling, b lateral), m, for a normal load N ≥ 0 (one cube root).
     #[inline]
     pub fn semi_axes(&self, normal_force: f64) -> (f64, f64) {
-        let scale = libm::cbrt(normal_force.max(0.0));
-        (
-            self.semi_axis_longitudinal_per_load * scale,
-            self.semi_axis_lateral_per_load * scale,
-        )
+        let c = libm::cbrt(normal_force.max(0.0) * self.load_scale);
+        (self.factor_longitudinal * c, self.factor_lateral * c)
+    }
+
+    /// Semi-axis in the rolling direction per unit load^(1/3) (m/N^(1/3)).
+    pub fn semi_axis_longitudinal_per_load(&self) -> f64 {
+        self.factor_longitudinal * libm::cbrt(self.load_scale)
+    }
+
+    /// Lateral semi-axis per unit load^(1/3) (m/N^(1/3)).
+    pub fn semi_axis_lateral_per_load(&self) -> f64 {
+        self.factor_lateral * libm::cbrt(self.load_scale)
     }
 }
 
@@ -102,16 +112,17 @@ pub struct ShapeFunctions {
     pub k_over_m: f64,
 }
 
-/// The shape from its factors: c0 = [3 / (4 E* (A + B))]^(1/3) per unit load^(1/3), the
-/// semi-axes m c0 and n c0, and K_H = (δ per load^(2/3))^(−3/2).
+/// The shape from its factors: with c0 = [3 / (4 E* (A + B))]^(1/3) per unit load^(1/3) the
+/// semi-axes are m c0 N^(1/3) and n c0 N^(1/3), and the approach per load^(2/3) is
+/// 3 (K/m) / (2 π E* c0), so K_H = (2 π E* / (3 K/m))^(3/2) · [3 / (4 E* (A + B))]^(1/2) — a
+/// square root, no cube root.
 fn shape_from_functions(a_curv: f64, b_curv: f64, e_star: f64, functions: &ShapeFunctions) -> HertzShape {
-    let c0 = libm::cbrt(3.0 / (4.0 * e_star * (a_curv + b_curv)));
-    let long = functions.m * c0; // semi-major axis, along the smaller curvature
-    let short = functions.n * c0;
-    let approach_per_load = 3.0 * functions.k_over_m / (2.0 * PI * e_star * c0);
-    let stiffness = 1.0 / (approach_per_load * approach_per_load.sqrt());
-    let (along_rolling, lateral) = if a_curv <= b_curv { (long, short) } else { (short, long) };
-    HertzShape { stiffness, semi_axis_longitudinal_per_load: along_rolling, semi_axis_lateral_per_load: lateral }
+    let load_scale = 3.0 / (4.0 * e_star * (a_curv + b_curv));
+    let t = 2.0 * PI * e_star / (3.0 * functions.k_over_m);
+    let stiffness = t * t.sqrt() * load_scale.sqrt();
+    // m along the smaller curvature
+    let (factor_longitudinal, factor_lateral) = if a_curv <= b_curv { (functions.m, functions.n) } else { (functions.n, functions.m) };
+    HertzShape { stiffness, factor_longitudinal, factor_lateral, load_scale }
 }
 
 /// dR/du from K, E at u: [(K/u − 2E/u³)(K − E) + (E/u² − K) E/u] / (K − E)².
@@ -185,8 +196,8 @@ const TABLE_OCTAVES: usize = 12;
 /// m, n and K/m of [`ShapeFunctions`] and their slopes at the nodes R = 2^k (1 + j/64),
 /// k = 0..12, interpolated by cubic Hermite polynomials: continuous with a continuous slope
 /// in R, so in the wheelset's pose, and within 1e-9 of the exact values (test
-/// `tabulated_shape_matches_the_exact_solve`), where the exact solve needs the AGM at two or
-/// more Newton iterates and three cube roots. The node comes from the binary exponent and
+/// `tabulated_shape_matches_the_exact_solve`), where the exact solve needs the AGM at every
+/// Newton iterate and a cube root. The node comes from the binary exponent and
 /// mantissa of R: exact arithmetic, the same on every target.
 #[derive(Debug, Clone)]
 pub struct HertzTable {
@@ -322,8 +333,8 @@ mod tests {
             let e_star = 1e9;
             let shape = hertz_shape(a_curv, b_curv, e_star);
             let c0 = libm::cbrt(3.0 / (4.0 * e_star * 2.0));
-            let m = shape.semi_axis_longitudinal_per_load / c0;
-            let n = shape.semi_axis_lateral_per_load / c0;
+            let m = shape.semi_axis_longitudinal_per_load() / c0;
+            let n = shape.semi_axis_lateral_per_load() / c0;
             assert!(
                 (m - m_ref).abs() < 1e-3 * m_ref.max(1.0) && (n - n_ref).abs() < 1.5e-3,
                 "θ {theta_deg}: m {m} ({m_ref}), n {n} ({n_ref})"
@@ -374,11 +385,11 @@ mod tests {
         for ratio in [1.01, 2.0, 7.5, 40.0, 900.0] {
             let shape = hertz_shape(1.0, ratio, 1e11);
             let u = shape
-                .semi_axis_longitudinal_per_load
-                .min(shape.semi_axis_lateral_per_load)
+                .semi_axis_longitudinal_per_load()
+                .min(shape.semi_axis_lateral_per_load())
                 / shape
-                    .semi_axis_longitudinal_per_load
-                    .max(shape.semi_axis_lateral_per_load);
+                    .semi_axis_longitudinal_per_load()
+                    .max(shape.semi_axis_lateral_per_load());
             let (mut lo, mut hi) = (1e-9f64, 1.0 - 1e-15);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
@@ -411,8 +422,8 @@ mod tests {
                 let table = hertz_shape_tabulated(a, b, 1e11);
                 for (x, y) in [
                     (table.stiffness, exact.stiffness),
-                    (table.semi_axis_longitudinal_per_load, exact.semi_axis_longitudinal_per_load),
-                    (table.semi_axis_lateral_per_load, exact.semi_axis_lateral_per_load),
+                    (table.semi_axis_longitudinal_per_load(), exact.semi_axis_longitudinal_per_load()),
+                    (table.semi_axis_lateral_per_load(), exact.semi_axis_lateral_per_load()),
                 ] {
                     let error = (x / y - 1.0).abs();
                     if error > worst.0 {
@@ -431,7 +442,7 @@ mod tests {
     fn tabulated_shape_is_smooth_through_the_circle() {
         let h = 1e-4;
         let shape = |ratio: f64| hertz_shape_tabulated(1.0, ratio, 1e11);
-        for pick in [|s: &HertzShape| s.semi_axis_longitudinal_per_load, |s: &HertzShape| s.stiffness] {
+        for pick in [|s: &HertzShape| s.semi_axis_longitudinal_per_load(), |s: &HertzShape| s.stiffness] {
             let below = (pick(&shape(1.0)) - pick(&shape(1.0 - h))) / h;
             let above = (pick(&shape(1.0 + h)) - pick(&shape(1.0))) / h;
             assert!((below - above).abs() < 1e-3 * below.abs().max(above.abs()), "slopes {below} {above}");

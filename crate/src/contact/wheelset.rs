@@ -224,6 +224,14 @@ pub struct WheelsetContact {
     pub moment: Vector3<f64>,
 }
 
+impl WheelsetContact {
+    /// No contact found on either wheel.
+    pub fn empty() -> WheelsetContact {
+        let wheel = WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) };
+        WheelsetContact { left: wheel, right: wheel, force: Vector3::zeros(), moment: Vector3::zeros() }
+    }
+}
+
 /// Node spacing of the contact patch averages (m) in the tread region, where a Hertz patch is
 /// 10–14 mm wide, and in the flange region, where it is about 3.5 mm wide (see [`PatchNodes`]).
 const TREAD_PATCH_STEP: f64 = 1.0e-3;
@@ -391,12 +399,16 @@ impl ContactModel {
     /// Evaluates both wheels of a wheelset. `cache` carries the previous solution (warm start).
     pub fn evaluate(&self, state: &WheelsetState, cache: &mut WheelsetContactCache) -> WheelsetContact {
         let trig = (libm::sin(state.yaw), libm::cos(state.yaw), libm::sin(state.roll), libm::cos(state.roll));
-        self.evaluate_with_trig(state, trig, cache)
+        let mut result = WheelsetContact::empty();
+        self.evaluate_into(state, trig, cache, &mut result);
+        result
     }
 
-    /// As [`Self::evaluate`] with (sin ψ, cos ψ, sin φ, cos φ) of the state's yaw and roll
-    /// known (the multibody side has them).
-    pub fn evaluate_with_trig(&self, state: &WheelsetState, trig: (f64, f64, f64, f64), cache: &mut WheelsetContactCache) -> WheelsetContact {
+    /// As [`Self::evaluate`], written into `result` (a [`WheelsetContact`] is about 1.5 kB:
+    /// the equations of motion keep one per wheelset instead of copying it), with
+    /// (sin ψ, cos ψ, sin φ, cos φ) of the state's yaw and roll known (the multibody side has
+    /// them).
+    pub fn evaluate_into(&self, state: &WheelsetState, trig: (f64, f64, f64, f64), cache: &mut WheelsetContactCache, result: &mut WheelsetContact) {
         let velocity_centre = {
             let centre = [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical];
             let carried = cross(state.track_angular_velocity, centre);
@@ -414,8 +426,7 @@ impl ContactModel {
         let rolling_speed = velocity_centre[0].abs().max(self.settings.minimum_rolling_speed);
         let kinematics = Kinematics { centre: [0.0, state.lateral, self.geometry.nominal_rolling_radius + state.vertical], velocity_centre, angular_velocity, rolling_speed };
 
-        let empty_wheel = WheelContact { tread: ContactPoint::empty(Candidate::Tread), flange: ContactPoint::empty(Candidate::Flange) };
-        let mut result = WheelsetContact { left: empty_wheel, right: empty_wheel, force: Vector3::zeros(), moment: Vector3::zeros() };
+        *result = WheelsetContact::empty();
         for (index, right) in [false, true].into_iter().enumerate() {
             let pose = Self::side_pose(state, right);
             // mirrored side: yaw and roll change sign, so their sines do
@@ -518,7 +529,6 @@ impl ContactModel {
         }
         result.force = force;
         result.moment = moment;
-        result
     }
 
     /// Geometry, normal and creep forces at one located gap minimum, written into `point` (whose

@@ -202,7 +202,8 @@ impl WheelRailForces {
                 vertical_rate: s_rate * deviations.right_vertical_slope,
             },
         };
-        let result = link.contact.insert(contact.evaluate_with_trig(&state, motion.yaw_roll_trig, &mut link.cache));
+        let result = link.contact.get_or_insert_with(WheelsetContact::empty);
+        contact.evaluate_into(&state, motion.yaw_roll_trig, &mut link.cache, result);
         let (force, moment) = (result.force, result.moment);
         link.s = s;
         link.s_rate = s_rate;
