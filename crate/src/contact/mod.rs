@@ -1,8 +1,9 @@
 //! Wheel–rail contact (paper §2.3, eq. 2–4): for every wheel two potential contacts — tread
 //! and flange (Figure 6) — found online at each evaluation by a minimum-distance search
 //! between the wheel surface of revolution and the rail extruded along the track (eq. 2, see
-//! [`geometry`]), contact when the indentation is positive (eq. 3), Hertz normal force with
-//! Lankarani–Nikravesh hysteresis damping (eq. 4, [`hertz`]), Polach's creep forces with spin
+//! [`geometry`]), contact when the indentation is positive (eq. 3), Hertz normal force (the
+//! ellipse from a table of the exact solve) with Lankarani–Nikravesh hysteresis damping
+//! (eq. 4, [`hertz`]), Polach's creep forces with spin
 //! (the paper's reference \[29\], [`polach`]) using Kalker's coefficients ([`kalker`]); and the contact
 //! geometry tools of EN 15302: rolling-radius difference Δr(y) and equivalent conicity
 //! ([`conicity`]).

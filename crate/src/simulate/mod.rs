@@ -78,12 +78,15 @@
 //! of every recorded channel between a factor and its half):
 //! - the paper's optimisation track, one T1 section, at a design GLODS found (k_PS,long
 //!   1.855, k_PS,lat 0.190, k_SS,lat 0.865 MN/m, NCA 0.05: it does not hunt; 30.14 m/s):
-//!   halving changes every channel's rms by at most 0.66 % (az_bogie_w1; ΣY 0.55 %, wheelset
-//!   yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`); at 4× these tolerances up to
-//!   2.1 %; with the earlier default (4e-8 m on positions, 4× these on the rest) and the
+//!   halving changes every channel's rms by at most 0.32 % (ΣY_w1; the bogie's vertical
+//!   acceleration 0.22 %, wheelset yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`),
+//!   the next two halvings by at most 0.23 % and 0.12 %; from 2× these tolerances to these
+//!   0.92 %, from 4× to 2× 1.13 % (the bogie vertical accelerations; before the contact's
+//!   tabulated Hertz shape they changed 0.66 % at these tolerances and 1.4 % at 2×); with the
+//!   earlier default (4e-8 m on positions, 4× these on the rest) and the
 //!   one-point contact before the patch averages of [`crate::contact`], wheelset 3's yaw
 //!   23–35 % at successive halvings;
-//! - the same on T4 (ERRI B176 high irregularities): at most 0.07 %;
+//! - the same on T4 (ERRI B176 high irregularities): at most 0.08 %;
 //! - symmetric vertical excitation at 36.88 m/s: at most 0.0074 % (test `halving_the_tolerance_…`);
 //! - the paper's own design hunts at the NCA 0.5 speed (below): a limit cycle with flange
 //!   impacts whose phase drifts with any change, so its channels change by up to 14 % on T1
@@ -120,22 +123,36 @@
 //!   milliseconds; that is below the 0.1 s wheel-lift limit.
 //!
 //! # Benchmark (`railopt bench`, `scripts/bench_wasm.sh`; T1 × 8, 2000 m, NCA 0.5, 54.04 s)
-//! 64 948 steps (+8 314 rejected), 450 455 right-hand sides (6 per step attempt, the FSAL
+//! 64 936 steps (+8 169 rejected), 449 513 right-hand sides (6 per step attempt, the FSAL
 //! derivative reused, plus one per 200 Hz output sample). Wall time of one run, median of 3, on
-//! the shared 2-core machine: native release 5.06 s (10.7 simulated s per s), wasm in Node 20
-//! after `wasm-opt -O3` 6.39 s (CPU 6.40 s, 8.5 simulated s per s). Before the convergence
-//! study of this module tightened the tolerances fourfold and the contact took patch averages
-//! (above), 46 287 steps and 342 286 right-hand sides took 3.27 s natively and 4.44 s as wasm:
-//! the patch costs 18 % per right-hand side (11.2 against 9.5 µs) and the tolerances 40 % more
-//! steps. Native and wasm record the same bits (the channels' sha256 printed by
-//! `scripts/bench_wasm.mjs` equals the native CSV's).
+//! the 2-core machine: native release 3.77 s (14.3 simulated s per s, 8.4 µs per right-hand
+//! side), wasm in Node 20 after `wasm-opt -O3` 4.50 s (CPU 4.56 s, 12.0 simulated s per s).
+//! The same steps took 5.0 s natively and 6.2–6.4 s as wasm before four changes of the
+//! right-hand side that leave the physics as it was: the Hertz ellipse from a table of the
+//! exact solve instead of a Newton solve per evaluation (within 7e-10, [`crate::contact`]'s
+//! `hertz`; −9 % native), gap samples that evaluate only the rail's height (−5 %), the track
+//! frame's rotation from sin/cos instead of quaternions with the heading's sin/cos shared,
+//! 1/|c| multiplied in the silhouette angle and one track evaluation less per projection
+//! (together −10 %), one cube root per contact instead of three and the wheelset contact
+//! written in place (−3 %). Tried and dropped: tread patch nodes every 1.5 mm (−5 % per
+//! right-hand side but 15 % more steps and twice the rejections: fewer nodes make the patch
+//! centre rougher) or 0.75 mm (2 % fewer steps, 10 % dearer right-hand sides); weights
+//! (d − t)⁵ instead of the cube (6 % more steps); a 0.5 mm lateral stale limit (fewer global
+//! searches, 5 % more steps); extrapolating the local searches' starts in time (no fewer
+//! iterations); looser tolerances on the vertical positions and velocities (12 % fewer
+//! right-hand sides, but the bogies' vertical accelerations then change 0.8–1.4 % at a halving).
+//! Native and wasm record the same bits (the channels' sha256 printed by
+//! `scripts/bench_wasm.mjs` equals the native CSV's, `2f084923…`).
 //! The step-size controller is Hairer's (safety 0.9, PI β = 0.04), and the rejections are
 //! the contact's (flange contact and jumps of the hunting cycle), not the controller's: β = 0
 //! gives 333 988 right-hand sides, β = 0.08 372 652, safety 0.8 365 320, safety 0.95 348 016,
 //! a growth limit of 2 or 5 instead of 10 342 988 / 342 286 (all at the earlier tolerances).
-//! About 70 % of the time is the contact evaluation (`perf`: `ContactModel::evaluate` with
-//! the Hertz shape and Polach forces, the global search, the warm-started local search),
-//! 10 % the multibody right-hand side, 8 % the track following.
+//! The step is set by the wheelsets: their vertical positions and velocities carry about 70 %
+//! of the error norm, the rear wheelset's lateral position most of the rest. Where the time goes
+//! (`perf`): the gap samples of the patch averages and the global searches 22 %, full
+//! silhouette points with the wheel and rail profiles 23 % (local searches 5 % more), the
+//! contact point with the Hertz table and Polach's forces 15 %, the multibody right-hand side
+//! 9 %, the track following 5 %.
 
 // `!(a < b)` is meant: it also rejects NaN, which `a >= b` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
