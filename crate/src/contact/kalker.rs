@@ -7,6 +7,8 @@
 //! row is used (clamped), so very elongated ellipses get the g = 0.1 values.
 
 /// (g, [C11 ν=0, .25, .5], [C22 …], [C23 …]) for a/b = g ≤ 1 (the first half of table E.3).
+// Kalker's C22 at g = 0.5 and 0.6 is printed as 3.14: a table value, not π.
+#[allow(clippy::approx_constant)]
 const A_OVER_B: [(f64, [f64; 3], [f64; 3], [f64; 3]); 10] = [
     (
         0.1,

@@ -91,6 +91,7 @@
 //! - the paper's own design hunts at the NCA 0.5 speed (below): a limit cycle with flange
 //!   impacts whose phase drifts with any change, so its channels change by up to 14 % on T1
 //!   and 6.5 % on T4 between tolerances — the CVs of a hunting design carry that uncertainty.
+//!
 //! The bogie frames' vertical accelerations converge last: they carry the impacts of the
 //! wheels at the kinks of the linear cant ramps (below). Cost on one T1 section: 5 951 steps
 //! (4 678 with 16× the tolerances and the one-point contact); 2000 m benchmark below.
