@@ -159,6 +159,11 @@ fn exact_axis_ratio(ratio: f64) -> (f64, f64, f64) {
 /// m = [2 E(e) / (π u²)]^(1/3), n = m u.
 pub fn exact_shape_functions(ratio: f64) -> ShapeFunctions {
     let (u, k, ek) = exact_axis_ratio(ratio);
+    functions_at(u, k, ek)
+}
+
+/// m, n and K/m at the axis ratio u with K(e), E(e) there.
+fn functions_at(u: f64, k: f64, ek: f64) -> ShapeFunctions {
     if u >= 1.0 {
         return ShapeFunctions { m: 1.0, n: 1.0, k_over_m: PI / 2.0 };
     }
@@ -166,12 +171,11 @@ pub fn exact_shape_functions(ratio: f64) -> ShapeFunctions {
     ShapeFunctions { m, n: m * u, k_over_m: k / m }
 }
 
-/// d(m, n, K/m)/dR at curvature ratio `ratio`, from the exact axis ratio and the derivatives
-/// dK/du = (uK − E/u)/e², dE/du = u(K − E)/e² and dR/du ([`ratio_derivative`]). At R = 1 (a
-/// circle) their limits, from the series K, E = π/2 (1 ± e²/4 + …) and R = 1 + 3e²/4 + …:
-/// dm/dR = 1/3, dn/dR = −1/3, d(K/m)/dR = 0.
-fn shape_function_slopes(ratio: f64) -> ShapeFunctions {
-    let (u, k, ek) = exact_axis_ratio(ratio);
+/// d(m, n, K/m)/dR at the axis ratio u, with K, E and `functions` (from [`functions_at`])
+/// there: from dK/du = (uK − E/u)/e², dE/du = u(K − E)/e² and dR/du ([`ratio_derivative`]).
+/// At R = 1 (a circle) their limits, from the series K, E = π/2 (1 ± e²/4 + …) and
+/// R = 1 + 3e²/4 + …: dm/dR = 1/3, dn/dR = −1/3, d(K/m)/dR = 0.
+fn slopes_at(u: f64, k: f64, ek: f64, functions: &ShapeFunctions) -> ShapeFunctions {
     if u >= 1.0 {
         return ShapeFunctions { m: 1.0 / 3.0, n: -1.0 / 3.0, k_over_m: 0.0 };
     }
@@ -179,7 +183,7 @@ fn shape_function_slopes(ratio: f64) -> ShapeFunctions {
     let dk = (u * k - ek / u) / e2;
     let de = u * (k - ek) / e2;
     let du_dr = 1.0 / ratio_derivative(u, k, ek);
-    let m = libm::cbrt(2.0 * ek / (PI * u * u));
+    let m = functions.m;
     let dm = m / 3.0 * (de / ek - 2.0 / u);
     let dn = dm * u + m;
     let dkm = (dk - k / m * dm) / m;
@@ -213,7 +217,9 @@ impl HertzTable {
                 let octave = i / TABLE_INTERVALS_PER_OCTAVE;
                 let j = i % TABLE_INTERVALS_PER_OCTAVE;
                 let ratio = (1u64 << octave) as f64 * (1.0 + j as f64 / TABLE_INTERVALS_PER_OCTAVE as f64);
-                (exact_shape_functions(ratio), shape_function_slopes(ratio))
+                let (u, k, ek) = exact_axis_ratio(ratio);
+                let functions = functions_at(u, k, ek);
+                (functions, slopes_at(u, k, ek, &functions))
             })
             .collect();
         HertzTable { nodes }

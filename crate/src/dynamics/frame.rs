@@ -172,18 +172,8 @@ pub fn yaw_roll_pitch(rotation: &Matrix3<f64>) -> (f64, f64, f64) {
     (yaw, roll, pitch)
 }
 
-/// Angle rates (ψ̇, φ̇, β̇) from the relative angular velocity in frame axes (module docs);
-/// singular only at φ = ±π/2.
-pub fn yaw_roll_pitch_rates(
-    yaw: f64,
-    roll: f64,
-    angular_velocity: &Vector3<f64>,
-) -> (f64, f64, f64) {
-    let trig = (libm::sin(yaw), libm::cos(yaw), libm::sin(roll), libm::cos(roll));
-    rates_from_trig(trig, angular_velocity)
-}
-
-/// As [`yaw_roll_pitch_rates`] with (sin ψ, cos ψ, sin φ, cos φ) given.
+/// Angle rates (ψ̇, φ̇, β̇) from the relative angular velocity in frame axes (module docs),
+/// with (sin ψ, cos ψ, sin φ, cos φ) of the angles; singular only at φ = ±π/2.
 #[inline]
 fn rates_from_trig(trig: (f64, f64, f64, f64), angular_velocity: &Vector3<f64>) -> (f64, f64, f64) {
     let (sin_yaw, cos_yaw, sin_roll, cos_roll) = trig;

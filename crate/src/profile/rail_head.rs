@@ -64,18 +64,30 @@ impl RailHead {
         (centre.1 + root, -d / root, -radius * radius / (w * root))
     }
 
+    /// The arc (centre, radius) under the half-profile coordinate u = |y|, `None` on the 1:20
+    /// flank beyond the R13 end.
+    #[inline]
+    fn arc_at(&self, u: f64) -> Option<((f64, f64), f64)> {
+        if u <= self.crown_end {
+            Some(((0.0, -self.crown_radius), self.crown_radius))
+        } else if u <= self.middle_end {
+            Some((self.middle_centre, self.middle_radius))
+        } else if u <= self.corner_end {
+            Some((self.corner_centre, self.corner_radius))
+        } else {
+            None
+        }
+    }
+
     #[inline]
     fn eval_half(&self, u: f64) -> (f64, f64, f64) {
-        if u <= self.crown_end {
-            Self::arc(u, (0.0, -self.crown_radius), self.crown_radius)
-        } else if u <= self.middle_end {
-            Self::arc(u, self.middle_centre, self.middle_radius)
-        } else if u <= self.corner_end {
-            Self::arc(u, self.corner_centre, self.corner_radius)
-        } else {
-            // 1:20 flank: tangent line of the R13 end
-            let (z, dz, _) = Self::arc(self.corner_end, self.corner_centre, self.corner_radius);
-            (z + dz * (u - self.corner_end), dz, 0.0)
+        match self.arc_at(u) {
+            Some((centre, radius)) => Self::arc(u, centre, radius),
+            None => {
+                // 1:20 flank: tangent line of the R13 end
+                let (z, dz, _) = Self::arc(self.corner_end, self.corner_centre, self.corner_radius);
+                (z + dz * (u - self.corner_end), dz, 0.0)
+            }
         }
     }
 
@@ -84,18 +96,12 @@ impl RailHead {
     #[inline]
     pub fn height(&self, y: f64) -> f64 {
         let u = y.abs();
-        let arc_height = |centre: (f64, f64), radius: f64| {
-            let d = u - centre.0;
-            centre.1 + (radius * radius - d * d).max(1e-18).sqrt()
-        };
-        if u <= self.crown_end {
-            arc_height((0.0, -self.crown_radius), self.crown_radius)
-        } else if u <= self.middle_end {
-            arc_height(self.middle_centre, self.middle_radius)
-        } else if u <= self.corner_end {
-            arc_height(self.corner_centre, self.corner_radius)
-        } else {
-            self.eval_half(u).0
+        match self.arc_at(u) {
+            Some((centre, radius)) => {
+                let d = u - centre.0;
+                centre.1 + (radius * radius - d * d).max(1e-18).sqrt()
+            }
+            None => self.eval_half(u).0,
         }
     }
 
