@@ -37,17 +37,35 @@
 //!   `forward_speed` (the contact takes the centre at x = 0 of the frame). From these the
 //!   absolute velocity of the wheel material at the contact is
 //!   `v = V e_x + (0, ẏ, ż) + ω_track × c + ω × (P − c)`, with
-//!   `ω = ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y`; the rail material is at rest except for
-//!   the rate of its irregularities (`lateral_rate`, `vertical_rate`).
-//! * **Contact frame** of each contact: x_c = track x (the rolling direction; the rail is
-//!   straight along x locally), n = unit normal from the rail into the wheel, y_c = n × x_c,
-//!   so (x_c, y_c, n) is right-handed on both wheels (y_c points left and, on the left wheel,
-//!   slightly up). The contact angle γ is the angle of n from z, positive towards the track
-//!   centre on either wheel: n = (0, −sin γ, cos γ) on the left wheel, (0, sin γ, cos γ) on the
-//!   right.
+//!   `ω = ω_track + ψ̇ e_z + φ̇ Rz(ψ) e_x + Ω R e_y` — the wheelset's absolute velocity and
+//!   angular velocity, in track axes. The rail's steel is at rest.
+//! * **Irregularities are geometry** ([`RailState`]): a rail displaced by (y_r, z_r) with
+//!   slopes (y_r′, z_r′) = d/ds is, over the contact, a straight rail turned by yaw α = atan y_r′
+//!   and pitch θ = atan z_r′. The contact search runs in that rail's frame (the wheel's yaw
+//!   relative to it is ψ − α; a pitch about the axle leaves the wheel, a body of revolution,
+//!   unchanged), and its point, normal and rolling direction are turned back by
+//!   R = Rz(α) Ry(−θ) about the wheelset centre — first order in the slopes (≤ 1e-2 for
+//!   measured and ERRI track; the dropped terms are of order α², θ², αψ). The rate V·y_r′ at
+//!   which the rail seems to move under the advancing wheelset is no velocity of steel: it
+//!   enters only through that geometry (the contact point moves ahead by r θ on a rising rail,
+//!   and ω × (P − c) then carries the wheel material up with it), never as a slip. The twist
+//!   of a transition is the same kind of geometry: the track frame rolls by g per metre
+//!   (`track_roll_gradient`), so in the frame at s a rail at lateral y rises ahead by y·g,
+//!   which is added to its pitch.
+//! * **Contact frame** of each contact: x_c = the rail's direction (track x on a rail without
+//!   irregularity), n = unit normal from the rail into the wheel (perpendicular to x_c), y_c =
+//!   n × x_c, so (x_c, y_c, n) is right-handed on both wheels (y_c points left and, on the left
+//!   wheel, slightly up). The contact angle γ is the angle of n from z, positive towards the
+//!   track centre on either wheel: n ≈ (0, −sin γ, cos γ) on the left wheel, (0, sin γ, cos γ)
+//!   on the right.
 //! * **Creepages** (Kalker): ξ = v·x_c / V, η = v·y_c / V, φ = ω·n / V (1/m), with v the wheel
-//!   material's velocity relative to the rail at the contact and V = max(|v_centre,x|,
-//!   `minimum_rolling_speed`).
+//!   material's absolute velocity at the contact (the rail's is zero), ω the wheelset's
+//!   absolute angular velocity (the rail's is zero; in a curve ω includes the track frame's
+//!   V/R, in a transition its cant rate) and V = max(|v_centre,x|, `minimum_rolling_speed`).
+//!   The indentation rate is the rate of the geometric gap, −v·n: the relative material
+//!   velocity along the normal at the contact of the two surfaces as they lie (points sliding
+//!   over the surfaces move tangentially). Derivation and the moving-frame terms one by one:
+//!   `docs/creepage-kinematics.md`.
 //! * **Forces** returned act **on the wheel** (the reaction on the rail is their opposite):
 //!   `creep_forces` (Fx, Fy, spin moment Mz) in the contact frame, `force` = Fx x_c + Fy y_c
 //!   + N n in the track frame, `moment` = (P − c) × force + Mz n about the wheelset centre c in

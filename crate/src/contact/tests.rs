@@ -633,3 +633,127 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
     );
 }
 
+
+/// The rails' irregularities are geometry, not velocities of steel (module docs,
+/// "Irregularities are geometry"): a wheelset that rolls exactly along rails turned by a
+/// lateral slope α — shifted with them, yawed by α, moving sideways at V·α — slips as it does
+/// on straight rails (the creepages equal those of the centred wheelset to second order in α,
+/// here α² = 1e-6), while the same wheelset moving sideways at V·α without yaw has the lateral
+/// creepage of that velocity, η = α cos γ (Kalker's η = ẏ/V − ψ in the contact plane).
+#[test]
+fn wheelset_rolling_along_aligned_rails_does_not_slip_on_their_slope() {
+    let model = s1002_on_54e1(40.0);
+    let speed = 20.0;
+    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
+    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    let straight = WheelsetState { spin: speed / radius, ..base };
+    let reference = model.evaluate(&straight, &mut WheelsetContactCache::default());
+    let (shift, slope) = (4e-3, 1e-3);
+    let aligned = RailState { lateral: shift, lateral_slope: slope, ..RailState::default() };
+    let following = WheelsetState {
+        lateral: straight.lateral + shift,
+        yaw: libm::atan(slope),
+        lateral_rate: speed * slope,
+        left_rail: aligned,
+        right_rail: aligned,
+        ..straight
+    };
+    let contact = model.evaluate(&following, &mut WheelsetContactCache::default());
+    for (on_aligned, on_straight) in [(contact.left.tread, reference.left.tread), (contact.right.tread, reference.right.tread)] {
+        let (a, b) = (on_aligned.creepages, on_straight.creepages);
+        assert!(
+            (a.longitudinal - b.longitudinal).abs() < 1e-6 && (a.lateral - b.lateral).abs() < 1e-6 && (a.spin - b.spin).abs() < 1e-5,
+            "creepages on the aligned rails {a:?}, on straight rails {b:?}"
+        );
+        assert!(
+            (on_aligned.normal_force / on_straight.normal_force - 1.0).abs() < 1e-3 && on_aligned.indentation_rate.abs() < 1e-6,
+            "N {} vs {}, δ̇ {}",
+            on_aligned.normal_force,
+            on_straight.normal_force,
+            on_aligned.indentation_rate
+        );
+        // the same creep forces (the spin's lateral force included)
+        let (fa, fb) = (on_aligned.creep_forces, on_straight.creep_forces);
+        assert!(
+            (fa.longitudinal - fb.longitudinal).abs() < 1e-3 * on_straight.normal_force && (fa.lateral - fb.lateral).abs() < 1e-3 * on_straight.normal_force,
+            "creep forces on the aligned rails {fa:?}, on straight rails {fb:?}"
+        );
+    }
+    // the same wheelset not yawing: it slides sideways over the rails at V·α
+    let sliding = WheelsetState { yaw: 0.0, ..following };
+    let contact = model.evaluate(&sliding, &mut WheelsetContactCache::default());
+    let left = contact.left.tread;
+    let expected = slope * libm::cos(left.contact_angle) + reference.left.tread.creepages.lateral;
+    assert!((left.creepages.lateral / expected - 1.0).abs() < 0.01, "η {} vs α cos γ {expected}", left.creepages.lateral);
+}
+
+/// A wheelset over a vertical dip of both rails (slope θ = 1e-3 at the wheelset) slips and
+/// indents as the same motion relative to level rails: following the dip (centre lowered with
+/// the rails, descending at V·θ) it slips exactly as on level rails (to second order in θ) and
+/// its indentation does not change; held level over the dip it is a wheelset that descends at
+/// V·θ onto level rails — indentation rate V·θ along the normal (n_z ≈ cos γ), and the lateral
+/// creepage that vertical motion has in the inclined contact plane (θ sin γ), nothing more.
+/// The rail's slope carries the contact point ahead by r·θ, where the wheel's rotation moves
+/// its material downwards at V·θ: the dip never enters as a velocity of the rail.
+#[test]
+fn vertical_dip_acts_as_the_relative_vertical_motion_only() {
+    let model = s1002_on_54e1(40.0);
+    let speed = 20.0;
+    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
+    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    let level = WheelsetState { spin: speed / radius, ..base };
+    let (depth, slope) = (-3e-3, 1e-3);
+    let dip = RailState { vertical: depth, vertical_slope: slope, ..RailState::default() };
+    let following = WheelsetState { vertical: level.vertical + depth, vertical_rate: speed * slope, left_rail: dip, right_rail: dip, ..level };
+    let held_level = WheelsetState { vertical_rate: 0.0, ..following };
+    let descending = WheelsetState { vertical_rate: -speed * slope, ..level };
+    let evaluate = |state: &WheelsetState| model.evaluate(state, &mut WheelsetContactCache::default());
+    let cases = [(evaluate(&following), evaluate(&level)), (evaluate(&held_level), evaluate(&descending))];
+    for (over_dip, on_level) in cases {
+        for (a, b) in [(over_dip.left.tread, on_level.left.tread), (over_dip.right.tread, on_level.right.tread)] {
+            let (ca, cb) = (a.creepages, b.creepages);
+            assert!(
+                (ca.longitudinal - cb.longitudinal).abs() < 1e-6 && (ca.lateral - cb.lateral).abs() < 1e-6 && (ca.spin - cb.spin).abs() < 1e-5,
+                "creepages over the dip {ca:?}, of the same relative motion on level rails {cb:?}"
+            );
+            assert!((a.indentation_rate - b.indentation_rate).abs() < 1e-3 * speed * slope, "δ̇ over the dip {}, on level rails {}", a.indentation_rate, b.indentation_rate);
+        }
+    }
+    let (follow, held) = (cases[0].0.left.tread, cases[1].0.left.tread);
+    assert!(follow.indentation_rate.abs() < 1e-3 * speed * slope, "following: δ̇ {}", follow.indentation_rate);
+    let expected = speed * slope * held.normal[2];
+    assert!((held.indentation_rate / expected - 1.0).abs() < 1e-3, "held level: δ̇ {} vs V θ n_z {expected}", held.indentation_rate);
+    let lateral = -slope * libm::sin(held.contact_angle);
+    assert!((held.creepages.lateral / lateral - 1.0).abs() < 0.01, "held level: η {} vs −θ sin γ {lateral}", held.creepages.lateral);
+}
+
+/// The twist of a transition is geometry too: the track frame rolls by g = −dφ/ds per metre,
+/// so in the frame at s each rail rises ahead by y·g (y its lateral position). A wheelset
+/// that rolls with the frame (no roll relative to it, so its absolute roll rate is the frame's
+/// V·g) keeps its gap to both rails: no indentation rate and the creepages of untwisted
+/// track, to second order. Taken as a straight rail, the frame's roll would move the wheel's
+/// material at the contact up or down at ±0.75·V·g — 0.024 m/s for 5° of cant over 100 m at
+/// 36.9 m/s, a 13 % change of the damped wheel load (eq. 4) in every transition.
+#[test]
+fn wheelset_rolling_with_a_transitions_twist_keeps_its_gap() {
+    let model = s1002_on_54e1(40.0);
+    let speed = 36.9;
+    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
+    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    let straight = WheelsetState { spin: speed / radius, ..base };
+    let twist = -(5.0f64.to_radians()) / 100.0;
+    let twisted = WheelsetState { track_angular_velocity: [speed * twist, 0.0, 0.0], track_roll_gradient: twist, ..straight };
+    let (on_twist, on_straight) = (model.evaluate(&twisted, &mut WheelsetContactCache::default()), model.evaluate(&straight, &mut WheelsetContactCache::default()));
+    for (a, b) in [(on_twist.left.tread, on_straight.left.tread), (on_twist.right.tread, on_straight.right.tread)] {
+        let (ca, cb) = (a.creepages, b.creepages);
+        assert!(
+            (ca.longitudinal - cb.longitudinal).abs() < 1e-6 && (ca.lateral - cb.lateral).abs() < 1e-6,
+            "creepages on the twist {ca:?}, on straight track {cb:?}"
+        );
+        // the spin is the wheelset's absolute angular velocity: the frame's roll rate counts
+        let roll_spin = speed * twist * a.normal[0] / speed;
+        assert!((ca.spin - cb.spin - roll_spin).abs() < 1e-6, "spin on the twist {} vs {} + {roll_spin}", ca.spin, cb.spin);
+        assert!(a.indentation_rate.abs() < 1e-3 * 0.75 * speed * twist.abs(), "δ̇ on the twist {} m/s", a.indentation_rate);
+        assert!((a.normal_force / b.normal_force - 1.0).abs() < 1e-3, "N {} vs {}", a.normal_force, b.normal_force);
+    }
+}

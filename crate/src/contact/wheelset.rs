@@ -73,16 +73,20 @@ impl ContactSettings {
     }
 }
 
-/// The position and velocity of one rail at the wheelset's s (irregularities), track frame.
+/// The position and direction of one rail at the wheelset's s (irregularities), track frame.
+/// Geometry only: the rail's steel does not move, so these change where the contact is and how
+/// its normal and rolling direction lie, never the wheel's slip (module docs of
+/// [`crate::contact`], "Creepages").
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
 pub struct RailState {
     /// Lateral deviation of the rail (m, +y = to the left).
     pub lateral: f64,
     /// Vertical deviation of the rail (m, +z = up).
     pub vertical: f64,
-    /// Time rates of the deviations seen by the wheelset (m/s) = V · d(deviation)/ds.
-    pub lateral_rate: f64,
-    pub vertical_rate: f64,
+    /// Slopes of the deviations along the track, d(deviation)/ds (–): the rail's yaw and
+    /// pitch relative to the track frame.
+    pub lateral_slope: f64,
+    pub vertical_slope: f64,
 }
 
 /// Wheelset state relative to the local track frame at its position (see module doc).
@@ -108,6 +112,11 @@ pub struct WheelsetState {
     /// Angular velocity of the local track frame itself, in its axes (rad/s): ≈ (cant rate, 0,
     /// V × curvature) in transitions and curves. Zero on tangent track.
     pub track_angular_velocity: [f64; 3],
+    /// The track frame's roll about its x axis per metre along the track (rad/m): its twist in
+    /// a transition, so that `track_angular_velocity[0]` = V × this. A rail at lateral y rises
+    /// ahead by y × this (geometry, see the module docs). Zero on tangent track and in curves.
+    #[serde(default)]
+    pub track_roll_gradient: f64,
     pub left_rail: RailState,
     pub right_rail: RailState,
 }
@@ -428,16 +437,25 @@ impl ContactModel {
 
         *result = WheelsetContact::empty();
         for (index, right) in [false, true].into_iter().enumerate() {
-            let pose = Self::side_pose(state, right);
+            let mut pose = Self::side_pose(state, right);
             // mirrored side: yaw and roll change sign, so their sines do
             let sign = if right { -1.0 } else { 1.0 };
-            let frame = self.frame_with_trig(&pose, (sign * sy, cy, sign * sr, cr));
+            let rail_state = if right { &state.right_rail } else { &state.left_rail };
+            // a sloped rail: the search sees the wheel's yaw relative to the rail (module docs)
+            let rail_axes = RailAxes::of(rail_state, sign, state.track_roll_gradient, [0.0, pose.lateral, self.geometry.nominal_rolling_radius + pose.vertical]);
+            let trig = match &rail_axes {
+                None => (sign * sy, cy, sign * sr, cr),
+                Some(axes) => {
+                    pose.yaw -= axes.yaw;
+                    (sign * sy * axes.yaw_cos - cy * axes.yaw_sin, cy * axes.yaw_cos + sign * sy * axes.yaw_sin, sign * sr, cr)
+                }
+            };
+            let frame = self.frame_with_trig(&pose, trig);
             let wheel_cache = &mut cache.wheels[index];
             let stale = match &wheel_cache.searched_at {
                 None => true,
                 Some(then) => is_stale(&pose, then, &wheel_cache.limits),
             };
-            let rail_state = if right { &state.right_rail } else { &state.left_rail };
             let regions = self.regions();
             let mut minima: [[Option<Minimum>; TRACKED_MINIMA]; 2] = [[None; TRACKED_MINIMA]; 2];
             let mut need_global = stale;
@@ -513,9 +531,9 @@ impl ContactModel {
                         // the patch's centre, at the deepest interpenetration (module docs)
                         let mut centre = frame.silhouette(&self.wheel, &self.rail, patch.s);
                         centre.gap = deepest.point.gap;
-                        self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, &kinematics);
+                        self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, rail_axes.as_ref(), &kinematics);
                     }
-                    None => self.contact_point(point, &deepest, None, right, rail_state, &kinematics),
+                    None => self.contact_point(point, &deepest, None, right, rail_state, rail_axes.as_ref(), &kinematics),
                 }
             }
         }
@@ -532,35 +550,53 @@ impl ContactModel {
     }
 
     /// Geometry, normal and creep forces at one located gap minimum, written into `point` (whose
-    /// candidate it is).
-    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, kinematics: &Kinematics) {
+    /// candidate it is). `axes`: the rail's local direction when it is sloped (the minimum was
+    /// found relative to it).
+    #[allow(clippy::too_many_arguments)]
+    fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, axes: Option<&RailAxes>, kinematics: &Kinematics) {
         let candidate = point.candidate;
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
-        let wheel_point = [p.point[0], mirror * p.point[1], p.point[2]];
-        let normal = [0.0, -mirror * p.wheel_normal[1], -p.wheel_normal[2]];
-        let normal_length = (normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
-        let normal = [0.0, normal[1] / normal_length, normal[2] / normal_length];
         // rail surface point below the wheel point (along the canted rail's z axis)
         let rail_side = self.placement.to_side((self.placement.origin.0 + mirror * rail_state.lateral, self.placement.origin.1 + rail_state.vertical), p.rail_y, p.rail.z);
-        let rail_point = [p.point[0], mirror * rail_side.0, rail_side.1];
+        // normal from the rail into the wheel: the rail's, in its own (y, z) plane
+        let normal_side = [0.0, -p.wheel_normal[1], -p.wheel_normal[2]];
+        let normal_length = (normal_side[1] * normal_side[1] + normal_side[2] * normal_side[2]).sqrt();
+        let normal_side = [0.0, normal_side[1] / normal_length, normal_side[2] / normal_length];
+        // side coordinates back to the track frame (the right side is mirrored in y); on a
+        // sloped rail the points, the normal and the rolling direction turn with the rail
+        // about the wheelset centre
+        let to_track = |v: [f64; 3]| [v[0], mirror * v[1], v[2]];
+        let (wheel_point, rail_point, normal, rolling_axis) = match axes {
+            None => (to_track(p.point), to_track([p.point[0], rail_side.0, rail_side.1]), to_track(normal_side), [1.0, 0.0, 0.0]),
+            Some(axes) => {
+                let turn = axes.at(mirror * p.point[1]);
+                (
+                    to_track(turn.about_centre(p.point)),
+                    to_track(turn.about_centre([p.point[0], rail_side.0, rail_side.1])),
+                    to_track(turn.rotate(normal_side)),
+                    to_track(turn.rotate([1.0, 0.0, 0.0])),
+                )
+            }
+        };
         let slope_cos = 1.0 / (1.0 + p.rail.slope * p.rail.slope).sqrt();
         let indentation = -p.gap * slope_cos;
         // contact angle: positive when the normal leans towards the track centre
         let contact_angle = libm::atan2(-mirror * normal[1], normal[2]);
 
-        // kinematics at the wheel point
+        // the wheel material's absolute velocity at the contact point; the rail's is zero
         let r = [wheel_point[0] - kinematics.centre[0], wheel_point[1] - kinematics.centre[1], wheel_point[2] - kinematics.centre[2]];
         let rotation_part = cross(kinematics.angular_velocity, r);
-        let relative = [
-            kinematics.velocity_centre[0] + rotation_part[0],
-            kinematics.velocity_centre[1] + rotation_part[1] - rail_state.lateral_rate,
-            kinematics.velocity_centre[2] + rotation_part[2] - rail_state.vertical_rate,
-        ];
-        let indentation_rate = -dot(relative, normal);
-        let lateral_axis = [0.0, normal[2], -normal[1]]; // n × x_c
+        let velocity = [kinematics.velocity_centre[0] + rotation_part[0], kinematics.velocity_centre[1] + rotation_part[1], kinematics.velocity_centre[2] + rotation_part[2]];
+        // the rate of the gap at the contact: the relative material velocity along the normal
+        let indentation_rate = -dot(velocity, normal);
         let v = kinematics.rolling_speed;
-        let creepages = Creepages { longitudinal: relative[0] / v, lateral: dot(relative, lateral_axis) / v, spin: dot(kinematics.angular_velocity, normal) / v };
+        let (lateral_axis, longitudinal_slip) = match axes {
+            // n × x_c with x_c = track x
+            None => ([0.0, normal[2], -normal[1]], velocity[0]),
+            Some(_) => (cross(normal, rolling_axis), dot(velocity, rolling_axis)),
+        };
+        let creepages = Creepages { longitudinal: longitudinal_slip / v, lateral: dot(velocity, lateral_axis) / v, spin: dot(kinematics.angular_velocity, normal) / v };
 
         // Hertz curvatures: wheel rolling-direction curvature cos(γw)/ρ, lateral profile
         // curvatures of wheel and rail (convex positive); the rail is straight along x.
@@ -606,11 +642,18 @@ impl ContactModel {
             CreepModel::Polach => polach_forces(&input, &coefficients),
             CreepModel::KalkerLinear => kalker_linear_forces(&input, &coefficients),
         };
-        let force = [
-            creep.longitudinal + creep.lateral * lateral_axis[0] + normal_force * normal[0],
-            creep.lateral * lateral_axis[1] + normal_force * normal[1],
-            creep.lateral * lateral_axis[2] + normal_force * normal[2],
-        ];
+        let force = match axes {
+            None => [
+                creep.longitudinal + creep.lateral * lateral_axis[0] + normal_force * normal[0],
+                creep.lateral * lateral_axis[1] + normal_force * normal[1],
+                creep.lateral * lateral_axis[2] + normal_force * normal[2],
+            ],
+            Some(_) => [
+                creep.longitudinal * rolling_axis[0] + creep.lateral * lateral_axis[0] + normal_force * normal[0],
+                creep.longitudinal * rolling_axis[1] + creep.lateral * lateral_axis[1] + normal_force * normal[1],
+                creep.longitudinal * rolling_axis[2] + creep.lateral * lateral_axis[2] + normal_force * normal[2],
+            ],
+        };
         let arm = cross(r, force);
         let moment = [arm[0] + creep.spin_moment * normal[0], arm[1] + creep.spin_moment * normal[1], arm[2] + creep.spin_moment * normal[2]];
         point.semi_axis_longitudinal = a;
@@ -677,6 +720,69 @@ fn tracked_minima(found: &[Option<Minimum>; MAXIMUM_MINIMA]) -> [Option<Minimum>
     kept.copy_from_slice(&all[..TRACKED_MINIMA]);
     kept.sort_by(order(|m| m.s));
     kept
+}
+
+/// The local direction of a rail with irregularities or on twisted track, in a wheel's side
+/// coordinates: its yaw α (the lateral slope, mirrored on the right side) and pitch θ (rising
+/// ahead: the vertical slope plus the track's twist at the contact's lateral position),
+/// R = Rz(α) Ry(−θ), which turns the rail-aligned frame of the contact search into the side
+/// frame about the wheelset centre (first order in the slopes; module docs).
+struct RailAxes {
+    yaw: f64,
+    yaw_sin: f64,
+    yaw_cos: f64,
+    vertical_slope: f64,
+    roll_gradient: f64,
+    centre: [f64; 3],
+}
+
+/// [`RailAxes`] at one contact point: the rotation and the centre it turns about.
+struct RailRotation {
+    matrix: [[f64; 3]; 3],
+    centre: [f64; 3],
+}
+
+impl RailAxes {
+    /// `None` for a rail parallel to the track frame (no slope, no twist): nothing turns.
+    fn of(rail: &RailState, side_sign: f64, roll_gradient: f64, centre: [f64; 3]) -> Option<RailAxes> {
+        if rail.lateral_slope == 0.0 && rail.vertical_slope == 0.0 && roll_gradient == 0.0 {
+            return None;
+        }
+        let yaw_slope = side_sign * rail.lateral_slope;
+        let yaw_cos = 1.0 / (1.0 + yaw_slope * yaw_slope).sqrt();
+        let yaw_sin = yaw_slope * yaw_cos;
+        Some(RailAxes { yaw: libm::atan(yaw_slope), yaw_sin, yaw_cos, vertical_slope: rail.vertical_slope, roll_gradient, centre })
+    }
+
+    /// The rotation at a contact at track-frame lateral position `lateral` (m): the twist
+    /// lifts a rail at y by y × roll gradient per metre.
+    fn at(&self, lateral: f64) -> RailRotation {
+        let pitch_slope = self.vertical_slope + lateral * self.roll_gradient;
+        let pitch_cos = 1.0 / (1.0 + pitch_slope * pitch_slope).sqrt();
+        let pitch_sin = pitch_slope * pitch_cos;
+        let (yaw_sin, yaw_cos) = (self.yaw_sin, self.yaw_cos);
+        let matrix = [
+            [yaw_cos * pitch_cos, -yaw_sin, -yaw_cos * pitch_sin],
+            [yaw_sin * pitch_cos, yaw_cos, -yaw_sin * pitch_sin],
+            [pitch_sin, 0.0, pitch_cos],
+        ];
+        RailRotation { matrix, centre: self.centre }
+    }
+}
+
+impl RailRotation {
+    #[inline]
+    fn rotate(&self, v: [f64; 3]) -> [f64; 3] {
+        let r = &self.matrix;
+        [r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2], r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2], r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2]]
+    }
+
+    #[inline]
+    fn about_centre(&self, point: [f64; 3]) -> [f64; 3] {
+        let c = self.centre;
+        let turned = self.rotate([point[0] - c[0], point[1] - c[1], point[2] - c[2]]);
+        [c[0] + turned[0], c[1] + turned[1], c[2] + turned[2]]
+    }
 }
 
 struct Kinematics {

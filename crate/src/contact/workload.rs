@@ -61,13 +61,13 @@ impl ContactWorkload {
                 let k = 2.0 * core::f64::consts::PI / wavelength;
                 (
                     1e-3 * libm::sin(k * s + offset),
-                    1e-3 * k * SPEED * libm::cos(k * s + offset),
+                    1e-3 * k * libm::cos(k * s + offset),
                 )
             };
-            let (left_lat, left_lat_rate) = irregularity(13.0, 0.0);
-            let (left_vert, left_vert_rate) = irregularity(17.0, 1.0);
-            let (right_lat, right_lat_rate) = irregularity(11.0, 2.0);
-            let (right_vert, right_vert_rate) = irregularity(19.0, 3.0);
+            let (left_lat, left_lat_slope) = irregularity(13.0, 0.0);
+            let (left_vert, left_vert_slope) = irregularity(17.0, 1.0);
+            let (right_lat, right_lat_slope) = irregularity(11.0, 2.0);
+            let (right_vert, right_vert_slope) = irregularity(19.0, 3.0);
             *state = WheelsetState {
                 lateral: lateral + 0.5 * (left_lat + right_lat),
                 vertical: vertical - INDENTATION + 0.5 * (left_vert + right_vert),
@@ -80,17 +80,18 @@ impl ContactWorkload {
                 forward_speed: SPEED,
                 spin: SPEED / self.model.geometry.nominal_rolling_radius,
                 track_angular_velocity: [0.0; 3],
+                track_roll_gradient: 0.0,
                 left_rail: RailState {
                     lateral: left_lat,
                     vertical: left_vert,
-                    lateral_rate: left_lat_rate,
-                    vertical_rate: left_vert_rate,
+                    lateral_slope: left_lat_slope,
+                    vertical_slope: left_vert_slope,
                 },
                 right_rail: RailState {
                     lateral: right_lat,
                     vertical: right_vert,
-                    lateral_rate: right_lat_rate,
-                    vertical_rate: right_vert_rate,
+                    lateral_slope: right_lat_slope,
+                    vertical_slope: right_vert_slope,
                 },
             };
         }

@@ -496,3 +496,86 @@ fn design_point_sets_every_element_of_the_group_and_the_speed() {
     );
     assert_eq!(current_design_point(&study), vec![1e6, 1e6, 1e6, 0.5]);
 }
+
+/// Irregularities are geometry, not velocities of steel (contact module docs): a free conical
+/// wheelset (1:20 on 54E1 at 1:40) at 10 m/s runs onto a long sinusoidal alignment of both
+/// rails — wavelength 200 m, amplitude 10 mm, blended in over 40 m after a 20 m tangent. The
+/// wavelength is twelve times Klingel's (16.5 m), so the wheelset follows kinematically: it
+/// rides the rails' centreline heading along them (yaw = the alignment slope), steered by the
+/// rolling-radius difference, with almost no creep force. Over one wavelength after the
+/// blend: the yaw fitted to the slope within 5 %, the lateral offset from the rails within
+/// 5 % of the amplitude, and the lateral creep forces below 2 % of what the same lateral
+/// velocity V·α without yaw gives (the contact evaluated at each sample with the yaw zeroed).
+/// Before the creepages were taken from material velocities, the rails' lateral rate V·α was
+/// subtracted as if the steel moved: the wheelset slid along with the rails without yawing.
+#[test]
+fn conical_wheelset_follows_a_long_alignment_heading_along_the_rails() {
+    use crate::contact::WheelsetState;
+    use crate::track::MeasuredIrregularities;
+    let (amplitude, wavelength, speed) = (0.010, 200.0, 10.0);
+    let k = 2.0 * std::f64::consts::PI / wavelength;
+    let s: Vec<f64> = (0..=800).map(|i| i as f64 * 0.5).collect();
+    let alignment: Vec<f64> = s.iter().map(|s| amplitude * libm::sin(k * s)).collect();
+    let record = MeasuredIrregularities { s: s.clone(), left_lateral: alignment.clone(), left_vertical: vec![0.0; s.len()], right_lateral: alignment, right_vertical: vec![0.0; s.len()] };
+    let track = Track::build(&TrackDefinition {
+        sections: vec![Section::Tangent { length: 20.0 }, Section::Tangent { length: 320.0 }],
+        repeats: 1,
+        gauge: 1.435,
+        rail_cant: libm::atan(1.0 / 40.0),
+        irregularities: IrregularitySpec::Measured { record, blend_length: 40.0 },
+    })
+    .expect("track");
+    let contact = cone_contact();
+    let scenario = Scenario::from_parts("alignment".into(), free_wheelset(0.0), contact.clone(), track, 0.0, speed, 200.0, vec![None], vec![]).expect("scenario");
+    let mut sim = Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
+    let (mut distances, mut slopes, mut yaws, mut offsets, mut creep, mut sliding) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    while !sim.is_finished() {
+        sim.advance(10);
+        let link = &sim.system().external().links()[0];
+        let Some(result) = &link.contact else { continue };
+        if !(80.0..280.0).contains(&link.s) {
+            continue;
+        }
+        let state = link.state;
+        let lateral_creep = |c: &crate::contact::WheelsetContact| [c.left.tread, c.left.flange, c.right.tread, c.right.flange].iter().map(|p| p.creep_forces.lateral).sum::<f64>();
+        let without_yaw = contact.evaluate(&WheelsetState { yaw: 0.0, yaw_rate: 0.0, ..state }, &mut crate::contact::WheelsetContactCache::default());
+        distances.push(link.s);
+        slopes.push(state.left_rail.lateral_slope);
+        yaws.push(state.yaw);
+        offsets.push(state.lateral - state.left_rail.lateral);
+        creep.push(lateral_creep(result));
+        sliding.push(lateral_creep(&without_yaw));
+    }
+    assert!(sim.derailment().is_none(), "{:?}", sim.derailment());
+    assert!(distances.len() > 100, "{} samples", distances.len());
+    // the response at the alignment's wavenumber: least squares on (sin ks, cos ks) over the
+    // window of one wavelength (the free wheelset's own kinematic oscillation, 16.5 m, which
+    // the blend excites and which grows slowly — a wheelset without suspension has no yaw
+    // stiffness — is nearly orthogonal to it there and is reported separately)
+    let harmonic = |values: &[f64]| {
+        let (mut ss, mut sc, mut cc, mut vs, mut vc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (s, v) in distances.iter().zip(values) {
+            let (sin, cos) = (libm::sin(k * s), libm::cos(k * s));
+            (ss, sc, cc, vs, vc) = (ss + sin * sin, sc + sin * cos, cc + cos * cos, vs + v * sin, vc + v * cos);
+        }
+        let det = ss * cc - sc * sc;
+        ((vs * cc - vc * sc) / det, (vc * ss - vs * sc) / det)
+    };
+    let slope = harmonic(&slopes);
+    let yaw = harmonic(&yaws);
+    let offset = harmonic(&offsets);
+    let slope_amplitude = amplitude * k;
+    let yaw_error = (yaw.0 - slope.0).hypot(yaw.1 - slope.1) / slope_amplitude;
+    let offset_error = offset.0.hypot(offset.1) / amplitude;
+    let free = rms(&offsets.iter().zip(&distances).map(|(y, s)| y - offset.0 * libm::sin(k * s) - offset.1 * libm::cos(k * s)).collect::<Vec<_>>());
+    let (creep_rms, sliding_rms) = (rms(&creep), rms(&sliding));
+    println!(
+        "alignment: slope (sin, cos) ({:.3e}, {:.3e}), yaw ({:.3e}, {:.3e}): yaw − slope {:.2} % of the slope amplitude; lateral offset from the rails at the alignment's wavenumber {:.2} % of its amplitude, the free kinematic oscillation besides it {:.3} mm rms; lateral creep force rms {creep_rms:.1} N vs {sliding_rms:.1} N without yaw ({:.2} %)",
+        slope.0, slope.1, yaw.0, yaw.1, yaw_error * 100.0, offset_error * 100.0, free * 1e3, creep_rms / sliding_rms * 100.0
+    );
+    assert!((slope.1 / slope_amplitude - 1.0).abs() < 1e-3 && slope.0.abs() < 1e-3 * slope_amplitude, "rail slope harmonic {slope:?}");
+    assert!(yaw_error < 0.05, "yaw at the alignment's wavenumber {yaw:?}, slope {slope:?}");
+    assert!(offset_error < 0.05, "lateral offset from the rails at the alignment's wavenumber {offset:?}");
+    assert!(free < 0.1 * amplitude, "free kinematic oscillation {free} m rms");
+    assert!(creep_rms < 0.02 * sliding_rms, "lateral creep force rms {creep_rms} N, {sliding_rms} N for the same lateral velocity without yaw");
+}

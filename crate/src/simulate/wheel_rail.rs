@@ -10,7 +10,8 @@
 //!    vanishes and the contact's forward speed is the wheelset's);
 //! 3. the wheelset's pose and rates relative to that frame ([`ReferenceFrame::relative_motion`]:
 //!    lateral y, vertical z − r0, roll, yaw, their rates, the spin Ω = β̇ about the axle) and the
-//!    rail irregularities at s with their rates ṡ·d(deviation)/ds;
+//!    rail irregularities at s with their slopes d(deviation)/ds (geometry: they turn the rail's
+//!    local direction, they are no velocity of the rail);
 //! 4. the contact evaluation of [`crate::contact::ContactModel::evaluate`] with this wheelset's
 //!    warm-start cache; its resultant force and moment (track frame, about the wheelset centre)
 //!    go back to global axes onto the wheelset body.
@@ -189,17 +190,19 @@ impl WheelRailForces {
             forward_speed: s_rate,
             spin: motion.pitch_rate,
             track_angular_velocity: [omega_track.x, omega_track.y, omega_track.z],
+            // the frame is Rz(θ) Rx(−φ): it rolls by −dφ/ds per metre
+            track_roll_gradient: -point.cant_rate,
             left_rail: RailState {
                 lateral: deviations.left_lateral,
                 vertical: deviations.left_vertical,
-                lateral_rate: s_rate * deviations.left_lateral_slope,
-                vertical_rate: s_rate * deviations.left_vertical_slope,
+                lateral_slope: deviations.left_lateral_slope,
+                vertical_slope: deviations.left_vertical_slope,
             },
             right_rail: RailState {
                 lateral: deviations.right_lateral,
                 vertical: deviations.right_vertical,
-                lateral_rate: s_rate * deviations.right_lateral_slope,
-                vertical_rate: s_rate * deviations.right_vertical_slope,
+                lateral_slope: deviations.right_lateral_slope,
+                vertical_slope: deviations.right_vertical_slope,
             },
         };
         let result = link.contact.get_or_insert_with(WheelsetContact::empty);
