@@ -6,13 +6,25 @@
 //! rail at the contact, divided by the rolling speed; spin is the relative angular velocity
 //! about the contact normal (pointing from the rail into the wheel) divided by the rolling speed.
 //! The returned forces act **on the wheel** and oppose the slip: in the small-creepage limit
-//! `Fx = −G a b C11 ξ`, `Fy = −G a b C22 η − G (ab)^1.5 C23 φ`.
+//! `Fx = −G a b C11 ξ`, `Fy = −G a b C22 η − G c³ C23 φ`, `Mz = G c³ C23 η − G c⁴ C33 φ`
+//! (Kalker 1990, C32 = −C23; c = √(ab)), which is what [`kalker_linear_forces`] returns.
 //!
-//! The spin moment is not part of Polach's method; it is returned as Kalker's linear coupling
-//! term `Mz = G (ab)^1.5 C23 η` (C32 = −C23), reduced by the same saturation ratio F/F_linear as
-//! the creep force. Kalker's C33 spin–spin term is not included (its table is not in the
-//! reference data); the moment is three orders of magnitude below the force-times-semi-axis
-//! scale and does not enter the paper's results.
+//! The spin moment (about the contact normal, on the wheel) is not part of Polach's method;
+//! [`polach_forces`] saturates it as follows (derivation in `docs/creep-model.md`):
+//! * from η, Carter's 2-D rolling solution (Carter 1926): with the adhesion zone of half-length
+//!   k·a at the leading edge, k = √(1 − |F|/μN) (|F| the returned Fx, Fy), the lateral
+//!   tractions act a·k²/(1+k) behind the centre, so
+//!   `Mz_η = −F_y,η · (c C23/C22) · 2k²/(1+k)`, with F_y,η = −F η/s_c Polach's lateral force
+//!   from η alone: Kalker's linear term at small creepage, zero at full slip (the traction is
+//!   then symmetric);
+//! * from φ, `Mz_φ = −M_max tanh(G c⁴ C33 φ / M_max) · R_t`, with M_max = (3/32) μN P the
+//!   moment of full sliding pure spin under the Hertz pressure (P the ellipse's perimeter,
+//!   Ramanujan's second approximation; 3π/16 μN a for a circle), reduced under translational
+//!   slip s = |(ξ, η)| by R_t = 1/√(1 + (s/s_ref)²), s_ref = μN (a² ŝx² + b² ŝy²)/(5 G c⁴ C33),
+//!   so that at full slip it tends to the sliding value −μN φ (a² ŝx² + b² ŝy²)/(5 s).
+//!
+//! Against Kalker's exact theory (CONTACT, `tests/creep_cli.rs`) the moment is within about
+//! 13 % wherever it exceeds 2 N·m, with the exact sign everywhere.
 
 use super::kalker::KalkerCoefficients;
 use core::f64::consts::PI;
@@ -71,12 +83,11 @@ pub fn polach_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> C
     };
     let epsilon = PI / 4.0 * g * a * b * c * sc / (q * mu);
     let force = 2.0 * q * mu / PI * (epsilon / (1.0 + epsilon * epsilon) + libm::atan(epsilon));
-    let linear = g * a * b * c * sc;
-    let saturation = if linear > 0.0 { force / linear } else { 1.0 };
 
+    let root_ab = (a * b).sqrt();
     let spin_force = if phi != 0.0 {
         let km = 1.0 + 6.3 * (1.0 - libm::exp(-a / b));
-        let em = 8.0 * b * (a * b).sqrt() * g * coefficients.c23 * syc.abs() / (3.0 * km * q * mu);
+        let em = 8.0 * b * root_ab * g * coefficients.c23 * syc.abs() / (3.0 * km * q * mu);
         let d = (em * em - 1.0) / (em * em + 1.0);
         let bracket = em * (-d * d * d / 3.0 + d * d / 2.0 - 1.0 / 6.0) + {
             let w = (1.0 - d * d).max(0.0);
@@ -86,16 +97,54 @@ pub fn polach_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> C
     } else {
         0.0
     };
+    let longitudinal = -force * sx / sc;
+    let lateral_from_creepage = -force * sy / sc;
+    let lateral = lateral_from_creepage - spin_force;
+
+    // Mz from η: Carter's lever arm, Kalker's c C23/C22 at k = 1, zero at full slip
+    let friction_limit = q * mu;
+    let slip_ratio = (longitudinal * longitudinal + lateral * lateral).sqrt() / friction_limit;
+    let k = (1.0 - slip_ratio).max(0.0).sqrt();
+    let moment_from_lateral = -lateral_from_creepage * root_ab * coefficients.c23 * (2.0 * k * k)
+        / (coefficients.c22 * (1.0 + k));
+    // Mz from φ: Kalker's −G c⁴ C33 φ saturating at full sliding, reduced under slip s
+    let moment_from_spin = if phi != 0.0 {
+        let m_max = full_sliding_spin_moment(friction_limit, a, b);
+        let stiffness = g * (a * b) * (a * b) * coefficients.c33;
+        // s / s_ref with ŝ = (ξ, η)/s; 1 without translational slip
+        let reduction = if s > 0.0 {
+            let (ux, uy) = (sx / s, sy / s);
+            let ratio =
+                5.0 * stiffness * s / (friction_limit * (a * a * ux * ux + b * b * uy * uy));
+            1.0 / (1.0 + ratio * ratio).sqrt()
+        } else {
+            1.0
+        };
+        -m_max * libm::tanh(stiffness * phi / m_max) * reduction
+    } else {
+        0.0
+    };
     CreepForces {
-        longitudinal: -force * sx / sc,
-        lateral: -force * sy / sc - spin_force,
-        spin_moment: g * (a * b) * (a * b).sqrt() * coefficients.c23 * sy * saturation,
+        longitudinal,
+        lateral,
+        spin_moment: moment_from_lateral + moment_from_spin,
     }
 }
 
+/// Moment about the centre of full sliding pure spin under the Hertz pressure (N·m, its
+/// magnitude): μN (3/(2π)) ∫₀¹ρ²√(1−ρ²)dρ · P = (3/32) μN P, with the ellipse's perimeter P by
+/// Ramanujan's second approximation; 3π/16 μN a for a circle of radius a.
+#[inline]
+pub fn full_sliding_spin_moment(friction_limit: f64, a: f64, b: f64) -> f64 {
+    let ratio = (a - b) / (a + b);
+    let h = ratio * ratio;
+    let perimeter = PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+    friction_limit * (3.0 / 32.0) * perimeter
+}
+
 /// Kalker's linear theory (Kalker 1990; reference §3): `Fx = −G a b C11 ξ`,
-/// `Fy = −G a b C22 η − G (ab)^1.5 C23 φ`, `Mz = G (ab)^1.5 C23 η` (C32 = −C23; the C33 spin
-/// term is not in the reference table). No saturation.
+/// `Fy = −G a b C22 η − G (ab)^1.5 C23 φ`, `Mz = G (ab)^1.5 C23 η − G (ab)² C33 φ`
+/// (C32 = −C23; C33 from Kalker's table E.3, see [`super::kalker`]). No saturation.
 pub fn kalker_linear_forces(input: &CreepInput, coefficients: &KalkerCoefficients) -> CreepForces {
     if !(input.normal_force > 0.0) {
         return CreepForces::default();
@@ -106,7 +155,8 @@ pub fn kalker_linear_forces(input: &CreepInput, coefficients: &KalkerCoefficient
         longitudinal: -g * ab * coefficients.c11 * input.longitudinal_creepage,
         lateral: -g * ab * coefficients.c22 * input.lateral_creepage
             - g * ab * ab.sqrt() * coefficients.c23 * input.spin_creepage,
-        spin_moment: g * ab * ab.sqrt() * coefficients.c23 * input.lateral_creepage,
+        spin_moment: g * ab * ab.sqrt() * coefficients.c23 * input.lateral_creepage
+            - g * ab * ab * coefficients.c33 * input.spin_creepage,
     }
 }
 
@@ -214,5 +264,72 @@ mod tests {
                 f.lateral
             );
         }
+    }
+
+    /// The spin moment: pure spin gives Kalker's sign (−C33 φ), the moment from η vanishes at
+    /// full slip (the traction is then symmetric), and at small creepage both parts equal
+    /// Kalker's linear theory.
+    #[test]
+    fn spin_moment_has_kalkers_sign_and_vanishes_at_full_slip() {
+        for phi in [0.1, 1.0, 10.0] {
+            let (input, c) = contact(0.0, 0.0, phi);
+            let positive = polach_forces(&input, &c).spin_moment;
+            let (input, c) = contact(0.0, 0.0, -phi);
+            let negative = polach_forces(&input, &c).spin_moment;
+            assert!(
+                positive < 0.0 && negative > 0.0,
+                "φ ±{phi}: Mz {positive} {negative}"
+            );
+        }
+        // large spin: bounded by the full-sliding moment
+        let (input, c) = contact(0.0, 0.0, 1e3);
+        let limit = full_sliding_spin_moment(0.3 * 36.8e3, 6.0e-3, 4.5e-3);
+        let mz = polach_forces(&input, &c).spin_moment;
+        assert!(
+            mz < 0.0 && (mz / limit + 1.0).abs() < 1e-6,
+            "Mz {mz} limit {limit}"
+        );
+
+        let moment = |eta: f64| {
+            let (input, c) = contact(0.0, eta, 0.0);
+            polach_forces(&input, &c).spin_moment
+        };
+        let peak = (0..=120)
+            .map(|i| moment(1e-5 * 10f64.powf(i as f64 / 40.0)).abs())
+            .fold(0.0, f64::max);
+        let full_slip = moment(0.05);
+        assert!(
+            peak > 0.0 && full_slip.abs() < 0.01 * peak,
+            "Mz(η = 0.05) {full_slip}, peak {peak}"
+        );
+
+        for (eta, phi) in [(2e-5, 0.0), (0.0, 2e-3), (-2e-5, 2e-3)] {
+            let (input, c) = contact(0.0, eta, phi);
+            let (polach, linear) = (polach_forces(&input, &c), kalker_linear_forces(&input, &c));
+            assert!(
+                (polach.spin_moment / linear.spin_moment - 1.0).abs() < 0.02,
+                "η {eta} φ {phi}: Mz Polach {} linear {}",
+                polach.spin_moment,
+                linear.spin_moment
+            );
+        }
+    }
+
+    /// Full sliding pure spin on a circle of radius a: 3π/16 μN a (Ramanujan's perimeter is
+    /// exact there); and the ellipse between the circles of its semi-axes.
+    #[test]
+    fn full_sliding_spin_moment_of_a_circle() {
+        let m = full_sliding_spin_moment(1.0e4, 5.0e-3, 5.0e-3);
+        let circle = 3.0 * PI / 16.0 * 1.0e4 * 5.0e-3;
+        assert!((m / circle - 1.0).abs() < 1e-14, "{m} {circle}");
+        let ellipse = full_sliding_spin_moment(1.0e4, 6.0e-3, 4.5e-3);
+        let (small, large) = (
+            full_sliding_spin_moment(1.0e4, 4.5e-3, 4.5e-3),
+            full_sliding_spin_moment(1.0e4, 6.0e-3, 6.0e-3),
+        );
+        assert!(
+            ellipse > small && ellipse < large,
+            "{small} {ellipse} {large}"
+        );
     }
 }
