@@ -14,6 +14,8 @@ mod cmd_bench_contact;
 mod cmd_bench_dynamics;
 #[path = "cmd_conicity.rs"]
 mod cmd_conicity;
+#[path = "cmd_creep.rs"]
+mod cmd_creep;
 #[path = "cmd_cv.rs"]
 mod cmd_cv;
 #[path = "cmd_evaluate.rs"]
@@ -66,6 +68,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Creep forces Fx, Fy and spin moment Mz of one contact (Polach or Kalker's linear theory).
+    Creep(cmd_creep::CreepArgs),
     /// Benchmark one full contact evaluation (4 wheelsets, 8 wheels); build with --release.
     BenchContact {
         /// Evaluations per run.
@@ -136,6 +140,7 @@ pub fn run() -> ExitCode {
             println!("railopt {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Creep(args) => cmd_creep::run(&args),
         Command::Cv(args) => cmd_cv::run(&args),
         Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Bench(args) => cmd_bench::run(&args),
