@@ -1,6 +1,6 @@
 #![cfg(not(target_arch = "wasm32"))]
 //! `railopt creep` against Kalker's exact theory: the 18 cases of
-//! `/work/shared/reference/creep-exact-theory.md` (CONTACT, E.A.H. Vollebregt's implementation
+//! `../shared/reference/creep-exact-theory.md` (CONTACT, E.A.H. Vollebregt's implementation
 //! of Kalker's exact 3-D rolling contact theory; N = 36.8 kN, a = 5.72 mm, b = 2.51 mm,
 //! E = 210 GPa, ν = 0.3, μ = 0.3), run through the command's JSON in one call, with the
 //! tolerances of the creep-model task: forces within 7 % (translational creepage) or 16 % (spin)
@@ -23,7 +23,7 @@ struct Exact {
     spin: bool,
 }
 
-// Copied from /work/shared/reference/creep-exact-theory.md (CONTACT, grid 92 × 40).
+// Copied from ../shared/reference/creep-exact-theory.md (CONTACT, grid 92 × 40).
 const EXACT: [(f64, f64, f64, f64, f64, Option<f64>); 18] = [
     (1e-4, 0.0, 0.0, -0.0577, 0.0, None),
     (3e-4, 0.0, 0.0, -0.1668, 0.0, None),

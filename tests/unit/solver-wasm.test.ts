@@ -115,10 +115,10 @@ describe('the real solver behind the worker protocol', () => {
     expect(case_cv.kind).toBe('completed');
     expect(summary.track_length_m).toBe(250);
     expect(evaluation.cv_table?.rows).toHaveLength(16);
-    expect(evaluation.cost.steps).toBe(5396);
-    expect(evaluation.f).toBe(8.890556904784292);
-    expect(evaluation.dp).toBe(1.9051017144453484);
-    expect(evaluation.penalty).toBe(6.998029226348476);
+    expect(evaluation.cost.steps).toBe(5561);
+    expect(evaluation.f).toBe(27.286940532308844);
+    expect(evaluation.dp).toBe(2.079116692678339);
+    expect(evaluation.penalty).toBe(22.646472643283158);
     expect(evaluation.speed).toBe(36.88053291319132);
     // The reference run: weights derived from this run's own CVs make every group sum to 1 (eq. 11).
     const derived = await worker.handle({ id: 3, method: 'evaluate', params: { study: text, x: null, weights: null, derive_weights: true } });

@@ -10,7 +10,7 @@
 //! reference data**: it is taken from the same table, Kalker, *Three-dimensional elastic bodies
 //! in rolling contact*, Kluwer 1990, Table E.3. Independent check: at a/b = 2.28, ν = 0.3 it
 //! interpolates to ≈ 0.73, against the C33 = 0.787 fitted to CONTACT's exact-theory runs at
-//! vanishing creepage (`/work/shared/reference/creep-exact-theory.md`), see the unit tests.
+//! vanishing creepage (`../shared/reference/creep-exact-theory.md`), see the unit tests.
 
 /// (g, [C11 ν=0, .25, .5], [C22 …], [C23 …], [C33 …]) of one row of table E.3.
 type Row = (f64, [f64; 3], [f64; 3], [f64; 3], [f64; 3]);

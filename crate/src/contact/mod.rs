@@ -49,9 +49,8 @@
 //!   which the rail seems to move under the advancing wheelset is no velocity of steel: it
 //!   enters only through that geometry (the contact point moves ahead by r θ on a rising rail,
 //!   and ω × (P − c) then carries the wheel material up with it), never as a slip. The twist
-//!   of a transition is the same kind of geometry: the track frame rolls by g per metre
-//!   (`track_roll_gradient`), so in the frame at s a rail at lateral y rises ahead by y·g,
-//!   which is added to its pitch.
+//!   of a transition is the same kind of geometry (a rail at lateral y rises ahead by y·dφ/ds
+//!   in the frame at s) but is not modelled: see `docs/creepage-kinematics.md`.
 //! * **Contact frame** of each contact: x_c = the rail's direction (track x on a rail without
 //!   irregularity), n = unit normal from the rail into the wheel (perpendicular to x_c), y_c =
 //!   n × x_c, so (x_c, y_c, n) is right-handed on both wheels (y_c points left and, on the left

@@ -726,34 +726,3 @@ fn vertical_dip_acts_as_the_relative_vertical_motion_only() {
     let lateral = -slope * libm::sin(held.contact_angle);
     assert!((held.creepages.lateral / lateral - 1.0).abs() < 0.01, "held level: η {} vs −θ sin γ {lateral}", held.creepages.lateral);
 }
-
-/// The twist of a transition is geometry too: the track frame rolls by g = −dφ/ds per metre,
-/// so in the frame at s each rail rises ahead by y·g (y its lateral position). A wheelset
-/// that rolls with the frame (no roll relative to it, so its absolute roll rate is the frame's
-/// V·g) keeps its gap to both rails: no indentation rate and the creepages of untwisted
-/// track, to second order. Taken as a straight rail, the frame's roll would move the wheel's
-/// material at the contact up or down at ±0.75·V·g — 0.024 m/s for 5° of cant over 100 m at
-/// 36.9 m/s, a 13 % change of the damped wheel load (eq. 4) in every transition.
-#[test]
-fn wheelset_rolling_with_a_transitions_twist_keeps_its_gap() {
-    let model = s1002_on_54e1(40.0);
-    let speed = 36.9;
-    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
-    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
-    let straight = WheelsetState { spin: speed / radius, ..base };
-    let twist = -(5.0f64.to_radians()) / 100.0;
-    let twisted = WheelsetState { track_angular_velocity: [speed * twist, 0.0, 0.0], track_roll_gradient: twist, ..straight };
-    let (on_twist, on_straight) = (model.evaluate(&twisted, &mut WheelsetContactCache::default()), model.evaluate(&straight, &mut WheelsetContactCache::default()));
-    for (a, b) in [(on_twist.left.tread, on_straight.left.tread), (on_twist.right.tread, on_straight.right.tread)] {
-        let (ca, cb) = (a.creepages, b.creepages);
-        assert!(
-            (ca.longitudinal - cb.longitudinal).abs() < 1e-6 && (ca.lateral - cb.lateral).abs() < 1e-6,
-            "creepages on the twist {ca:?}, on straight track {cb:?}"
-        );
-        // the spin is the wheelset's absolute angular velocity: the frame's roll rate counts
-        let roll_spin = speed * twist * a.normal[0] / speed;
-        assert!((ca.spin - cb.spin - roll_spin).abs() < 1e-6, "spin on the twist {} vs {} + {roll_spin}", ca.spin, cb.spin);
-        assert!(a.indentation_rate.abs() < 1e-3 * 0.75 * speed * twist.abs(), "δ̇ on the twist {} m/s", a.indentation_rate);
-        assert!((a.normal_force / b.normal_force - 1.0).abs() < 1e-3, "N {} vs {}", a.normal_force, b.normal_force);
-    }
-}

@@ -112,11 +112,6 @@ pub struct WheelsetState {
     /// Angular velocity of the local track frame itself, in its axes (rad/s): ≈ (cant rate, 0,
     /// V × curvature) in transitions and curves. Zero on tangent track.
     pub track_angular_velocity: [f64; 3],
-    /// The track frame's roll about its x axis per metre along the track (rad/m): its twist in
-    /// a transition, so that `track_angular_velocity[0]` = V × this. A rail at lateral y rises
-    /// ahead by y × this (geometry, see the module docs). Zero on tangent track and in curves.
-    #[serde(default)]
-    pub track_roll_gradient: f64,
     pub left_rail: RailState,
     pub right_rail: RailState,
 }
@@ -442,7 +437,7 @@ impl ContactModel {
             let sign = if right { -1.0 } else { 1.0 };
             let rail_state = if right { &state.right_rail } else { &state.left_rail };
             // a sloped rail: the search sees the wheel's yaw relative to the rail (module docs)
-            let rail_axes = RailAxes::of(rail_state, sign, state.track_roll_gradient, [0.0, pose.lateral, self.geometry.nominal_rolling_radius + pose.vertical]);
+            let rail_axes = RailAxes::of(rail_state, sign, [0.0, pose.lateral, self.geometry.nominal_rolling_radius + pose.vertical]);
             let trig = match &rail_axes {
                 None => (sign * sy, cy, sign * sr, cr),
                 Some(axes) => {
@@ -569,15 +564,12 @@ impl ContactModel {
         let to_track = |v: [f64; 3]| [v[0], mirror * v[1], v[2]];
         let (wheel_point, rail_point, normal, rolling_axis) = match axes {
             None => (to_track(p.point), to_track([p.point[0], rail_side.0, rail_side.1]), to_track(normal_side), [1.0, 0.0, 0.0]),
-            Some(axes) => {
-                let turn = axes.at(mirror * p.point[1]);
-                (
-                    to_track(turn.about_centre(p.point)),
-                    to_track(turn.about_centre([p.point[0], rail_side.0, rail_side.1])),
-                    to_track(turn.rotate(normal_side)),
-                    to_track(turn.rotate([1.0, 0.0, 0.0])),
-                )
-            }
+            Some(axes) => (
+                to_track(axes.about_centre(p.point)),
+                to_track(axes.about_centre([p.point[0], rail_side.0, rail_side.1])),
+                to_track(axes.rotate(normal_side)),
+                to_track(axes.rotate([1.0, 0.0, 0.0])),
+            ),
         };
         let slope_cos = 1.0 / (1.0 + p.rail.slope * p.rail.slope).sqrt();
         let indentation = -p.gap * slope_cos;
@@ -722,58 +714,40 @@ fn tracked_minima(found: &[Option<Minimum>; MAXIMUM_MINIMA]) -> [Option<Minimum>
     kept
 }
 
-/// The local direction of a rail with irregularities or on twisted track, in a wheel's side
-/// coordinates: its yaw α (the lateral slope, mirrored on the right side) and pitch θ (rising
-/// ahead: the vertical slope plus the track's twist at the contact's lateral position),
-/// R = Rz(α) Ry(−θ), which turns the rail-aligned frame of the contact search into the side
-/// frame about the wheelset centre (first order in the slopes; module docs).
+/// The local direction of a rail with irregularities in a wheel's side coordinates: its yaw α
+/// (the lateral slope, mirrored on the right side) and pitch θ (the vertical slope, rising
+/// ahead), R = Rz(α) Ry(−θ), which turns the rail-aligned frame of the contact search into the
+/// side frame about the wheelset centre (first order in the slopes; module docs).
 struct RailAxes {
     yaw: f64,
     yaw_sin: f64,
     yaw_cos: f64,
-    vertical_slope: f64,
-    roll_gradient: f64,
-    centre: [f64; 3],
-}
-
-/// [`RailAxes`] at one contact point: the rotation and the centre it turns about.
-struct RailRotation {
-    matrix: [[f64; 3]; 3],
+    rotation: [[f64; 3]; 3],
     centre: [f64; 3],
 }
 
 impl RailAxes {
-    /// `None` for a rail parallel to the track frame (no slope, no twist): nothing turns.
-    fn of(rail: &RailState, side_sign: f64, roll_gradient: f64, centre: [f64; 3]) -> Option<RailAxes> {
-        if rail.lateral_slope == 0.0 && rail.vertical_slope == 0.0 && roll_gradient == 0.0 {
+    /// `None` for a rail parallel to the track frame (both slopes zero): nothing turns.
+    fn of(rail: &RailState, side_sign: f64, centre: [f64; 3]) -> Option<RailAxes> {
+        if rail.lateral_slope == 0.0 && rail.vertical_slope == 0.0 {
             return None;
         }
         let yaw_slope = side_sign * rail.lateral_slope;
         let yaw_cos = 1.0 / (1.0 + yaw_slope * yaw_slope).sqrt();
         let yaw_sin = yaw_slope * yaw_cos;
-        Some(RailAxes { yaw: libm::atan(yaw_slope), yaw_sin, yaw_cos, vertical_slope: rail.vertical_slope, roll_gradient, centre })
-    }
-
-    /// The rotation at a contact at track-frame lateral position `lateral` (m): the twist
-    /// lifts a rail at y by y × roll gradient per metre.
-    fn at(&self, lateral: f64) -> RailRotation {
-        let pitch_slope = self.vertical_slope + lateral * self.roll_gradient;
-        let pitch_cos = 1.0 / (1.0 + pitch_slope * pitch_slope).sqrt();
-        let pitch_sin = pitch_slope * pitch_cos;
-        let (yaw_sin, yaw_cos) = (self.yaw_sin, self.yaw_cos);
-        let matrix = [
+        let pitch_cos = 1.0 / (1.0 + rail.vertical_slope * rail.vertical_slope).sqrt();
+        let pitch_sin = rail.vertical_slope * pitch_cos;
+        let rotation = [
             [yaw_cos * pitch_cos, -yaw_sin, -yaw_cos * pitch_sin],
             [yaw_sin * pitch_cos, yaw_cos, -yaw_sin * pitch_sin],
             [pitch_sin, 0.0, pitch_cos],
         ];
-        RailRotation { matrix, centre: self.centre }
+        Some(RailAxes { yaw: libm::atan(yaw_slope), yaw_sin, yaw_cos, rotation, centre })
     }
-}
 
-impl RailRotation {
     #[inline]
     fn rotate(&self, v: [f64; 3]) -> [f64; 3] {
-        let r = &self.matrix;
+        let r = &self.rotation;
         [r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2], r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2], r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2]]
     }
 

@@ -80,7 +80,6 @@ impl ContactWorkload {
                 forward_speed: SPEED,
                 spin: SPEED / self.model.geometry.nominal_rolling_radius,
                 track_angular_velocity: [0.0; 3],
-                track_roll_gradient: 0.0,
                 left_rail: RailState {
                     lateral: left_lat,
                     vertical: left_vert,

@@ -190,8 +190,6 @@ impl WheelRailForces {
             forward_speed: s_rate,
             spin: motion.pitch_rate,
             track_angular_velocity: [omega_track.x, omega_track.y, omega_track.z],
-            // the frame is Rz(θ) Rx(−φ): it rolls by −dφ/ds per metre
-            track_roll_gradient: -point.cant_rate,
             left_rail: RailState {
                 lateral: deviations.left_lateral,
                 vertical: deviations.left_vertical,
