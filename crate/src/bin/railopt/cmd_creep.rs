@@ -227,11 +227,12 @@ fn execute(args: &CreepArgs) -> Result<(), Failure> {
             xi,
             eta,
             phi,
-            f.longitudinal,
-            f.lateral,
-            f.spin_moment,
-            f.longitudinal / friction_limit,
-            f.lateral / friction_limit
+            // + 0.0: a force of −0.0 prints as 0
+            f.longitudinal + 0.0,
+            f.lateral + 0.0,
+            f.spin_moment + 0.0,
+            f.longitudinal / friction_limit + 0.0,
+            f.lateral / friction_limit + 0.0
         );
     }
     Ok(())
