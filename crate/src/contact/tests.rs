@@ -443,7 +443,7 @@ fn creepages_follow_rigid_body_kinematics() {
 /// lateral mode (bogies and wheelsets in phase) driven by the wheelsets'
 /// kinematic motion through the very soft primary yaw stiffness; a single bogie under a
 /// carbody held fixed is stable to 29.5 m/s, and ten times the primary stiffness
-/// (10 MN/m) lifts the vehicle's critical speed to 44.5 m/s, above 36.88 m/s. So the
+/// (10 MN/m) lifts the vehicle's critical speed to 44.25 m/s (44.5 before the spin moment), above 36.88 m/s. So the
 /// instability the simulation shows is the genuine behaviour of these parameters, not a sign
 /// error. (With the one-point contact of the deepest gap minimum, before the contact patch
 /// averages of `geometry::PatchNodes`, the three were 13.75, 42.75 and 78.25 m/s: the loaded

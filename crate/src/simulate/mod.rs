@@ -78,15 +78,21 @@
 //! of every recorded channel between a factor and its half):
 //! - the paper's optimisation track, one T1 section, at a design GLODS found (k_PS,long
 //!   1.855, k_PS,lat 0.190, k_SS,lat 0.865 MN/m, NCA 0.05: it does not hunt; 30.14 m/s):
-//!   halving changes every channel's rms by at most 0.32 % (ΣY_w1; the bogie's vertical
-//!   acceleration 0.22 %, wheelset yaw 0.10 %; test `halving_the_tolerance_changes_lateral_…`),
+//!   halving changes every channel's rms by at most 0.47 % (the bogie's vertical acceleration;
+//!   ΣY_w1 0.25 %, wheelset yaw 0.07 %, with the spin moment; 0.32 % before it; test
+//!   `halving_the_tolerance_changes_lateral_…`),
 //!   the next two halvings by at most 0.23 % and 0.12 %; from 2× these tolerances to these
 //!   0.92 %, from 4× to 2× 1.13 % (the bogie vertical accelerations; before the contact's
 //!   tabulated Hertz shape they changed 0.66 % at these tolerances and 1.4 % at 2×); with the
 //!   earlier default (4e-8 m on positions, 4× these on the rest) and the
 //!   one-point contact before the patch averages of [`crate::contact`], wheelset 3's yaw
 //!   23–35 % at successive halvings;
-//! - the same on T4 (ERRI B176 high irregularities): at most 0.08 %;
+//! - the same on T4 (ERRI B176 high irregularities): 0.08 % while the creepages took the rails'
+//!   irregularity rates for slip; with the creepages of material velocities
+//!   (`docs/creepage-kinematics.md`) its wheelsets steer along the alignment and hit their
+//!   flanges (ΣY peaks of 90–190 kN on the rigid track), and a halving moves ΣY_w4 by 35 % and
+//!   the tangent CVs by up to 18 % — an impacting design, like a hunting one, has no
+//!   tolerance-converged time history;
 //! - symmetric vertical excitation at 36.88 m/s: at most 0.0074 % (test `halving_the_tolerance_…`);
 //! - the paper's own design hunts at the NCA 0.5 speed (below): a limit cycle with flange
 //!   impacts whose phase drifts with any change, so its channels change by up to 14 % on T1
@@ -110,7 +116,7 @@
 //!   lateral mode (bogies and wheelsets in phase) fed by the wheelsets' kinematic motion through
 //!   the very soft primary yaw stiffness 2·k_x·b² = 0.556 MN·m/rad (1 MN/m springs at
 //!   ±0.5275 m). A bogie under a carbody held fixed is stable to 29.5 m/s; a 10 MN/m primary
-//!   lifts the vehicle's critical speed to 44.5 m/s. The loaded S1002/54E1 tread contact is
+//!   lifts the vehicle's critical speed to 44.25 m/s (44.5 before the spin moment). The loaded S1002/54E1 tread contact is
 //!   near two-point (its patch spans two gap minima, [`crate::contact`]), which raises the
 //!   small-amplitude conicity above the rigid 0.12 (with the one-point contact the three
 //!   speeds were 13.75, 42.75 and 78.25 m/s). The larger conicity at larger amplitude (0.20 at
