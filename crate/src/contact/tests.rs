@@ -634,6 +634,14 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
 }
 
 
+/// The centred wheelset 50 µm into its rails, rolling at `speed` without slip at its tread
+/// contacts' rolling radius (Ω = V / r).
+fn rolling_centred(model: &ContactModel, speed: f64) -> WheelsetState {
+    let base = loaded_state(model, 0.0, 0.0, 50e-6, speed);
+    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
+    WheelsetState { spin: speed / radius, ..base }
+}
+
 /// The rails' irregularities are geometry, not velocities of steel (module docs,
 /// "Irregularities are geometry"): a wheelset that rolls exactly along rails turned by a
 /// lateral slope α — shifted with them, yawed by α, moving sideways at V·α — slips as it does
@@ -644,9 +652,7 @@ fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
 fn wheelset_rolling_along_aligned_rails_does_not_slip_on_their_slope() {
     let model = s1002_on_54e1(40.0);
     let speed = 20.0;
-    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
-    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
-    let straight = WheelsetState { spin: speed / radius, ..base };
+    let straight = rolling_centred(&model, speed);
     let reference = model.evaluate(&straight, &mut WheelsetContactCache::default());
     let (shift, slope) = (4e-3, 1e-3);
     let aligned = RailState { lateral: shift, lateral_slope: slope, ..RailState::default() };
@@ -699,9 +705,7 @@ fn wheelset_rolling_along_aligned_rails_does_not_slip_on_their_slope() {
 fn vertical_dip_acts_as_the_relative_vertical_motion_only() {
     let model = s1002_on_54e1(40.0);
     let speed = 20.0;
-    let base = loaded_state(&model, 0.0, 0.0, 50e-6, speed);
-    let radius = model.evaluate(&base, &mut WheelsetContactCache::default()).left.tread.rolling_radius;
-    let level = WheelsetState { spin: speed / radius, ..base };
+    let level = rolling_centred(&model, speed);
     let (depth, slope) = (-3e-3, 1e-3);
     let dip = RailState { vertical: depth, vertical_slope: slope, ..RailState::default() };
     let following = WheelsetState { vertical: level.vertical + depth, vertical_rate: speed * slope, left_rail: dip, right_rail: dip, ..level };
