@@ -20,6 +20,7 @@ pub mod objective;
 pub mod profile;
 pub mod recording;
 pub mod simulate;
+pub mod stability;
 pub mod studies;
 pub mod study;
 pub mod study_optimization;

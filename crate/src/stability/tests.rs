@@ -1,0 +1,206 @@
+//! Tests of the linearised stability (module docs): the free conical wheelset's kinematic
+//! mode (Klingel), the consistency of the difference steps, the carbody bounce against a
+//! mass–spring chain of Tables 1–2, and the paper's vehicle's linear critical speed.
+
+use super::*;
+use crate::contact::conicity::{equivalent_conicity, rolling_radius_point, RollMode};
+use crate::contact::{ContactModel, ContactSettings, WheelsetGeometry};
+use crate::profile::{RailProfile, WheelProfile};
+use crate::simulate::Scenario;
+use crate::track::{IrregularitySpec, Section, Track, TrackDefinition};
+use crate::vehicle::{RigidBody, VehicleModel};
+use nalgebra::Vector3;
+
+fn tangent_track(length: f64) -> Track {
+    Track::build(&TrackDefinition {
+        sections: vec![Section::Tangent { length }],
+        repeats: 1,
+        gauge: 1.435,
+        rail_cant: libm::atan(1.0 / 40.0),
+        irregularities: IrregularitySpec::None,
+    })
+    .expect("track")
+}
+
+/// The 1:20 cone on 54E1 at 1:40 of `simulate::tests` (Klingel's check there).
+fn cone_contact() -> ContactModel {
+    let points: Vec<(f64, f64)> = (0..=120)
+        .map(|i| {
+            let y = -60.0 + i as f64;
+            (y, -y / 20.0)
+        })
+        .collect();
+    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
+    ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
+}
+
+/// A free wheelset (Table 1's wheelset mass and inertia, no suspension) at `speed`.
+fn free_wheelset(speed: f64) -> NominalMotion {
+    let body = RigidBody::at_rest("w1", 1000.0, Vector3::new(1000.0, 100.0, 1000.0), Vector3::new(5.0, 0.0, 0.45));
+    let vehicle = VehicleModel { bodies: vec![body], spring_dampers: vec![], wheelsets: vec![0], measurement_points: vec![], gravity: 9.81 };
+    let scenario = Scenario::from_parts("free wheelset".into(), vehicle, cone_contact(), tangent_track(1000.0), 0.0, speed, 200.0, vec![None], vec![]).expect("scenario");
+    NominalMotion::new(scenario).expect("nominal motion")
+}
+
+fn print_modes(analysis: &Analysis, count: usize) {
+    println!("V = {} m/s ({} right-hand sides):", analysis.speed_mps, analysis.rhs_evaluations);
+    for m in analysis.modes.iter().take(count) {
+        println!(
+            "  λ = {:+.5} {:+.5}i  f {:.4} Hz  ζ {:+.4}  {}{}",
+            m.real,
+            m.imaginary,
+            m.frequency_hz,
+            m.damping_ratio,
+            m.name,
+            if m.drive_or_invariance { " [drive/invariance]" } else { "" }
+        );
+    }
+}
+
+fn print_shape(mode: &Mode) {
+    println!("  shape (amplitude / phase ° / energy share per dof: {})", DOF_NAMES.join(", "));
+    for s in &mode.shape {
+        let cells: Vec<String> = (0..6).map(|k| format!("{:.3}/{:+.0}/{:.3}", s.amplitude[k], s.phase_deg[k], s.energy_share[k])).collect();
+        println!("  {:<11} {}", s.body, cells.join("  "));
+    }
+}
+
+/// Klingel (Iwnicki, Handbook ch. 7; reference §8): a free conical wheelset follows
+/// y = ŷ sin(2π x / Lk), Lk = 2π √(r0 e0 / γe), so its kinematic mode has the frequency V / Lk;
+/// γe, r0 and e0 from the contact geometry (EN 15302 harmonic conicity at 0.1 mm, free roll;
+/// rolling radius and contact position of the centred wheelset), as in
+/// `simulate::tests::free_conical_wheelset_follows_klingels_wavelength`. Without suspension
+/// the mode grows at every speed (Wickens 1965: a free wheelset has no critical speed).
+#[test]
+fn free_wheelset_kinematic_mode_has_klingels_frequency_and_grows_at_every_speed() {
+    let contact = cone_contact();
+    let gamma = equivalent_conicity(&contact, 0.0001, RollMode::Free).expect("conicity");
+    let centred = rolling_radius_point(&contact, 0.0, RollMode::Free).expect("rest");
+    let (r0, e0) = (centred.left.rolling_radius, centred.left.lateral);
+    let wavelength = 2.0 * std::f64::consts::PI * (r0 * e0 / gamma).sqrt();
+    println!("γe {gamma:.5}, r0 {r0:.5} m, e0 {e0:.5} m: Lk {wavelength:.3} m");
+    for speed in [5.0, 10.0, 20.0] {
+        let mut nominal = free_wheelset(speed);
+        let analysis = analyse_motion(&mut nominal, &StabilitySettings::default()).expect("analysis");
+        print_modes(&analysis, 4);
+        let kinematic = analysis.least_stable().expect("a mode");
+        let expected = speed / wavelength;
+        let error = kinematic.frequency_hz / expected - 1.0;
+        println!("  kinematic mode {:.4} Hz, Klingel {expected:.4} Hz: error {:+.2} %", kinematic.frequency_hz, error * 100.0);
+        assert_eq!(kinematic.name, "wheelset kinematic");
+        assert!(error.abs() < 0.02, "{speed} m/s: {} Hz vs Klingel {expected} Hz", kinematic.frequency_hz);
+        assert!(kinematic.real > 0.0, "{speed} m/s: the free wheelset's kinematic mode decays: {kinematic:?}");
+        // one spin-angle invariance (λ = 0) and the speed control's pair near −1 s⁻¹ (bandwidth 1 rad/s)
+        let drive: Vec<&Mode> = analysis.modes.iter().filter(|m| m.drive_or_invariance).collect();
+        assert!(drive.iter().any(|m| m.real.abs() < 1e-6 && m.imaginary.abs() < 1e-6), "no zero eigenvalue: {drive:?}");
+        assert!(drive.iter().all(|m| m.real < 1e-6), "{drive:?}");
+    }
+}
+
+/// Module docs (Jacobian and its accuracy): halving every difference step moves no eigenvalue
+/// of the paper's vehicle at 20 m/s by more than 0.5 % of max(|λ|, 1 s⁻¹).
+#[test]
+fn halving_the_difference_steps_changes_the_paper_vehicles_eigenvalues_by_less_than_half_a_percent() {
+    let study = crate::study::default_study();
+    let start = std::time::Instant::now();
+    let analysis = analyse(&study, None, 20.0, &StabilitySettings { check_steps: true, ..Default::default() }).expect("analysis");
+    println!("two Jacobians ({} right-hand sides) and their spectra in {:?} (debug build)", analysis.rhs_evaluations, start.elapsed());
+    print_modes(&analysis, 12);
+    let change = analysis.step_halving_change.expect("checked");
+    println!("largest eigenvalue change at halved steps: {:.3} %", change * 100.0);
+    assert!(change < 0.005, "{change}");
+}
+
+/// Tables 1–2: the carbody (20 t) on the 4 secondary vertical springs (200 kN/m each) on the two
+/// bogie frames (3 t each) on the 8 primary vertical springs (500 kN/m each); the wheelsets on
+/// the Hertz contacts (≈ 1e9 N/m per wheel) are rigid against these. With the vertical dampers
+/// taken out, the lower eigenfrequency of that two-mass chain,
+/// m1 m2 ω⁴ − (m1 (k1 + k2) + m2 k1) ω² + k1 k2 = 0 with m1 = 20 000 kg, m2 = 6 000 kg,
+/// k1 = 0.8 MN/m, k2 = 4 MN/m, is 0.9148 Hz (0.919 Hz with massless bogies, the series
+/// stiffness 0.667 MN/m): the bounce mode of the full model lies within 2 % of it. The
+/// horizontal elements stand level at the equilibrium (Table 2's points), so they add no
+/// vertical stiffness. With the Table 2 dampers the mode is heavily damped (printed).
+#[test]
+fn carbody_bounce_matches_the_table_2_spring_chain() {
+    use crate::study::SuspensionGroup;
+    let (m1, m2, k1, k2): (f64, f64, f64, f64) = (20_000.0, 6_000.0, 4.0 * 200e3, 8.0 * 500e3);
+    let b = m1 * (k1 + k2) + m2 * k1;
+    let omega_squared = (b - (b * b - 4.0 * m1 * m2 * k1 * k2).sqrt()) / (2.0 * m1 * m2);
+    let expected = omega_squared.sqrt() / (2.0 * std::f64::consts::PI);
+    let bounce = |analysis: &Analysis| -> Mode {
+        let carbody = analysis.modes[0].shape.iter().position(|s| s.body == "carbody").expect("carbody");
+        analysis
+            .modes
+            .iter()
+            .filter(|m| m.imaginary > 0.0)
+            .max_by(|a, b| a.shape[carbody].energy_share[1].total_cmp(&b.shape[carbody].energy_share[1]))
+            .expect("a mode")
+            .clone()
+    };
+    let mut study = crate::study::default_study();
+    let damped = bounce(&analyse(&study, None, 20.0, &StabilitySettings::default()).expect("analysis"));
+    for element in study.vehicle.spring_dampers.iter_mut() {
+        if matches!(element.group, SuspensionGroup::PsVert | SuspensionGroup::SsVert) {
+            element.c = 0.0;
+        }
+    }
+    let undamped = bounce(&analyse(&study, None, 20.0, &StabilitySettings::default()).expect("analysis"));
+    let error = undamped.frequency_hz / expected - 1.0;
+    println!("bounce: Table 2 dampers {:.4} Hz (ζ {:.3}, |λ|/2π {:.4} Hz, {}); undamped {:.4} Hz ({}) vs chain {expected:.4} Hz: {:+.2} %", damped.frequency_hz, damped.damping_ratio, damped.real.hypot(damped.imaginary) / (2.0 * std::f64::consts::PI), damped.name, undamped.frequency_hz, undamped.name, error * 100.0);
+    assert_eq!(undamped.name, "vertical (carbody bounce)");
+    assert_eq!(damped.name, "vertical (carbody bounce)");
+    assert!(error.abs() < 0.02, "{} Hz vs {expected} Hz", undamped.frequency_hz);
+}
+
+/// The paper's vehicle (default study, original design) hunts below its NCA 0.5 speed
+/// (simulate module docs); the hand-built lateral/yaw model of
+/// `contact::tests::paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second`
+/// puts the linear critical speed at 9.5 m/s, a carbody lateral mode with bogies and
+/// wheelsets in phase. The full model's linear critical speed lies below 20 m/s too.
+#[test]
+fn paper_vehicle_linear_critical_speed_lies_below_twenty_metres_per_second() {
+    let study = crate::study::default_study();
+    let start = std::time::Instant::now();
+    let critical = critical_speed(&study, None, 4.0, 24.0).expect("critical speed");
+    println!("critical speed search in {:?} (debug build)", start.elapsed());
+    let CriticalSpeed::Crossing { speed_mps, stable_below, unstable_above, mode } = critical else {
+        panic!("no crossing in 4 … 24 m/s: {critical:?}");
+    };
+    println!(
+        "linear critical speed {speed_mps:.2} m/s (stable at {stable_below:.3}, unstable at {unstable_above:.3}); the hand-built lateral/yaw model: 9.5 m/s ({:+.1} %); mode: {} at {:.3} Hz, Re λ {:+.5} 1/s",
+        (speed_mps / 9.5 - 1.0) * 100.0,
+        mode.name,
+        mode.frequency_hz,
+        mode.real
+    );
+    print_shape(&mode);
+    assert!(unstable_above - stable_below <= 0.1 + 1e-12);
+    assert!(speed_mps > 4.0 && speed_mps < 20.0, "{speed_mps}");
+    assert!(!mode.drive_or_invariance && mode.real > 0.0 && mode.frequency_hz > 0.0, "{mode:?}");
+}
+
+#[test]
+fn bad_speeds_and_a_vehicle_without_wheelsets_are_refused_with_the_field() {
+    let study = crate::study::default_study();
+    let message = |r: Result<CriticalSpeed, StabilityError>| r.expect_err("refused").to_string();
+    let empty = message(critical_speed(&study, None, 30.0, 10.0));
+    assert!(empty.starts_with("v_high") && empty.contains("empty"), "{empty}");
+    let negative = message(critical_speed(&study, None, -5.0, 10.0));
+    assert!(negative.starts_with("v_low"), "{negative}");
+    let nan = message(critical_speed(&study, None, f64::NAN, 10.0));
+    assert!(nan.starts_with("v_low"), "{nan}");
+    let unsorted = scan(&study, None, &[10.0, 5.0], &StabilitySettings::default()).expect_err("refused").to_string();
+    assert!(unsorted.starts_with("speeds[1]"), "{unsorted}");
+    let none = scan(&study, None, &[], &StabilitySettings::default()).expect_err("refused").to_string();
+    assert!(none.starts_with("speeds"), "{none}");
+    let zero = analyse(&study, None, 0.0, &StabilitySettings::default()).expect_err("refused").to_string();
+    assert!(zero.starts_with("speed"), "{zero}");
+    let mut no_wheelsets = study.clone();
+    for body in no_wheelsets.vehicle.bodies.iter_mut() {
+        if body.role == crate::study::BodyRole::Wheelset {
+            body.role = crate::study::BodyRole::BogieFrame;
+        }
+    }
+    let refused = analyse(&no_wheelsets, None, 10.0, &StabilitySettings::default()).expect_err("refused").to_string();
+    assert!(refused.starts_with("vehicle.bodies") && refused.contains("wheelset"), "{refused}");
+}
