@@ -26,6 +26,8 @@ mod cmd_screening;
 mod cmd_sensitivity;
 #[path = "cmd_simulate.rs"]
 mod cmd_simulate;
+#[path = "cmd_stability.rs"]
+mod cmd_stability;
 #[path = "cmd_study.rs"]
 mod cmd_study;
 #[path = "cmd_track.rs"]
@@ -106,6 +108,8 @@ enum Command {
     TrackLength(cmd_track_length::TrackLengthArgs),
     /// DP sensitivity to the 13 potential design variables of Table 6 (paper §4.4, Figures 18-19).
     Sensitivity(cmd_sensitivity::SensitivityArgs),
+    /// Linearised running stability on tangent track: least-damped modes per speed, the linear critical speed and its mode.
+    Stability(cmd_stability::StabilityArgs),
     /// Reference weights of eq. (11) from a run of the reference design (Table 5 layout).
     Weights(cmd_weights::WeightsArgs),
 }
@@ -153,5 +157,6 @@ pub fn run() -> ExitCode {
         Command::TrackLength(args) => cmd_track_length::run(&args),
         Command::Sensitivity(args) => cmd_sensitivity::run(&args),
         Command::Weights(args) => cmd_weights::run(&args),
+        Command::Stability(args) => cmd_stability::run(&args),
     }
 }

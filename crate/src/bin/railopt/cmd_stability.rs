@@ -1,0 +1,177 @@
+//! `railopt stability STUDY [--x x1,x2,...] [--speeds a:b:step] [--check-steps] [--json]`: the
+//! linearised running stability of the study's vehicle on tangent track
+//! ([`railopt::stability`]): at every speed a, a + step, …, b the least-damped modes
+//! (frequency, damping ratio, name), then the linear critical speed found by bisection to
+//! 0.1 m/s between the last stable and the first unstable speed, and the unstable mode's
+//! shape. Exit code 2 on an invalid study or argument (the message names the flag), 1 when
+//! the analysis fails (no static equilibrium, a non-finite Jacobian).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use railopt::simulate::SimulateError;
+use railopt::stability::{scan, CriticalSpeed, Mode, StabilityError, StabilitySettings, DOF_NAMES};
+
+use super::cmd_simulate::load_study;
+
+#[derive(Args)]
+pub struct StabilityArgs {
+    /// Path of the study JSON.
+    pub study: PathBuf,
+    /// Design point, comma separated, in the design variables' units; default: the study's
+    /// original design.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub x: Option<Vec<f64>>,
+    /// Speeds a:b:step in m/s (a > 0, b > a, step > 0; b is included).
+    #[arg(long, default_value = "5:40:5", allow_hyphen_values = true)]
+    pub speeds: String,
+    /// Also build every Jacobian with the difference steps halved and print the largest
+    /// eigenvalue change (twice the cost).
+    #[arg(long)]
+    pub check_steps: bool,
+    /// Least-damped modes printed per speed.
+    #[arg(long, default_value_t = 4)]
+    pub modes: usize,
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `a:b:step` → the speeds a, a + step, …, b (the last step shortened to end on b).
+pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b, step] = parts.as_slice() else {
+        return Err(format!("--speeds {text}: expected a:b:step in m/s, e.g. 5:40:5"));
+    };
+    let number = |s: &str, what: &str| -> Result<f64, String> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("--speeds {text}: {what} \"{s}\" is not a finite number"))
+    };
+    let (a, b, step) = (number(a, "a")?, number(b, "b")?, number(step, "step")?);
+    if !(a > 0.0) {
+        return Err(format!("--speeds {text}: the lowest speed a = {a} m/s must be > 0"));
+    }
+    if !(b > a) {
+        return Err(format!("--speeds {text}: the range {a} … {b} m/s is empty (need b > a)"));
+    }
+    if !(step > 0.0) {
+        return Err(format!("--speeds {text}: the step {step} m/s must be > 0"));
+    }
+    let count = ((b - a) / step - 1e-9).ceil() as usize;
+    if count > 200 {
+        return Err(format!("--speeds {text}: {} speeds, at most 201", count + 1));
+    }
+    let mut speeds: Vec<f64> = (0..count).map(|i| a + step * i as f64).collect();
+    speeds.push(b);
+    Ok(speeds)
+}
+
+pub fn run(args: &StabilityArgs) -> ExitCode {
+    let speeds = match parse_speeds(&args.speeds) {
+        Ok(speeds) => speeds,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    let (study, _) = match load_study(&args.study, None, None) {
+        Ok(loaded) => loaded,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    let settings = StabilitySettings { check_steps: args.check_steps, ..StabilitySettings::default() };
+    let start = std::time::Instant::now();
+    let (analyses, critical) = match scan(&study, args.x.as_deref(), &speeds, &settings) {
+        Ok(result) => result,
+        Err(error) => {
+            let (flag, code) = match &error {
+                StabilityError::Simulate(SimulateError::DesignPoint { .. }) => ("--x: ", 2),
+                StabilityError::Simulate(_) | StabilityError::Input { .. } => ("", 2),
+                _ => ("", 1),
+            };
+            eprintln!("error: {flag}{error}");
+            return ExitCode::from(code);
+        }
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    if args.json {
+        let per_speed: Vec<serde_json::Value> = analyses
+            .iter()
+            .map(|a| {
+                serde_json::json!({
+                    "speed_mps": a.speed_mps,
+                    "least_damped": a.least_damped(args.modes),
+                    "drive_or_invariance": a.modes.iter().filter(|m| m.drive_or_invariance).map(|m| [m.real, m.imaginary]).collect::<Vec<_>>(),
+                    "step_halving_change": a.step_halving_change,
+                    "rhs_evaluations": a.rhs_evaluations,
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "study": study.name,
+                "method": "eigenvalues of the Jacobian of the run's right-hand side about steady rolling on tangent track (central differences)",
+                "speeds": per_speed,
+                "critical_speed": critical,
+                "wall_time_s": seconds,
+            }))
+            .unwrap_or_default()
+        );
+        return ExitCode::SUCCESS;
+    }
+    println!("{}: linearised stability on tangent track (drive and invariance modes left out)", study.name);
+    for a in &analyses {
+        let drive = a.modes.iter().filter(|m| m.drive_or_invariance).count();
+        let check = a.step_halving_change.map(|c| format!(", steps halved: largest eigenvalue change {:.3} %", c * 100.0)).unwrap_or_default();
+        println!("V = {:.2} m/s ({drive} drive/invariance modes{check}):", a.speed_mps);
+        println!("  {:>9} {:>9} {:>10}  mode", "f Hz", "ζ", "Re λ 1/s");
+        for m in a.least_damped(args.modes) {
+            println!("  {:9.4} {:+9.4} {:+10.4}  {}", m.frequency_hz, m.damping_ratio, m.real, m.name);
+        }
+    }
+    match &critical {
+        CriticalSpeed::Crossing { speed_mps, stable_below, unstable_above, mode } => {
+            println!("linear critical speed: {speed_mps:.2} m/s (stable at {stable_below:.3}, unstable at {unstable_above:.3} m/s)");
+            print_mode(mode);
+        }
+        CriticalSpeed::UnstableAtLowest { speed_mps, mode } => {
+            println!("unstable already at the lowest speed {speed_mps} m/s: the linear critical speed lies below it");
+            print_mode(mode);
+        }
+        CriticalSpeed::StableThroughout { speed_mps, mode } => {
+            println!("stable up to {speed_mps} m/s: the linear critical speed lies above it");
+            if let Some(mode) = mode {
+                println!("least stable mode there:");
+                print_mode(mode);
+            }
+        }
+    }
+    println!("{} speeds analysed in {seconds:.2} s", analyses.len());
+    ExitCode::SUCCESS
+}
+
+fn print_mode(mode: &Mode) {
+    println!(
+        "mode: {} at {:.3} Hz, damping ratio {:+.4}, Re λ {:+.5} 1/s",
+        mode.name, mode.frequency_hz, mode.damping_ratio, mode.real
+    );
+    println!("shape: amplitude (relative to the largest displacement; m, rad) / phase (deg)");
+    print!("  {:<12}", "body");
+    for name in DOF_NAMES {
+        print!(" {name:>16}");
+    }
+    println!();
+    for s in &mode.shape {
+        print!("  {:<12}", s.body);
+        for k in 0..6 {
+            print!(" {:>16}", format!("{:.3} / {:+4.0}", s.amplitude[k], s.phase_deg[k]));
+        }
+        println!();
+    }
+}
