@@ -133,7 +133,7 @@ fn steady_spin(system: &mut MultibodySystem<WheelRailForces>, state: &mut [f64],
         for (k, &w) in wheelsets.iter().enumerate() {
             let slope = (shifted[k] - r[k]) / STEP;
             if !(slope.is_finite() && slope != 0.0) {
-                return Err(StabilityError::NoEquilibrium { message: format!("wheelset body {w}: its spin acceleration does not depend on its spin") });
+                return Err(StabilityError::NoEquilibrium { message: format!("no steady spin: the spin acceleration of wheelset body {w} does not depend on its spin") });
             }
             let correction = -r[k] / slope;
             state[w * BODY_STATE_LEN + SPIN] += -STEP + correction;
@@ -158,7 +158,7 @@ impl NominalMotion {
             return Err(StabilityError::NoEquilibrium { message: derailment.message.clone() });
         }
         let Some(state) = simulation.state() else {
-            return Err(StabilityError::NoEquilibrium { message: "the run has no initial state".into() });
+            return Err(StabilityError::NoEquilibrium { message: "no static equilibrium: the run has no initial state".into() });
         };
         let mut state = state.to_vec();
         let mut system = simulation.system().clone();

@@ -73,7 +73,15 @@
 //! - the paper's vehicle: carbody bounce 0.9149 Hz undamped, the two-mass chain of Tables
 //!   1–2 0.9149 Hz (0.7926 Hz, ζ 0.62, with the Table 2 dampers); linear critical speed
 //!   12.09 m/s, a carbody lateral/roll mode at 1.55 Hz with bogies and wheelsets in phase (the
-//!   hand-built lateral/yaw model of `contact::tests`: 9.5 m/s, the same kind of mode).
+//!   hand-built lateral/yaw model of `contact::tests`: 9.5 m/s, the same kind of mode);
+//! - a wheelset on lateral and yaw springs to ground: its critical speed 4.7–7.6 % above
+//!   Wickens' high-creep formula (which neglects spin creep, roll and the elastic contact);
+//! - cost (native release, 2-core machine): one analysis of the paper's vehicle — equilibrium,
+//!   steady spin, the 168 right-hand sides of A, eigenvalues and one inverse iteration per
+//!   eigenvalue — about 57 ms; `railopt stability` on 5:40:5 with bisection, 0.37 s.
+//!
+//! The critical speed is the first zero crossing on the scan grid refined by bisection: a
+//! window of instability narrower than the grid step between two stable speeds is missed.
 //!
 //! # References
 //! Wickens, *The dynamic stability of railway vehicle wheelsets and bogies having profiled
@@ -105,7 +113,8 @@ pub enum StabilityError {
     Input { field: String, message: String },
     #[error("{0}")]
     Simulate(#[from] SimulateError),
-    #[error("static equilibrium: {message}")]
+    /// The static equilibrium (or the steady spin) was not found; the message says why.
+    #[error("vehicle: {message}")]
     NoEquilibrium { message: String },
     #[error("the Jacobian at {speed} m/s has non-finite entries")]
     NotFinite { speed: f64 },
@@ -218,6 +227,15 @@ pub fn critical_speed(study: &Study, x: Option<&[f64]>, v_low: f64, v_high: f64)
 /// The analyses at `speeds` (increasing, > 0) and the critical speed found among them by
 /// bisection between the last stable and the first unstable speed.
 pub fn scan(study: &Study, x: Option<&[f64]>, speeds: &[f64], settings: &StabilitySettings) -> Result<(Vec<Analysis>, CriticalSpeed), StabilityError> {
+    scan_motions(speeds, settings, &mut |speed| NominalMotion::of_study(study, x, speed))
+}
+
+/// [`scan`] for any model: `motion(V)` builds the nominal motion at speed V.
+pub fn scan_motions(
+    speeds: &[f64],
+    settings: &StabilitySettings,
+    motion: &mut dyn FnMut(f64) -> Result<NominalMotion, StabilityError>,
+) -> Result<(Vec<Analysis>, CriticalSpeed), StabilityError> {
     if speeds.is_empty() {
         return Err(StabilityError::Input { field: "speeds".into(), message: "no speed to analyse".into() });
     }
@@ -229,11 +247,12 @@ pub fn scan(study: &Study, x: Option<&[f64]>, speeds: &[f64], settings: &Stabili
             return Err(StabilityError::Input { field: format!("speeds[{k}]"), message: format!("{v} m/s: the speeds must increase") });
         }
     }
+    let mut analyse_at = |speed: f64, settings: &StabilitySettings| -> Result<Analysis, StabilityError> { analyse_motion(&mut motion(speed)?, settings) };
     let no_mode = || StabilityError::Eigen { message: "no mode besides the drive and invariance modes".into() };
     let growth = |a: &Analysis| a.least_stable().map_or(f64::NEG_INFINITY, |m| m.real);
     let mut analyses = Vec::with_capacity(speeds.len());
     for &v in speeds {
-        analyses.push(analyse(study, x, v, settings)?);
+        analyses.push(analyse_at(v, settings)?);
     }
     let Some(first) = analyses.iter().position(|a| growth(a) > 0.0) else {
         let last = &analyses[analyses.len() - 1];
@@ -249,7 +268,7 @@ pub fn scan(study: &Study, x: Option<&[f64]>, speeds: &[f64], settings: &Stabili
     let mut mode = analyses[first].least_stable().cloned().ok_or_else(no_mode)?;
     while high - low > settings.speed_tolerance {
         let middle = 0.5 * (low + high);
-        let analysis = analyse(study, x, middle, &settings_no_check)?;
+        let analysis = analyse_at(middle, &settings_no_check)?;
         if growth(&analysis) > 0.0 {
             high = middle;
             mode = analysis.least_stable().cloned().ok_or_else(no_mode)?;

@@ -204,3 +204,76 @@ fn bad_speeds_and_a_vehicle_without_wheelsets_are_refused_with_the_field() {
     let refused = analyse(&no_wheelsets, None, 10.0, &StabilitySettings::default()).expect_err("refused").to_string();
     assert!(refused.starts_with("vehicle.bodies") && refused.contains("wheelset"), "{refused}");
 }
+
+/// A wheelset (Table 1 mass and inertia) pressed onto the rails by two long vertical springs to
+/// ground (10 kN/m, 32 kN each), on a lateral spring k_y at its centre and two longitudinal
+/// springs k_x at ±b on the axle, all to ground points where the wheelset stands at t = 0.
+fn restrained_wheelset(speed: f64, ky: f64, kx: f64, b: f64) -> Result<NominalMotion, StabilityError> {
+    use crate::vehicle::{Anchor, SpringDamper};
+    let contact = cone_contact();
+    let rest = rolling_radius_point(&contact, 0.0, RollMode::Free).expect("rest");
+    let z = 0.45 + rest.vertical;
+    let body = RigidBody::at_rest("w1", 1000.0, Vector3::new(1000.0, 100.0, 1000.0), Vector3::new(5.0, 0.0, 0.45));
+    let spring = |name: &str, ground: Vector3<f64>, point: Vector3<f64>, k: f64, free_length: f64| SpringDamper {
+        name: name.into(),
+        group: name.into(),
+        body_i: Anchor::Ground,
+        body_j: Anchor::Body(0),
+        point_i: ground,
+        point_j: point,
+        stiffness: k,
+        damping: 0.0,
+        free_length,
+    };
+    let mut springs = vec![spring("lateral", Vector3::new(5.0, 1.0, z), Vector3::zeros(), ky, 1.0)];
+    for side in [1.0, -1.0] {
+        springs.push(spring("load", Vector3::new(5.0, side * 0.75, z + 10.0), Vector3::new(0.0, side * 0.75, 0.0), 10e3, 10.0 + 3.2));
+        springs.push(spring("yaw", Vector3::new(6.0, side * b, z), Vector3::new(0.0, side * b, 0.0), kx, 1.0));
+    }
+    let vehicle = VehicleModel { bodies: vec![body], spring_dampers: springs, wheelsets: vec![0], measurement_points: vec![], gravity: 9.81 };
+    let scenario = Scenario::from_parts("restrained wheelset".into(), vehicle, contact, tangent_track(1000.0), 0.0, speed, 200.0, vec![None], vec![])?;
+    NominalMotion::new(scenario)
+}
+
+/// Wickens (1965; Iwnicki, Handbook of Railway Vehicle Dynamics, ch. 7): a wheelset on a
+/// lateral spring k_y and a yaw spring k_ψ to a frame moving with it, with creep only,
+///   m ÿ + (2 f22 / V) ẏ − 2 f22 ψ + k_y y = 0,
+///   I ψ̈ + (2 f11 e0² / V) ψ̇ + (2 f11 e0 γ / r0) y + k_ψ ψ = 0,
+/// loses stability (Hurwitz) at V_c² = (r0 e0 / γ) (f22 k_ψ + f11 e0² k_y) / (m f11 e0² + I f22),
+/// independent of the size of the creep coefficients (the high-creep result). Here: the 1:20
+/// cone (γe at 0.1 mm, r0, e0 of the centred contact), m = 1000 kg, I = 1000 kg·m², k_y and
+/// k_ψ = 2 k_x b² from the springs, f11 and f22 read from the Jacobian's own creep damping
+/// (∂(m δv̇y)/∂δvy = −2 f22 / V, ∂(I δω̇z)/∂δωz = −2 f11 e0² / V; their ratio 1.10 is Kalker's
+/// c11/c22 = 4.644/4.202 of the patch). The ground points stand where the wheelset is at
+/// t = 0 (unpreloaded, undamped springs: at that instant they act as springs to a frame
+/// moving with the wheelset). The full model also has what the formula leaves out — spin
+/// creep (Polach's spin force and moment), the loaded elastic contact's own rolling-radius
+/// difference and contact angles, roll and vertical motion, the 32 kN load springs — and
+/// lies 4.7–7.6 % above it over k_y = 0.1 … 1 MN/m (measured; the lateral mode at critical
+/// speed is the kinematic one): asserted within 10 %, a plausibility check of the linearised
+/// dynamics rather than a validation to better than the terms the formula neglects.
+#[test]
+fn restrained_wheelset_critical_speed_lies_within_ten_percent_of_wickens_high_creep_formula() {
+    let contact = cone_contact();
+    let gamma = equivalent_conicity(&contact, 0.0001, RollMode::Free).expect("conicity");
+    let centred = rolling_radius_point(&contact, 0.0, RollMode::Free).expect("rest");
+    let (r0, e0) = (centred.left.rolling_radius, centred.left.lateral);
+    let (m, inertia) = (1000.0, 1000.0);
+    let (ky, kx, b) = (0.2e6, 0.1e6, 1.0);
+    let kpsi = 2.0 * kx * b * b;
+    let speed = 20.0;
+    let jacobian = restrained_wheelset(speed, ky, kx, b).expect("nominal").jacobian(&Steps::default()).expect("jacobian");
+    let f22 = -m * jacobian[(7, 7)] * speed / 2.0;
+    let f11 = -inertia * jacobian[(11, 11)] * speed / (2.0 * e0 * e0);
+    let wickens = ((r0 * e0 / gamma) * (f22 * kpsi + f11 * e0 * e0 * ky) / (m * f11 * e0 * e0 + inertia * f22)).sqrt();
+    let speeds = speed_grid(10.0, 60.0, 5.0).expect("grid");
+    let (_, critical) = scan_motions(&speeds, &StabilitySettings::default(), &mut |v| restrained_wheelset(v, ky, kx, b)).expect("scan");
+    let CriticalSpeed::Crossing { speed_mps, mode, .. } = critical else {
+        panic!("no crossing in 10 … 60 m/s: {critical:?}");
+    };
+    let deviation = speed_mps / wickens - 1.0;
+    println!("f11 {f11:.4e} N, f22 {f22:.4e} N (ratio {:.3}); Wickens V_c {wickens:.2} m/s; linearised full model {speed_mps:.2} m/s ({:+.1} %), {} at {:.3} Hz", f11 / f22, deviation * 100.0, mode.name, mode.frequency_hz);
+    assert_eq!(mode.name, "wheelset kinematic");
+    assert!((f11 / f22 - 4.644 / 4.202).abs() < 0.02, "f11/f22 {}", f11 / f22);
+    assert!(deviation.abs() < 0.10, "{speed_mps} m/s vs Wickens {wickens} m/s");
+}

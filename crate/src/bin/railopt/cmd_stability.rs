@@ -38,6 +38,8 @@ pub struct StabilityArgs {
 }
 
 /// `a:b:step` → the speeds a, a + step, …, b (the last step shortened to end on b).
+// `!(a > 0.0)` is meant: it also rejects NaN.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
     let parts: Vec<&str> = text.split(':').collect();
     let [a, b, step] = parts.as_slice() else {
