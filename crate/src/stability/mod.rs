@@ -76,9 +76,10 @@
 //!   hand-built lateral/yaw model of `contact::tests`: 9.5 m/s, the same kind of mode);
 //! - a wheelset on lateral and yaw springs to ground: its critical speed 4.7–7.6 % above
 //!   Wickens' high-creep formula (which neglects spin creep, roll and the elastic contact);
-//! - cost (native release, 2-core machine): one analysis of the paper's vehicle — equilibrium,
-//!   steady spin, the 168 right-hand sides of A, eigenvalues and one inverse iteration per
-//!   eigenvalue — about 57 ms; `railopt stability` on 5:40:5 with bisection, 0.37 s.
+//! - cost (native release, shared 2-core machine): one analysis of the paper's vehicle —
+//!   equilibrium, steady spin, the 168 right-hand sides of A, eigenvalues and one inverse
+//!   iteration per eigenvalue — 27–46 ms, of which a second A with its eigenvalues (the step
+//!   check) adds ~5 ms; `railopt stability` on 5:40:5 with bisection, 0.37 s.
 //!
 //! The critical speed is the first zero crossing on the scan grid refined by bisection: a
 //! window of instability narrower than the grid step between two stable speeds is missed.
