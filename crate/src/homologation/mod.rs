@@ -23,10 +23,12 @@
 
 pub mod filter;
 pub mod sections;
+pub mod stability;
 pub mod statistics;
 
 pub use filter::{Butterworth, FilterBand, FilterError};
 pub use sections::{split_sections, Section};
+pub use stability::{assess as assess_stability, StabilityAssessment, StabilitySettings};
 pub use statistics::{characteristic_value, percentile, rms, Spread, Statistic};
 
 use crate::recording::Recording;
