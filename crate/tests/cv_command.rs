@@ -305,3 +305,122 @@ fn cv_with_study_takes_zones_from_the_track() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("missing column \"zone\""));
 }
+
+// `railopt cv --stability`: the running-stability rows equal the in-memory assessment
+// (`homologation::stability`), follow the CV table in the text, and sit next to the CV table's
+// fields in the JSON. The synthetic run's ay_bogie channels are noise (σ 0.4 m/s², far below
+// the 5.7 m/s² limit of a 3 t bogie); an added sumY_w1 of a 4 Hz, 30 kN sine has rms
+// 30/√2 = 21.2 kN (×|H(4 Hz)| = 0.98 of the 2–6 Hz band, module docs) > the 17.26 kN limit of
+// a 73.575 kN axle load, so the verdict is a failure. Masses: given, or from the default
+// study (3 t bogie frame; 30 t × 9.81 / 4 wheelsets = 73.575 kN).
+#[test]
+fn cv_stability_rows_follow_the_cv_table() {
+    use railopt::homologation::{assess_stability, StabilityAssessment, StabilitySettings};
+    let mut recording = synthetic_run();
+    let values: Vec<f64> = recording
+        .t
+        .iter()
+        .map(|t| 30_000.0 * (2.0 * PI * 4.0 * t).sin())
+        .collect();
+    recording.channels.push(Channel {
+        name: "sumY_w1".into(),
+        values,
+    });
+    let settings = StabilitySettings::for_recording(&recording, 3000.0, 73_575.0);
+    let expected = assess_stability(&recording, &settings).unwrap();
+    assert_eq!(expected.channels.len(), 3);
+    let file = TempFile::new("stability.csv", &recording.to_csv_string());
+    let path = file.0.to_str().unwrap();
+    let output = railopt(&[
+        "cv",
+        path,
+        "--stability",
+        "--bogie-mass",
+        "3000",
+        "--axle-load",
+        "73575",
+        "--json",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let table: CvTable = serde_json::from_value(json.clone()).unwrap();
+    assert_eq!(
+        table,
+        evaluate(&recording, &Settings::paper_table3()).unwrap()
+    );
+    let stability: StabilityAssessment = serde_json::from_value(json["stability"].clone()).unwrap();
+    assert_eq!(stability, expected);
+    let by_name = |name: &str| {
+        stability
+            .channels
+            .iter()
+            .find(|c| c.channel == name)
+            .unwrap()
+    };
+    assert!((by_name("ay_bogie_w1").limit - 5.7).abs() < 1e-12);
+    assert!(by_name("ay_bogie_w1").pass && by_name("ay_bogie_w4").pass);
+    let sum_y = by_name("sumY_w1");
+    assert!((sum_y.limit - 17_262.5).abs() < 1e-6);
+    assert!((sum_y.f0_hz - 4.0).abs() < 0.05, "f0 {}", sum_y.f0_hz);
+    assert!(!sum_y.pass && sum_y.max_rms > 20_000.0, "{}", sum_y.max_rms);
+    assert!(!stability.pass);
+
+    // Text: the CV table, then the stability rows.
+    let output = railopt(&[
+        "cv",
+        path,
+        "--stability",
+        "--bogie-mass",
+        "3000",
+        "--axle-load",
+        "73575",
+    ]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    let cv_end = text.find("CVs").expect("CV verdict");
+    let rows = text.find("Running stability").expect("stability rows");
+    assert!(rows > cv_end, "{text}");
+    assert!(text.contains("sumY_w1") && text.contains("FAIL"), "{text}");
+    assert!(text.contains("running stability: some channels exceed their limits"));
+
+    // Masses from the study.
+    let study_file = TempFile::new(
+        "stability-study.json",
+        &study::to_json(&study::default_study()),
+    );
+    let output = railopt(&[
+        "cv",
+        path,
+        "--stability",
+        "--study",
+        study_file.0.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(json["stability"]["bogie_mass_kg"], 3000.0);
+    assert!((json["stability"]["axle_load_n"].as_f64().unwrap() - 73_575.0).abs() < 1e-6);
+
+    // Without masses: exit 2 naming the flag.
+    let output = railopt(&["cv", path, "--stability"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--bogie-mass"));
+    let output = railopt(&[
+        "cv",
+        path,
+        "--stability",
+        "--bogie-mass",
+        "0",
+        "--axle-load",
+        "73575",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("bogie_mass_kg"));
+}

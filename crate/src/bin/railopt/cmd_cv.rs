@@ -12,6 +12,15 @@
 //! The conversion from the study's homologation section to `homologation::Settings` is
 //! `railopt::studies::homologation_settings`; fields the study does not carry (standard
 //! deviation form, minimum rate, minimum section duration) keep the paper defaults.
+//!
+//! `--stability` adds EN 14363's running-stability assessment
+//! (`railopt::homologation::stability`: ÿ+ of `ay_bogie_w*` and ΣY of `sumY_w*`, band-passed
+//! f0 ± 2 Hz, rms over 100 m windows every 10 m) as its own rows after the CV table (not part
+//! of DP). It needs the bogie mass (`--bogie-mass`, kg) and the static axle load
+//! (`--axle-load`, N); with `--study` either may be left out and is then taken from the study:
+//! the heaviest `bogie_frame` body's mass, and the total mass of all bodies × 9.81 m/s² over
+//! the number of `wheelset` bodies. With `--json` the stability result is the field
+//! `stability` next to the CV table's fields.
 
 use railopt::homologation::{self, Settings};
 use railopt::recording::{ReadOptions, Recording};
@@ -30,6 +39,36 @@ pub struct CvArgs {
     /// Print the CV table as JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also assess the running stability (EN 14363 §5.5.3: ÿ+ and ΣY, f0 ± 2 Hz, 100 m rms).
+    #[arg(long)]
+    pub stability: bool,
+    /// Bogie mass m+ for the stability limit, kg (default with --study: its bogie frame).
+    #[arg(long, value_name = "KG", requires = "stability")]
+    pub bogie_mass: Option<f64>,
+    /// Static axle load P0 for the stability limit, N (default with --study: weight / wheelsets).
+    #[arg(long, value_name = "N", requires = "stability")]
+    pub axle_load: Option<f64>,
+}
+
+/// Gravity used for the axle load of a study, m/s² (the vehicle model's).
+const GRAVITY: f64 = 9.81;
+
+/// (bogie mass kg, axle load N) of a study: heaviest bogie frame; weight over wheelsets.
+fn study_masses(study: &study::Study) -> (Option<f64>, Option<f64>) {
+    use railopt::study::BodyRole;
+    let bodies = &study.vehicle.bodies;
+    let bogie = bodies
+        .iter()
+        .filter(|b| b.role == BodyRole::BogieFrame)
+        .map(|b| b.mass)
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+    let wheelsets = bodies
+        .iter()
+        .filter(|b| b.role == BodyRole::Wheelset)
+        .count();
+    let total: f64 = bodies.iter().map(|b| b.mass).sum();
+    let axle = (wheelsets > 0).then(|| total * GRAVITY / wheelsets as f64);
+    (bogie, axle)
 }
 
 /// Runs the command: exit 0 on success, 2 when a file is unreadable or invalid, 1 otherwise.
@@ -45,6 +84,7 @@ pub fn run(args: &CvArgs) -> ExitCode {
 
 fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
     let path = args.channels.display().to_string();
+    let mut masses = (None, None);
     let (settings, track) = match &args.study {
         None => (Settings::paper_table3(), None),
         Some(study_path) => {
@@ -54,6 +94,7 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
             let study = study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))?;
             let settings = railopt::studies::homologation_settings(&study)
                 .map_err(|e| (2, format!("{name}: {e}")))?;
+            masses = study_masses(&study);
             let base = study_path
                 .parent()
                 .map(Path::to_path_buf)
@@ -87,8 +128,37 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
         Recording::from_csv_str(&text, &options).map_err(|e| (2, format!("{path}: {e}")))?;
     let table =
         homologation::evaluate(&recording, &settings).map_err(|e| (2, format!("{path}: {e}")))?;
+    let stability = if args.stability {
+        let bogie_mass = args.bogie_mass.or(masses.0).ok_or((
+            2,
+            "--stability needs --bogie-mass KG (or a --study with a bogie_frame body)".to_string(),
+        ))?;
+        let axle_load = args.axle_load.or(masses.1).ok_or((
+            2,
+            "--stability needs --axle-load N (or a --study with wheelsets)".to_string(),
+        ))?;
+        let settings =
+            homologation::StabilitySettings::for_recording(&recording, bogie_mass, axle_load);
+        Some(
+            homologation::assess_stability(&recording, &settings)
+                .map_err(|e| (2, format!("{path}: stability: {e}")))?,
+        )
+    } else {
+        None
+    };
     if args.json {
-        let json = serde_json::to_string_pretty(&table)
+        #[derive(serde::Serialize)]
+        struct Output<'a> {
+            #[serde(flatten)]
+            table: &'a homologation::CvTable,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            stability: Option<&'a homologation::StabilityAssessment>,
+        }
+        let output = Output {
+            table: &table,
+            stability: stability.as_ref(),
+        };
+        let json = serde_json::to_string_pretty(&output)
             .map_err(|e| (1, format!("cannot write JSON: {e}")))?;
         println!("{json}");
     } else {
@@ -106,6 +176,10 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
                 "some CVs exceed their limits"
             }
         );
+        if let Some(stability) = &stability {
+            println!();
+            print!("{}", stability.to_text());
+        }
     }
     Ok(())
 }
