@@ -84,6 +84,11 @@ pub struct NominalMotion {
 /// The study at design point `x` (`None`: as it is) as a scenario on a straight track of the
 /// study's gauge and rail cant without irregularities, at `speed` instead of V(NCA).
 pub fn tangent_scenario(study: &Study, x: Option<&[f64]>, speed: f64) -> Result<Scenario, StabilityError> {
+    tangent_scenario_of_length(study, x, speed, TANGENT_LENGTH)
+}
+
+/// [`tangent_scenario`] with a tangent of `length` m (the nonlinear runs need longer ones).
+pub fn tangent_scenario_of_length(study: &Study, x: Option<&[f64]>, speed: f64, length: f64) -> Result<Scenario, StabilityError> {
     if !(speed.is_finite() && speed > 0.0) {
         return Err(StabilityError::Input { field: "speed".into(), message: format!("{speed} m/s: must be a finite speed > 0") });
     }
@@ -100,7 +105,7 @@ pub fn tangent_scenario(study: &Study, x: Option<&[f64]>, speed: f64) -> Result<
     let definition = study.track_definition(&no_files).map_err(crate::simulate::SimulateError::from)?;
     let mut scenario = Scenario::build(&study, x, &no_files)?;
     scenario.track = Track::build(&TrackDefinition {
-        sections: vec![Section::Tangent { length: TANGENT_LENGTH }],
+        sections: vec![Section::Tangent { length }],
         repeats: 1,
         irregularities: IrregularitySpec::None,
         ..definition

@@ -84,6 +84,11 @@
 //! The critical speed is the first zero crossing on the scan grid refined by bisection: a
 //! window of instability narrower than the grid step between two stable speeds is missed.
 //!
+//! # Nonlinear critical speed
+//! [`nonlinear`]: time simulations from a large lateral disturbance (an initial offset of
+//! every body, default 5 mm) at a list of speeds, the limit-cycle amplitude and frequency of
+//! each wheelset, and the lowest speed at which the oscillation no longer decays.
+//!
 //! # References
 //! Wickens, *The dynamic stability of railway vehicle wheelsets and bogies having profiled
 //! wheels*, Int. J. Solids Struct. 1 (1965); Iwnicki (ed.), *Handbook of Railway Vehicle
@@ -95,12 +100,14 @@
 
 pub mod linearise;
 pub mod modes;
+pub mod nonlinear;
 
 #[cfg(test)]
 mod tests;
 
-pub use linearise::{tangent_scenario, BodyInfo, NominalMotion, Steps, BODY_COORDINATES};
+pub use linearise::{tangent_scenario, tangent_scenario_of_length, BodyInfo, NominalMotion, Steps, BODY_COORDINATES};
 pub use modes::{BodyShape, Mode, DOF_NAMES};
+pub use nonlinear::{bifurcation, bifurcation_of, Behaviour, Bifurcation, NonlinearCriticalSpeed, NonlinearSettings, SpeedRun, WheelsetOscillation};
 
 use crate::simulate::SimulateError;
 use crate::study::Study;

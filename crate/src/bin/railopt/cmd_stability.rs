@@ -5,13 +5,23 @@
 //! 0.1 m/s between the last stable and the first unstable speed, and the unstable mode's
 //! shape. Exit code 2 on an invalid study or argument (the message names the flag), 1 when
 //! the analysis fails (no static equilibrium, a non-finite Jacobian).
+//!
+//! `railopt stability STUDY --nonlinear [--x …] [--speeds a:b:step] [--offset MM]
+//! [--resolution DV] [--workers W] [--json]`: the nonlinear critical speed instead
+//! ([`railopt::stability::nonlinear`]): at every speed a time run on a straight track from
+//! every body shifted laterally by MM mm (default 5), the bifurcation table (per wheelset the
+//! limit-cycle amplitude and frequency, decays / sustained / derailed) and the lowest speed
+//! whose oscillation does not decay, refined by bisection to DV m/s (default 0.5; 0: none).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
 use railopt::simulate::SimulateError;
-use railopt::stability::{scan, CriticalSpeed, Mode, StabilityError, StabilitySettings, DOF_NAMES};
+use railopt::stability::{
+    bifurcation, scan, Bifurcation, CriticalSpeed, Mode, NonlinearCriticalSpeed, NonlinearSettings, SpeedRun, StabilityError, StabilitySettings, DOF_NAMES,
+};
+use railopt::study::Study;
 
 use super::cmd_simulate::load_study;
 
@@ -35,6 +45,19 @@ pub struct StabilityArgs {
     pub modes: usize,
     #[arg(long)]
     pub json: bool,
+    /// The nonlinear critical speed from time runs (a bifurcation diagram) instead of the
+    /// eigenvalues.
+    #[arg(long)]
+    pub nonlinear: bool,
+    /// With --nonlinear: initial lateral offset of every body, mm (0 < MM ≤ 20).
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+    pub offset: f64,
+    /// With --nonlinear: bisection of the critical speed's bracket to this width, m/s (0: none).
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub resolution: f64,
+    /// With --nonlinear: threads for the runs (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub workers: usize,
 }
 
 /// `a:b:step` → the speeds a, a + step, …, b (the last step shortened to end on b).
@@ -86,6 +109,9 @@ pub fn run(args: &StabilityArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if args.nonlinear {
+        return run_nonlinear(args, &study, &speeds);
+    }
     let settings = StabilitySettings { check_steps: args.check_steps, ..StabilitySettings::default() };
     let start = std::time::Instant::now();
     let (analyses, critical) = match scan(&study, args.x.as_deref(), &speeds, &settings) {
@@ -175,5 +201,106 @@ fn print_mode(mode: &Mode) {
             print!(" {:>16}", format!("{:.3} / {:+4.0}", s.amplitude[k], s.phase_deg[k]));
         }
         println!();
+    }
+}
+
+fn run_nonlinear(args: &StabilityArgs, study: &Study, speeds: &[f64]) -> ExitCode {
+    let settings = NonlinearSettings {
+        offset_m: args.offset * 1e-3,
+        speed_resolution: args.resolution,
+        workers: args.workers,
+        ..NonlinearSettings::default()
+    };
+    let start = std::time::Instant::now();
+    let result = match bifurcation(study, args.x.as_deref(), speeds, &settings) {
+        Ok(result) => result,
+        Err(error) => {
+            let (flag, code) = match &error {
+                StabilityError::Simulate(SimulateError::DesignPoint { .. }) => ("--x: ".to_string(), 2),
+                StabilityError::Input { field, .. } if field == "offset" => ("--offset ".to_string(), 2),
+                StabilityError::Input { field, .. } if field == "speed_resolution" => ("--resolution ".to_string(), 2),
+                StabilityError::Input { field, .. } if field.starts_with("speeds") => ("--speeds ".to_string(), 2),
+                StabilityError::Simulate(_) | StabilityError::Input { .. } => (String::new(), 2),
+                _ => (String::new(), 1),
+            };
+            eprintln!("error: {flag}{error}");
+            return ExitCode::from(code);
+        }
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "study": study.name,
+                "method": "time runs on a straight track without irregularities from every body shifted laterally by the initial offset; amplitude = half the peak-to-peak of y_wk over the last sixth of the run",
+                "offset_m": result.offset_m,
+                "runs": result.runs,
+                "bisection": result.bisection,
+                "critical_speed": result.critical_speed,
+                "wall_time_s": seconds,
+            }))
+            .unwrap_or_default()
+        );
+        return ExitCode::SUCCESS;
+    }
+    print_bifurcation(study, &result);
+    println!("{} runs in {seconds:.1} s", result.runs.len() + result.bisection.len());
+    ExitCode::SUCCESS
+}
+
+fn print_run(run: &SpeedRun) {
+    print!("  {:8.2}", run.speed_mps);
+    for w in &run.wheelsets {
+        print!(" {:>8.3}", w.amplitude_m * 1e3);
+    }
+    for w in &run.wheelsets {
+        print!(" {:>7}", w.frequency_hz.map_or("-".to_string(), |f| format!("{f:.3}")));
+    }
+    let rate = run.wheelsets.iter().map(|w| w.envelope_rate).fold(f64::NEG_INFINITY, f64::max);
+    print!(" {:>+9.4}  {}", rate, run.behaviour.name());
+    if let Some(d) = &run.derailment {
+        print!(" ({} at {:.0} m)", d.message, d.distance_m);
+    }
+    println!();
+}
+
+fn print_bifurcation(study: &Study, result: &Bifurcation) {
+    println!(
+        "{}: nonlinear stability on a straight track from an initial lateral offset of {:.2} mm of every body",
+        study.name,
+        result.offset_m * 1e3
+    );
+    let count = result.runs.first().map_or(0, |r| r.wheelsets.len());
+    print!("  {:>8}", "V m/s");
+    for k in 1..=count {
+        print!(" {:>8}", format!("ŷ_w{k} mm"));
+    }
+    for k in 1..=count {
+        print!(" {:>7}", format!("f_w{k} Hz"));
+    }
+    println!(" {:>9}  {}", "σmax 1/s", "behaviour");
+    for run in &result.runs {
+        print_run(run);
+    }
+    if !result.bisection.is_empty() {
+        println!("bisection:");
+        for run in &result.bisection {
+            print_run(run);
+        }
+    }
+    match &result.critical_speed {
+        NonlinearCriticalSpeed::Bracket { speed_mps, decays_at, sustained_at, decays_again_above } => {
+            println!("nonlinear critical speed: {speed_mps:.2} m/s (decays at {decays_at:.3}, does not decay at {sustained_at:.3} m/s)");
+            if !decays_again_above.is_empty() {
+                println!("note: the oscillation decays again at {decays_again_above:?} m/s");
+            }
+        }
+        NonlinearCriticalSpeed::SustainedAtLowest { speed_mps } => {
+            println!("no decay already at the lowest speed {speed_mps} m/s: the nonlinear critical speed lies below it")
+        }
+        NonlinearCriticalSpeed::DecaysThroughout { speed_mps } => {
+            println!("decays up to {speed_mps} m/s: the nonlinear critical speed lies above it")
+        }
     }
 }
