@@ -83,3 +83,36 @@ fn stability_refuses_a_malformed_range_and_a_zero_step() {
 fn stability_refuses_a_design_point_of_the_wrong_length() {
     refused("x", &["--x", "1,2", "--speeds", "10:12:2"], "--x", "design variables");
 }
+
+/// `--nonlinear` at two speeds with short runs (5 s, the debug binary's cost): one run per
+/// speed in speed order, four wheelsets each, a behaviour per run and a critical speed of one
+/// of the three kinds. At 5 and 6 m/s the paper vehicle decays from the 5 mm offset (library
+/// test `stability::nonlinear::tests::paper_vehicle_…`: σ ≈ −0.19 1/s at 6 m/s; release
+/// runs of 60 s: decays at 5 m/s with σ −0.108 1/s).
+#[test]
+fn stability_nonlinear_runs_two_speeds_and_reports_the_bifurcation_table() {
+    let study = default_study_file("nonlinear");
+    let output = railopt()
+        .args(["stability", study.to_str().unwrap(), "--nonlinear", "--speeds", "5:6:1", "--duration", "5", "--min-length", "0", "--workers", "2", "--json"])
+        .output()
+        .expect("runs");
+    let _ = std::fs::remove_file(&study);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
+    assert_eq!(value["offset_m"].as_f64(), Some(0.005));
+    let runs = value["runs"].as_array().expect("runs");
+    let speeds: Vec<f64> = runs.iter().map(|r| r["speed_mps"].as_f64().unwrap()).collect();
+    assert_eq!(speeds, [5.0, 6.0]);
+    for r in runs {
+        assert_eq!(r["wheelsets"].as_array().unwrap().len(), 4, "{r}");
+        assert_eq!(r["behaviour"], "decays", "{r}");
+        assert!(r["simulated_time_s"].as_f64().unwrap() > 4.0, "{r}");
+    }
+    assert_eq!(value["critical_speed"]["kind"], "decays_throughout", "{}", value["critical_speed"]);
+}
+
+#[test]
+fn stability_nonlinear_refuses_an_offset_out_of_range() {
+    refused("offset-zero", &["--nonlinear", "--offset", "0", "--speeds", "5:6:1"], "--offset", "20 mm");
+    refused("offset-large", &["--nonlinear", "--offset", "25", "--speeds", "5:6:1"], "--offset", "20 mm");
+}

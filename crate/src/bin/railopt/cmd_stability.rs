@@ -7,11 +7,12 @@
 //! the analysis fails (no static equilibrium, a non-finite Jacobian).
 //!
 //! `railopt stability STUDY --nonlinear [--x …] [--speeds a:b:step] [--offset MM]
-//! [--resolution DV] [--workers W] [--json]`: the nonlinear critical speed instead
+//! [--resolution DV] [--duration S] [--min-length M] [--workers W] [--json]`: the nonlinear critical speed instead
 //! ([`railopt::stability::nonlinear`]): at every speed a time run on a straight track from
 //! every body shifted laterally by MM mm (default 5), the bifurcation table (per wheelset the
 //! limit-cycle amplitude and frequency, decays / sustained / derailed) and the lowest speed
 //! whose oscillation does not decay, refined by bisection to DV m/s (default 0.5; 0: none).
+//! Each run covers max(M, S · V) metres (default max(600 m, 60 s · V)).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -55,6 +56,12 @@ pub struct StabilityArgs {
     /// With --nonlinear: bisection of the critical speed's bracket to this width, m/s (0: none).
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub resolution: f64,
+    /// With --nonlinear: simulated time per run at least, s.
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
+    pub duration: f64,
+    /// With --nonlinear: run length at least, m.
+    #[arg(long, default_value_t = 600.0, allow_hyphen_values = true)]
+    pub min_length: f64,
     /// With --nonlinear: threads for the runs (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub workers: usize,
@@ -208,6 +215,8 @@ fn run_nonlinear(args: &StabilityArgs, study: &Study, speeds: &[f64]) -> ExitCod
     let settings = NonlinearSettings {
         offset_m: args.offset * 1e-3,
         speed_resolution: args.resolution,
+        duration_s: args.duration,
+        min_length_m: args.min_length,
         workers: args.workers,
         ..NonlinearSettings::default()
     };
@@ -219,6 +228,8 @@ fn run_nonlinear(args: &StabilityArgs, study: &Study, speeds: &[f64]) -> ExitCod
                 StabilityError::Simulate(SimulateError::DesignPoint { .. }) => ("--x: ".to_string(), 2),
                 StabilityError::Input { field, .. } if field == "offset" => ("--offset ".to_string(), 2),
                 StabilityError::Input { field, .. } if field == "speed_resolution" => ("--resolution ".to_string(), 2),
+                StabilityError::Input { field, .. } if field == "duration_s" => ("--duration ".to_string(), 2),
+                StabilityError::Input { field, .. } if field == "min_length_m" => ("--min-length ".to_string(), 2),
                 StabilityError::Input { field, .. } if field.starts_with("speeds") => ("--speeds ".to_string(), 2),
                 StabilityError::Simulate(_) | StabilityError::Input { .. } => (String::new(), 2),
                 _ => (String::new(), 1),
