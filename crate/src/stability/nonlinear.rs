@@ -42,6 +42,21 @@
 //! ([`crate::studies::run_parallel`]: the results in speed order, the same for any worker
 //! count; each run is deterministic); the bisection is sequential.
 
+//!
+//! # Measured (native release, default settings, shared 2-core machine)
+//! - free 1:20 conical wheelset (tests): frequency −1.5 % (5 m/s), −1.6 % (10 m/s) from
+//!   Klingel's V / Lk; envelope rates +0.006 and +0.055 1/s (the linear Re λ: 0.007, 0.060);
+//! - the paper's vehicle, original design: decays at 5 and 10 m/s (end amplitude ≤ 0.011 mm),
+//!   a limit cycle of 5.6–6.3 mm per wheelset from 15 to 40 m/s (2.16 Hz at 15, 3.98 Hz at
+//!   30, 5.19 Hz at 40 m/s); bisection: decays at 12.5, slow decay (σ −0.008 1/s, counted
+//!   sustained) at 12.81, growth at 13.12 m/s: nonlinear critical speed 12.66 m/s, above the
+//!   linear 12.09 m/s;
+//! - GLODS's best design (x = 1.9e6, 0.215e6, 1.897e6, 0.066): decays up to 31.25 m/s,
+//!   sustained from 31.56 m/s (6.2 mm at 35 m/s, 5.0 Hz): 31.41 m/s, below its linear 33.2 m/s;
+//! - cost (CPU): the original design at 6 and 30 m/s (600 m + 1800 m, the latter a 6 mm limit
+//!   cycle) 23 s together; the GLODS design on 10:40:5 with bisection
+//!   (7 runs of 600–2400 m and 4 bisection runs) 44 s, 47 s wall on 2 workers.
+
 // `!(a < b)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
