@@ -153,3 +153,17 @@ pub enum ContactError {
 
 #[cfg(test)]
 mod tests;
+
+/// The 1:20 conical wheel on 54E1 at 1:40 rail cant, standard gauge: the tests' case with
+/// Klingel's known kinematic wavelength (reference §8).
+#[cfg(test)]
+pub(crate) fn cone_contact() -> ContactModel {
+    let points: Vec<(f64, f64)> = (0..=120)
+        .map(|i| {
+            let y = -60.0 + i as f64;
+            (y, -y / 20.0)
+        })
+        .collect();
+    let cone = crate::profile::WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
+    ContactModel::new(cone, crate::profile::RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
+}

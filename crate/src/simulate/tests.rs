@@ -3,10 +3,9 @@
 //! convergence, derailment as a result, impossible models refused. Tracks are a few tens of
 //! metres so the debug build stays fast.
 
+use crate::contact::cone_contact;
 use super::*;
 use crate::contact::conicity::{equivalent_conicity, RollMode};
-use crate::contact::{ContactSettings, WheelsetGeometry};
-use crate::profile::{RailProfile, WheelProfile};
 use crate::track::{IrregularitySpec, Section, TrackDefinition};
 use crate::vehicle::RigidBody;
 use nalgebra::Vector3;
@@ -20,23 +19,6 @@ fn tangent_track(length: f64) -> Track {
         irregularities: IrregularitySpec::None,
     })
     .expect("track")
-}
-
-fn cone_contact() -> ContactModel {
-    let points: Vec<(f64, f64)> = (0..=120)
-        .map(|i| {
-            let y = -60.0 + i as f64;
-            (y, -y / 20.0)
-        })
-        .collect();
-    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
-    ContactModel::new(
-        cone,
-        RailProfile::uic54_54e1(),
-        WheelsetGeometry::standard(0.45, 40.0),
-        ContactSettings::default(),
-    )
-    .expect("model")
 }
 
 fn free_wheelset(lateral: f64) -> VehicleModel {

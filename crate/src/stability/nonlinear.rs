@@ -374,24 +374,11 @@ mod tests {
     //! and sustaining a limit cycle well above its linear critical speed, bad input refused.
 
     use super::*;
+    use crate::contact::cone_contact;
     use crate::contact::conicity::{equivalent_conicity, rolling_radius_point, RollMode};
-    use crate::contact::{ContactModel, ContactSettings, WheelsetGeometry};
-    use crate::profile::{RailProfile, WheelProfile};
     use crate::track::{IrregularitySpec, Section, Track, TrackDefinition};
     use crate::vehicle::{RigidBody, VehicleModel};
     use nalgebra::Vector3;
-
-    /// The 1:20 cone on 54E1 at 1:40 of `simulate::tests` (Klingel's check there).
-    fn cone_contact() -> ContactModel {
-        let points: Vec<(f64, f64)> = (0..=120)
-            .map(|i| {
-                let y = -60.0 + i as f64;
-                (y, -y / 20.0)
-            })
-            .collect();
-        let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
-        ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
-    }
 
     /// A free wheelset (Table 1's wheelset mass and inertia, no suspension) on a tangent.
     fn free_wheelset(speed: f64, length: f64) -> Result<Scenario, StabilityError> {

@@ -2,10 +2,9 @@
 //! mode (Klingel), the consistency of the difference steps, the carbody bounce against a
 //! mass–spring chain of Tables 1–2, and the paper's vehicle's linear critical speed.
 
+use crate::contact::cone_contact;
 use super::*;
 use crate::contact::conicity::{equivalent_conicity, rolling_radius_point, RollMode};
-use crate::contact::{ContactModel, ContactSettings, WheelsetGeometry};
-use crate::profile::{RailProfile, WheelProfile};
 use crate::simulate::Scenario;
 use crate::track::{IrregularitySpec, Section, Track, TrackDefinition};
 use crate::vehicle::{RigidBody, VehicleModel};
@@ -20,18 +19,6 @@ fn tangent_track(length: f64) -> Track {
         irregularities: IrregularitySpec::None,
     })
     .expect("track")
-}
-
-/// The 1:20 cone on 54E1 at 1:40 of `simulate::tests` (Klingel's check there).
-fn cone_contact() -> ContactModel {
-    let points: Vec<(f64, f64)> = (0..=120)
-        .map(|i| {
-            let y = -60.0 + i as f64;
-            (y, -y / 20.0)
-        })
-        .collect();
-    let cone = WheelProfile::from_points_mm("cone 1:20", &points, None, 0.0).expect("cone");
-    ContactModel::new(cone, RailProfile::uic54_54e1(), WheelsetGeometry::standard(0.45, 40.0), ContactSettings::default()).expect("model")
 }
 
 /// A free wheelset (Table 1's wheelset mass and inertia, no suspension) at `speed`.
