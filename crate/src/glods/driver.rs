@@ -59,6 +59,11 @@ pub trait Observer {
     /// A batch was merged (fixed order); `glods` is the optimiser after the merge, e.g. to
     /// store its state (`glods.state_json()`) so a stopped run can be resumed.
     fn on_batch(&mut self, _progress: &Progress, _glods: &Glods) {}
+    /// The optimiser's state changed: a batch was asked (its points are in the state as
+    /// asked, not told), or one evaluation was told (called right after its
+    /// [`Observer::on_evaluation`]). Storing `glods.state_json()` here keeps a resumable
+    /// state after every evaluation, not only after every batch.
+    fn on_state(&mut self, _glods: &Glods) {}
 }
 
 /// An observer that observes nothing.
@@ -150,6 +155,7 @@ pub fn run_from<E: Evaluator, O: Observer>(
                 }
                 batches += 1;
                 rounds += batch.points.len().div_ceil(workers);
+                observer.on_state(&glods);
                 let mut coordinates = std::collections::HashMap::new();
                 for point in &batch.points {
                     coordinates.insert(point.id, point.x.clone());
@@ -168,6 +174,7 @@ pub fn run_from<E: Evaluator, O: Observer>(
                     glods.tell(&[result])?;
                     let x = coordinates.get(&result.id).cloned().unwrap_or_default();
                     observer.on_evaluation(result.id, &x, result.f, &progress_of(&glods));
+                    observer.on_state(&glods);
                 }
                 observer.on_batch(&progress_of(&glods), &glods);
             }

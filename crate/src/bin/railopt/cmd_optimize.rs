@@ -7,13 +7,16 @@
 //! answers one line with the value (`inf` or `nan` for a failed evaluation). A command that
 //! dies, hangs past `--timeout` or answers something that is not a number is reported on
 //! stderr, counted as a failed evaluation and restarted; the run goes on. The environment
-//! variable RAILOPT_WORKER tells each copy its worker index. `--state FILE` stores the
-//! optimiser after every batch, `--resume FILE` continues a stored run.
+//! variable RAILOPT_WORKER tells each copy its worker index. An answer line longer than
+//! 4 KiB is refused like garbage, and at most 80 characters of a bad answer are echoed.
+//! `--state FILE` stores the optimiser after every ask and every evaluation, `--resume FILE`
+//! continues a stored run; with `--out` nothing told is lost or evaluated twice by a kill at
+//! any moment ([`durable_run`]).
 //!
 //! Study mode (`railopt optimize STUDY`): the vehicle study's design variables, each
 //! evaluation a run of the simulation scored with f (eq. 15–18); see [`cmd_optimize_study`].
 
-use std::io::{BufRead, BufReader, IsTerminal, Write};
+use std::io::{BufRead, BufReader, IsTerminal, Read, Write};
 use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
 use std::process::{Child, ChildStdin, Command, ExitCode, Stdio};
@@ -29,6 +32,10 @@ use railopt::glods::{
 
 #[path = "cmd_optimize_study.rs"]
 mod cmd_optimize_study;
+#[path = "durable_run.rs"]
+mod durable_run;
+
+use durable_run::{store_state, EvaluationLog, LoggedEvaluation};
 
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
@@ -50,7 +57,7 @@ pub struct OptimizeArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Seconds one evaluation may take before the command is killed and restarted.
-    #[arg(long, default_value_t = 600.0)]
+    #[arg(long, default_value_t = 600.0, allow_negative_numbers = true)]
     pub timeout: f64,
     /// Search strategy: sobol (default), two-n-centres (the paper's §5.2), random,
     /// latin-hypercube, halton.
@@ -70,12 +77,12 @@ pub struct OptimizeArgs {
     #[arg(long = "poll-chunk")]
     pub poll_chunk: Option<usize>,
     /// Stop when every active point's step is below this fraction of the ranges.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Write every evaluation as one JSON line {id, x, f} to this file.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Store the optimiser's state in this file after every batch (for --resume).
+    /// Store the optimiser's state in this file after every ask and evaluation (for --resume).
     #[arg(long)]
     pub state: Option<PathBuf>,
     /// Continue the run stored in this state file (written by --state); the other settings
@@ -113,6 +120,12 @@ pub fn parse_bounds(text: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
         if u <= l {
             return Err(format!(
                 "--bounds: item {} (\"{item}\"): upper {u} must be greater than lower {l}",
+                index + 1
+            ));
+        }
+        if !(u - l).is_finite() {
+            return Err(format!(
+                "--bounds: item {} (\"{item}\"): the range {l} … {u} overflows (its width is not a finite number)",
                 index + 1
             ));
         }
@@ -164,10 +177,22 @@ impl ObjectiveProcess {
         std::thread::spawn(move || {
             let mut reader = BufReader::new(stdout);
             loop {
-                let mut line = String::new();
-                match reader.read_line(&mut line) {
+                let mut bytes = Vec::new();
+                let limit = MAX_ANSWER_BYTES as u64 + 1;
+                match reader.by_ref().take(limit).read_until(b'\n', &mut bytes) {
                     Ok(0) => return,
+                    Ok(_) if bytes.len() > MAX_ANSWER_BYTES => {
+                        let _ = sender.send(Err(std::io::Error::new(
+                            std::io::ErrorKind::InvalidData,
+                            format!(
+                                "an answer line longer than {MAX_ANSWER_BYTES} bytes, starting {}",
+                                excerpt(&String::from_utf8_lossy(&bytes))
+                            ),
+                        )));
+                        return;
+                    }
                     Ok(_) => {
+                        let line = String::from_utf8_lossy(&bytes).into_owned();
                         if sender.send(Ok(line)).is_err() {
                             return;
                         }
@@ -207,6 +232,20 @@ struct CommandObjective {
     slots: Vec<Mutex<Option<ObjectiveProcess>>>,
 }
 
+/// The longest answer line read from the objective command, bytes.
+const MAX_ANSWER_BYTES: usize = 4096;
+
+/// At most 80 characters of an answer, escaped, for an error message.
+fn excerpt(answer: &str) -> String {
+    let text = answer.trim_end();
+    let short: String = text.chars().take(80).collect();
+    if short.len() < text.len() {
+        format!("{short:?}…")
+    } else {
+        format!("{short:?}")
+    }
+}
+
 /// Parses the answer line: a number, or inf / nan (failed evaluation).
 fn parse_value(line: &str) -> Option<f64> {
     let text = line.trim();
@@ -238,15 +277,16 @@ impl CommandObjective {
             ));
         }
         match process.lines.recv_timeout(self.timeout) {
-            Ok(Ok(answer)) => {
-                match parse_value(&answer) {
-                    Some(value) => Ok(value),
-                    None => {
-                        slot.take().map(ObjectiveProcess::stop);
-                        Err(format!("the command answered {:?}, which is not a number, inf or nan; restarted", answer.trim_end()))
-                    }
+            Ok(Ok(answer)) => match parse_value(&answer) {
+                Some(value) => Ok(value),
+                None => {
+                    slot.take().map(ObjectiveProcess::stop);
+                    Err(format!(
+                        "the command answered {}, which is not a number, inf or nan; restarted",
+                        excerpt(&answer)
+                    ))
                 }
-            }
+            },
             Ok(Err(e)) => {
                 let status = slot.take().map(ObjectiveProcess::stop).unwrap_or_default();
                 Err(format!("reading the answer failed ({e}; {status})"))
@@ -307,16 +347,40 @@ impl Drop for CommandObjective {
 struct ProgressReport {
     started: Instant,
     terminal: bool,
-    log: Option<std::fs::File>,
+    log: Option<EvaluationLog>,
     log_error: Option<String>,
     state: Option<PathBuf>,
 }
 
-/// Writes the state next to the file and renames it over, so a crash leaves the last state.
-fn store_state(path: &std::path::Path, glods: &Glods) -> std::io::Result<()> {
-    let temporary = path.with_extension("tmp");
-    std::fs::write(&temporary, glods.state_json())?;
-    std::fs::rename(&temporary, path)
+/// The longest `--timeout` accepted, s (about 11.6 days; a Duration holds far more, but
+/// larger values are typing errors and 1e20 overflowed it).
+const MAX_TIMEOUT_S: f64 = 1e6;
+
+/// Opens the evaluation log and stores the first state before the first evaluation, so an
+/// unwritable `--out` or `--state` fails at once. A resumed run appends to its log and first
+/// tells the evaluations the log holds but the state does not (see [`durable_run`]).
+fn prepare_persistence(
+    args: &OptimizeArgs,
+    glods: &mut Glods,
+) -> Result<(Option<EvaluationLog>, Vec<LoggedEvaluation>), String> {
+    let (log, logged) = match (&args.out, &args.resume) {
+        (None, _) => (None, Vec::new()),
+        (Some(path), None) => (Some(EvaluationLog::create(path)?), Vec::new()),
+        (Some(path), Some(_)) => {
+            let (log, logged) = EvaluationLog::reopen(path)?;
+            let told = durable_run::reconcile(glods, &logged)?;
+            if told > 0 {
+                eprintln!(
+                    "railopt optimize: {told} evaluation(s) of the log told from the log, not evaluated again"
+                );
+            }
+            (Some(log), logged)
+        }
+    };
+    if let Some(path) = &args.state {
+        store_state(path, glods).map_err(|e| format!("--state {}: {e}", path.display()))?;
+    }
+    Ok((log, logged))
 }
 
 impl ProgressReport {
@@ -340,14 +404,9 @@ impl ProgressReport {
 
 impl Observer for ProgressReport {
     fn on_evaluation(&mut self, id: u64, x: &[f64], f: f64, progress: &Progress) {
-        if let Some(file) = self.log.as_mut() {
-            let value = if f.is_finite() {
-                serde_json::json!(f)
-            } else {
-                serde_json::json!("inf")
-            };
-            let line = serde_json::json!({ "id": id, "x": x, "f": value });
-            if let Err(e) = writeln!(file, "{line}") {
+        if let Some(log) = self.log.as_mut() {
+            let line = serde_json::json!({ "id": id, "x": x, "f": durable_run::value_json(f) });
+            if let Err(e) = log.append(&line) {
                 self.log_error.get_or_insert(e.to_string());
             }
         }
@@ -356,13 +415,16 @@ impl Observer for ProgressReport {
         }
     }
 
-    fn on_batch(&mut self, progress: &Progress, glods: &Glods) {
+    fn on_state(&mut self, glods: &Glods) {
         if let Some(path) = &self.state {
             if let Err(e) = store_state(path, glods) {
                 self.log_error
                     .get_or_insert(format!("--state {}: {e}", path.display()));
             }
         }
+    }
+
+    fn on_batch(&mut self, progress: &Progress, _glods: &Glods) {
         if !self.terminal {
             eprintln!("railopt optimize: {}", self.line(progress));
         }
@@ -423,9 +485,9 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    if !(args.timeout.is_finite() && args.timeout > 0.0) {
+    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= MAX_TIMEOUT_S) {
         eprintln!(
-            "railopt optimize: --timeout: must be a positive number of seconds, got {}",
+            "railopt optimize: --timeout: must be a positive number of seconds up to {MAX_TIMEOUT_S:e}, got {}",
             args.timeout
         );
         return ExitCode::from(2);
@@ -465,22 +527,19 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
         None => Glods::new(config).map_err(|e| e.to_string()),
         Some(path) => resume_from(path, &config, args.budget),
     };
-    let glods = match glods {
+    let mut glods = match glods {
         Ok(g) => g,
         Err(message) => {
             eprintln!("railopt optimize: {message}");
             return ExitCode::from(2);
         }
     };
-    let log = match &args.out {
-        Some(path) => match std::fs::File::create(path) {
-            Ok(file) => Some(file),
-            Err(e) => {
-                eprintln!("railopt optimize: --out {}: {e}", path.display());
-                return ExitCode::from(2);
-            }
-        },
-        None => None,
+    let log = match prepare_persistence(&args, &mut glods) {
+        Ok((log, _)) => log,
+        Err(message) => {
+            eprintln!("railopt optimize: {message}");
+            return ExitCode::from(2);
+        }
     };
     let objective = CommandObjective {
         command,
@@ -499,8 +558,9 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
     if report.terminal {
         eprintln!();
     }
+    let persistence_failed = report.log_error.is_some();
     if let Some(error) = &report.log_error {
-        eprintln!("railopt optimize: writing the evaluation log failed: {error}");
+        eprintln!("railopt optimize: writing the evaluation log or the state failed: {error}");
     }
     let result = match result {
         Ok(r) => r,
@@ -550,7 +610,7 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
             println!("  f = {:<14.8e} x = {:?}  (step {:.2e})", a.f, a.x, a.step);
         }
     }
-    if matches!(result.finish_reason, FinishReason::BudgetAllFailed { .. }) {
+    if persistence_failed || matches!(result.finish_reason, FinishReason::BudgetAllFailed { .. }) {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS

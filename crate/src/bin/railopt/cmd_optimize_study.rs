@@ -21,12 +21,14 @@
 //! - At the end the paper's Table 8 layout: initial (the centre of the domain), optimal and
 //!   original designs with speed and f, and the active points. Designs GLODS did not evaluate
 //!   itself are run once more, outside the budget.
-//! - `--state FILE` stores the optimiser after every batch; `--resume FILE` continues it
-//!   exactly (the same evaluations as an uninterrupted run). Exit code 2 on an invalid study
+//! - `--state FILE` stores the optimiser from before the first evaluation and after every
+//!   evaluation; `--resume FILE` continues it exactly (the same evaluations as an
+//!   uninterrupted run), appending to `--out` without repeating or losing an evaluation
+//!   after a kill at any moment ([`super::durable_run`]). Exit code 2 on an invalid study
 //!   or argument (the message names the field), 1 when the run fails.
 
 use std::collections::HashMap;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -42,7 +44,8 @@ use railopt::study_optimization::{
     domain_centre, glods_config, DesignRow, StudyObjective, StudyOptimizationError, Table8,
 };
 
-use super::{parse_search, resume_from, OptimizeArgs, ProgressReport};
+use super::durable_run::EvaluationLog;
+use super::{parse_search, prepare_persistence, resume_from, OptimizeArgs, ProgressReport};
 use crate::cli::studies_common::{read_study, CliRunner};
 
 /// GLODS' objective: a vehicle run per point; the full evaluation is kept for the log.
@@ -79,7 +82,7 @@ impl Evaluator for StudyEvaluator<'_> {
 struct StudyReport<'a> {
     progress: ProgressReport,
     evaluations: &'a Mutex<HashMap<u64, Result<Evaluation, String>>>,
-    log: Option<std::fs::File>,
+    log: Option<EvaluationLog>,
     log_error: Option<String>,
     wall_times: Vec<f64>,
     /// The linear stability check of each evaluation id, for Table 8.
@@ -114,12 +117,16 @@ impl Observer for StudyReport<'_> {
                 serde_json::json!({ "id": id, "x": x, "f": if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("nan") } })
             }
         };
-        if let Some(file) = self.log.as_mut() {
-            if let Err(e) = writeln!(file, "{line}") {
+        if let Some(log) = self.log.as_mut() {
+            if let Err(e) = log.append(&line) {
                 self.log_error.get_or_insert(e.to_string());
             }
         }
         self.progress.on_evaluation(id, x, f, progress);
+    }
+
+    fn on_state(&mut self, glods: &Glods) {
+        self.progress.on_state(glods);
     }
 
     fn on_batch(&mut self, progress: &Progress, glods: &Glods) {
@@ -187,17 +194,21 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
     if args.workers == 0 {
         return Err((2, "--workers: must be >= 1".into()));
     }
-    let glods = match &args.resume {
+    let mut glods = match &args.resume {
         None => Glods::new(config.clone()).map_err(|e| (2, e.to_string()))?,
         Some(path) => resume_from(path, &config, args.budget).map_err(|m| (2, m))?,
     };
-    let log = match &args.out {
-        Some(path) => Some(
-            std::fs::File::create(path)
-                .map_err(|e| (2, format!("--out {}: {e}", path.display())))?,
-        ),
-        None => None,
-    };
+    // Before the reference run and the first evaluation: the log reopened and reconciled,
+    // the state stored (it exists from the start, and an unwritable path fails now).
+    let (log, logged) = prepare_persistence(args, &mut glods).map_err(|m| (2, m))?;
+    // The stability checks of the evaluations made before a resume, for Table 8.
+    let earlier_checks: HashMap<u64, LinearStabilityCheck> = logged
+        .iter()
+        .filter_map(|l| {
+            let check = serde_json::from_value(l.line.get("linear_stability")?.clone()).ok()?;
+            Some((l.id, check))
+        })
+        .collect();
     let started = Instant::now();
     let runner = CliRunner::for_study(study_path);
     let objective = StudyObjective::new(&study, &runner).map_err(study_failure)?;
@@ -224,7 +235,7 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
         log,
         log_error: None,
         wall_times: Vec::new(),
-        stability_checks: HashMap::new(),
+        stability_checks: earlier_checks,
     };
     let result = run_from(glods, &evaluator, args.workers, &mut report);
     if report.progress.terminal {
