@@ -61,13 +61,13 @@ enum Command {
         /// Path of the study JSON.
         study: std::path::PathBuf,
         /// Amplitude of the equivalent conicity, mm.
-        #[arg(long, default_value_t = 3.0)]
+        #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
         amplitude: f64,
         /// Step of the Δr(y) table, mm.
-        #[arg(long, default_value_t = 0.5)]
+        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
         step: f64,
         /// Half range of the Δr(y) table, mm.
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         range: f64,
         #[arg(long)]
         json: bool,

@@ -43,10 +43,20 @@ pub struct CvArgs {
     #[arg(long)]
     pub stability: bool,
     /// Bogie mass m+ for the stability limit, kg (default with --study: its bogie frame).
-    #[arg(long, value_name = "KG", requires = "stability")]
+    #[arg(
+        long,
+        value_name = "KG",
+        requires = "stability",
+        allow_negative_numbers = true
+    )]
     pub bogie_mass: Option<f64>,
     /// Static axle load P0 for the stability limit, N (default with --study: weight / wheelsets).
-    #[arg(long, value_name = "N", requires = "stability")]
+    #[arg(
+        long,
+        value_name = "N",
+        requires = "stability",
+        allow_negative_numbers = true
+    )]
     pub axle_load: Option<f64>,
 }
 
