@@ -31,7 +31,7 @@ pub struct SimulateArgs {
     )]
     pub x: Option<Vec<f64>>,
     /// Non-compensated acceleration of the run, m/s² (only the speed changes).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub nca: Option<f64>,
     /// Write the recorded channels to this CSV file.
     #[arg(long, value_name = "FILE")]
@@ -95,26 +95,55 @@ pub fn run_simulation(
 pub fn run(args: &SimulateArgs) -> ExitCode {
     match execute(args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err((code, message)) => {
             eprintln!("error: {message}");
-            ExitCode::from(2)
+            ExitCode::from(code)
         }
     }
 }
 
-fn execute(args: &SimulateArgs) -> Result<(), String> {
+/// Writes the run's channels to `path`. Err: (the summary's note, the error naming
+/// `--channels`) when the run recorded no channels (or writing failed); no file is written.
+fn write_channels<E: std::fmt::Display>(
+    path: &Path,
+    recording: Result<railopt::recording::Recording, E>,
+) -> Result<String, (String, String)> {
+    match recording {
+        Ok(recording) => match std::fs::write(path, recording.to_csv_string()) {
+            Ok(()) => Ok(format!("channels written to {}", path.display())),
+            Err(e) => Err((
+                format!("no channels written ({e})"),
+                format!("--channels {}: {e}", path.display()),
+            )),
+        },
+        Err(error) => Err((
+            format!("no channels written ({error})"),
+            format!(
+                "--channels {}: no channels written, the run recorded none ({error})",
+                path.display()
+            ),
+        )),
+    }
+}
+
+fn execute(args: &SimulateArgs) -> Result<(), (u8, String)> {
+    execute_inner(args).map_err(|message| (2, message))?
+}
+
+/// The run; Ok holds the outcome of the channels file (exit code 1 when it was not written).
+fn execute_inner(args: &SimulateArgs) -> Result<Result<(), (u8, String)>, String> {
     let (study, base) = load_study(&args.study, args.scenario.as_deref(), args.nca)?;
     let (simulation, wall) = run_simulation(&study, &base, args.x.as_deref())?;
     let summary = simulation.summary();
     let mut channels_note = None;
+    let mut channels_missing = None;
     if let Some(path) = &args.channels {
-        match simulation.recording() {
-            Ok(recording) => {
-                std::fs::write(path, recording.to_csv_string())
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
-                channels_note = Some(format!("channels written to {}", path.display()));
+        match write_channels(path, simulation.recording()) {
+            Ok(note) => channels_note = Some(note),
+            Err((note, message)) => {
+                channels_note = Some(note);
+                channels_missing = Some(message);
             }
-            Err(error) => channels_note = Some(format!("no channels written ({error})")),
         }
     }
     if args.json {
@@ -158,5 +187,33 @@ fn execute(args: &SimulateArgs) -> Result<(), String> {
             println!("  {note}");
         }
     }
-    Ok(())
+    // The file asked for is not there: a script's next step (`railopt cv FILE`) must not
+    // start on a stale or missing file after exit code 0. The summary above still says why.
+    Ok(channels_missing.map_or(Ok(()), |message| Err((1, message))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use railopt::recording::{Channel, Recording};
+    use railopt::track::Zone;
+
+    #[test]
+    fn a_run_without_channels_is_an_error_naming_the_flag_and_writes_no_file() {
+        let path = std::env::temp_dir().join(format!("railopt-no-channels-{}.csv", std::process::id()));
+        let _ = std::fs::remove_file(&path);
+        // One sample: too short to be a recording (what a run derailed at its start leaves).
+        let empty = Recording::new(
+            200.0,
+            vec![0.0],
+            vec![0.0],
+            vec![Zone::Tangent],
+            vec![Channel { name: "ay".into(), values: vec![0.0] }],
+        );
+        assert!(empty.is_err(), "one sample makes no recording");
+        let (note, message) = write_channels(&path, empty).expect_err("no channels is an error");
+        assert!(note.contains("no channels written"), "{note}");
+        assert!(message.starts_with("--channels ") && message.contains("recorded none"), "{message}");
+        assert!(!path.exists(), "no file written");
+    }
 }
