@@ -321,6 +321,9 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
     if matches!(result.finish_reason, FinishReason::BudgetAllFailed { .. }) {
         return Err((1, result.finish_reason.to_string()));
     }
+    if report.log_error.is_some() || report.progress.log_error.is_some() {
+        return Err((1, "the evaluation log or the state is incomplete (see above)".into()));
+    }
     Ok(())
 }
 
