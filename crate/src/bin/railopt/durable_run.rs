@@ -17,6 +17,10 @@
 //! previous state (rename is atomic) and is the same case. The resumed run appends to the
 //! same log; only a fresh run truncates it. Without `--out` the state alone is kept and an
 //! evaluation in flight at the kill is made again.
+//!
+//! The two syncs per evaluation (also against a power loss) cost about 18 ms on this
+//! machine's ext4 (300 evaluations of a microsecond objective: 0.05 s → 5.5 s), nothing
+//! against a vehicle run of seconds.
 
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
