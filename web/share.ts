@@ -60,7 +60,11 @@ export const MAX_FINISH_CHARS = 200;
 export const MAX_WEIGHTS_CHARS = 8000;
 /** Longest fragment (without '#') that still carries the evaluations. */
 export const MAX_LINK_CHARS = 32_000;
-/** Largest study accepted from a link, after decompression (a guard against deflate bombs). */
+/**
+ * Largest study accepted from a link, after decompression: inflation stops as soon as the output
+ * passes it (a guard against deflate bombs). 4 MiB holds a study with about 80 000 embedded
+ * irregularity samples (5 columns, ~10 characters a number); the default study is ~15 kB.
+ */
 export const MAX_STUDY_BYTES = 4 * 1024 * 1024;
 /** Largest fragment read at all (browsers accept about 2 MB URLs). */
 export const MAX_FRAGMENT_CHARS = 2 * 1024 * 1024;
@@ -161,27 +165,36 @@ export function encodeStudy(studyText: string): string {
   return encodeBytes(new TextEncoder().encode(minifyJson(studyText)));
 }
 
-function inflateLimited(packed: Uint8Array): Uint8Array | ShareError {
+/** Compressed bytes handed to the inflater at a time: one step inflates to at most ~1032× this. */
+export const INFLATE_STEP_BYTES = 1024;
+
+/**
+ * Inflates `packed` step by step and stops as soon as the output passes MAX_STUDY_BYTES, so a
+ * deflate bomb costs at most the limit plus one step's output (≈ 1 MiB) of memory and the time
+ * to produce it — never the whole payload.
+ */
+export function inflateLimited(packed: Uint8Array, limit = MAX_STUDY_BYTES): Uint8Array | ShareError {
   const chunks: Uint8Array[] = [];
   let size = 0;
-  let tooLarge = false;
+  let ended = false;
   try {
-    const inflater = new Inflate((chunk) => {
+    const inflater = new Inflate((chunk, final) => {
       size += chunk.length;
-      if (size > MAX_STUDY_BYTES) {
-        tooLarge = true;
-        throw new Error('too large');
-      }
-      chunks.push(chunk);
+      if (size <= limit) chunks.push(chunk);
+      if (final) ended = true;
     });
-    inflater.push(packed, true);
-  } catch (error) {
-    if (tooLarge) {
-      return { kind: 'too_large', message: `the study in the link is larger than ${MAX_STUDY_BYTES / 1024 / 1024} MiB` };
+    for (let at = 0; at < packed.length && size <= limit; at += INFLATE_STEP_BYTES) {
+      const end = Math.min(packed.length, at + INFLATE_STEP_BYTES);
+      inflater.push(packed.subarray(at, end), end === packed.length);
     }
+  } catch (error) {
     const why = error instanceof Error ? error.message : String(error);
     return { kind: 'compression', message: `the link is damaged: its compressed data cannot be unpacked (${why})` };
   }
+  if (size > limit) {
+    return { kind: 'too_large', message: `the study in the link is larger than ${limit / 1024 / 1024} MiB once unpacked` };
+  }
+  if (!ended) return { kind: 'compression', message: 'the link is damaged: its compressed data ends too early' };
   const raw = new Uint8Array(size);
   let offset = 0;
   for (const chunk of chunks) {
