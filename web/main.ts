@@ -14,8 +14,9 @@ import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
 import { prettyJson } from './json-text';
 import { drawTrackPlots, plotStep, type Plots } from './plots';
-import { MAX_LINK_CHARS, checkEvaluations, currentResults as resultsToShare, decodeShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
+import { MAX_LINK_CHARS, currentResults as resultsToShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
 import { downloadBlob } from './download';
+import { openLinkInWorker } from './link-open';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
 import { SolverClient, SolverError } from './solver';
@@ -68,6 +69,7 @@ let run: RunView | null = null;
 let results: ResultsView | null = null;
 let pendingResults: StudyRecord | null = null;
 let poolInUse: WorkerPool | null = null;
+let solverModule: WebAssembly.Module | null = null;
 
 /**
  * Shows a study's results (web/results.ts): the study run calls it after every evaluation
@@ -158,9 +160,9 @@ function studyName(text: string): string {
   }
 }
 
-/** Validates `text` in the worker; the errors, or an empty list. */
+/** Checks `text` in the worker (what the page can show, then the solver's validation); the errors, or []. */
 async function validate(text: string): Promise<FieldError[]> {
-  return solver.call('validate_study', { study: text });
+  return solver.call('check_study', { study: text });
 }
 
 /** Computes the track and draws the summary and both plots for a study that validated. */
@@ -207,28 +209,43 @@ async function adopt(text: string, source: Source, what: string): Promise<boolea
   return true;
 }
 
-/** Opens the study in the URL fragment; a damaged or foreign link leaves the default study. */
+/** The page's worker script, for a worker of its own (`name` shows in the browser's tools). */
+function startWorker(name: string): Worker {
+  return new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name });
+}
+
+/**
+ * Opens the study in the URL fragment. Everything that depends on the link's size (decoding,
+ * validation, the track) runs first in a worker of its own with a time limit (web/link-open.ts);
+ * a link that is damaged, foreign, invalid, too large for the page, needs a measured file, or
+ * takes too long leaves the default study on screen with the reason.
+ */
 async function openFragment(fragment: string): Promise<void> {
-  const decoded = decodeShare(fragment);
-  if (!decoded.ok) {
-    showMessage(`This study link cannot be opened: ${decoded.error.message}. The default study is shown instead.`);
+  ui.status.textContent = 'Opening the shared study…';
+  const opened = await openLinkInWorker(fragment, () => startWorker('link'), solverModule!);
+  const fallBack = async (why: string, errors: FieldError[] = []) => {
+    showMessage(`This study link cannot be opened: ${why}. The default study is shown instead.`, errors);
     await show(defaultStudy, 'default');
+  };
+  if (!opened.ok) {
+    await fallBack(opened.message, opened.errors);
     return;
   }
-  const { link } = decoded;
-  if (!(await adopt(link.study, 'link', 'study in this link'))) {
-    await show(defaultStudy, 'default');
+  const { link } = opened;
+  clearMessage();
+  try {
+    await show(link.study, 'link');
+  } catch (error) {
+    await fallBack(error instanceof Error ? error.message : String(error));
     return;
   }
   if (link.evaluations) {
     // The evaluations go to the results view as they are: nothing is recomputed.
-    const design = await solver.call('study_design', { study: link.study });
-    const mismatch = checkEvaluations(link, design);
-    if (mismatch) {
-      showMessage(`The evaluations in this link cannot be shown: ${mismatch.message}. The study is shown without them.`);
+    if (opened.evaluationsProblem) {
+      showMessage(`The evaluations in this link cannot be shown: ${opened.evaluationsProblem}. The study is shown without them.`);
       return;
     }
-    publishSharedResults(sharedRecord(link, design));
+    publishSharedResults(sharedRecord(link, opened.design));
     ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
   }
 }
@@ -331,7 +348,8 @@ async function compileSolver(): Promise<WebAssembly.Module> {
 
 async function boot(): Promise<void> {
   const module = await compileSolver();
-  const worker = new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'solver' });
+  solverModule = module;
+  const worker = startWorker('solver');
   const started = await SolverClient.start(worker, module);
   solver = started.client;
   ui.version.textContent = `railopt solver ${started.version}`;
@@ -357,7 +375,7 @@ async function boot(): Promise<void> {
     },
   });
   // The page's one worker pool (workers start with their first task), sized by the run card.
-  const pool = new WorkerPool(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'pool' }), module, WorkerPool.defaultSize());
+  const pool = new WorkerPool(() => startWorker('pool'), module, WorkerPool.defaultSize());
   poolInUse = pool;
   run = await RunView.create(module, byId('run'), pool);
   studies = new StudiesView(byId('studies-view'), { pool, solver: () => solver });

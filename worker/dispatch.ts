@@ -31,6 +31,8 @@ import {
   type NonlinearSpeedRun,
   type StabilityAnalysis,
 } from './protocol';
+import { openLink } from './open-link';
+import { pageLimitErrorsOf } from '../web/study-limits';
 
 /** The wasm functions the worker calls (CONTRACTS.md, crate/src/wasm/*.rs). */
 export interface SolverApi {
@@ -258,6 +260,13 @@ export class Dispatcher {
         return solver.variant_study(text(params, 'name'));
       case 'validate_study':
         return solver.validate_study(text(params, 'study'));
+      case 'check_study': {
+        const study = text(params, 'study');
+        const limits = pageLimitErrorsOf(study);
+        return limits.length > 0 ? limits : solver.validate_study(study);
+      }
+      case 'open_link':
+        return openLink(solver, text(params, 'fragment'));
       case 'track_summary':
         return solver.track_summary(text(params, 'study'));
       case 'track_samples':

@@ -10,6 +10,8 @@
 // Long requests (evaluate, simulate_channels, run_case_cv, nonlinear_run) also send `{ id, progress }` messages before their
 // reply, so the page can show the share of the track simulated.
 
+import type { OpenedLink } from './open-link';
+
 /** One validation error of a study: the field path (`vehicle.bodies[2].mass`) and what is wrong. */
 export interface FieldError {
   path: string;
@@ -430,6 +432,10 @@ export interface Methods {
   scenario_study: { params: { name: string }; result: string };
   variant_study: { params: { name: string }; result: string };
   validate_study: { params: { study: string }; result: FieldError[] };
+  /** validate_study, and first what the page can show (web/study-limits.ts): the page's check. */
+  check_study: { params: { study: string }; result: FieldError[] };
+  /** Decodes, checks, validates a study link and builds its track (worker/open-link.ts). */
+  open_link: { params: { fragment: string }; result: OpenedLink };
   track_summary: { params: { study: string }; result: TrackSummary };
   track_samples: { params: { study: string; step_m: number }; result: TrackSamples };
   contact_geometry: { params: { study: string; lateral_shift_m: number }; result: ContactGeometry };
@@ -532,6 +538,8 @@ export const METHODS: readonly Method[] = [
   'scenario_study',
   'variant_study',
   'validate_study',
+  'check_study',
+  'open_link',
   'track_summary',
   'track_samples',
   'contact_geometry',
