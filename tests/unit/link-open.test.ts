@@ -1,0 +1,103 @@
+// Opening a study link in a worker of its own (web/link-open.ts, worker/open-link.ts): a worker
+// that does not answer is terminated after the time limit and the link is refused with that
+// reason; a worker that fails is a refusal too; on the real solver, a link needing a measured
+// file, one with 20 000 bodies and one with too many track zones are refused naming the field,
+// and a good link comes back with its design.
+
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadSolver } from '../../worker/load';
+import type { SolverApi } from '../../worker/dispatch';
+import { openLink } from '../../worker/open-link';
+import { openLinkInWorker } from '../../web/link-open';
+import { encodeStudy } from '../../web/share';
+import type { WorkerPort } from '../../web/solver';
+import { EMPTY_MODULE, LoopbackWorker } from './loopback';
+
+const WASM = path.resolve(import.meta.dirname, '../..', 'worker', 'pkg', 'railopt_bg.wasm');
+
+/** A worker that takes every message and never answers, counting terminations. */
+class SilentWorker implements WorkerPort {
+  terminated = 0;
+  postMessage(): void {}
+  addEventListener(): void {}
+  terminate(): void {
+    this.terminated += 1;
+  }
+}
+
+let solver: SolverApi;
+let study: { vehicle: { bodies: { name: string; role: string }[] }; track: { irregularities: unknown; sections: unknown[]; repeats: number } };
+
+beforeAll(async () => {
+  if (!existsSync(WASM)) throw new Error(`${WASM} is missing: run "npm run build" first`);
+  solver = await loadSolver(await WebAssembly.compile(readFileSync(WASM)));
+  study = JSON.parse(solver.default_study());
+});
+
+describe('a link opened in its own worker', () => {
+  it('a worker that does not answer is terminated at the time limit and the link refused', async () => {
+    const worker = new SilentWorker();
+    const started = performance.now();
+    const opened = await openLinkInWorker('#s1.AAAA', () => worker, EMPTY_MODULE, 200);
+    const ms = performance.now() - started;
+    expect(opened).toEqual({ ok: false, message: 'opening it took longer than 0.2 s, so it was stopped', errors: [] });
+    expect(worker.terminated).toBe(1);
+    expect(ms).toBeGreaterThanOrEqual(190);
+    expect(ms).toBeLessThan(1000);
+  });
+
+  it('a worker that fails to load refuses the link with the reason, and is terminated', async () => {
+    const worker = new LoopbackWorker(async () => {
+      throw new Error('no wasm here');
+    });
+    let terminated = 0;
+    worker.terminate = () => void (terminated += 1);
+    const opened = await openLinkInWorker('#s1.AAAA', () => worker, EMPTY_MODULE, 2000);
+    expect(opened).toMatchObject({ ok: false, message: 'it could not be read (no wasm here)' });
+    expect(terminated).toBe(1);
+  });
+
+  it('the real solver behind the worker: a good link comes back with its design', async () => {
+    const opened = await openLinkInWorker(encodeStudy(JSON.stringify(study)), () => new LoopbackWorker(solver), EMPTY_MODULE, 5000);
+    expect(opened.ok).toBe(true);
+    if (opened.ok) {
+      expect(opened.design.variables.length).toBeGreaterThan(0);
+      expect(opened.evaluationsProblem).toBeNull();
+    }
+  });
+
+  it('a study with measured irregularities is refused: only the CLI reads the file', () => {
+    const measured = structuredClone(study);
+    measured.track.irregularities = { kind: 'measured', file: 'track.csv', blend_length: 10 };
+    const opened = openLink(solver, encodeStudy(JSON.stringify(measured)));
+    expect(opened).toMatchObject({
+      ok: false,
+      message: expect.stringContaining('this study needs a measured irregularity file, which only the CLI can read'),
+      errors: [{ path: 'track.irregularities.kind' }],
+    });
+  });
+
+  it('a study with 20 000 bodies is refused at once, naming vehicle.bodies and the limit', () => {
+    const big = structuredClone(study);
+    const frame = big.vehicle.bodies.find((b) => b.role === 'bogie_frame')!;
+    for (let i = 0; i < 20_000; i += 1) big.vehicle.bodies.push({ ...frame, name: `extra_${i}` });
+    const fragment = encodeStudy(JSON.stringify(big));
+    const started = performance.now();
+    const opened = openLink(solver, fragment);
+    expect(performance.now() - started).toBeLessThan(1000);
+    expect(opened).toMatchObject({
+      ok: false,
+      errors: [{ path: 'vehicle.bodies', message: '20007 bodies: this page shows studies of at most 64 bodies' }],
+    });
+  });
+
+  it('a track of more zones than the page draws is refused, naming track.repeats', () => {
+    const long = structuredClone(study);
+    long.track.sections = Array.from({ length: 200 }, () => ({ kind: 'tangent', length: 10 }));
+    long.track.repeats = 1000;
+    const opened = openLink(solver, encodeStudy(JSON.stringify(long)));
+    expect(opened).toMatchObject({ ok: false, errors: [{ path: 'track.repeats' }] });
+  });
+});
