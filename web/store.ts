@@ -6,7 +6,9 @@
 // The run writes the whole record (study, design, weights, GLODS state, evaluations, status) in
 // one `put`, that is one IndexedDB transaction, after every evaluation that arrives: the stored
 // GLODS state and the stored evaluations always agree, and a reload or a closed tab loses at most
-// the evaluations still in flight (which the resumed run makes again).
+// the evaluations still in flight (which the resumed run makes again). `put` resolves when its
+// transaction has completed, with durability "strict" (flushed, not only handed to the browser):
+// the run tells GLODS its next value only then (web/study-run.ts).
 //
 // `put` copies the record when it is called (IndexedDB's structured clone happens inside the
 // call, and the transactions of one store run in the order they were opened), so the caller may
@@ -102,7 +104,7 @@ export class IndexedDbStore implements StudyStore {
 
   put(record: StudyRecord): Promise<void> {
     try {
-      const transaction = this.db.transaction(STORE, 'readwrite');
+      const transaction = this.db.transaction(STORE, 'readwrite', { durability: 'strict' });
       transaction.objectStore(STORE).put(record);
       return transactionDone(transaction);
     } catch (error) {

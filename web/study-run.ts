@@ -22,7 +22,10 @@
 //     be made (the worker crashed, the solver threw) is told as f: null (NaN: logged, never
 //     merged) and recorded with `failedRecord`; the study goes on.
 //   - After every told value the record (the new evaluation and `state_json()` after the tell) is
-//     written in one transaction, so what GLODS was told and what is stored always agree.
+//     written in one transaction, so what GLODS was told and what is stored always agree; and the
+//     next value is told only once that transaction has completed (results that arrive meanwhile
+//     wait their turn), so a reload at any moment loses no told evaluation: what was told is
+//     stored, what was not is asked again by the resumed GLODS and evaluated then.
 //
 // Pause: no new point is fed; the points in flight finish and are stored; then status paused.
 // Cancel: `pool.cancelGroup(group)` terminates the workers busy with this run's points (they are
@@ -266,6 +269,8 @@ export class StudyRun {
   private problemText: string | null = null;
   private readonly listeners = new Set<() => void>();
   private waiters: (() => void)[] = [];
+  /** The arrivals being told and stored, one after the other (each waits for the last write). */
+  private journal: Promise<void> = Promise.resolve();
   private readonly now: () => number;
   /** The pool group of this run's evaluations. */
   readonly group: string;
@@ -525,13 +530,18 @@ export class StudyRun {
         { label: pointLabel(null, null), group: this.group },
       )
       .then(
-        (result) => this.referenceArrived(epoch, result, null),
-        (error: unknown) => this.referenceArrived(epoch, null, error),
+        (result) => this.inTurn(() => this.referenceArrived(epoch, result, null)),
+        (error: unknown) => this.inTurn(() => this.referenceArrived(epoch, null, error)),
       );
   }
 
-  private referenceArrived(epoch: number, result: EvaluateResult | null, error: unknown): void {
-    if (epoch !== this.epoch || error instanceof CancelledError) return;
+  /** Runs `step` once every earlier arrival has been told and stored. */
+  private inTurn(step: () => Promise<void>): void {
+    this.journal = this.journal.then(step).catch((error: unknown) => console.error(error));
+  }
+
+  private async referenceArrived(epoch: number, result: EvaluateResult | null, error: unknown): Promise<void> {
+    if (epoch !== this.epoch || error instanceof CancelledError || !this.inFlight.has('reference')) return;
     const record = this.record!;
     this.inFlight.delete('reference');
     const derive = record.design.weights === null;
@@ -548,7 +558,7 @@ export class StudyRun {
         if (this.phaseNow === 'running') this.phaseNow = 'pausing';
       }
     }
-    this.write();
+    await this.write();
     publish(record);
     this.changed();
     this.pump();
@@ -566,12 +576,12 @@ export class StudyRun {
         { label: pointLabel(point.id, point.x), group: this.group },
       )
       .then(
-        (result) => this.arrived(epoch, point, result, null),
-        (error: unknown) => this.arrived(epoch, point, null, error),
+        (result) => this.inTurn(() => this.arrived(epoch, point, result, null)),
+        (error: unknown) => this.inTurn(() => this.arrived(epoch, point, null, error)),
       );
   }
 
-  private arrived(epoch: number, point: AskedPoint, result: EvaluateResult | null, error: unknown): void {
+  private async arrived(epoch: number, point: AskedPoint, result: EvaluateResult | null, error: unknown): Promise<void> {
     if (epoch !== this.epoch || error instanceof CancelledError || !this.inFlight.has(point.id)) return;
     this.inFlight.delete(point.id);
     const record = this.record!;
@@ -596,7 +606,8 @@ export class StudyRun {
     }
     record.evaluations.push(entry);
     record.glods_state = this.optimizer!.state_json();
-    this.write();
+    // Durable before the next value is told (the journal waits for this).
+    await this.write();
     publish(record);
     this.changed();
     this.pump();
@@ -623,18 +634,19 @@ export class StudyRun {
     for (const resolve of this.waiters.splice(0)) resolve();
   }
 
-  /** Stores the record as it is now (one transaction: the evaluations and the GLODS state together). */
-  private write(): void {
+  /**
+   * Stores the record as it is now (one transaction: the evaluations and the GLODS state
+   * together; the record is copied during the call). Resolves when the transaction has
+   * completed, or failed (then the problem is shown and the run goes on).
+   */
+  private write(): Promise<void> {
     const record = this.record;
-    if (!record) return;
+    if (!record) return Promise.resolve();
     record.updated = this.now();
-    if (this.sessionStart !== null && this.active) {
-      // Keep the stored elapsed time current, without counting the session twice.
-      const stored = { ...record, elapsed_ms: (record.elapsed_ms ?? 0) + (this.now() - this.sessionStart) };
-      this.deps.store.put(stored).catch((error: unknown) => this.writeFailed(error));
-    } else {
-      this.deps.store.put(record).catch((error: unknown) => this.writeFailed(error));
-    }
+    // Keep the stored elapsed time current, without counting the session twice.
+    const stored =
+      this.sessionStart !== null && this.active ? { ...record, elapsed_ms: (record.elapsed_ms ?? 0) + (this.now() - this.sessionStart) } : record;
+    return this.deps.store.put(stored).catch((error: unknown) => this.writeFailed(error));
   }
 
   private writeFailed(error: unknown): void {

@@ -6,6 +6,7 @@
 // derailed runs are recorded and the study goes on, and pause, cancel and resume from a stored
 // state re-evaluate exactly the points GLODS was not told; on a pool shared with a preliminary
 // study, cancel stops only the run's points and the study's case completes.
+// Each told value is stored (its write completed) before GLODS is told the next one.
 
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -514,5 +515,47 @@ describe('the study store', () => {
     expect(back.evaluations[0]!.f).toBeNaN();
     expect(back.evaluations[1]!.f).toBe(Infinity);
     expect(await store.get('nothing')).toBeNull();
+  });
+});
+
+describe('a study run across a reload', () => {
+  it('tells GLODS a value only once the previous told value is stored', async () => {
+    // A store whose writes take a few ms to complete, as IndexedDB's do; it remembers how many
+    // GLODS evaluations the completed writes hold.
+    class SlowStore extends MemoryStore {
+      durable = 0;
+      override put(record: StudyRecord): Promise<void> {
+        const copy = structuredClone(record);
+        return new Promise((resolve) =>
+          setTimeout(() => {
+            void super.put(copy);
+            this.durable = Math.max(this.durable, glodsIds(copy).length);
+            resolve();
+          }, 3),
+        );
+      }
+    }
+    const store = new SlowStore();
+    // At every tell: the values told before it, and those the store holds.
+    const seen: { told: number; durable: number }[] = [];
+    let told = 0;
+    const watch = (optimizer: ReturnType<GlodsApi['create']>) => {
+      const tell = optimizer.tell.bind(optimizer);
+      optimizer.tell = (results) => {
+        seen.push({ told, durable: store.durable });
+        tell(results);
+        told += results.length;
+      };
+      return optimizer;
+    };
+    const api: GlodsApi = { ...glods, create: (config) => watch(glods.create(config)), restore: (state) => watch(glods.restore(state)) };
+    const { run } = newRun(3, store, api);
+    await run.start(study, { budget: 16, workers: 3, pollBatch: POLL_BATCH });
+    await run.settled();
+    expect(run.current!.status).toBe('finished');
+    expect(seen).toHaveLength(16);
+    for (const [k, at] of seen.entries()) expect(at, `tell ${k}`).toEqual({ told: k, durable: k });
+    await new Promise((resolve) => setTimeout(resolve, 20));
+    expect(sorted(glodsIds((await store.get(studyKey(study)))!))).toEqual(range(16));
   });
 });
