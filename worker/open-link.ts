@@ -40,7 +40,7 @@ export function openLink(solver: Solver, fragment: string): OpenedLink {
     }
     const errors = solver.validate_study(link.study);
     if (errors.length > 0) {
-      return { ok: false, message: `the study in it is not valid (${errors.length} error${errors.length > 1 ? 's' : ''})`, errors };
+      return { ok: false, message: `the study in it is not a valid study (${errors.length} error${errors.length > 1 ? 's' : ''})`, errors };
     }
     const design = solver.study_design(link.study);
     const summary = solver.track_summary(link.study);
