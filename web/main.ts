@@ -6,9 +6,11 @@
 // shares one compilation. The one pool runs the study run's design points (group "study run"),
 // the preliminary studies' cases (group "studies: <kind>"), the time histories (group "time
 // histories") and the Stability card's speeds (group "stability"), so the worker count of the run card is what the page uses of the machine; each
-// cancels only its own group. Every study goes through the solver's validate_study before it is
-// shown; a study that does not validate, or a link that cannot be read, leaves the study on
-// screen in place and says what is wrong.
+// cancels only its own group. Every study goes through the worker's check_study (what the page
+// can show, web/study-limits.ts, then the solver's validate_study) before it is shown; a study
+// that does not pass, or a link that cannot be read, leaves the study on screen in place and says
+// what is wrong. A link is opened in a worker of its own with a time limit (web/link-open.ts):
+// decoding, checks and the first track run there, never in the main thread.
 
 import wasmUrl from '../worker/pkg/railopt_bg.wasm?url';
 import type { FieldError } from '../worker/protocol';
