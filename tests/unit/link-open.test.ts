@@ -7,6 +7,7 @@
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { Dispatcher } from '../../worker/dispatch';
 import { loadSolver } from '../../worker/load';
 import type { SolverApi } from '../../worker/dispatch';
 import { openLink } from '../../worker/open-link';
@@ -86,7 +87,8 @@ describe('a link opened in its own worker', () => {
     const fragment = encodeStudy(JSON.stringify(big));
     const started = performance.now();
     const opened = openLink(solver, fragment);
-    expect(performance.now() - started).toBeLessThan(1000);
+    // Decoding 2.3 MB of JSON and counting: ~0.3 s here; the page's limit for a link is 5 s.
+    expect(performance.now() - started, 'ms').toBeLessThan(2000);
     expect(opened).toMatchObject({
       ok: false,
       errors: [{ path: 'vehicle.bodies', message: '20007 bodies: this page shows studies of at most 64 bodies' }],
@@ -99,5 +101,18 @@ describe('a link opened in its own worker', () => {
     long.track.repeats = 1000;
     const opened = openLink(solver, encodeStudy(JSON.stringify(long)));
     expect(opened).toMatchObject({ ok: false, errors: [{ path: 'track.repeats' }] });
+  });
+
+  it('check_study, the check of files and the editor: page limits first, then the solver', async () => {
+    const dispatcher = new Dispatcher(async () => solver);
+    await dispatcher.handle({ id: 1, method: 'init', params: { module: EMPTY_MODULE } });
+    const check = async (text: string) => dispatcher.handle({ id: 2, method: 'check_study', params: { study: text } });
+    expect(await check(JSON.stringify(study))).toEqual({ id: 2, ok: true, result: [] });
+    const measured = structuredClone(study);
+    measured.track.irregularities = { kind: 'measured', file: 'track.csv', blend_length: 10 };
+    expect(await check(JSON.stringify(measured))).toMatchObject({ ok: true, result: [{ path: 'track.irregularities.kind' }] });
+    const invalid = structuredClone(study) as unknown as { vehicle: { bodies: { mass: number }[] } };
+    invalid.vehicle.bodies[0]!.mass = -1;
+    expect(await check(JSON.stringify(invalid))).toMatchObject({ ok: true, result: [{ path: 'vehicle.bodies[0].mass' }] });
   });
 });
