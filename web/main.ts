@@ -241,12 +241,12 @@ async function openFragment(fragment: string): Promise<void> {
     await fallBack(error instanceof Error ? error.message : String(error));
     return;
   }
+  if (opened.evaluationsProblem) {
+    showMessage(`The evaluations in this link cannot be shown: ${opened.evaluationsProblem}. The study is shown without them.`);
+    return;
+  }
   if (link.evaluations) {
     // The evaluations go to the results view as they are: nothing is recomputed.
-    if (opened.evaluationsProblem) {
-      showMessage(`The evaluations in this link cannot be shown: ${opened.evaluationsProblem}. The study is shown without them.`);
-      return;
-    }
     publishSharedResults(sharedRecord(link, opened.design));
     ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
   }

@@ -58,6 +58,12 @@ export const MAX_REASON_CHARS = 80;
 export const MAX_FINISH_CHARS = 200;
 /** Longest weights text carried (the 16 × 2 weights of eq. 11 take about 700 characters). */
 export const MAX_WEIGHTS_CHARS = 8000;
+/**
+ * Most evaluations the page takes from a link (more are left out, the study is shown): the
+ * results view draws every one in the main thread (40 000 blocked it for 2.7 s in one task). The
+ * page itself writes at most the ~130–1 000 that fit in MAX_LINK_CHARS.
+ */
+export const MAX_LINK_EVALUATIONS = 2_000;
 /** Longest fragment (without '#') that still carries the evaluations. */
 export const MAX_LINK_CHARS = 32_000;
 /**

@@ -5,7 +5,7 @@
 // so that nothing the page does next with it can fail or take long where the first try did not.
 // Never throws: every failure is `{ ok: false, message, errors }`.
 
-import { checkEvaluations, decodeShare, type SharedLink } from '../web/share';
+import { MAX_LINK_EVALUATIONS, checkEvaluations, decodeShare, type SharedLink } from '../web/share';
 import { MAX_TRACK_ZONES, pageLimitErrors } from '../web/study-limits';
 import type { FieldError, StudyDesign } from './protocol';
 import type { SolverApi } from './dispatch';
@@ -47,6 +47,16 @@ export function openLink(solver: Solver, fragment: string): OpenedLink {
     const zones = Array.isArray(summary.zones) ? summary.zones.length : 0;
     if (zones > MAX_TRACK_ZONES) {
       return { ok: false, message: `its track has ${zones} zones, more than the ${MAX_TRACK_ZONES} this page draws`, errors: [] };
+    }
+    const count = link.evaluations?.length ?? 0;
+    if (count > MAX_LINK_EVALUATIONS) {
+      delete link.evaluations;
+      return {
+        ok: true,
+        link,
+        design,
+        evaluationsProblem: `the link holds ${count} evaluations, this page takes at most ${MAX_LINK_EVALUATIONS} from a link`,
+      };
     }
     const mismatch = link.evaluations ? checkEvaluations(link, design) : null;
     return { ok: true, link, design, evaluationsProblem: mismatch ? mismatch.message : null };

@@ -12,7 +12,8 @@ import { loadSolver } from '../../worker/load';
 import type { SolverApi } from '../../worker/dispatch';
 import { openLink } from '../../worker/open-link';
 import { openLinkInWorker } from '../../web/link-open';
-import { encodeStudy } from '../../web/share';
+import { MAX_LINK_EVALUATIONS, encodeShare, encodeStudy } from '../../web/share';
+import type { StudyRecord } from '../../web/records';
 import type { WorkerPort } from '../../web/solver';
 import { EMPTY_MODULE, LoopbackWorker } from './loopback';
 
@@ -114,5 +115,28 @@ describe('a link opened in its own worker', () => {
     const invalid = structuredClone(study) as unknown as { vehicle: { bodies: { mass: number }[] } };
     invalid.vehicle.bodies[0]!.mass = -1;
     expect(await check(JSON.stringify(invalid))).toMatchObject({ ok: true, result: [{ path: 'vehicle.bodies[0].mass' }] });
+  });
+
+  it('a link with more evaluations than the page takes keeps the study and leaves them out, saying why', () => {
+    const text = JSON.stringify(study);
+    const design = solver.study_design(text);
+    const evaluations = Array.from({ length: MAX_LINK_EVALUATIONS + 1 }, (_, id) => ({
+      id, role: 'glods' as const, x: design.original_x.slice(), f: id, dp: 1, nca: 1, speed: 40, penalty: 0, derailed: false,
+      derailment_reason: null, failed: null, cv_table: null, wall_ms: 1, steps: 1,
+    }));
+    const record: StudyRecord = {
+      key: 'k', name: 'n', study: text, design, weights: null, glods_state: null, evaluations, status: 'finished',
+      finish_message: null, workers: 1, created: 0, updated: 0,
+    };
+    const opened = openLink(solver, encodeShare(text, record, 1_000_000).fragment);
+    expect(opened.ok).toBe(true);
+    if (opened.ok) {
+      expect(opened.link.evaluations).toBeUndefined();
+      expect(opened.evaluationsProblem).toBe(`the link holds ${MAX_LINK_EVALUATIONS + 1} evaluations, this page takes at most ${MAX_LINK_EVALUATIONS} from a link`);
+    }
+    record.evaluations = evaluations.slice(0, MAX_LINK_EVALUATIONS);
+    const fits = openLink(solver, encodeShare(text, record, 1_000_000).fragment);
+    expect(fits).toMatchObject({ ok: true, evaluationsProblem: null });
+    if (fits.ok) expect(fits.link.evaluations).toHaveLength(MAX_LINK_EVALUATIONS);
   });
 });
