@@ -559,6 +559,8 @@ export class StudyRun {
       }
     }
     await this.write();
+    // A new run started while this was being stored (after a pause or cancel): nothing more here.
+    if (this.record !== record) return;
     publish(record);
     this.changed();
     this.pump();
@@ -608,6 +610,7 @@ export class StudyRun {
     record.glods_state = this.optimizer!.state_json();
     // Durable before the next value is told (the journal waits for this).
     await this.write();
+    if (this.record !== record) return;
     publish(record);
     this.changed();
     this.pump();
