@@ -10,6 +10,7 @@
 //!
 //! Units are SI throughout (m, N, s, rad, kg); profiles given in mm are converted at input.
 
+pub mod clock;
 pub mod contact;
 pub mod dynamics;
 pub mod glods;

@@ -62,8 +62,14 @@
 //! - flange climbing: a wheelset's lateral displacement beyond the shift at which the flange
 //!   tip stands over the gauge face, (gauge − flange_back_spacing)/2 − (flange-tip s − flange
 //!   back s) = 37.5 − 15 = 22.5 mm for S1002 on standard gauge;
-//! - a non-finite state or channel, a step-size collapse (step below `min_step`) or the step
-//!   budget exhausted (`max_steps_per_simulated_second`), so a run never hangs.
+//! - a non-finite state or channel, a step-size collapse (step below `min_step`), the step
+//!   budget exhausted (more than `step_budget_base` + `max_steps_per_simulated_second` · t
+//!   accepted and rejected steps by simulated time t, checked every [`BUDGET_CHECK_STEPS`]
+//!   steps: a stiff or light part that forces microsecond steps ends within a few thousand
+//!   steps, not after the whole run's allowance) or the wall-clock budget exhausted
+//!   (`max_wall_seconds` since the rolling start, [`crate::clock`]), so a run never hangs.
+//!   The wall clock is only compared, never fed into the run: a run that stays within it
+//!   records the same bits natively and as wasm.
 //!
 //! Determinism: everything here is arithmetic, `sqrt` and `libm`; a native and a wasm run
 //! take the same steps and record the same bits. (test `tests/simulate_golden.rs` + `tests/wasm_simulate.rs`:
@@ -212,6 +218,18 @@ pub enum SimulateError {
     Recording(#[from] RecordingError),
 }
 
+/// Default step budget per simulated second: about 7× the 1 200–1 500 steps per second of the
+/// paper's runs (hunting and flange contact included) and 50× the 200 of the largest step.
+pub const DEFAULT_STEPS_PER_SIMULATED_SECOND: f64 = 10_000.0;
+/// Default steps a run may take beyond the rate (1.5 s of the paper's run; its start needs no
+/// more than the rate).
+pub const DEFAULT_STEP_BUDGET_BASE: f64 = 2_000.0;
+/// Default wall-clock budget of one run, s: the longest run the study accepts (an hour
+/// simulated) takes about 4 min natively and as wasm at the measured 14 simulated s per s.
+pub const DEFAULT_MAX_WALL_SECONDS: f64 = 1_800.0;
+/// The run budgets are checked after every this many integrator steps.
+pub const BUDGET_CHECK_STEPS: usize = 200;
+
 /// Numerical settings of a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSettings {
@@ -225,8 +243,14 @@ pub struct SimulationSettings {
     pub unloaded_wheel_time: f64,
     /// Bandwidth ω of the speed control, rad/s.
     pub speed_control_bandwidth: f64,
-    /// Step budget per simulated second (the run ends as failed beyond it).
+    /// Step budget per simulated second: a run whose accepted and rejected steps exceed
+    /// `step_budget_base + max_steps_per_simulated_second · t` by simulated time t ends as
+    /// failed (the paper's runs take 1 200–1 500 per second).
     pub max_steps_per_simulated_second: f64,
+    /// Steps every run may take on top of the rate (the rolling start's transient).
+    pub step_budget_base: f64,
+    /// Wall-clock budget of one run from its rolling start, s (+∞: none).
+    pub max_wall_seconds: f64,
     /// Warm-start the contact search between evaluations (see [`WheelRailForces::warm_start`]).
     pub contact_warm_start: bool,
 }
@@ -247,7 +271,9 @@ impl Default for SimulationSettings {
             min_step: 1e-8,
             unloaded_wheel_time: 0.1,
             speed_control_bandwidth: 1.0,
-            max_steps_per_simulated_second: 100_000.0,
+            max_steps_per_simulated_second: DEFAULT_STEPS_PER_SIMULATED_SECOND,
+            step_budget_base: DEFAULT_STEP_BUDGET_BASE,
+            max_wall_seconds: DEFAULT_MAX_WALL_SECONDS,
             contact_warm_start: true,
         }
     }
@@ -574,8 +600,15 @@ pub enum DerailmentReason {
     NonFinite { message: String },
     /// The step size fell below the minimum.
     StepSizeCollapse { message: String },
-    /// More steps than the budget allows.
-    StepBudget { steps: u64, budget: u64 },
+    /// More steps than the budget allows by this simulated time.
+    StepBudget {
+        steps: u64,
+        budget: u64,
+        base: u64,
+        per_simulated_second: f64,
+    },
+    /// The run's wall-clock budget is spent.
+    WallClock { seconds: f64, budget_s: f64 },
 }
 
 impl std::fmt::Display for DerailmentReason {
@@ -603,9 +636,18 @@ impl std::fmt::Display for DerailmentReason {
             DerailmentReason::StepSizeCollapse { message } => {
                 write!(f, "numerical failure: {message}")
             }
-            DerailmentReason::StepBudget { steps, budget } => write!(
+            DerailmentReason::StepBudget {
+                steps,
+                budget,
+                base,
+                per_simulated_second,
+            } => write!(
                 f,
-                "numerical failure: {steps} steps exceed the budget of {budget} for this run"
+                "step budget exhausted: {steps} steps exceed the {budget} allowed so far ({base} + {per_simulated_second} per simulated second); the step size collapsed (a stiff or very light part?)"
+            ),
+            DerailmentReason::WallClock { seconds, budget_s } => write!(
+                f,
+                "wall-clock budget exhausted: {seconds:.1} s spent, the budget is {budget_s} s"
             ),
         }
     }
@@ -855,7 +897,9 @@ pub struct Simulation {
     start_distance: f64,
     derailment: Option<Derailment>,
     finished: bool,
-    step_budget: u64,
+    /// `step_budget_base`, `max_steps_per_simulated_second`.
+    step_budget: (f64, f64),
+    wall_budget: Option<crate::clock::WallBudget>,
     equilibrium: Option<EquilibriumSummary>,
     extra_rhs: u64,
 }
@@ -1040,7 +1084,8 @@ impl StaticStart {
             start_distance: 0.0,
             derailment,
             finished,
-            step_budget: 0,
+            step_budget: (0.0, 0.0),
+            wall_budget: None,
             equilibrium,
             extra_rhs,
             system,
@@ -1111,22 +1156,44 @@ impl StaticStart {
         simulation.integrator = Some(integrator);
         simulation.end_time = end_time;
         simulation.start_distance = start_distance;
-        simulation.step_budget = (end_time * settings.max_steps_per_simulated_second) as u64 + 1000;
+        simulation.step_budget = (
+            settings.step_budget_base,
+            settings.max_steps_per_simulated_second,
+        );
+        simulation.wall_budget = Some(crate::clock::WallBudget::start(settings.max_wall_seconds));
         Ok(simulation)
     }
 }
 
 impl Simulation {
     /// Advances by at most `max_steps` integrator steps; returns the progress fraction in
-    /// [0, 1] (1 when the run has ended, completed or derailed).
+    /// [0, 1] (1 when the run has ended, completed or derailed). The step and wall-clock
+    /// budgets are checked every [`BUDGET_CHECK_STEPS`] steps (the steps taken do not depend
+    /// on how a run is split into calls).
     pub fn advance(&mut self, max_steps: usize) -> f64 {
+        let mut remaining = max_steps;
+        loop {
+            let chunk = remaining.min(BUDGET_CHECK_STEPS);
+            remaining -= chunk;
+            self.advance_chunk(chunk);
+            if self.finished || remaining == 0 {
+                break;
+            }
+        }
+        self.progress()
+    }
+
+    fn advance_chunk(&mut self, max_steps: usize) {
         if self.finished {
-            return 1.0;
+            return;
         }
         let Some(integrator) = self.integrator.as_mut() else {
             self.finished = true;
-            return 1.0;
+            return;
         };
+        let (budget_base, budget_rate) = self.step_budget;
+        let start_time = self.start_time;
+        let wall_budget = self.wall_budget;
         let recorder = &mut self.recorder;
         let mut detected: Option<(DerailmentReason, f64, f64)> = None;
         let mut sink =
@@ -1150,14 +1217,32 @@ impl Simulation {
             }
             Ok(Progress::Running { .. }) => {
                 let steps = integrator.stats().steps + integrator.stats().rejected_steps;
-                (steps > self.step_budget).then_some((
-                    DerailmentReason::StepBudget {
-                        steps,
-                        budget: self.step_budget,
-                    },
-                    distance,
-                    time,
-                ))
+                let allowed = budget_base + budget_rate * (time - start_time).max(0.0);
+                if !(steps as f64 <= allowed) {
+                    Some((
+                        DerailmentReason::StepBudget {
+                            steps,
+                            budget: allowed as u64,
+                            base: budget_base as u64,
+                            per_simulated_second: budget_rate,
+                        },
+                        distance,
+                        time,
+                    ))
+                } else {
+                    wall_budget.and_then(|wall| {
+                        wall.exceeded().map(|seconds| {
+                            (
+                                DerailmentReason::WallClock {
+                                    seconds,
+                                    budget_s: wall.limit_s(),
+                                },
+                                distance,
+                                time,
+                            )
+                        })
+                    })
+                }
             }
             Ok(Progress::Stopped { .. }) => detected.take(),
             Err(IntegrateError::StepSizeCollapse { .. }) | Err(IntegrateError::Settings(_)) => {
@@ -1188,7 +1273,6 @@ impl Simulation {
             });
             self.finished = true;
         }
-        self.progress()
     }
 
     /// Runs to the end (completed or derailed), in chunks of `chunk` steps.

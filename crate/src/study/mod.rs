@@ -56,6 +56,7 @@
 mod contact_model;
 mod default;
 pub mod design;
+pub mod limits;
 pub mod report;
 pub mod schema;
 pub mod validate;

@@ -72,7 +72,12 @@ impl Collector {
 
 /// Every violation of the schema's rules, in document order; empty when the study is valid.
 pub fn validate(study: &Study) -> Vec<FieldError> {
-    let mut c = Collector { errors: Vec::new() };
+    // Sizes first: a document beyond a count bound is not checked any further.
+    let (bounds, too_large) = super::limits::check(study);
+    if too_large {
+        return bounds;
+    }
+    let mut c = Collector { errors: bounds };
     if study.schema != SCHEMA_VERSION {
         c.push(
             "schema",

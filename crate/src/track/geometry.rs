@@ -86,6 +86,43 @@ const GAUSS_WEIGHTS: [f64; 6] = [
 /// Largest heading change between two quadrature knots of a clothoid, rad.
 const MAX_KNOT_HEADING_CHANGE: f64 = 0.05;
 
+/// Quadrature knots of one clothoid from curvature κ0 to κ1 over `length` m (as
+/// [`Centreline::new`] lays them out), in f64 so that 1e308 m gives +∞, not a wrapped count.
+fn clothoid_knots(curvature0: f64, curvature1: f64, length: f64) -> f64 {
+    let heading_change =
+        curvature0.abs() * length + 0.5 * (curvature1 - curvature0).abs() * length;
+    libm::ceil(heading_change / MAX_KNOT_HEADING_CHANGE).max(1.0) + 1.0
+}
+
+/// The quadrature knots [`Centreline::new`] would store for `sections` repeated `repeats`
+/// times, computed in O(sections) without laying anything out (Track::build refuses a
+/// layout beyond its limit before allocating). NaN or +∞ for invalid or absurd input.
+pub fn knot_count(sections: &[Section], repeats: u32) -> f64 {
+    // The first repetition starts from a straight track; the later ones from the last section.
+    let repetition = |mut curvature: f64| {
+        let mut knots = 0.0;
+        for section in sections {
+            let length = section.length().max(0.0);
+            let (k0, k1) = match *section {
+                Section::Tangent { .. } => (0.0, 0.0),
+                Section::Transition { end_curvature, .. } => (curvature, end_curvature),
+                Section::Curve { curvature: k, .. } => (k, k),
+            };
+            if length > 0.0 && k1 != k0 {
+                knots += clothoid_knots(k0, k1, length);
+            }
+            curvature = k1;
+        }
+        (knots, curvature)
+    };
+    if repeats == 0 {
+        return 0.0;
+    }
+    let (first, end) = repetition(0.0);
+    let (later, _) = repetition(end);
+    first + later * f64::from(repeats - 1)
+}
+
 /// One unrolled segment of the centreline.
 #[derive(Debug, Clone)]
 struct Segment {

@@ -54,6 +54,13 @@ pub enum TrackError {
     /// The synthesis grid would be too large.
     #[error("irregularity synthesis would need {points} grid points (limit {limit}); raise wavelength_min or shorten the track")]
     GridTooLarge { points: usize, limit: usize },
+    /// The layout would be too large to hold (checked before it is laid out).
+    #[error("the layout would need {count:.3e} {what}; the limit is {limit:.3e}")]
+    TooLarge {
+        what: &'static str,
+        count: f64,
+        limit: f64,
+    },
     /// The layout has no length.
     #[error("the track has no sections of positive length")]
     Empty,
@@ -91,6 +98,13 @@ pub struct TrackFrame {
     pub lateral: [f64; 3],
     pub normal: [f64; 3],
 }
+
+/// Most segments of a laid-out centreline (sections × repeats, ~150 bytes each).
+pub const MAX_SEGMENTS: f64 = 100_000.0;
+/// Most clothoid quadrature knots of a centreline (16 bytes each: 64 MB). A transition's knots
+/// grow with its heading change, one per 0.05 rad; 100 km of track at the largest curvature
+/// the study accepts (0.1 1/m) needs 2·10⁵.
+pub const MAX_CLOTHOID_KNOTS: f64 = 4_000_000.0;
 
 /// The D1 wavelength band of EN 13848 (3–25 m).
 pub const D1_BAND: (f64, f64) = (3.0, 25.0);
@@ -137,6 +151,22 @@ impl Track {
                     reason: "must be > 0",
                 });
             }
+        }
+        let segments = definition.sections.len() as f64 * f64::from(definition.repeats);
+        if !(segments <= MAX_SEGMENTS) {
+            return Err(TrackError::TooLarge {
+                what: "segments (sections × repeats)",
+                count: segments,
+                limit: MAX_SEGMENTS,
+            });
+        }
+        let knots = geometry::knot_count(&definition.sections, definition.repeats);
+        if !(knots <= MAX_CLOTHOID_KNOTS) {
+            return Err(TrackError::TooLarge {
+                what: "clothoid quadrature knots (a transition this long)",
+                count: knots,
+                limit: MAX_CLOTHOID_KNOTS,
+            });
         }
         let centreline = Centreline::new(&definition.sections, definition.repeats);
         if !(centreline.length() > 0.0) {
