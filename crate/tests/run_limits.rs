@@ -261,3 +261,35 @@ fn a_run_past_its_wall_clock_budget_ends_with_that_reason() {
     // Checked every few hundred steps, not at the end of the chunk of a million.
     assert!(simulation.summary().steps <= 200, "{}", simulation.summary().steps);
 }
+
+#[test]
+fn the_study_run_budget_sets_the_step_rate_of_its_runs_and_is_bounded() {
+    let mut study = light_carbody_study();
+    study.run.budget = Some(study::RunBudget {
+        steps_per_simulated_second: Some(1e9),
+        wall_seconds: Some(f64::NAN),
+    });
+    let (errors, _) = errors_of(&study);
+    find(&errors, "run.budget.steps_per_simulated_second");
+    find(&errors, "run.budget.wall_seconds");
+    // A tighter rate than the default ends the light carbody's run sooner; the reason names it.
+    study.run.budget = Some(study::RunBudget {
+        steps_per_simulated_second: Some(200.0),
+        wall_seconds: None,
+    });
+    assert_eq!(study::validate(&study), vec![]);
+    let text = study::to_json(&study);
+    assert!(text.contains("\"steps_per_simulated_second\": 200.0"), "{text}");
+    assert_eq!(study::parse_study(&text).expect("round trip"), study);
+    let scenario = Scenario::build(&study, None, &|_| Err("no files".into())).expect("scenario");
+    let mut simulation =
+        Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
+    simulation.run_to_end(2000);
+    match &simulation.derailment().expect("ended early").reason {
+        DerailmentReason::StepBudget {
+            per_simulated_second,
+            ..
+        } => assert_eq!(*per_simulated_second, 200.0),
+        other => panic!("expected the step budget, got {other:?}"),
+    }
+}

@@ -107,10 +107,22 @@ pub struct EquilibriumReport {
     pub rhs_evaluations: usize,
 }
 
+/// Most free unknowns of a static equilibrium: six per body of the largest vehicle a study
+/// may have (64 bodies, `study::limits::MAX_BODIES`); the dense Jacobian is then 1.2 MB, and
+/// each of its columns costs two right-hand sides.
+pub const MAX_EQUILIBRIUM_UNKNOWNS: usize = 6 * 64;
+
 /// A failed equilibrium solve, with the values that made it fail.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum EquilibriumError<E: std::error::Error + 'static> {
+    /// More free unknowns than the dense Jacobian may have (checked before it is allocated).
+    #[error("equilibrium: {unknowns} free unknowns would need a dense Jacobian of {jacobian_bytes:.3e} bytes; the limit is {limit} unknowns")]
+    TooManyUnknowns {
+        unknowns: usize,
+        limit: usize,
+        jacobian_bytes: f64,
+    },
     #[error("equilibrium: the force model failed: {0}")]
     RightHandSide(#[source] E),
     #[error("equilibrium: state has {actual} components, the model needs {expected}")]
@@ -272,6 +284,13 @@ pub fn solve_static_equilibrium<E: ExternalForces>(
     }
     let unknowns = selection.unknowns();
     let n = unknowns.len();
+    if n > MAX_EQUILIBRIUM_UNKNOWNS {
+        return Err(EquilibriumError::TooManyUnknowns {
+            unknowns: n,
+            limit: MAX_EQUILIBRIUM_UNKNOWNS,
+            jacobian_bytes: (n as f64) * (n as f64) * 8.0,
+        });
+    }
     let mut work = Workspace {
         derivative: vec![0.0; expected],
         evaluations: 0,

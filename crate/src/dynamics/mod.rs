@@ -24,7 +24,7 @@ pub mod wheelset;
 
 pub use equilibrium::{
     solve_static_equilibrium, DofSelection, EquilibriumError, EquilibriumReport,
-    EquilibriumSettings,
+    EquilibriumSettings, MAX_EQUILIBRIUM_UNKNOWNS,
 };
 pub use frame::{ReferenceFrame, RelativeMotion};
 pub use state::{BodyState, StateTolerances, BODY_STATE_LEN};

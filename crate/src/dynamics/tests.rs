@@ -547,6 +547,49 @@ fn equilibrium_reports_an_unconstrained_degree_of_freedom() {
 }
 
 #[test]
+fn an_equilibrium_of_50_000_loose_bodies_is_refused_before_its_jacobian_is_allocated() {
+    // (3 · 50 000)² · 8 bytes = 180 GB with three free unknowns per body.
+    let mut model = body_on_four_springs(200.0e3, 0.745);
+    for index in 0..50_000 {
+        model.bodies.push(RigidBody::at_rest(
+            &format!("loose_{index}"),
+            10.0,
+            Vector3::new(1.0, 1.0, 1.0),
+            Vector3::new(0.0, 0.0, 3.0),
+        ));
+    }
+    let n = model.bodies.len();
+    let mut system = MultibodySystem::new(model, NoExternalForces).unwrap();
+    let mut state = system.initial_state();
+    let mut selection = DofSelection::all_free(n);
+    for body in 0..n {
+        selection.fix(body, 0).fix(body, 1).fix(body, 5);
+    }
+    let start = std::time::Instant::now();
+    let error = solve_static_equilibrium(
+        &mut system,
+        0.0,
+        &mut state,
+        &selection,
+        &EquilibriumSettings::for_weight(2e5),
+    )
+    .unwrap_err();
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    match error {
+        EquilibriumError::TooManyUnknowns {
+            unknowns,
+            limit,
+            jacobian_bytes,
+        } => {
+            assert_eq!(unknowns, 3 * n);
+            assert_eq!(limit, MAX_EQUILIBRIUM_UNKNOWNS);
+            assert!(jacobian_bytes > 1.8e11, "{jacobian_bytes}");
+        }
+        other => panic!("expected TooManyUnknowns, got {other}"),
+    }
+}
+
+#[test]
 fn equilibrium_reports_non_convergence() {
     let mut system =
         MultibodySystem::new(body_on_four_springs(200.0e3, 0.745), NoExternalForces).unwrap();

@@ -299,6 +299,8 @@ pub struct Scenario {
     /// Lateral offset of the whole vehicle from the centred placement, m (0 for a study run;
     /// a free wheelset released with an offset for Klingel's test).
     pub initial_lateral_offset: f64,
+    /// The study's `run.budget`, which overrides the settings' budget (None: the settings').
+    pub budget: Option<study::RunBudget>,
 }
 
 /// Applies design point `x` to a copy of `study` (module docs, Table 6 semantics).
@@ -436,7 +438,7 @@ impl Scenario {
         let x = x
             .map(<[f64]>::to_vec)
             .unwrap_or_else(|| current_design_point(&applied));
-        Scenario::from_parts(
+        let mut scenario = Scenario::from_parts(
             applied.name.clone(),
             vehicle,
             contact,
@@ -446,7 +448,9 @@ impl Scenario {
             applied.run.output_rate_hz,
             drive_reaction,
             x,
-        )
+        )?;
+        scenario.budget = applied.run.budget;
+        Ok(scenario)
     }
 
     /// A scenario from plain models (any vehicle with at least one wheelset); places the
@@ -551,6 +555,7 @@ impl Scenario {
             drive_reaction,
             x,
             initial_lateral_offset: 0.0,
+            budget: None,
         })
     }
 }
@@ -950,6 +955,7 @@ pub struct StaticStart {
     track_length: f64,
     flange_limit: f64,
     output_rate_hz: f64,
+    budget: Option<study::RunBudget>,
 }
 
 impl StaticStart {
@@ -964,6 +970,7 @@ impl StaticStart {
             output_rate_hz,
             drive_reaction,
             initial_lateral_offset,
+            budget,
             ..
         } = scenario;
         for body in vehicle.bodies.iter_mut() {
@@ -1019,6 +1026,7 @@ impl StaticStart {
             track_length,
             flange_limit,
             output_rate_hz,
+            budget,
         };
         let solved = solve_static_equilibrium(
             &mut simulation.system,
@@ -1071,7 +1079,7 @@ impl StaticStart {
     /// The rest of [`Simulation::new`] at `speed` (module docs: the rolling start, the speed
     /// control, the integrator); a start without equilibrium gives a run that ended at once.
     pub fn roll(self, speed: f64, settings: &SimulationSettings) -> Result<Simulation, SimulateError> {
-        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz } = self;
+        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz, budget } = self;
         let finished = derailment.is_some();
         let mut simulation = Simulation {
             name,
@@ -1156,11 +1164,14 @@ impl StaticStart {
         simulation.integrator = Some(integrator);
         simulation.end_time = end_time;
         simulation.start_distance = start_distance;
-        simulation.step_budget = (
-            settings.step_budget_base,
-            settings.max_steps_per_simulated_second,
-        );
-        simulation.wall_budget = Some(crate::clock::WallBudget::start(settings.max_wall_seconds));
+        let rate = budget
+            .and_then(|b| b.steps_per_simulated_second)
+            .unwrap_or(settings.max_steps_per_simulated_second);
+        let wall = budget
+            .and_then(|b| b.wall_seconds)
+            .unwrap_or(settings.max_wall_seconds);
+        simulation.step_budget = (settings.step_budget_base, rate);
+        simulation.wall_budget = Some(crate::clock::WallBudget::start(wall));
         Ok(simulation)
     }
 }

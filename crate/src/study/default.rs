@@ -352,6 +352,7 @@ pub fn default_study() -> Study {
         run: Run {
             nca: 0.5,
             output_rate_hz: 200.0,
+            budget: None,
             speed_reference: SpeedReference::CurveSection { section: 2 },
         },
         homologation: Homologation {

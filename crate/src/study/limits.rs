@@ -55,6 +55,11 @@ pub const MAX_SIMULATED_TIME_S: f64 = 3_600.0;
 /// the CSV export copies it; the paper's run records 4 MB, an hour at 200 Hz with the paper's
 /// 44 channels 270 MB.
 pub const MAX_RECORDING_BYTES: f64 = 5e8;
+/// Range of `run.budget.steps_per_simulated_second`: at least the 200 of the largest step
+/// (5 ms), at most 10⁶ (an hour simulated would then be 3.6·10⁹ steps, days of computing).
+pub const BUDGET_STEPS_PER_SECOND_RANGE: (f64, f64) = (200.0, 1e6);
+/// Largest `run.budget.wall_seconds` (a day): a budget is an end, not an open door.
+pub const MAX_BUDGET_WALL_SECONDS: f64 = 86_400.0;
 /// Steps per simulated second measured on the paper's runs (1 200–1 500, rejected steps
 /// included): the estimate of a run's steps in the messages, not a bound.
 pub const TYPICAL_STEPS_PER_SIMULATED_SECOND: f64 = 1_500.0;
@@ -298,6 +303,25 @@ pub fn check(study: &Study) -> (Vec<FieldError>, bool) {
                 }
             ),
         );
+    }
+    if let Some(budget) = &study.run.budget {
+        let (low, high) = BUDGET_STEPS_PER_SECOND_RANGE;
+        if let Some(rate) = budget.steps_per_simulated_second {
+            if !(rate >= low && rate <= high) {
+                push(
+                    "run.budget.steps_per_simulated_second".into(),
+                    format!("must be between {} and {} (got {rate})", number(low), number(high)),
+                );
+            }
+        }
+        if let Some(wall) = budget.wall_seconds {
+            if !(wall > 0.0 && wall <= MAX_BUDGET_WALL_SECONDS) {
+                push(
+                    "run.budget.wall_seconds".into(),
+                    format!("must be > 0 and at most {MAX_BUDGET_WALL_SECONDS} s (got {wall})"),
+                );
+            }
+        }
     }
     if let Some(((low, low_path), (high, high_path))) = speed_range(study) {
         if !(low >= MIN_SPEED_MPS) {

@@ -7,6 +7,7 @@
 //!
 //! - [`schema`]: the serde structures (unknown fields are errors);
 //! - [`validate`](validate::validate): every rule, every error with its field path;
+//! - [`limits`]: the bounds on every size that drives work or memory, with the implied costs;
 //! - [`default_study`], [`scenario_study`]: the paper's study and the scenarios T1–T6;
 //! - [`variant_study`]: the paper's study with one open reading changed ([`VARIANTS`]);
 //! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
@@ -36,7 +37,8 @@
 //!                   right_vertical_mm, blend_length}
 //!                | {kind: synthetic, spectrum: erri_b176_low|erri_b176_high|fra_1..fra_6, seed,
 //!                   wavelength_min, wavelength_max, blend_length} },
-//!   "run": { nca, output_rate_hz, speed_reference: {kind: curve_section, section} },
+//!   "run": { nca, output_rate_hz, speed_reference: {kind: curve_section, section},
+//!            budget?: {steps_per_simulated_second?, wall_seconds?} },
 //!   "homologation": { quantities: [{i, name, channel, filter: {kind: low_pass, cutoff_hz, poles}
 //!                       | {kind: band_pass, low_hz, high_hz, poles}, statistic:
 //!                       {kind: max_abs_percentiles, low_percent, high_percent} | {kind: rms}

@@ -356,6 +356,23 @@ pub struct Run {
     /// Reporting frequency of the recorded channels, Hz (200 Hz, §3.1).
     pub output_rate_hz: f64,
     pub speed_reference: SpeedReference,
+    /// The budget of every run of the study; absent: the defaults of
+    /// `simulate::SimulationSettings` (10 000 steps per simulated second, 1 800 s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<RunBudget>,
+}
+
+/// The step and wall-clock budget of a run (`study::limits` bounds the values). A run beyond
+/// either ends as a failed run with the reason (an evaluation with f = +∞, like a derailment).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunBudget {
+    /// Accepted and rejected steps allowed per simulated second (on top of a fixed 2 000).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps_per_simulated_second: Option<f64>,
+    /// Wall-clock seconds one run may take from its rolling start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_seconds: Option<f64>,
 }
 
 // ---------------------------------------------------------------------------------------------
