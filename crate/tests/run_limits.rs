@@ -293,3 +293,25 @@ fn the_study_run_budget_sets_the_step_rate_of_its_runs_and_is_bounded() {
         other => panic!("expected the step budget, got {other:?}"),
     }
 }
+
+#[test]
+fn a_run_on_a_plain_model_track_of_1e7_m_is_refused_before_it_records() {
+    let mut study = default_study();
+    study.track.repeats = 1;
+    let mut scenario =
+        Scenario::build(&study, None, &|_| Err("no files".into())).expect("scenario");
+    scenario.track = Track::build(&TrackDefinition {
+        sections: vec![Section::Tangent { length: 1e7 }],
+        repeats: 1,
+        gauge: 1.435,
+        rail_cant: (1.0f64 / 40.0).atan(),
+        irregularities: IrregularitySpec::None,
+    })
+    .expect("a straight track needs no knots");
+    let error = match Simulation::new(scenario, &SimulationSettings::default()) {
+        Err(error) => error.to_string(),
+        Ok(_) => panic!("a 1e7 m run was accepted"),
+    };
+    assert!(error.starts_with("track: the run would simulate 2.7"), "{error}");
+    assert!(error.contains("the limits are 3600 s"), "{error}");
+}

@@ -1144,6 +1144,23 @@ impl StaticStart {
         if !(end_time > 0.0) {
             return Err(SimulateError::Model { field: "track".into(), message: format!("the vehicle reference stands at {start_distance} m, beyond the track end {track_length} m") });
         }
+        // The study's limits hold for runs built from plain models too (the stability runs'
+        // tracks, a caller's own): refused here, before anything is recorded.
+        let columns = simulation.recorder.names.len() as f64 + 3.0;
+        let recording_bytes = end_time * output_rate_hz * columns * 8.0;
+        if !(end_time <= study::limits::MAX_SIMULATED_TIME_S
+            && recording_bytes <= study::limits::MAX_RECORDING_BYTES)
+        {
+            return Err(SimulateError::Model {
+                field: "track".into(),
+                message: format!(
+                    "the run would simulate {end_time:.3e} s at {speed} m/s and record {:.3e} bytes; the limits are {} s and {:.0e} bytes",
+                    recording_bytes,
+                    study::limits::MAX_SIMULATED_TIME_S,
+                    study::limits::MAX_RECORDING_BYTES
+                ),
+            });
+        }
         let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
         dopri.max_step = settings.max_step;
         dopri.min_step = settings.min_step;

@@ -383,6 +383,13 @@ fn overturning_run_ends_as_derailed_with_a_reason() {
         cant: 0.0,
         direction: CurveDirection::Left,
     };
+    // Without cant the NCA variable's lower bound 0 would give V = 0, which the study's
+    // speed bound refuses; this run is at NCA 3 anyway.
+    for variable in &mut study.design_variables {
+        if variable.kind == crate::study::DesignVariableKind::Nca {
+            variable.lower = Some(0.5);
+        }
+    }
     let mut sim = simulation(&study, &SimulationSettings::default());
     sim.run_to_end(500);
     let summary = sim.summary();
