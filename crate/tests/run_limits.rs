@@ -315,3 +315,21 @@ fn a_run_on_a_plain_model_track_of_1e7_m_is_refused_before_it_records() {
     assert!(error.starts_with("track: the run would simulate 2.7"), "{error}");
     assert!(error.contains("the limits are 3600 s"), "{error}");
 }
+
+#[test]
+fn an_nca_giving_more_than_170_m_per_s_is_refused() {
+    let mut study = default_study();
+    // R = 100 km with the paper's cant: NCA 3 m/s² is 620 m/s.
+    let TrackSection::Transition { end_curvature, .. } = &mut study.track.sections[1] else {
+        panic!("transition");
+    };
+    *end_curvature = 1e-5;
+    let TrackSection::Curve { radius, .. } = &mut study.track.sections[2] else {
+        panic!("curve");
+    };
+    *radius = 1e5;
+    study.run.nca = 3.0;
+    let (errors, _) = errors_of(&study);
+    let error = find(&errors, "run.nca");
+    assert!(error.message.contains("the highest is 170 m/s"), "{error}");
+}
