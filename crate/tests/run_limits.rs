@@ -85,10 +85,10 @@ fn a_tangent_of_1e7_m_is_refused_with_the_simulated_time_and_recording_it_implie
     let (errors, seconds) = errors_of(&study);
     let error = find(&errors, "track.sections[0].length");
     // 1e7 m at V(NCA 0) = 29.3 m/s (the NCA variable's lower bound) is 3.4e5 s simulated, 68
-    // million samples of 47 columns: 25.7 GB.
+    // million samples of 39 columns (36 channels, s, t, zone): 21.3 GB.
     assert!(error.message.contains("would simulate 3.4"), "{error}");
     assert!(error.message.contains("e5 s at 29.3 m/s"), "{error}");
-    assert!(error.message.contains(" GB"), "{error}");
+    assert!(error.message.contains("record 21.3 GB"), "{error}");
     assert!(seconds < 1.0, "validation took {seconds} s");
 }
 

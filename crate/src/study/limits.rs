@@ -52,8 +52,8 @@ pub const MAX_SPEED_MPS: f64 = 170.0;
 pub const MAX_SIMULATED_TIME_S: f64 = 3_600.0;
 /// Largest recording of one run, bytes: samples × (channels + s, t, zone) × 8. The page holds
 /// it in a wasm32 heap of at most 4 GB, where a growing vector briefly needs twice its size and
-/// the CSV export copies it; the paper's run records 4 MB, an hour at 200 Hz with the paper's
-/// 44 channels 270 MB.
+/// the CSV export copies it; the paper's run records 3.4 MB, an hour at 200 Hz with the paper's
+/// 36 channels 225 MB.
 pub const MAX_RECORDING_BYTES: f64 = 5e8;
 /// Range of `run.budget.steps_per_simulated_second`: at least the 200 of the largest step
 /// (5 ms), at most 10⁶ (an hour simulated would then be 3.6·10⁹ steps, days of computing).
