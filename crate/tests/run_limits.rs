@@ -63,7 +63,7 @@ fn the_track_builder_refuses_a_1e308_m_transition_instead_of_laying_out_its_knot
     match result {
         Err(TrackError::TooLarge { what, count, limit }) => {
             assert!(what.contains("knots"), "{what}");
-            assert!(!(count <= limit), "{count} ≤ {limit}");
+            assert!(count > limit || count.is_nan(), "{count} ≤ {limit}");
         }
         other => panic!("expected TooLarge, got {:?}", other.map(|t| t.length())),
     }
