@@ -98,6 +98,9 @@ pub enum ObjectiveError {
     BadSpeed { nca: f64, speed: f64 },
     #[error("NCA {nca} m/s²: must be finite")]
     BadNca { nca: f64 },
+    /// A completed run whose score is not a number: `what` names the value that made it so.
+    #[error("{what} = {value} is not a finite number, so f is undefined")]
+    NotFinite { what: String, value: f64 },
 }
 
 /// w_ij of eq. (11): `values[i−1] = [w_i1, w_i2]`, and each quantity's group.
@@ -436,6 +439,16 @@ pub fn score_with_stability(
             linear_stability,
         }),
         RunOutcome::Completed(table) => {
+            for row in &table.rows {
+                for (j, cell) in [(1, &row.tangent), (2, &row.curve)] {
+                    if !cell.value.is_finite() {
+                        return Err(ObjectiveError::NotFinite {
+                            what: format!("CV_{},{j} ({}, channel {})", row.i, row.quantity.name, row.quantity.channel),
+                            value: cell.value,
+                        });
+                    }
+                }
+            }
             let performance = dynamic_performance(&table, weights, settings)?;
             let p = match &linear_stability {
                 None => penalty(&table),
@@ -445,6 +458,11 @@ pub fn score_with_stability(
                 }
             };
             let f = settings.mu * performance.dp - (1.0 - settings.mu) * nca + p * c;
+            for (what, value) in [("DP", performance.dp), ("P", p), ("C", c), ("f", f)] {
+                if !value.is_finite() {
+                    return Err(ObjectiveError::NotFinite { what: what.into(), value });
+                }
+            }
             Ok(Evaluation {
                 x,
                 f,

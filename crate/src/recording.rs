@@ -143,7 +143,8 @@ impl Default for ReadOptions<'_> {
     }
 }
 
-fn valid_channel_name(name: &str) -> bool {
+/// Whether `name` can be a column of the channels CSV (no commas, quotes, line breaks, …).
+pub fn valid_channel_name(name: &str) -> bool {
     !name.is_empty()
         && name.trim() == name
         && !name.contains([',', '"', '\n', '\r'])

@@ -258,6 +258,7 @@ pub fn equivalent_conicity(
         return Err(ContactError::OutOfRange {
             field: "amplitude",
             value: amplitude,
+            range: "> 0 and < 0.05 m",
         });
     }
     // ψ_k = 2π(k + ½)/N; sin ψ is the same for k and N/2 − 1 − k, so one quarter of each

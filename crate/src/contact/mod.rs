@@ -139,8 +139,9 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum ContactError {
-    #[error("{field}: {value} is out of range")]
-    OutOfRange { field: &'static str, value: f64 },
+    /// `range` states what the model accepts (e.g. "> 1e9 and < 1e13 Pa").
+    #[error("{field}: {value} is out of range (the model accepts {range})")]
+    OutOfRange { field: &'static str, value: f64, range: &'static str },
     #[error("no contact found between wheel and rail at lateral shift {lateral_shift_mm} mm (the wheel is off the rail)")]
     NoContact { lateral_shift_mm: f64 },
     #[error("wheelset rest position did not converge at lateral shift {lateral_shift_mm} mm (gap left {left_gap_m} m, right {right_gap_m} m)")]

@@ -330,7 +330,8 @@ fn bad_contact_parameters_are_refused() {
         error,
         ContactError::OutOfRange {
             field: "track_gauge",
-            value: 1.2
+            value: 1.2,
+            range: "above the flange back spacing and < 2 m"
         }
     );
     let settings = ContactSettings {
@@ -344,7 +345,7 @@ fn bad_contact_parameters_are_refused() {
         settings,
     )
     .unwrap_err();
-    assert_eq!(error.to_string(), "poisson_ratio: 0.7 is out of range");
+    assert_eq!(error.to_string(), "poisson_ratio: 0.7 is out of range (the model accepts 0 … 0.5)");
 }
 
 /// The drawn view puts each wheel on its rail: at the rest position the touching candidate's

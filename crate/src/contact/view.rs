@@ -38,6 +38,7 @@ pub fn contact_geometry_view(
         return Err(ContactError::OutOfRange {
             field: "lateral_shift",
             value: lateral_shift,
+            range: "|y| ≤ 0.02 m",
         });
     }
     let rest = rigid_rest_position(model, lateral_shift, 0.0, RollMode::Free)?;

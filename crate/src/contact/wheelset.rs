@@ -67,18 +67,18 @@ impl ContactSettings {
     }
 
     fn validate(&self) -> Result<(), ContactError> {
-        let checks: [(&'static str, f64, bool); 7] = [
-            ("friction", self.friction, self.friction >= 0.0 && self.friction <= 2.0),
-            ("youngs_modulus", self.youngs_modulus, self.youngs_modulus > 1e9 && self.youngs_modulus < 1e13),
-            ("poisson_ratio", self.poisson_ratio, self.poisson_ratio >= 0.0 && self.poisson_ratio <= 0.5),
-            ("restitution", self.restitution, self.restitution >= 0.0 && self.restitution <= 1.0),
-            ("reference_indentation_rate", self.reference_indentation_rate, self.reference_indentation_rate > 0.0),
-            ("minimum_rolling_speed", self.minimum_rolling_speed, self.minimum_rolling_speed > 0.0),
-            ("creep_coefficient_factor", self.creep_coefficient_factor, self.creep_coefficient_factor > 0.0 && self.creep_coefficient_factor <= 1.0),
+        let checks: [(&'static str, f64, bool, &'static str); 7] = [
+            ("friction", self.friction, self.friction >= 0.0 && self.friction <= 2.0, "0 … 2"),
+            ("youngs_modulus", self.youngs_modulus, self.youngs_modulus > 1e9 && self.youngs_modulus < 1e13, "> 1e9 and < 1e13 Pa"),
+            ("poisson_ratio", self.poisson_ratio, self.poisson_ratio >= 0.0 && self.poisson_ratio <= 0.5, "0 … 0.5"),
+            ("restitution", self.restitution, self.restitution >= 0.0 && self.restitution <= 1.0, "0 … 1"),
+            ("reference_indentation_rate", self.reference_indentation_rate, self.reference_indentation_rate > 0.0, "> 0 m/s"),
+            ("minimum_rolling_speed", self.minimum_rolling_speed, self.minimum_rolling_speed > 0.0, "> 0 m/s"),
+            ("creep_coefficient_factor", self.creep_coefficient_factor, self.creep_coefficient_factor > 0.0 && self.creep_coefficient_factor <= 1.0, "> 0 and ≤ 1"),
         ];
-        for (field, value, ok) in checks {
+        for (field, value, ok, range) in checks {
             if !ok || !value.is_finite() {
-                return Err(ContactError::OutOfRange { field, value });
+                return Err(ContactError::OutOfRange { field, value, range });
             }
         }
         Ok(())
@@ -347,17 +347,17 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 impl ContactModel {
     /// Checks the geometry and material and places the rails.
     pub fn new(wheel: WheelProfile, rail: RailProfile, geometry: WheelsetGeometry, settings: ContactSettings) -> Result<ContactModel, ContactError> {
-        let checks: [(&'static str, f64, bool); 6] = [
-            ("nominal_rolling_radius", geometry.nominal_rolling_radius, geometry.nominal_rolling_radius > 0.1 && geometry.nominal_rolling_radius < 1.5),
-            ("flange_back_spacing", geometry.flange_back_spacing, geometry.flange_back_spacing > 0.5 && geometry.flange_back_spacing < 2.0),
-            ("tape_circle_offset", geometry.tape_circle_offset, geometry.tape_circle_offset > 0.0 && geometry.tape_circle_offset < 0.2),
-            ("track_gauge", geometry.track_gauge, geometry.track_gauge > geometry.flange_back_spacing && geometry.track_gauge < 2.0),
-            ("gauge_measuring_depth", geometry.gauge_measuring_depth, geometry.gauge_measuring_depth > 0.0 && geometry.gauge_measuring_depth < 0.05),
-            ("rail_cant", geometry.rail_cant, geometry.rail_cant.abs() < 0.1),
+        let checks: [(&'static str, f64, bool, &'static str); 6] = [
+            ("nominal_rolling_radius", geometry.nominal_rolling_radius, geometry.nominal_rolling_radius > 0.1 && geometry.nominal_rolling_radius < 1.5, "> 0.1 and < 1.5 m"),
+            ("flange_back_spacing", geometry.flange_back_spacing, geometry.flange_back_spacing > 0.5 && geometry.flange_back_spacing < 2.0, "> 0.5 and < 2 m"),
+            ("tape_circle_offset", geometry.tape_circle_offset, geometry.tape_circle_offset > 0.0 && geometry.tape_circle_offset < 0.2, "> 0 and < 0.2 m"),
+            ("track_gauge", geometry.track_gauge, geometry.track_gauge > geometry.flange_back_spacing && geometry.track_gauge < 2.0, "above the flange back spacing and < 2 m"),
+            ("gauge_measuring_depth", geometry.gauge_measuring_depth, geometry.gauge_measuring_depth > 0.0 && geometry.gauge_measuring_depth < 0.05, "> 0 and < 0.05 m"),
+            ("rail_cant", geometry.rail_cant, geometry.rail_cant.abs() < 0.1, "|β| < 0.1 rad, i.e. 1:n with n > 9.97"),
         ];
-        for (field, value, ok) in checks {
+        for (field, value, ok, range) in checks {
             if !ok || !value.is_finite() {
-                return Err(ContactError::OutOfRange { field, value });
+                return Err(ContactError::OutOfRange { field, value, range });
             }
         }
         settings.validate()?;

@@ -71,6 +71,8 @@ pub enum FilterError {
     BadSampleRate { sample_rate_hz: f64 },
     #[error("corner frequency {cutoff_hz} Hz: must be > 0 and below the Nyquist frequency {nyquist_hz} Hz")]
     BadCorner { cutoff_hz: f64, nyquist_hz: f64 },
+    #[error("corner frequency {cutoff_hz} Hz: below {min_hz} Hz ({MIN_CORNER_RATIO:e} of the {sample_rate_hz} Hz sample rate) the second-order sections lose their precision in f64 and the filter diverges")]
+    CornerTooLow { cutoff_hz: f64, min_hz: f64, sample_rate_hz: f64 },
     #[error("band-pass {low_hz}-{high_hz} Hz: the lower corner must be below the upper corner")]
     InvertedBand { low_hz: f64, high_hz: f64 },
     #[error("filter order {poles}: must be an even number of poles >= 2")]
@@ -120,12 +122,25 @@ fn prototype_quality_factors(poles: u32) -> Vec<f64> {
         .collect()
 }
 
+/// Lowest corner as a fraction of the sample rate. An 8-pole low-pass at 1e-5 f_s still passes a
+/// step with a gain error of 7e-8; at 1e-7 f_s it overshoots by 1.4e-3 and at 1e-9 f_s the
+/// cascade diverges to NaN (poles at 1 − O(K) rounded onto the unit circle).
+pub const MIN_CORNER_RATIO: f64 = 1e-5;
+
 fn check_corner(cutoff_hz: f64, sample_rate_hz: f64) -> Result<(), FilterError> {
     let nyquist_hz = sample_rate_hz / 2.0;
     if !(cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz) {
         return Err(FilterError::BadCorner {
             cutoff_hz,
             nyquist_hz,
+        });
+    }
+    let min_hz = MIN_CORNER_RATIO * sample_rate_hz;
+    if cutoff_hz < min_hz {
+        return Err(FilterError::CornerTooLow {
+            cutoff_hz,
+            min_hz,
+            sample_rate_hz,
         });
     }
     Ok(())

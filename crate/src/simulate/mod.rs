@@ -212,6 +212,32 @@ pub enum SimulateError {
     Recording(#[from] RecordingError),
 }
 
+impl SimulateError {
+    /// The error as field errors: the study field that caused it where one did (vehicle,
+    /// contact, track and design-point errors carry their path), "" otherwise.
+    pub fn field_errors(&self) -> Vec<FieldError> {
+        let one = |path: &str, message: String| vec![FieldError { path: path.to_string(), message }];
+        match self {
+            SimulateError::Study(error) => error.field_errors(),
+            SimulateError::Field(error) => vec![error.clone()],
+            SimulateError::Vehicle(error) => {
+                // Its message starts with the path ("vehicle.bodies[2].mass: …").
+                let text = error.to_string();
+                match text.split_once(": ") {
+                    Some((path, message)) if path.starts_with("vehicle") => one(path, message.to_string()),
+                    _ => one("vehicle", text),
+                }
+            }
+            SimulateError::Contact(error) => one("wheel_rail", error.to_string()),
+            SimulateError::Track(error) => one(study::track_error_path(error), error.to_string()),
+            SimulateError::DesignPoint { field, message } | SimulateError::Model { field, message } => {
+                one(field, message.clone())
+            }
+            other => one("", other.to_string()),
+        }
+    }
+}
+
 /// Numerical settings of a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSettings {

@@ -10,6 +10,8 @@
 //! - [`default_study`], [`scenario_study`]: the paper's study and the scenarios T1–T6;
 //! - [`variant_study`]: the paper's study with one open reading changed ([`VARIANTS`]);
 //! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
+//! - [`build_models`], [`check_study_with`]: the run's own builders as validation ("valid"
+//!   means "runs"); [`files`]: the checked reader of a file a study names;
 //! - [`Study::track_definition`]: the plain track model the `track` module builds from;
 //! - [`report`]: the track summary and samples of CONTRACTS.md (CLI `railopt track`, wasm).
 //!
@@ -56,6 +58,10 @@
 mod contact_model;
 mod default;
 pub mod design;
+pub mod files;
+mod runnable;
+#[doc(hidden)]
+pub mod strict;
 pub mod report;
 pub mod schema;
 pub mod validate;
@@ -65,6 +71,7 @@ pub use default::{default_study, scenario_study, SCENARIOS, SCENARIO_IRREGULARIT
 pub use variants::{hollow_wear_mm, hollow_worn_s1002_points_mm, variant_study, CREEP_REDUCTION, CREEP_WET_RAIL, HOLLOW_DEPTH_MM, HOLLOW_HALF_WIDTH_MM, HOLLOW_SAMPLE_STEP_MM, VARIANTS};
 pub use schema::*;
 pub use validate::validate;
+pub use runnable::{build_models, check_study_with, no_files, Models};
 
 use thiserror::Error;
 
@@ -118,6 +125,10 @@ impl StudyError {
                 path: "track.irregularities.file".into(),
                 message: self.to_string(),
             }],
+            StudyError::Track(error) => vec![FieldError {
+                path: track_error_path(error).into(),
+                message: error.to_string(),
+            }],
             other => vec![FieldError {
                 path: String::new(),
                 message: other.to_string(),
@@ -126,13 +137,29 @@ impl StudyError {
     }
 }
 
+/// The study field a track-model error comes from.
+pub fn track_error_path(error: &track::TrackError) -> &'static str {
+    match error {
+        track::TrackError::Parameter { field, .. } => match *field {
+            "gauge" => "track.gauge",
+            "rail_cant" => "track.rail_cant_one_in",
+            "wavelength_min" => "track.irregularities.wavelength_min",
+            "nca" => "run.nca",
+            "radius" | "cant" => "run.speed_reference.section",
+            _ => "track.sections",
+        },
+        track::TrackError::Csv { .. } | track::TrackError::Record { .. } => "track.irregularities",
+        track::TrackError::GridTooLarge { .. } => "track.irregularities.wavelength_min",
+        track::TrackError::Empty => "track.sections",
+        #[allow(unreachable_patterns)]
+        _ => "track",
+    }
+}
+
 /// Parses JSON into a study without the semantic checks: syntax errors give path "" with line
 /// and column, type errors and unknown fields give the path of the field.
 fn deserialize(json: &str) -> Result<Study, FieldError> {
-    let value: serde_json::Value = serde_json::from_str(json).map_err(|error| FieldError {
-        path: String::new(),
-        message: format!("not valid JSON: {error}"),
-    })?;
+    let value = strict::read_value(json).map_err(|(path, message)| FieldError { path, message })?;
     // A foreign schema is reported as such, before its fields confuse the reader.
     match value.get("schema") {
         Some(serde_json::Value::Number(n)) if n.as_u64() == Some(u64::from(SCHEMA_VERSION)) => {}
@@ -157,10 +184,9 @@ fn deserialize(json: &str) -> Result<Study, FieldError> {
     }
     serde_path_to_error::deserialize::<_, Study>(value).map_err(|error| {
         let path = error.path().to_string();
-        FieldError {
-            path: if path == "." { String::new() } else { path },
-            message: error.into_inner().to_string(),
-        }
+        let path = if path == "." { String::new() } else { path };
+        let (path, message) = strict::split_inner_path(path, error.into_inner().to_string());
+        FieldError { path, message }
     })
 }
 
@@ -177,12 +203,11 @@ pub fn parse_study(json: &str) -> Result<Study, StudyError> {
     }
 }
 
-/// Every error of a study text; empty when valid. Never panics.
+/// Every error of a study text, the run's builders included ([`check_study_with`]), where
+/// no file can be read (the browser: a study naming one is refused); empty when valid.
+/// Never panics.
 pub fn check_study(json: &str) -> Vec<FieldError> {
-    match deserialize(json) {
-        Ok(study) => validate(&study),
-        Err(error) => vec![error],
-    }
+    check_study_with(json, &no_files)
 }
 
 /// Pretty JSON of a study (floats written so that they parse back to the same bits).

@@ -169,7 +169,7 @@ pub struct WheelRail {
 /// Wheel profile: S1002 (EN 13715) or imported points `[lateral, height]` in mm, in the
 /// reference §1 convention (lateral from the tape circle, negative towards the flange; height
 /// positive radially outward).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WheelProfile {
     S1002,
@@ -179,7 +179,7 @@ pub enum WheelProfile {
 /// Rail head profile: 54E1 (UIC 54, the paper's), 60E1, or imported points `[lateral, height]`
 /// in mm in the reference §2 convention (origin on the crown top, negative towards the gauge
 /// side, rail upright).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", deny_unknown_fields)]
 pub enum RailProfile {
     #[serde(rename = "54e1")]
@@ -263,7 +263,7 @@ pub enum CurveDirection {
 /// A segment of the track centreline (paper Figure 3). Curvature is signed, positive when
 /// the track turns left; cant in rad, positive when the outer rail of a left-hand curve (the
 /// right rail) is raised, so a left curve has positive curvature and positive cant.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TrackSection {
     /// Straight track, no cant.
@@ -307,7 +307,7 @@ pub enum Spectrum {
 /// Rail irregularities: lateral and vertical deviation of each rail as functions of s (paper
 /// §2.2 Figure 5, Figure 10). None on the first tangent of the track (the vehicle settles
 /// there, §4.1); they fade in over `blend_length` metres after it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Irregularities {
     /// Nominal geometry.
@@ -340,7 +340,7 @@ pub enum Irregularities {
 // run (paper §3.1, §3.2 eq. 5–6, §4.1)
 
 /// How the running speed follows from the NCA (paper eq. 6).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SpeedReference {
     /// Radius and cant of `track.sections[section]`, which must be a curve.
@@ -362,7 +362,7 @@ pub struct Run {
 // homologation (paper §3.1 Table 3, §4.3 Table 5, eq. 7–11)
 
 /// Filter applied to a channel before the statistic (Butterworth, `poles` poles).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Filter {
     LowPass {
@@ -377,7 +377,7 @@ pub enum Filter {
 }
 
 /// Statistic of one track section's filtered signal (paper Table 3).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Statistic {
     /// max(|P_low|, |P_high|) of the cumulative distribution (F1 = 0.15 %, F2 = 99.85 %).
@@ -435,7 +435,7 @@ pub struct Homologation {
 // objective (paper §5.1 eq. 11, 15–17)
 
 /// The weights w_ij of eq. 10.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Weights {
     /// Computed with eq. 11 from a run of the original (reference) design.
@@ -548,3 +548,51 @@ pub struct Optimiser {
     /// Parallel evaluators; 0 = one per available core.
     pub workers: u32,
 }
+
+// ---------------------------------------------------------------------------------------------
+// reading the `{"kind": …}` enums strictly (super::strict: unknown keys refused on every
+// variant, field errors with the field's path)
+
+crate::tagged_enum!(WheelProfile, WheelProfileRepr, [serde(rename_all = "snake_case")], ["s1002", "points"], {
+    S1002 {} => unit,
+    Points { points_mm: Vec<[f64; 2]> },
+});
+crate::tagged_enum!(RailProfile, RailProfileRepr, [], ["54e1", "60e1", "points"], {
+    #[serde(rename = "54e1")] Uic54E1 {} => unit,
+    #[serde(rename = "60e1")] Uic60E1 {} => unit,
+    #[serde(rename = "points")] Points { points_mm: Vec<[f64; 2]> },
+});
+crate::tagged_enum!(TrackSection, TrackSectionRepr, [serde(rename_all = "snake_case")], ["tangent", "transition", "curve"], {
+    Tangent { length: f64 },
+    Transition { length: f64, end_curvature: f64, end_cant: f64 },
+    Curve { radius: f64, length: f64, cant: f64, direction: CurveDirection },
+});
+crate::tagged_enum!(Irregularities, IrregularitiesRepr, [serde(rename_all = "snake_case")], ["none", "measured", "samples", "synthetic"], {
+    None {} => unit,
+    Measured { file: String, blend_length: f64 },
+    Samples {
+        s: Vec<f64>,
+        left_lateral_mm: Vec<f64>,
+        left_vertical_mm: Vec<f64>,
+        right_lateral_mm: Vec<f64>,
+        right_vertical_mm: Vec<f64>,
+        blend_length: f64
+    },
+    Synthetic { spectrum: Spectrum, seed: u64, wavelength_min: f64, wavelength_max: f64, blend_length: f64 },
+});
+crate::tagged_enum!(SpeedReference, SpeedReferenceRepr, [serde(rename_all = "snake_case")], ["curve_section"], {
+    CurveSection { section: usize },
+});
+crate::tagged_enum!(Filter, FilterRepr, [serde(rename_all = "snake_case")], ["low_pass", "band_pass"], {
+    LowPass { cutoff_hz: f64, poles: u32 },
+    BandPass { low_hz: f64, high_hz: f64, poles: u32 },
+});
+crate::tagged_enum!(Statistic, StatisticRepr, [serde(rename_all = "snake_case")], ["max_abs_percentiles", "rms", "percentile"], {
+    MaxAbsPercentiles { low_percent: f64, high_percent: f64 },
+    Rms {} => unit,
+    Percentile { percent: f64 },
+});
+crate::tagged_enum!(Weights, WeightsRepr, [serde(rename_all = "snake_case")], ["reference_design", "fixed"], {
+    ReferenceDesign {} => unit,
+    Fixed { tangent: Vec<f64>, curve: Vec<f64> },
+});

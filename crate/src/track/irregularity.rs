@@ -237,8 +237,9 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
                     line,
                     column: String::new(),
                     message: format!(
-                        "header must be \"{}\" (got \"{trimmed}\")",
-                        CSV_COLUMNS.join(",")
+                        "header must be \"{}\" (got \"{}\")",
+                        CSV_COLUMNS.join(","),
+                        crate::study::files::excerpt(trimmed)
                     ),
                 });
             }
@@ -261,13 +262,13 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredIrregularities, TrackErr
             let value: f64 = cell.parse().map_err(|_| TrackError::Csv {
                 line,
                 column: name.to_string(),
-                message: format!("not a number: \"{cell}\""),
+                message: format!("not a number: \"{}\"", crate::study::files::excerpt(cell)),
             })?;
             if !value.is_finite() {
                 return Err(TrackError::Csv {
                     line,
                     column: name.to_string(),
-                    message: format!("not finite: \"{cell}\""),
+                    message: format!("not finite: \"{}\"", crate::study::files::excerpt(cell)),
                 });
             }
             if column > 0 && value.abs() > 1000.0 {

@@ -78,10 +78,7 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
                 .parent()
                 .map(Path::to_path_buf)
                 .unwrap_or_default();
-            let read_file = |file: &str| -> Result<String, String> {
-                let full = base.join(file);
-                std::fs::read_to_string(&full).map_err(|e| format!("{}: {e}", full.display()))
-            };
+            let read_file = |file: &str| railopt::study::files::read_relative_to(&base, file);
             let track =
                 report::build_track(&study, &read_file).map_err(|e| (2, format!("{name}: {e}")))?;
             (settings, Some(track))

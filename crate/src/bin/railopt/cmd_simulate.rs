@@ -80,10 +80,7 @@ pub fn run_simulation(
     base: &Path,
     x: Option<&[f64]>,
 ) -> Result<(Simulation, f64), String> {
-    let read_file = |name: &str| -> Result<String, String> {
-        let path = base.join(name);
-        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
-    };
+    let read_file = |name: &str| study::files::read_relative_to(base, name);
     let start = Instant::now();
     let scenario = Scenario::build(study, x, &read_file).map_err(|e| e.to_string())?;
     let mut simulation =

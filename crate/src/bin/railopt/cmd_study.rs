@@ -76,7 +76,9 @@ pub fn run(command: StudyCommand) -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let errors = study::check_study(&text);
+            let errors = study::check_study_with(&text, &|name: &str| {
+                study::files::read_study_file(&file, name)
+            });
             if errors.is_empty() {
                 println!("{}: valid", file.display());
                 ExitCode::SUCCESS

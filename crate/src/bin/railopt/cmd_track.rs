@@ -45,10 +45,7 @@ fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_default();
-    let read_file = |name: &str| -> Result<String, String> {
-        let path = base.join(name);
-        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
-    };
+    let read_file = |name: &str| railopt::study::files::read_relative_to(&base, name);
     let track = report::build_track(&study, &read_file).map_err(|e| (2, e.to_string()))?;
     let summary = report::track_summary(&study, &track).map_err(|e| (2, e.to_string()))?;
     if args.json {

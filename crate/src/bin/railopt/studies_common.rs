@@ -75,10 +75,7 @@ impl CliRunner {
 
 impl RunCase for CliRunner {
     fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
-        let read_file = |name: &str| -> Result<String, String> {
-            let path = self.base.join(name);
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
-        };
+        let read_file = |name: &str| railopt::study::files::read_relative_to(&self.base, name);
         let start = Instant::now();
         let mut outcome = SimulatedRun::new(&read_file).run(study)?;
         outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
