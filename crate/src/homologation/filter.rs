@@ -511,4 +511,19 @@ mod tests {
             })
         );
     }
+
+    // Below MIN_CORNER_RATIO of the sample rate the design is refused (at 1e-9 of it the
+    // 8-pole cascade gave NaN); at the floor an 8-pole low-pass still passes a step exactly.
+    #[test]
+    fn a_corner_below_the_precision_floor_is_refused_and_the_floor_is_stable() {
+        let error = Butterworth::design(FilterBand::LowPass { cutoff_hz: 1e-9 }, 8, 200.0).unwrap_err();
+        assert!(matches!(error, FilterError::CornerTooLow { .. }), "{error}");
+        assert!(error.to_string().contains("below 0.002 Hz"), "{error}");
+        let error = Butterworth::design(FilterBand::BandPass { low_hz: 1e-4, high_hz: 4.0 }, 4, 200.0).unwrap_err();
+        assert!(matches!(error, FilterError::CornerTooLow { .. }), "{error}");
+        let floor = Butterworth::design(FilterBand::LowPass { cutoff_hz: MIN_CORNER_RATIO * 200.0 }, 8, 200.0).expect("at the floor");
+        let out = floor.apply(&vec![1.0; 400_000]);
+        let last = *out.last().expect("samples");
+        assert!(out.iter().all(|v| v.is_finite()) && (last - 1.0).abs() < 1e-5, "{last}");
+    }
 }

@@ -446,3 +446,18 @@ fn stability_exceedances_enter_the_penalty_like_cv_exceedances() {
     assert_eq!(back, unstable);
     assert!(!serde_json::to_string(&plain).unwrap().contains("stability"));
 }
+
+// A completed run whose CV is NaN (a diverged filter, an empty section) has no f: the score is
+// an error naming the CV, not f = NaN.
+#[test]
+fn a_completed_run_with_a_nan_cv_is_an_error_naming_the_cv_not_f_nan() {
+    let weights = weights_from_reference(&table5()).unwrap();
+    let mut values = PAPER_TABLE5_CV.to_vec();
+    values[3][1] = f64::NAN;
+    let table = CvTable::from_values(&Settings::paper_table3(), &values).unwrap();
+    let cost = RunCost { steps: 1, rhs_evaluations: 1, simulated_time_s: 1.0, wall_time_s: None };
+    let error = score(vec![0.5], RunOutcome::Completed(table), 0.5, &paper_speed, &weights, &ObjectiveSettings::paper(), cost).unwrap_err();
+    let message = error.to_string();
+    assert!(matches!(error, ObjectiveError::NotFinite { .. }), "{message}");
+    assert!(message.starts_with("CV_4,2 (") && message.contains("NaN is not a finite number"), "{message}");
+}

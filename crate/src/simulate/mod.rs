@@ -224,8 +224,13 @@ impl SimulateError {
                 // Its message starts with the path ("vehicle.bodies[2].mass: …").
                 let text = error.to_string();
                 match text.split_once(": ") {
-                    Some((path, message)) if path.starts_with("vehicle") => one(path, message.to_string()),
-                    _ => one("vehicle", text),
+                    Some((path, message)) if path.starts_with("vehicle.") => one(path, message.to_string()),
+                    Some((path, message))
+                        if ["bodies[", "spring_dampers[", "measurement_points["].iter().any(|p| path.starts_with(p)) =>
+                    {
+                        one(&format!("vehicle.{path}"), message.to_string())
+                    }
+                    _ => one("vehicle.bodies", text),
                 }
             }
             SimulateError::Contact(error) => one("wheel_rail", error.to_string()),
@@ -540,6 +545,8 @@ impl Scenario {
         for &w in &vehicle.wheelsets {
             vehicle.bodies[w].position.z += rest.vertical - INITIAL_INDENTATION;
         }
+        // Placed on the rails, an element's ends may meet (the wheelsets moved vertically).
+        vehicle.validate()?;
         Ok(Scenario {
             name,
             vehicle,

@@ -59,6 +59,8 @@ mod contact_model;
 mod default;
 pub mod design;
 pub mod files;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod fuzz;
 mod runnable;
 #[doc(hidden)]
 pub mod strict;
