@@ -250,6 +250,12 @@ fn study_validate_reads_the_named_file_relative_to_the_study_and_checks_it() {
         assert_eq!(code, 2, "{special}: {stderr}");
         assert!(stderr.contains("not a regular file") || stderr.contains("a directory"), "{special}: {stderr}");
     }
+    #[cfg(unix)]
+    {
+        let (code, _, stderr) = railopt(&["study", "validate", "/dev/zero"]);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stderr.contains("not a regular file"), "{stderr}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

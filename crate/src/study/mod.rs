@@ -11,7 +11,8 @@
 //! - [`variant_study`]: the paper's study with one open reading changed ([`VARIANTS`]);
 //! - [`parse_study`], [`check_study`], [`to_json`]: text in and out;
 //! - [`build_models`], [`check_study_with`]: the run's own builders as validation ("valid"
-//!   means "runs"); [`files`]: the checked reader of a file a study names;
+//!   means "runs"); [`files`]: the checked reader of a file a study names; `strict`: duplicate
+//!   keys and `{kind: …}` objects read strictly; `fuzz`: the mutation campaign;
 //! - [`Study::track_definition`]: the plain track model the `track` module builds from;
 //! - [`report`]: the track summary and samples of CONTRACTS.md (CLI `railopt track`, wasm).
 //!

@@ -22,6 +22,8 @@ mod cmd_creep;
 mod cmd_cv;
 #[path = "cmd_evaluate.rs"]
 mod cmd_evaluate;
+#[path = "cmd_fuzz.rs"]
+mod cmd_fuzz;
 #[path = "cmd_screening.rs"]
 mod cmd_screening;
 #[path = "cmd_sensitivity.rs"]
@@ -114,6 +116,9 @@ enum Command {
     Stability(cmd_stability::StabilityArgs),
     /// Reference weights of eq. (11) from a run of the reference design (Table 5 layout).
     Weights(cmd_weights::WeightsArgs),
+    /// Fuzz campaigns: `fuzz study` mutates the paper's study through validation and a short run.
+    #[command(subcommand)]
+    Fuzz(cmd_fuzz::FuzzCommand),
 }
 
 pub fn run() -> ExitCode {
@@ -160,5 +165,6 @@ pub fn run() -> ExitCode {
         Command::Sensitivity(args) => cmd_sensitivity::run(&args),
         Command::Weights(args) => cmd_weights::run(&args),
         Command::Stability(args) => cmd_stability::run(&args),
+        Command::Fuzz(command) => cmd_fuzz::run(command),
     }
 }

@@ -69,10 +69,10 @@ pub fn run(command: StudyCommand) -> ExitCode {
             }
         },
         StudyCommand::Validate { file } => {
-            let text = match std::fs::read_to_string(&file) {
+            let text = match study::files::read_limited(&file, study::files::MAX_FILE_BYTES) {
                 Ok(text) => text,
                 Err(error) => {
-                    eprintln!("error: {}: {error}", file.display());
+                    eprintln!("error: {error}");
                     return ExitCode::from(2);
                 }
             };
