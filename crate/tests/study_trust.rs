@@ -94,6 +94,7 @@ fn the_papers_study_its_scenarios_and_variants_are_valid_and_build() {
     for s in &studies {
         let start = std::time::Instant::now();
         assert_eq!(refused(s), vec![], "{}", s.name);
+        eprintln!("{}: validation {:?}", s.name, start.elapsed());
         assert!(start.elapsed().as_secs_f64() < 2.0, "{}: validation took {:?}", s.name, start.elapsed());
         Scenario::build(s, None, &study::no_files).expect("builds");
     }
@@ -279,4 +280,19 @@ fn an_element_whose_ends_meet_on_the_rails_is_refused_by_validation() {
     let errors = refused(&s);
     let path = format!("vehicle.spring_dampers[{index}].point_j");
     assert!(errors.iter().any(|e| e.path == path && e.message.contains("coincide")), "{errors:?}");
+}
+
+/// Found by the fuzz campaign: a transition of 2.5e9 m made the track model lay 10^8 clothoid
+/// knots, and validation (which builds the track) ran out of memory; it is refused instead.
+#[test]
+fn a_transition_too_long_for_the_track_model_is_refused_quickly() {
+    let mut s = default_study();
+    let index = s.track.sections.iter().position(|t| matches!(t, TrackSection::Transition { .. })).expect("a transition");
+    if let TrackSection::Transition { length, .. } = &mut s.track.sections[index] {
+        *length = 2.5e9;
+    }
+    let start = std::time::Instant::now();
+    let errors = refused(&s);
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    assert!(errors.iter().any(|e| e.path == "track.sections" && e.message.contains("clothoid knots")), "{errors:?}");
 }

@@ -3,7 +3,8 @@
 //! strings with commas, quotes, control characters and unicode, arrays cut or grown, `kind`s
 //! swapped) through validation ([`check_study_with`](super::check_study_with)) and, for every
 //! study it accepts, the run's build ([`Scenario::build`]) and a short run (static equilibrium
-//! and at most `run_steps` integrator steps). It counts what must never happen: a panic, a
+//! and at most `run_steps` integrator steps, on the track cut to sections of at most
+//! [`SHORT_SECTION_M`]). It counts what must never happen: a panic, a
 //! study validation accepts that the run refuses, a refusal that names no field of the
 //! document, a run whose state or speed is not finite without a derailment, and a case slower
 //! than [`SLOW_CASE_S`] (a hang). Used by `crate/tests/study_fuzz.rs` (bounded) and
@@ -16,6 +17,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
 use crate::simulate::{Scenario, Simulation, SimulationSettings};
+
+/// Longest section (after the first) of the short runs' tracks, m.
+pub const SHORT_SECTION_M: f64 = 500.0;
 
 /// A case slower than this (validation plus the short run), s, counts as a hang.
 pub const SLOW_CASE_S: f64 = 60.0;
@@ -241,6 +245,17 @@ fn path_exists(root: &Value, path: &str) -> bool {
 /// Runs `cases` mutated studies from `seed`; each accepted one is built and run for at most
 /// `run_steps` steps (0: built only).
 pub fn fuzz_studies(cases: u64, seed: u64, run_steps: usize) -> FuzzReport {
+    fuzz_studies_with(cases, seed, run_steps, &mut |_, _| {})
+}
+
+/// [`fuzz_studies`], calling `before(case, text)` before each case (to log where a campaign
+/// is, so a case that never returns can be found).
+pub fn fuzz_studies_with(
+    cases: u64,
+    seed: u64,
+    run_steps: usize,
+    before: &mut dyn FnMut(u64, &str),
+) -> FuzzReport {
     let base: Value = serde_json::from_str(&super::to_json(&super::default_study())).unwrap_or(Value::Null);
     let mut mutator = Mutator { rng: ChaCha8Rng::seed_from_u64(seed) };
     let mut report = FuzzReport::default();
@@ -250,6 +265,7 @@ pub fn fuzz_studies(cases: u64, seed: u64, run_steps: usize) -> FuzzReport {
             mutator.mutate(&mut value);
         }
         let text = value.to_string();
+        before(case, &text);
         report.cases += 1;
         let start = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| run_case(&text, &value, run_steps)));
@@ -320,6 +336,24 @@ fn run_case(text: &str, value: &Value, run_steps: usize) -> Case {
     if run_steps == 0 {
         return accepted(None, false, false);
     }
+    // The short run covers at most a few hundred steps (≈ 1 s): it runs on the track cut to
+    // sections of at most SHORT_SECTION_M (the first, where the vehicle stands, twice that),
+    // so the run's buffers for the whole track are not allocated for a track it never reaches
+    // (the bounds of the track length are the schema rules', not the campaign's).
+    let mut short = study.clone();
+    short.track.repeats = short.track.repeats.min(2);
+    for (index, section) in short.track.sections.iter_mut().enumerate() {
+        let cap = if index == 0 { 2.0 * SHORT_SECTION_M } else { SHORT_SECTION_M };
+        match section {
+            super::TrackSection::Tangent { length }
+            | super::TrackSection::Transition { length, .. }
+            | super::TrackSection::Curve { length, .. } => *length = length.min(cap),
+        }
+    }
+    let scenario = match Scenario::build(&short, None, &super::no_files) {
+        Ok(scenario) => scenario,
+        Err(error) => return accepted(Some(Problem::Refused(format!("Scenario::build of the shortened track: {error}"))), false, false),
+    };
     let mut simulation = match Simulation::new(scenario, &SimulationSettings::default()) {
         Ok(simulation) => simulation,
         Err(error) => return accepted(Some(Problem::Refused(format!("Simulation::new: {error}"))), false, false),

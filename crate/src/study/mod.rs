@@ -124,9 +124,9 @@ impl StudyError {
     pub fn field_errors(&self) -> Vec<FieldError> {
         match self {
             StudyError::Invalid { errors } => errors.clone(),
-            StudyError::MeasuredFile { .. } => vec![FieldError {
+            StudyError::MeasuredFile { file, message } => vec![FieldError {
                 path: "track.irregularities.file".into(),
-                message: self.to_string(),
+                message: format!("\"{}\": {message}", file.escape_debug()),
             }],
             StudyError::Track(error) => vec![FieldError {
                 path: track_error_path(error).into(),

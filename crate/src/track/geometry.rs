@@ -86,6 +86,37 @@ const GAUSS_WEIGHTS: [f64; 6] = [
 /// Largest heading change between two quadrature knots of a clothoid, rad.
 const MAX_KNOT_HEADING_CHANGE: f64 = 0.05;
 
+/// Most clothoid knots a track may need (16 bytes each: 64 MiB). A transition's knots follow
+/// its heading change, |κ0| L + ½ |κ1 − κ0| L; a 2.5e9 m transition would need 10^8 knots.
+pub const MAX_TRACK_KNOTS: f64 = 4_194_304.0;
+
+/// An upper bound of the knots [`Centreline::new`] lays for `sections` repeated `repeats` times
+/// (infinite when a length is not finite).
+pub fn knot_count_bound(sections: &[Section], repeats: u32) -> f64 {
+    // The first transition of a repetition after the first starts from the last end.
+    let last_end = match sections.last() {
+        Some(Section::Transition { end_curvature, .. }) => end_curvature.abs(),
+        Some(Section::Curve { curvature, .. }) => curvature.abs(),
+        _ => 0.0,
+    };
+    let mut curvature = last_end;
+    let mut knots = 0.0;
+    for section in sections {
+        if let Section::Transition { length, end_curvature, .. } = *section {
+            // |κ0| L + ½ |κ1 − κ0| L ≤ 1.5 (|κ0| + |κ1|) L
+            let change = 1.5 * (curvature.abs() + end_curvature.abs()) * length.max(0.0);
+            knots += (change / MAX_KNOT_HEADING_CHANGE).ceil() + 2.0;
+        }
+        curvature = match *section {
+            Section::Tangent { .. } => 0.0,
+            Section::Transition { end_curvature, .. } => end_curvature,
+            Section::Curve { curvature, .. } => curvature,
+        };
+    }
+    let bound = knots * f64::from(repeats.max(1));
+    if bound.is_finite() { bound } else { f64::INFINITY }
+}
+
 /// One unrolled segment of the centreline.
 #[derive(Debug, Clone)]
 struct Segment {

@@ -138,6 +138,14 @@ impl Track {
                 });
             }
         }
+        let knots = geometry::knot_count_bound(&definition.sections, definition.repeats);
+        if !(knots <= geometry::MAX_TRACK_KNOTS) {
+            return Err(TrackError::Parameter {
+                field: "length",
+                value: knots,
+                reason: "clothoid knots would be needed for the transitions' heading change (at most 4194304: shorten the transitions or lower their curvature)",
+            });
+        }
         let centreline = Centreline::new(&definition.sections, definition.repeats);
         if !(centreline.length() > 0.0) {
             return Err(TrackError::Empty);

@@ -1,4 +1,4 @@
-//! `railopt fuzz study [--cases N] [--seed S] [--steps K] [--json]`: the study fuzz campaign
+//! `railopt fuzz study [--cases N] [--seed S] [--steps K] [--log FILE] [--json]`: the study fuzz campaign
 //! (`railopt::study::fuzz`): mutated copies of the paper's study through validation, the run's
 //! build and a short run of K integrator steps (default 20; 0 builds only). Prints the counts
 //! (accepted, refused, panics, valid but refused, refusals naming no field, non-finite runs,
@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
-use railopt::study::fuzz::{fuzz_studies, SLOW_CASE_S};
+use railopt::study::fuzz::{fuzz_studies_with, SLOW_CASE_S};
 
 #[derive(Subcommand)]
 pub enum FuzzCommand {
@@ -30,6 +30,10 @@ pub struct FuzzStudyArgs {
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Write each case's number and study to this file before running it (the last line names
+    /// a case that does not return).
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<std::path::PathBuf>,
 }
 
 pub fn run(command: FuzzCommand) -> ExitCode {
@@ -37,7 +41,23 @@ pub fn run(command: FuzzCommand) -> ExitCode {
     // The campaign counts panics itself; keep their messages off the terminal.
     std::panic::set_hook(Box::new(|_| {}));
     let start = Instant::now();
-    let report = fuzz_studies(args.cases, args.seed, args.steps);
+    let mut log = match &args.log {
+        Some(path) => match std::fs::File::create(path) {
+            Ok(file) => Some(file),
+            Err(error) => {
+                eprintln!("error: --log {}: {error}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    let report = fuzz_studies_with(args.cases, args.seed, args.steps, &mut |case, text| {
+        if let Some(file) = log.as_mut() {
+            use std::io::Write;
+            let _ = writeln!(file, "{case}\t{text}");
+            let _ = file.flush();
+        }
+    });
     let wall = start.elapsed().as_secs_f64();
     if args.json {
         match serde_json::to_string_pretty(&report) {
