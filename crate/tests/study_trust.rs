@@ -296,3 +296,16 @@ fn a_transition_too_long_for_the_track_model_is_refused_quickly() {
     assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
     assert!(errors.iter().any(|e| e.path == "track.sections" && e.message.contains("clothoid knots")), "{errors:?}");
 }
+
+/// The page's check (`check_study`, no files) refuses a study naming a file, saying why; the
+/// command line's reader reads it.
+#[test]
+fn a_study_naming_a_file_is_refused_where_no_file_can_be_read() {
+    let mut s = default_study();
+    s.track.irregularities = study::Irregularities::Measured { file: "record.csv".into(), blend_length: 50.0 };
+    let errors = refused(&s);
+    assert!(
+        errors.iter().any(|e| e.path == "track.irregularities.file" && e.message.contains("read only by the command line")),
+        "{errors:?}"
+    );
+}
