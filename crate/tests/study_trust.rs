@@ -49,7 +49,7 @@ fn studies_that_no_run_accepts_are_refused_naming_the_field() {
             s.track.repeats = 1;
             s.track.irregularities = study::Irregularities::None;
         }, "track.sections[0]", "first tangent"),
-        ("filter cutoff 1e-9 Hz", low_cutoff, "homologation.quantities[0].filter", "below 0.002 Hz"),
+        ("filter cutoff 1e-9 Hz", low_cutoff, "homologation.quantities[0].filter.", "below 0.002 Hz"),
         ("filter of 3 poles", |s| match &mut s.homologation.quantities[0].filter {
             Filter::LowPass { poles, .. } | Filter::BandPass { poles, .. } => *poles = 3,
         }, "homologation.quantities[0].filter_poles", "even"),

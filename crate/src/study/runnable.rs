@@ -9,7 +9,7 @@
 //! paper's study in a debug build.
 
 use super::{FieldError, Study};
-use crate::homologation::{self, Butterworth};
+use crate::homologation::{self, Butterworth, FilterBand, FilterError};
 use crate::objective::{ObjectiveSettings, Weights};
 use crate::recording::valid_channel_name;
 use crate::simulate::Scenario;
@@ -76,8 +76,23 @@ pub fn build_models(
             }
             for (index, quantity) in settings.quantities.iter().enumerate() {
                 if let Err(error) = Butterworth::design(quantity.filter, quantity.filter_poles, rate_hz) {
+                    let field = match (&error, quantity.filter) {
+                        (FilterError::BadOrder { .. }, _) => "poles",
+                        (FilterError::InvertedBand { .. }, _) => "high_hz",
+                        (
+                            FilterError::BadCorner { cutoff_hz, .. } | FilterError::CornerTooLow { cutoff_hz, .. },
+                            FilterBand::BandPass { low_hz, .. },
+                        ) if *cutoff_hz == low_hz => "low_hz",
+                        (_, FilterBand::BandPass { .. }) => "high_hz",
+                        (_, _) => "cutoff_hz",
+                    };
+                    let path = if matches!(error, FilterError::BadSampleRate { .. }) {
+                        "run.output_rate_hz".to_string()
+                    } else {
+                        format!("homologation.quantities[{index}].filter.{field}")
+                    };
                     errors.push(FieldError {
-                        path: format!("homologation.quantities[{index}].filter"),
+                        path,
                         message: error.to_string(),
                     });
                 }
