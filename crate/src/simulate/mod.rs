@@ -229,6 +229,36 @@ pub const DEFAULT_STEP_BUDGET_BASE: f64 = 2_000.0;
 pub const DEFAULT_MAX_WALL_SECONDS: f64 = 1_800.0;
 /// The run budgets are checked after every this many integrator steps.
 pub const BUDGET_CHECK_STEPS: usize = 200;
+impl SimulateError {
+    /// The error as field errors: the study field that caused it where one did (vehicle,
+    /// contact, track and design-point errors carry their path), "" otherwise.
+    pub fn field_errors(&self) -> Vec<FieldError> {
+        let one = |path: &str, message: String| vec![FieldError { path: path.to_string(), message }];
+        match self {
+            SimulateError::Study(error) => error.field_errors(),
+            SimulateError::Field(error) => vec![error.clone()],
+            SimulateError::Vehicle(error) => {
+                // Its message starts with the path ("vehicle.bodies[2].mass: …").
+                let text = error.to_string();
+                match text.split_once(": ") {
+                    Some((path, message)) if path.starts_with("vehicle.") => one(path, message.to_string()),
+                    Some((path, message))
+                        if ["bodies[", "spring_dampers[", "measurement_points["].iter().any(|p| path.starts_with(p)) =>
+                    {
+                        one(&format!("vehicle.{path}"), message.to_string())
+                    }
+                    _ => one("vehicle.bodies", text),
+                }
+            }
+            SimulateError::Contact(error) => one("wheel_rail", error.to_string()),
+            SimulateError::Track(error) => one(study::track_error_path(error), error.to_string()),
+            SimulateError::DesignPoint { field, message } | SimulateError::Model { field, message } => {
+                one(field, message.clone())
+            }
+            other => one("", other.to_string()),
+        }
+    }
+}
 
 /// Numerical settings of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -544,6 +574,8 @@ impl Scenario {
         for &w in &vehicle.wheelsets {
             vehicle.bodies[w].position.z += rest.vertical - INITIAL_INDENTATION;
         }
+        // Placed on the rails, an element's ends may meet (the wheelsets moved vertically).
+        vehicle.validate()?;
         Ok(Scenario {
             name,
             vehicle,

@@ -69,14 +69,16 @@ pub fn run(command: StudyCommand) -> ExitCode {
             }
         },
         StudyCommand::Validate { file } => {
-            let text = match std::fs::read_to_string(&file) {
+            let text = match study::files::read_limited(&file, study::files::MAX_FILE_BYTES) {
                 Ok(text) => text,
                 Err(error) => {
-                    eprintln!("error: {}: {error}", file.display());
+                    eprintln!("error: {error}");
                     return ExitCode::from(2);
                 }
             };
-            let errors = study::check_study(&text);
+            let errors = study::check_study_with(&text, &|name: &str| {
+                study::files::read_study_file(&file, name)
+            });
             if errors.is_empty() {
                 println!("{}: valid", file.display());
                 ExitCode::SUCCESS
