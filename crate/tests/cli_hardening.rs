@@ -247,3 +247,27 @@ fn a_partial_last_log_line_is_cut_off_on_resume() {
         .collect();
     assert_eq!(ids, vec![0, 1, 2, 3]);
 }
+
+/// Every command that reads a study, a channel file or a state refuses a device (`/dev/zero`
+/// was read until memory ran out) and a directory, naming the file, before reading a byte.
+#[test]
+fn a_device_or_directory_given_as_an_input_file_is_refused_naming_it() {
+    let cases: [&[&str]; 7] = [
+        &["simulate", "/dev/zero"],
+        &["track", "/dev/zero"],
+        &["evaluate", "/dev/zero", "--x", "1"],
+        &["conicity", "/dev/zero"],
+        &["cv", "/dev/zero"],
+        &["cv", "/dev/null", "--study", "/dev/zero"],
+        &["optimize", "--bounds", "0:1", "--objective-cmd", "true", "--resume", "/tmp"],
+    ];
+    for args in cases {
+        let output = railopt(args);
+        let text = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {text}");
+        assert!(
+            text.contains("not a regular file") || text.contains("is a directory"),
+            "{args:?}: {text}"
+        );
+    }
+}

@@ -68,7 +68,7 @@ pub fn read_limited(path: &Path, limit: u64) -> Result<String, String> {
         } else {
             "not a regular file (a device, FIFO or socket)"
         };
-        return Err(format!("{shown}: is {what}; name a CSV file"));
+        return Err(format!("{shown}: is {what}; name a regular file"));
     }
     if metadata.len() > limit {
         return Err(format!(

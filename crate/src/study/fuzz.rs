@@ -329,10 +329,9 @@ fn run_case(text: &str, value: &Value, run_steps: usize) -> Case {
         Ok(study) => study,
         Err(error) => return accepted(Some(Problem::Refused(format!("parse_study: {error}"))), false, false),
     };
-    let scenario = match Scenario::build(&study, None, &super::no_files) {
-        Ok(scenario) => scenario,
-        Err(error) => return accepted(Some(Problem::Refused(format!("Scenario::build: {error}"))), false, false),
-    };
+    if let Err(error) = Scenario::build(&study, None, &super::no_files) {
+        return accepted(Some(Problem::Refused(format!("Scenario::build: {error}"))), false, false);
+    }
     if run_steps == 0 {
         return accepted(None, false, false);
     }

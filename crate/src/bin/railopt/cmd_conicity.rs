@@ -29,10 +29,10 @@ pub fn run(
             return ExitCode::from(2);
         }
     }
-    let text = match std::fs::read_to_string(file) {
+    let text = match railopt::study::files::read_limited(file, railopt::study::files::MAX_FILE_BYTES) {
         Ok(text) => text,
         Err(error) => {
-            eprintln!("error: {}: {error}", file.display());
+            eprintln!("error: {error}");
             return ExitCode::from(2);
         }
     };

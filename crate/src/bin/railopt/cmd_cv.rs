@@ -28,6 +28,10 @@ use railopt::study::{self, report};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// Largest channel file read (4 GiB): the run's recording limit (500 MB of samples) written as
+/// CSV text, with room for measured records; a device or FIFO is refused whatever its size.
+const MAX_CHANNEL_FILE_BYTES: u64 = 4 << 30;
+
 /// Arguments of `railopt cv`.
 #[derive(clap::Args)]
 pub struct CvArgs {
@@ -79,7 +83,7 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
         Some(study_path) => {
             let name = study_path.display();
             let text =
-                std::fs::read_to_string(study_path).map_err(|e| (2, format!("{name}: {e}")))?;
+                study::files::read_limited(study_path, study::files::MAX_FILE_BYTES).map_err(|e| (2, e))?;
             let study = study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))?;
             let settings = railopt::studies::homologation_settings(&study)
                 .map_err(|e| (2, format!("{name}: {e}")))?;
@@ -94,7 +98,7 @@ fn execute(args: &CvArgs) -> Result<(), (u8, String)> {
             (settings, Some(track))
         }
     };
-    let text = std::fs::read_to_string(&args.channels).map_err(|e| (2, format!("{path}: {e}")))?;
+    let text = study::files::read_limited(&args.channels, MAX_CHANNEL_FILE_BYTES).map_err(|e| (2, e))?;
     let zone_of_distance = |s: f64| {
         track
             .as_ref()

@@ -438,7 +438,7 @@ fn resume_from(
     budget: Option<usize>,
 ) -> Result<Glods, String> {
     let text =
-        std::fs::read_to_string(path).map_err(|e| format!("--resume {}: {e}", path.display()))?;
+        railopt::study::files::read_limited(path, railopt::study::files::MAX_FILE_BYTES).map_err(|e| format!("--resume {e}"))?;
     let mut glods =
         Glods::from_state_json(&text).map_err(|e| format!("--resume {}: {e}", path.display()))?;
     let stored = glods.config();

@@ -47,7 +47,7 @@ pub fn load_study(
     scenario: Option<&str>,
     nca: Option<f64>,
 ) -> Result<(Study, PathBuf), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = railopt::study::files::read_limited(path, railopt::study::files::MAX_FILE_BYTES)?;
     let mut study = study::parse_study(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(name) = scenario {
         let scenario = study::scenario_study(name).map_err(|e| format!("--scenario: {e}"))?;

@@ -36,8 +36,7 @@ pub fn run(args: TrackArgs) -> ExitCode {
 }
 
 fn execute(args: &TrackArgs) -> Result<(), (u8, String)> {
-    let text = std::fs::read_to_string(&args.study)
-        .map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
+    let text = study::files::read_limited(&args.study, study::files::MAX_FILE_BYTES).map_err(|e| (2, e))?;
     let study =
         study::parse_study(&text).map_err(|e| (2, format!("{}: {e}", args.study.display())))?;
     let base = args

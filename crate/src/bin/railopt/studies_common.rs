@@ -26,7 +26,7 @@ pub fn finish(result: Result<(), Failure>) -> ExitCode {
 /// Reads and validates a study file.
 pub fn read_study(path: &Path) -> Result<Study, Failure> {
     let name = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| (2, format!("{name}: {e}")))?;
+    let text = railopt::study::files::read_limited(path, railopt::study::files::MAX_FILE_BYTES).map_err(|e| (2, e))?;
     study::parse_study(&text).map_err(|e| (2, format!("{name}: {e}")))
 }
 
