@@ -19,9 +19,14 @@ pub const EXCERPT_CHARS: usize = 60;
 /// At most [`EXCERPT_CHARS`] characters of `text`, control and non-ASCII-printable characters
 /// escaped (`\n`, `\u{0}`), `…` when cut.
 pub fn excerpt(text: &str) -> String {
+    excerpt_of(text, EXCERPT_CHARS)
+}
+
+/// At most `max_chars` characters of `text`, escaped as [`excerpt`] does.
+pub fn excerpt_of(text: &str, max_chars: usize) -> String {
     let mut out = String::new();
     for (count, c) in text.chars().enumerate() {
-        if count == EXCERPT_CHARS {
+        if count == max_chars {
             out.push('…');
             break;
         }

@@ -235,15 +235,9 @@ struct CommandObjective {
 /// The longest answer line read from the objective command, bytes.
 const MAX_ANSWER_BYTES: usize = 4096;
 
-/// At most 80 characters of an answer, escaped, for an error message.
+/// At most 80 characters of an answer, quoted, control characters escaped, for an error message.
 fn excerpt(answer: &str) -> String {
-    let text = answer.trim_end();
-    let short: String = text.chars().take(80).collect();
-    if short.len() < text.len() {
-        format!("{short:?}…")
-    } else {
-        format!("{short:?}")
-    }
+    format!("\"{}\"", railopt::study::files::excerpt_of(answer.trim_end(), 80))
 }
 
 /// Parses the answer line: a number, or inf / nan (failed evaluation).
