@@ -170,13 +170,12 @@ fn kills_wanted() -> usize {
         .unwrap_or(20)
 }
 
-fn black_box_campaign(workers: usize, seed: u64) {
-    let dir = directory(&format!("bb{workers}"));
-    let base = black_box_args(workers);
+/// The run never killed: its log (in `dir`) and its wall time, s.
+fn uninterrupted_run(base: &[String], dir: &Path) -> (PathBuf, f64) {
     let reference_log = dir.join("reference.jsonl");
     let started = Instant::now();
     let output = railopt()
-        .args(&base)
+        .args(base)
         .args(["--out", reference_log.to_str().unwrap()])
         .output()
         .expect("railopt runs");
@@ -185,7 +184,14 @@ fn black_box_campaign(workers: usize, seed: u64) {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let uninterrupted_s = started.elapsed().as_secs_f64();
+    (reference_log, started.elapsed().as_secs_f64())
+}
+
+fn black_box_campaign(workers: usize, seed: u64) {
+    let dir = directory(&format!("bb{workers}"));
+    let base = black_box_args(workers);
+    let started = Instant::now();
+    let (reference_log, uninterrupted_s) = uninterrupted_run(&base, &dir);
     let mut reference = evaluations(&reference_log);
     reference.sort();
     let kills = kills_wanted();
@@ -388,19 +394,8 @@ fn study_mode_killed_at_random_moments_ends_with_the_uninterrupted_evaluations()
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let reference_log = dir.join("reference.jsonl");
     let started = Instant::now();
-    let output = railopt()
-        .args(&base)
-        .args(["--out", reference_log.to_str().unwrap()])
-        .output()
-        .expect("railopt runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let uninterrupted_s = started.elapsed().as_secs_f64();
+    let (reference_log, uninterrupted_s) = uninterrupted_run(&base, &dir);
     let reference = evaluations(&reference_log);
     let max_ms = (uninterrupted_s * 1000.0 / 4.0 * 1.5) as u64;
     let campaign = kill_campaign(&base, &dir, kills, max_ms, 0x1234_5678_9ABC_DEF1);
