@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""GLODS benchmark (issue 6): problems solved at budgets 100, 500 and 1000 by railopt's GLODS
+"""GLODS benchmark: problems solved at budgets 100, 500 and 1000 by railopt's GLODS
 and by SciPy's differential_evolution and direct, on the suite of `railopt bench-glods --list`
 (61 bound-constrained problems, upper bounds shifted to u - 0.35 (u - l), Custodio & Madeira
 2015, section 5).

@@ -1,4 +1,4 @@
-// The offline cache of the built page (issue 7 §6). vite.config.ts (plugin `railopt-offline`)
+// The offline cache of the built page. vite.config.ts (plugin `railopt-offline`)
 // copies this file to dist/sw.js with the two placeholders below replaced: ASSETS by the list of
 // every file of the build (index.html, the hashed JS, CSS, worker and .wasm), the cache name by
 // one with a hash of those files, so each build has its own cache and a new build replaces the old.

@@ -1,4 +1,4 @@
-//! `railopt bench [--runs N] [--scenario T] [--json]`: the issue-4 benchmark — the default
+//! `railopt bench [--runs N] [--scenario T] [--json]`: the engine's speed benchmark — the default
 //! case, scenario T1 repeated 8 times (2000 m) at NCA 0.5 (36.88 m/s), run natively from
 //! static equilibrium to the end of the track; prints the median wall time over the runs, the
 //! steps, right-hand sides and simulated seconds per wall second. Build with `--release`. The
