@@ -63,7 +63,7 @@ fn search_of(search: study::SearchStrategy) -> SearchStrategy {
 }
 
 /// The GLODS configuration of a study: bounds of its design variables (SI units, in order),
-/// `optimiser.budget`, `optimiser.seed` and `optimiser.search`; the other settings are
+/// `optimiser.budget`, `optimiser.seed`, `optimiser.search` and `optimiser.stop`; the other settings are
 /// [`GlodsConfig::new`]'s.
 pub fn glods_config(study: &Study) -> Result<GlodsConfig, StudyOptimizationError> {
     let errors = study::validate(study);
@@ -90,6 +90,10 @@ pub fn glods_config(study: &Study) -> Result<GlodsConfig, StudyOptimizationError
     config.budget = study.optimiser.budget as usize;
     config.seed = study.optimiser.seed;
     config.search = search_of(study.optimiser.search);
+    config.stop = match study.optimiser.stop {
+        study::OptimiserStop::Budget => crate::glods::StopRule::Budget,
+        study::OptimiserStop::Converged => crate::glods::StopRule::Converged,
+    };
     config
         .validate()
         .map_err(|e| StudyOptimizationError::BadStudy {

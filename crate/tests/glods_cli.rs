@@ -4,14 +4,23 @@
 //! stderr, counted as a failed evaluation and restarted while the run goes on.
 //!
 //! The objective is (x1 − 1)² + (x2 + 2)² on [−3, 4]², minimum 0 at (1, −2). The faulty
-//! commands misbehave only at the box's vertices (x1 = −3 or x1 = 4 exactly, which the
-//! 2^n-centres search evaluates at level 0, two of each), so the minimum is still found.
+//! commands misbehave only on the box's faces x1 = −3 or x1 = 4 exactly (the 2^n-centres
+//! search evaluates two vertices of each at level 0; the search after convergence may add
+//! boundary points), so the minimum is still found, and the failed evaluations are exactly
+//! the evaluated points on that face.
 
 use std::process::{Command, Output};
 
 /// Shell loop answering one line per point; FAULT runs first with $a and $b set.
 fn objective(fault: &str) -> String {
     format!("while read a b; do {fault} awk -v a=\"$a\" -v b=\"$b\" 'BEGIN {{ print (a-1)^2 + (b+2)^2 }}'; done")
+}
+
+/// A fresh path for a run's `--out` log.
+fn log_path(name: &str) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("railopt-glods-cli-{name}-{}.jsonl", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    path
 }
 
 fn optimize(objective: &str, extra: &[&str]) -> Output {
@@ -106,9 +115,13 @@ fn same_seed_same_result_whatever_the_number_of_workers() {
 fn command_that_dies_is_restarted() {
     // Exits with status 3 when asked for a vertex with x1 = 4.
     let dying = objective("if [ \"$a\" = 4 ]; then exit 3; fi;");
+    let log = log_path("dies");
+    let log_arg = log.to_string_lossy().into_owned();
     let output = optimize(
         &dying,
         &[
+            "--out",
+            &log_arg,
             "--budget",
             "120",
             "--workers",
@@ -125,19 +138,35 @@ fn command_that_dies_is_restarted() {
         "stderr: {stderr}"
     );
     assert_found_minimum(&output, 120);
-    assert_eq!(
-        json_of(&output)["failed_evaluations"].as_u64(),
-        Some(2),
-        "two vertices have x1 = 4"
-    );
+    assert_failed_are_the_face(&output, &log, 4.0);
+}
+
+/// The run's failed evaluations are exactly its evaluated points with x1 = `face` (at least
+/// the two vertices of level 0), read from the evaluation log the run wrote with `--out`.
+fn assert_failed_are_the_face(output: &Output, log_path: &std::path::Path, face: f64) {
+    let json = json_of(output);
+    let failed = json["failed_evaluations"].as_u64().expect("failed_evaluations");
+    let log = std::fs::read_to_string(log_path).expect("the run wrote its --out log");
+    let _ = std::fs::remove_file(log_path);
+    let on_face = log
+        .lines()
+        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
+        .filter(|record| record["x"][0].as_f64() == Some(face))
+        .count() as u64;
+    assert!(on_face >= 2, "two vertices have x1 = {face}, {on_face} points logged");
+    assert_eq!(failed, on_face, "failed evaluations = evaluated points with x1 = {face}");
 }
 
 #[test]
 fn command_that_hangs_is_killed_after_the_timeout() {
     let hanging = objective("if [ \"$a\" = 4 ]; then sleep 30; fi;");
+    let log = log_path("hangs");
+    let log_arg = log.to_string_lossy().into_owned();
     let output = optimize(
         &hanging,
         &[
+            "--out",
+            &log_arg,
             "--budget",
             "120",
             "--workers",
@@ -153,15 +182,19 @@ fn command_that_hangs_is_killed_after_the_timeout() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("timeout of 0.5 s"), "stderr: {stderr}");
     assert_found_minimum(&output, 120);
-    assert_eq!(json_of(&output)["failed_evaluations"].as_u64(), Some(2));
+    assert_failed_are_the_face(&output, &log, 4.0);
 }
 
 #[test]
 fn command_that_answers_garbage_is_reported() {
     let garbage = objective("if [ \"$a\" = -3 ]; then echo hello; continue; fi;");
+    let log = log_path("garbage");
+    let log_arg = log.to_string_lossy().into_owned();
     let output = optimize(
         &garbage,
         &[
+            "--out",
+            &log_arg,
             "--budget",
             "120",
             "--tolerance",
@@ -176,7 +209,7 @@ fn command_that_answers_garbage_is_reported() {
         "stderr: {stderr}"
     );
     assert_found_minimum(&output, 120);
-    assert_eq!(json_of(&output)["failed_evaluations"].as_u64(), Some(2));
+    assert_failed_are_the_face(&output, &log, -3.0);
 }
 
 #[test]

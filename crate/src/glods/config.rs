@@ -62,6 +62,30 @@ pub enum Polling {
     Opportunistic { chunk: usize },
 }
 
+/// When a run may end before its budget is spent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopRule {
+    /// Only the budget ends the run: when every active point has converged the search step
+    /// goes on (surrogate and space-filling points), opening new basins (railopt's default).
+    Budget,
+    /// The run also ends when every active point's step is below the tolerance (the
+    /// reference algorithm's stopping rule).
+    Converged,
+}
+
+/// The model-based part of the search step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurrogateSearch {
+    /// Search points from the space-filling strategy only.
+    None,
+    /// A cubic radial-basis-function model of the evaluated points proposes the search step's
+    /// points (`glods::surrogate`): its minimiser near the best point and, once every active
+    /// point has converged, a point far from the data, before the space-filling points.
+    Rbf,
+}
+
 /// The forcing function ρ(α) of the merge rule (glods.md step 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -128,6 +152,25 @@ pub struct GlodsConfig {
     /// the algorithm, not of the machine: the number of workers never changes the run.
     #[serde(default)]
     pub min_poll_batch: usize,
+    /// When the run may end early. Absent in a stored configuration: `converged`, the rule
+    /// of the runs stored before the budget rule existed, so they continue as they would have.
+    #[serde(default = "stop_of_stored_runs")]
+    pub stop: StopRule,
+    /// The surrogate search step. Absent in a stored configuration: none (as above).
+    #[serde(default = "surrogate_of_stored_runs")]
+    pub surrogate: SurrogateSearch,
+    /// Every this many evaluations, between iterations, the minimiser of a regression
+    /// quadratic of the points nearest the best one is evaluated (`glods::quadratic`), whether
+    /// or not the polls succeed; 0: never. Absent in a stored configuration: 0 (as above).
+    #[serde(default)]
+    pub quadratic_model_every: usize,
+}
+
+fn stop_of_stored_runs() -> StopRule {
+    StopRule::Converged
+}
+fn surrogate_of_stored_runs() -> SurrogateSearch {
+    SurrogateSearch::None
 }
 
 fn default_model_search() -> bool {
@@ -194,6 +237,9 @@ impl GlodsConfig {
             step_tolerance: default_step_tolerance(),
             min_poll_batch: 0,
             model_search: default_model_search(),
+            stop: StopRule::Budget,
+            surrogate: SurrogateSearch::Rbf,
+            quadratic_model_every: 4,
         }
     }
 
@@ -208,6 +254,8 @@ impl GlodsConfig {
             expansion: 2.0,
             contraction: 0.5,
             model_search: false,
+            surrogate: SurrogateSearch::None,
+            quadratic_model_every: 0,
             ..GlodsConfig::new(lower, upper)
         }
     }

@@ -33,9 +33,14 @@ pub mod merge;
 pub mod optimizer;
 pub mod poll;
 pub mod problems;
+pub mod quadratic;
 pub mod search;
+pub mod surrogate;
 
-pub use config::{Decrease, GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy};
+pub use config::{
+    Decrease, GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy, StopRule,
+    SurrogateSearch,
+};
 #[cfg(not(target_arch = "wasm32"))]
 pub use driver::{
     run, run_from, EvaluationRequest, Evaluator, NoObserver, Observer, Progress, RunResult,

@@ -21,9 +21,11 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::config::{GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy};
+use super::config::{
+    GlodsConfig, PollDirections, Polling, SearchRule, SearchStrategy, StopRule, SurrogateSearch,
+};
 use super::merge::{merge, MergeOutcome, StoredPoint};
-use super::{poll, search, GlodsError};
+use super::{poll, quadratic, search, surrogate, GlodsError};
 
 /// A point asked for, in the variables' own units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,6 +75,13 @@ pub struct ActivePoint {
     /// Comparison radius r (normalised).
     pub radius: f64,
     pub evaluation: u64,
+    /// The step is below the tolerance: the minimiser is resolved to it.
+    #[serde(default)]
+    pub converged: bool,
+    /// Its basin as seen so far: the evaluated points (finite values) nearer to this active
+    /// point than to any other (normalised distance), itself included.
+    #[serde(default)]
+    pub basin_evaluations: usize,
 }
 
 /// Why the run ended.
@@ -127,6 +136,8 @@ enum BatchKind {
     },
     /// Minimisers of the diagonal quadratic models of failed polls.
     Model,
+    /// The regression quadratic's minimiser (merged like a search point).
+    Quadratic,
 }
 
 /// What a failed poll leaves for the model search: centre, value, step and directions.
@@ -191,6 +202,13 @@ pub struct GlodsState {
     pending: Option<PendingBatch>,
     best: Option<u64>,
     finished: Option<FinishReason>,
+    /// Exploring points proposed (cycles their weight).
+    #[serde(default)]
+    surrogate_searches: u64,
+    /// Evaluations made when the last quadratic-model point was prepared.
+    #[serde(default)]
+    quadratic_at: usize,
+
 }
 
 /// The GLODS optimiser. Serialises to its full state (`serde_json::to_string(&glods)`), and
@@ -278,6 +296,8 @@ impl Glods {
             pending: None,
             best: None,
             finished: None,
+            surrogate_searches: 0,
+            quadratic_at: 0,
         };
         Ok(Glods {
             state,
@@ -440,19 +460,35 @@ impl Glods {
         Some((record.x.clone(), record.f?, id))
     }
 
-    /// The active points (local minimiser approximations), best first.
+    /// The active points (the local minimisers found, each with its basin), best first.
     pub fn active_points(&self) -> Vec<ActivePoint> {
-        let mut active: Vec<ActivePoint> = self
-            .state
-            .points
+        let stored: Vec<&StoredPoint> = self.state.points.iter().filter(|p| p.active).collect();
+        let mut basins = vec![0usize; stored.len()];
+        for record in &self.state.evaluations {
+            if !record.f.is_some_and(f64::is_finite) {
+                continue;
+            }
+            let nearest = stored
+                .iter()
+                .enumerate()
+                .map(|(k, p)| (k, squared_distance(&p.y, &record.y)))
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            if let Some((k, _)) = nearest {
+                basins[k] += 1;
+            }
+        }
+        let tolerance = self.state.config.step_tolerance;
+        let mut active: Vec<ActivePoint> = stored
             .iter()
-            .filter(|p| p.active)
-            .map(|p| ActivePoint {
+            .zip(basins)
+            .map(|(p, basin)| ActivePoint {
                 x: self.state.config.to_physical(&p.y),
                 f: p.f,
                 step: p.step,
                 radius: p.radius,
                 evaluation: p.evaluation,
+                converged: p.step < tolerance,
+                basin_evaluations: basin,
             })
             .collect();
         active.sort_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)));
@@ -506,6 +542,16 @@ impl Glods {
         centres
     }
 
+    /// The best active point's step is below the tolerance.
+    fn incumbent_converged(&self) -> bool {
+        self.state
+            .points
+            .iter()
+            .filter(|p| p.active)
+            .min_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)))
+            .is_some_and(|p| p.step < self.state.config.step_tolerance)
+    }
+
     fn search_due(&self, pollable: usize) -> bool {
         if pollable == 0 {
             return true;
@@ -515,10 +561,111 @@ impl Glods {
         }
         match self.state.config.search_rule {
             SearchRule::AfterUnsuccessful { iterations } => {
-                self.state.unsuccessful_iterations >= iterations
+                // Once the best point is resolved, every iteration searches before polishing
+                // the other active points (with the surrogate and the budget rule; the
+                // reference keeps its rule).
+                (self.state.config.stop == StopRule::Budget
+                    && self.state.config.surrogate == SurrogateSearch::Rbf
+                    && self.incumbent_converged())
+                    || self.state.unsuccessful_iterations >= iterations
             }
             SearchRule::WhenFewActive { min_active } => pollable <= min_active,
         }
+    }
+
+    /// The search points of one search step: the surrogate's proposals (when it is on and
+    /// can be fitted), then the space-filling points — these only while the surrogate cannot
+    /// be fitted or once the best active point (or every one) has converged.
+    fn search_step_points(&mut self) -> Vec<Vec<f64>> {
+        let mut points = self.surrogate_points();
+        let converged = self.pollable_centres().is_empty() || self.incumbent_converged();
+        if points.is_empty() || converged {
+            points.extend(self.search_points(false));
+        }
+        points
+    }
+
+    /// Weights of the surrogate value for the exploring point, cycled over the searches
+    /// (Regis & Shoemaker 2007 cycle 0.3, 0.5, 0.8, 0.95; 0.95 is the minimiser's role here).
+    const EXPLORE_WEIGHTS: [f64; 3] = [0.3, 0.5, 0.8];
+
+    /// The quadratic-model point between iterations, when `quadratic_model_every`
+    /// evaluations were made since the last one (None when not due or the model gives none).
+    fn quadratic_due(&mut self) -> Option<Vec<Vec<f64>>> {
+        let used = self.state.evaluations.len();
+        let every = self.state.config.quadratic_model_every;
+        if every == 0 || self.state.poll_after_search || used < self.state.quadratic_at + every {
+            return None;
+        }
+        self.state.quadratic_at = used;
+        let (points, values, best) = self.finite_evaluations()?;
+        let all_points: Vec<Vec<f64>> =
+            self.state.evaluations.iter().map(|r| r.y.clone()).collect();
+        let tolerance = self.state.config.step_tolerance;
+        quadratic::quadratic_model_point(&points, &values, best, &all_points, tolerance)
+            .map(|y| vec![y])
+    }
+
+    /// The evaluated points with a finite value (normalised), their values and the index of
+    /// the best (the first of equal values); None when there is none.
+    fn finite_evaluations(&self) -> Option<(Vec<Vec<f64>>, Vec<f64>, usize)> {
+        let mut points = Vec::new();
+        let mut values = Vec::new();
+        let mut best: Option<usize> = None;
+        for record in &self.state.evaluations {
+            if let Some(f) = record.f.filter(|f| f.is_finite()) {
+                if best.is_none_or(|b| f < values[b]) {
+                    best = Some(points.len());
+                }
+                points.push(record.y.clone());
+                values.push(f);
+            }
+        }
+        best.map(|best| (points, values, best))
+    }
+
+    /// The RBF model's search points: its minimiser and, once the best active point has
+    /// converged (or nothing is left to poll), the exploring point. Empty while the model cannot
+    /// be fitted (fewer than 2 (n + 1) finite values).
+    fn surrogate_points(&mut self) -> Vec<Vec<f64>> {
+        if self.state.config.surrogate != SurrogateSearch::Rbf {
+            return Vec::new();
+        }
+        let n = self.state.config.dimension();
+        let Some((points, values, best)) = self.finite_evaluations() else {
+            return Vec::new();
+        };
+        if points.len() < 2 * (n + 1) {
+            return Vec::new();
+        }
+        let local_scale = self
+            .state
+            .points
+            .iter()
+            .filter(|p| p.active)
+            .min_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)))
+            .map_or(self.state.config.initial_step, |p| p.step);
+        let all_points: Vec<Vec<f64>> =
+            self.state.evaluations.iter().map(|r| r.y.clone()).collect();
+        let cycle = Self::EXPLORE_WEIGHTS;
+        let explore_weight = if self.pollable_centres().is_empty() || self.incumbent_converged() {
+            let weight = cycle[(self.state.surrogate_searches % cycle.len() as u64) as usize];
+            self.state.surrogate_searches += 1;
+            Some(weight)
+        } else {
+            None
+        };
+        let mut rng = self.next_rng();
+        let input = surrogate::SurrogateInput {
+            points: &points,
+            values: &values,
+            best,
+            local_scale,
+            min_distance: self.state.config.step_tolerance,
+            all_points: &all_points,
+            explore_weight,
+        };
+        surrogate::propose(&input, &mut rng)
     }
 
     fn search_points(&mut self, initial: bool) -> Vec<Vec<f64>> {
@@ -577,6 +724,9 @@ impl Glods {
             BatchKind::PollChunk {
                 centre: opportunistic.centre,
             }
+        } else if let Some(points) = self.quadratic_due() {
+            groups.push(points.into_iter().map(|y| (None, y)).collect());
+            BatchKind::Quadratic
         } else if !self.state.model_points.is_empty() {
             groups.push(
                 std::mem::take(&mut self.state.model_points)
@@ -589,7 +739,7 @@ impl Glods {
             let pollable = self.pollable_centres();
             if self.search_due(pollable.len()) {
                 groups.push(
-                    self.search_points(false)
+                    self.search_step_points()
                         .into_iter()
                         .map(|y| (None, y))
                         .collect(),
@@ -803,6 +953,16 @@ impl Glods {
                 self.state.iteration = 1;
                 self.state.unsuccessful_iterations = 0;
             }
+            BatchKind::Quadratic => {
+                let items: Vec<&BatchItem> = pending.items.iter().collect();
+                let (_, success) = self.merge_items(&items);
+                self.state.unsuccessful_iterations = 0;
+                if success {
+                    self.end_iteration(true);
+                } else {
+                    self.state.poll_after_search = true;
+                }
+            }
             BatchKind::Search => {
                 let items: Vec<&BatchItem> = pending.items.iter().collect();
                 let (_, success) = self.merge_items(&items);
@@ -882,13 +1042,21 @@ impl Glods {
             return;
         }
         let active = self.state.points.iter().filter(|p| p.active).count();
-        if active > 0 && self.state.opportunistic.is_none() && self.pollable_centres().is_empty() {
+        if self.state.config.stop == StopRule::Converged
+            && active > 0
+            && self.state.opportunistic.is_none()
+            && self.pollable_centres().is_empty()
+        {
             self.state.finished = Some(FinishReason::StepTolerance {
                 tolerance: self.state.config.step_tolerance,
                 active_points: active,
             });
         }
     }
+}
+
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(p, q)| (p - q) * (p - q)).sum()
 }
 
 /// FNV-1a hash of the evaluation log (id, batch, x and f bit for bit): equal fingerprints mean

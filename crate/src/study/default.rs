@@ -388,6 +388,7 @@ pub fn default_study() -> Study {
             seed: 1,
             search: SearchStrategy::TwoNCentres,
             workers: 0,
+            stop: OptimiserStop::Budget,
         },
         stability: None,
     }

@@ -564,6 +564,20 @@ pub struct Optimiser {
     pub search: SearchStrategy,
     /// Parallel evaluators; 0 = one per available core.
     pub workers: u32,
+    /// When the run may end before its budget: `budget` (default: only the budget ends it,
+    /// the search goes on after every active point has converged) or `converged` (also when
+    /// every active point's step is below the tolerance).
+    #[serde(default)]
+    pub stop: OptimiserStop,
+}
+
+/// `optimiser.stop`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OptimiserStop {
+    #[default]
+    Budget,
+    Converged,
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -54,11 +54,9 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
         "reference" => {}
         // railopt's defaults (GlodsConfig::new) as they stand.
         "defaults" => {
-            let defaults = GlodsConfig::new(problem.lower.clone(), problem.upper.clone());
             config = GlodsConfig {
                 budget,
-                step_tolerance: 1e-9,
-                ..defaults
+                ..GlodsConfig::new(problem.lower.clone(), problem.upper.clone())
             };
         }
         "no-expansion" => config.expansion = 1.0,
@@ -89,9 +87,18 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
             config.polling = Polling::Opportunistic { chunk: 1 };
             config.search_rule = SearchRule::AfterUnsuccessful { iterations: 1 };
         }
-        // Free combinations for tuning: "opportunistic=1+expansion=1+search=halton+points=8+freq=3+step=0.1".
+        // Free combinations for tuning: "opportunistic=1+expansion=1+search=halton+points=8+freq=3+step=0.1";
+        // "new+..." starts from railopt's defaults instead of the reference.
         custom => {
-            for setting in custom.split('+') {
+            let mut settings = custom.split('+').peekable();
+            if settings.peek() == Some(&"new") {
+                settings.next();
+                config = GlodsConfig {
+                    budget,
+                    ..GlodsConfig::new(problem.lower.clone(), problem.upper.clone())
+                };
+            }
+            for setting in settings {
                 let (key, value) = setting.split_once('=')?;
                 match key {
                     "opportunistic" => {
@@ -115,6 +122,18 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
                     "sufficient" => config.decrease = Decrease::Sufficient,
                     "rotated" => config.poll = railopt::glods::PollDirections::Rotated,
                     "model" => config.model_search = value == "1",
+                    "surrogate" => {
+                        config.surrogate = if value == "1" {
+                            railopt::glods::SurrogateSearch::Rbf
+                        } else {
+                            railopt::glods::SurrogateSearch::None
+                        }
+                    }
+                    "stop" => {
+                        config.stop = serde_json::from_value(serde_json::json!(value)).ok()?
+                    }
+                    "tol" => config.step_tolerance = value.parse().ok()?,
+                    "quadratic" => config.quadratic_model_every = value.parse().ok()?,
                     _ => return None,
                 }
             }
