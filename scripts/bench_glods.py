@@ -449,20 +449,23 @@ def timing_table(records, solvers, versions, seeds_used):
     return "\n".join(lines)
 
 
-def plot(solved, solvers, problems, path):
+def plot(solved, solvers, problems, path, caps):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     total = len(problems)
     figure, axes = plt.subplots(1, len(TAUS), figsize=(12, 5), sharey=True)
     for axis, tau in zip(axes, TAUS):
-        for s in solvers:
+        for s in solvers + ["best peer"]:
+            done = solved[tau][s]["problems"]["all"]
             points = [(b, solved[tau][s]["all"][b] / total) for b in BUDGETS
-                      if solved[tau][s]["problems"]["all"]]
+                      if done and b <= caps.get(s, max(BUDGETS))]
             if not points:
                 continue
-            style = {"linewidth": 3, "color": "black"} if s == "railopt" else {"linewidth": 1.5}
-            axis.plot([b for b, _ in points], [v for _, v in points], marker="o", label=s, **style)
+            style = {"linewidth": 3, "color": "black"} if s == "railopt" else \
+                {"linewidth": 2, "color": "grey", "linestyle": "--"} if s == "best peer" else {"linewidth": 1.5}
+            label = s if done == total else f"{s} ({done} of {total} run)"
+            axis.plot([b for b, _ in points], [v for _, v in points], marker="o", label=label, **style)
         axis.set_xscale("log")
         axis.set_xticks(BUDGETS)
         axis.set_xticklabels([str(b) for b in BUDGETS])
@@ -594,7 +597,7 @@ def main():
     if args.doc:
         write_doc(args.doc, text)
     if args.plot:
-        plot(solved, solvers, problems, args.plot)
+        plot(solved, solvers, problems, args.plot, caps)
 
 
 if __name__ == "__main__":
