@@ -347,7 +347,10 @@ def load_cache(path):
         with open(path) as handle:
             for line in handle:
                 if line.strip():
-                    r = {k: decode(v) for k, v in json.loads(line).items()}
+                    try:
+                        r = {k: decode(v) for k, v in json.loads(line).items()}
+                    except json.JSONDecodeError:
+                        continue  # a line cut by a killed campaign: that run is redone
                     records[(r["solver"], r["version"], r["seed"], r["problem"], r["budget"])] = r
     return records
 
