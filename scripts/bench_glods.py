@@ -92,7 +92,7 @@ def railopt_binary(path):
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
     binary = os.path.join(target, "release", "railopt")
     if not os.path.exists(binary):
-        subprocess.check_call(["cargo", "build", "--release", "--bin", "railopt"], cwd=os.path.join(ROOT, "crate"))
+        subprocess.check_call(["cargo", "build", "--release", "--bin", "railopt"], cwd=ROOT)
     return binary
 
 
