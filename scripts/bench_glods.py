@@ -431,8 +431,29 @@ def markdown_tables(problems, solved, solvers, caps, records, versions):
                 return f"{value:.0f}" if abs(value - round(value)) < 1e-9 else f"{value:.1f}"
             label = s if table[s]["problems"]["all"] == total or s == "best peer" else \
                 f"{s} ({table[s]['problems']['all']} run)"
+            if s == "best peer":
+                label = "virtual best peer (per problem)"
             lines.append(f"| {label} | " + " | ".join(cell("all", b) for b in BUDGETS) + " | " +
                          " | ".join(cell(name, b) for name in SETS for b in (100, 1000)) + " |")
+        # The best single peer at each budget: the peer that solved most problems there (of
+        # those run on every problem up to that budget).
+        best_single = []
+        for b in BUDGETS:
+            candidates = [(table[s]["all"][b], s) for s in solvers
+                          if s != "railopt" and table[s]["problems"]["all"] == total and b <= caps.get(s, max(BUDGETS))]
+            value, name = max(candidates) if candidates else (0.0, "none")
+            best_single.append((value, name))
+        lines.append(f"| **best single peer** | " + " | ".join(
+            (f"{v:.0f}" if abs(v - round(v)) < 1e-9 else f"{v:.1f}") + f" ({n})" for v, n in best_single) +
+            " |" + " |" * (2 * len(SETS)))
+        if "railopt" in solvers:
+            verdict = []
+            for (value, name), b in zip(best_single, BUDGETS):
+                mine = table["railopt"]["all"][b]
+                verdict.append(f"{b}: railopt {mine:.1f} vs {value:.1f} ({name}) "
+                               f"{'>=' if mine >= value - 1e-9 else '<'}")
+            lines.append("")
+            lines.append("railopt against the best single peer: " + "; ".join(verdict))
         lines.append("")
     return "\n".join(lines)
 

@@ -332,3 +332,25 @@ fn stored_run_resumes_with_a_larger_budget() {
     assert!(String::from_utf8_lossy(&wrong.stderr).contains("stored run has bounds"));
     let _ = std::fs::remove_dir_all(&directory);
 }
+
+/// With the default `--stop budget` the run spends its whole budget on the smooth bowl;
+/// `--stop converged` ends it at the tolerance, with the budget left and the converged message.
+#[test]
+fn the_budget_is_spent_unless_stop_converged_is_asked_for() {
+    let bowl = objective("");
+    let full = optimize(&bowl, &["--budget", "150"]);
+    assert_found_minimum(&full, 150);
+    let json = json_of(&full);
+    assert_eq!(json["evaluations"].as_u64(), Some(150), "{json}");
+    assert_eq!(json["message"].as_str(), Some("evaluation budget of 150 spent"), "{json}");
+    let early = optimize(&bowl, &["--budget", "150", "--stop", "converged"]);
+    assert_found_minimum(&early, 150);
+    let json = json_of(&early);
+    let used = json["evaluations"].as_u64().expect("evaluations");
+    assert!(used < 150, "{json}");
+    let message = json["message"].as_str().unwrap_or_default();
+    assert!(message.starts_with("converged: all"), "{json}");
+    let bad = optimize(&bowl, &["--stop", "never"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--stop"));
+}

@@ -3,17 +3,19 @@
 //!
 //! Both targets drive the same run — Branin (Surjanovic & Bingham) on [-5, 10] × [0, 15],
 //! Latin-hypercube search and rotated poll (both use the seeded ChaCha8 generator and libm),
-//! failed evaluations where x1 > 4, a pause and resume halfway — and compare the FNV-1a
+//! the RBF surrogate search and the quadratic-model point (nalgebra's LU and Cholesky), the
+//! budget rule (searching on after convergence), failed evaluations where x1 > 4, a pause
+//! and resume halfway — and compare the FNV-1a
 //! fingerprint of the evaluation log (ids, points and values bit for bit) with the one
 //! below. The native test pins the fingerprint of the native run; the wasm test (Node,
 //! `wasm-bindgen-test-runner`) must reproduce it through the JavaScript-facing API.
 
 /// Fingerprint of the native run of `CONFIG` (printed by the native test on mismatch).
-const NATIVE_FINGERPRINT: &str = "c234b6d3a80f8f5c";
+const NATIVE_FINGERPRINT: &str = "e4a4d8495c0e4ffc";
 
 const CONFIG: &str = r#"{"lower": [-5.0, 0.0], "upper": [10.0, 15.0], "budget": 150, "seed": 11,
     "search": "latin_hypercube", "search_points": 6, "poll": "rotated", "polling": {"mode": "complete"},
-    "step_tolerance": 1e-12}"#;
+    "step_tolerance": 1e-3, "stop": "budget", "surrogate": "rbf", "quadratic_model_every": 4}"#;
 
 /// The objective of both runs: Branin, failed (NaN) beyond x1 = 4.
 fn objective(x: &[f64]) -> f64 {

@@ -6,6 +6,8 @@
 //! - [`search`]: 2^n-centres, random, Latin hypercube, Halton and Sobol points.
 //! - [`poll`]: the positive spanning sets [I, −I] and a rotated [H, −H].
 //! - [`merge`]: the merge rule with comparison radii.
+//! - [`quadratic`]: the regression-quadratic model point (every 4 evaluations by default).
+//! - [`surrogate`]: the cubic-RBF surrogate search step (minimiser and exploring point).
 //! - [`optimizer`]: the ask/tell state machine ([`Glods`]), serialisable for pause / resume.
 //! - [`driver`]: [`run`], the native driver with W evaluator threads (not on wasm32).
 //! - [`problems`]: test functions with known minima and the benchmark suite.
@@ -23,8 +25,11 @@
 //!   active (glods.md: "among the points it beat"); inheriting from points deactivated long
 //!   ago handed their old large steps to every new point near them and stalled convergence
 //!   (Shekel 5: 2 816 evaluations to 1e-4 instead of 27).
-//! - Defaults are tuned on the benchmark (see `config::GlodsConfig::new`); the reference
-//!   algorithm is `GlodsConfig::reference`.
+//! - Only the budget ends a default run (`StopRule::Budget`): once every active point has
+//!   converged the search step goes on, opening new basins; `StopRule::Converged` is the
+//!   reference's stop at the tolerance.
+//! - Defaults are tuned on the benchmark (see `config::GlodsConfig::new`, docs/glods.md and
+//!   docs/glods-benchmark.md); the reference algorithm is `GlodsConfig::reference`.
 
 pub mod config;
 #[cfg(not(target_arch = "wasm32"))]

@@ -10,6 +10,11 @@
 //! the configuration only, never on how many evaluators run or in which order their results
 //! arrive, so a seed fixes the sequence of evaluations.
 //!
+//! Between iterations, every `quadratic_model_every` evaluations, the regression quadratic's
+//! minimiser is evaluated (`BatchKind::Quadratic`, merged like a search point); the search
+//! step puts the RBF surrogate's proposals first (`search_step_points`). With the budget rule
+//! the run does not end when every active point has converged: the search step runs instead.
+//!
 //! Failed evaluations (+∞, NaN, −∞: a derailment, a crashed simulation) are recorded in the
 //! evaluation log and never merged into the list, and every batch spends budget, so a region
 //! where every value is infinite ends at the budget (the reference code loops forever there).

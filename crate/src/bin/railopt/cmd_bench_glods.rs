@@ -8,7 +8,10 @@
 //! - `--serve NAME`: answers the black-box line protocol for one problem, so that SciPy's
 //!   solvers (scripts/bench_glods.py) evaluate exactly the same functions;
 //! - `--parallel`: evaluations and rounds (wall time in evaluations) that W workers spend to
-//!   reach the same result when batches poll several centres (`min_poll_batch` = W).
+//!   reach the same result when batches poll several centres (`min_poll_batch` = W);
+//! - `--model-timing`: the time one surrogate search step (RBF fit and proposals) and one
+//!   quadratic-model point take with 100, 300 and 1 000 evaluated points in 4 and 10
+//!   variables (median of 7).
 //!
 //! The solved criterion f ≤ f_L + τ (f_0 − f_L), τ = 1e-5, is applied by the script, since f_L
 //! is the best value over every solver compared.
@@ -37,6 +40,9 @@ pub struct BenchGlodsArgs {
     /// Report evaluations and rounds per number of workers instead.
     #[arg(long)]
     pub parallel: bool,
+    /// Time the model steps (surrogate search, quadratic point) at 100, 300, 1 000 points.
+    #[arg(long)]
+    pub model_timing: bool,
     /// Only problems whose name contains this.
     #[arg(long)]
     pub only: Option<String>,
@@ -314,6 +320,9 @@ pub fn run_bench(args: BenchGlodsArgs) -> ExitCode {
     if args.parallel {
         return parallel_report();
     }
+    if args.model_timing {
+        return model_timing();
+    }
     match parse_budgets(&args.budgets) {
         Ok(budgets) => run_presets(&args, &budgets),
         Err(message) => {
@@ -321,4 +330,57 @@ pub fn run_bench(args: BenchGlodsArgs) -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// Median wall time of the model steps on `count` Sobol-free pseudo-random points of the
+/// Hartmann-like smooth function Σ sin(3 y_i) + y_i² (the values do not change the cost).
+fn model_timing() -> ExitCode {
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+    use railopt::glods::{quadratic, surrogate};
+    use std::time::Instant;
+    println!("| variables | evaluated points | RBF search step (ms) | quadratic model point (ms) |");
+    println!("|---:|---:|---:|---:|");
+    for n in [4usize, 10] {
+        for count in [100usize, 300, 1000] {
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            let points: Vec<Vec<f64>> = (0..count)
+                .map(|_| (0..n).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64).collect())
+                .collect();
+            let values: Vec<f64> = points
+                .iter()
+                .map(|y| y.iter().map(|v| (3.0 * v).sin() + v * v).sum())
+                .collect();
+            let best = (0..count)
+                .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+                .unwrap_or(0);
+            let mut rbf = Vec::new();
+            let mut quad = Vec::new();
+            for repeat in 0..7u64 {
+                let input = surrogate::SurrogateInput {
+                    points: &points,
+                    values: &values,
+                    best,
+                    local_scale: 0.01,
+                    min_distance: 1e-3,
+                    all_points: &points,
+                    explore_weight: Some(0.5),
+                };
+                let mut generator = ChaCha8Rng::seed_from_u64(repeat);
+                let start = Instant::now();
+                let proposals = surrogate::propose(&input, &mut generator);
+                rbf.push(start.elapsed().as_secs_f64() * 1e3);
+                let start = Instant::now();
+                let point = quadratic::quadratic_model_point(&points, &values, best, &points, 1e-3);
+                quad.push(start.elapsed().as_secs_f64() * 1e3);
+                std::hint::black_box((proposals, point));
+            }
+            let median = |v: &mut Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
+            println!("| {n} | {count} | {:.1} | {:.1} |", median(&mut rbf), median(&mut quad));
+        }
+    }
+    ExitCode::SUCCESS
 }

@@ -76,9 +76,14 @@ pub struct OptimizeArgs {
     /// the chunk, unlike --workers, changes which points are evaluated.
     #[arg(long = "poll-chunk")]
     pub poll_chunk: Option<usize>,
-    /// Stop when every active point's step is below this fraction of the ranges.
+    /// The step, as a fraction of the ranges, below which an active point has converged.
     #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     pub tolerance: f64,
+    /// When the run may end early: budget (only the spent budget ends it; the search goes on
+    /// after every active point has converged) or converged (also when every active point's
+    /// step is below --tolerance). Default: budget, or the study's `optimiser.stop`.
+    #[arg(long, value_parser = ["budget", "converged"])]
+    pub stop: Option<String>,
     /// Write every evaluation as one JSON line {id, x, f} to this file.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -498,6 +503,9 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
     config.budget = args.budget.unwrap_or(500);
     config.seed = args.seed;
     config.step_tolerance = args.tolerance;
+    if let Some(stop) = args.stop.as_deref() {
+        config.stop = stop_rule(stop);
+    }
     config.min_poll_batch = args.min_poll_batch;
     match args.poll_chunk {
         Some(0) => config.polling = Polling::Complete,
@@ -599,15 +607,31 @@ pub fn run_optimize(args: OptimizeArgs) -> ExitCode {
             ),
             None => println!("no finite value in {} evaluations", result.evaluations),
         }
-        println!("active points (local minimisers found), best first:");
+        println!("active points (local minimisers found, each with its basin), best first:");
         for a in &result.active_points {
-            println!("  f = {:<14.8e} x = {:?}  (step {:.2e})", a.f, a.x, a.step);
+            println!(
+                "  f = {:<14.8e} x = {:?}  (step {:.2e}{}, basin of {} evaluations)",
+                a.f,
+                a.x,
+                a.step,
+                if a.converged { ", converged" } else { "" },
+                a.basin_evaluations
+            );
         }
     }
     if persistence_failed || matches!(result.finish_reason, FinishReason::BudgetAllFailed { .. }) {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+/// `--stop`'s value (clap has checked it is one of the two).
+pub fn stop_rule(text: &str) -> railopt::glods::StopRule {
+    if text == "converged" {
+        railopt::glods::StopRule::Converged
+    } else {
+        railopt::glods::StopRule::Budget
     }
 }
 

@@ -184,6 +184,9 @@ fn execute(args: &OptimizeArgs, study_path: &Path) -> Result<(), Failure> {
         config.search = parse_search(search).map_err(|m| (2, m))?;
     }
     config.step_tolerance = args.tolerance;
+    if let Some(stop) = args.stop.as_deref() {
+        config.stop = super::stop_rule(stop);
+    }
     config.min_poll_batch = args.min_poll_batch;
     match args.poll_chunk {
         Some(0) => config.polling = Polling::Complete,
