@@ -8,6 +8,16 @@
 //                   (when known), "evaluations": [compact rows]})
 //                   `budget` and `finish_message` came later within s2: links without them are read
 //                   as before (the results then count against the study's own budget).
+//                   Later still, optional, both or neither: "glods_config": "<the JSON text the run
+//                   created its GLODS optimiser from (web/glods-config.ts runConfig)>" and
+//                   "glods_f": [the exact f told to GLODS for each GLODS row, in row order: JSON
+//                   numbers in JavaScript's shortest round-trip form (bit for bit), "inf"/"-inf"/
+//                   "nan" for non-finite values (nan: a failed evaluation, told as null), "-0" for
+//                   −0]. With them the page rebuilds the GLODS state by replay (web/share-replay.ts):
+//                   create from glods_config, ask, tell each asked id its glods_f, checking every
+//                   asked x and id against the rows (to their rounding); so "Resume" goes on with
+//                   the shared run. Links without them, or whose replay does not match, open
+//                   without a state (as before). They cost about 20 characters per evaluation.
 //
 // "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
@@ -41,6 +51,7 @@ import { Inflate, deflateSync } from 'fflate';
 import { minifyJson } from './json-text';
 import { numberOf, type EvaluationRecord, type StudyRecord, type StudyStatus } from './records';
 import type { CvTable, StudyDesign } from '../worker/protocol';
+import { runConfig } from './glods-config';
 
 /** The study-only format (still written when the evaluations do not fit). */
 export const LINK_VERSION = 1;
@@ -335,6 +346,12 @@ export interface SharedLink {
   budget?: number;
   /** GLODS' finish message of the run, when the link has it. */
   finishMessage?: string;
+  /** The JSON text the run created its GLODS optimiser from, when the link has it. */
+  glodsConfig?: string;
+  /** The exact f told to GLODS for each GLODS evaluation, in order (NaN: told as null). */
+  glodsF?: number[];
+  /** Why the link's GLODS fields were left out (damaged), when they were. */
+  glodsProblem?: string;
 }
 
 export type ShareDecodeResult = { ok: true; link: SharedLink } | { ok: false; error: ShareError };
@@ -358,6 +375,25 @@ export function compactNumber(value: number): CompactNumber {
   if (value === -Infinity) return '-inf';
   if (value === 0) return 0;
   return Number(value.toPrecision(SHARE_DIGITS));
+}
+
+/** `value` exactly (shortest round-trip text); non-finite values in the solver's spelling, −0 as "-0". */
+export function exactNumber(value: number): number | 'inf' | '-inf' | 'nan' | '-0' {
+  if (Number.isNaN(value)) return 'nan';
+  if (value === Infinity) return 'inf';
+  if (value === -Infinity) return '-inf';
+  if (Object.is(value, -0)) return '-0';
+  return value;
+}
+
+/** The GLODS configuration a record's run created its optimiser from, or undefined when unknown. */
+export function recordGlodsConfig(record: StudyRecord): string | undefined {
+  if (!record.glods_state || !Number.isSafeInteger(record.budget) || record.budget! < 1) return undefined;
+  try {
+    return runConfig(record.design, { budget: record.budget!, pollBatch: record.poll_batch ?? 0 });
+  } catch {
+    return undefined;
+  }
 }
 
 function clip(text: string | null): string | null {
@@ -419,10 +455,38 @@ export function encodeShare(study: string, record?: StudyRecord | null, maxChars
     budget,
     finish_message: finish,
     evaluations: record.evaluations.map(compactRow),
+    ...glodsFields(record),
   });
   const full = packLink(RESULTS_LINK_VERSION, payload);
   if (full.length <= maxChars) return { fragment: full, evaluations: record.evaluations.length, dropped: false, fullLength: null };
   return { fragment: studyOnly, evaluations: 0, dropped: true, fullLength: full.length };
+}
+
+/** The payload's glods_config and glods_f of `record`, when its run's configuration is known. */
+function glodsFields(record: StudyRecord): { glods_config?: string; glods_f?: ReturnType<typeof exactNumber>[] } {
+  const config = recordGlodsConfig(record);
+  if (config === undefined) return {};
+  const told = record.evaluations.filter((e) => e.role === 'glods').map((e) => exactNumber(e.failed !== null ? NaN : e.f));
+  return { glods_config: config, glods_f: told };
+}
+
+/** The link's glods_config and glods_f read back, or why they are left out. */
+function readGlodsFields(payload: Record<string, unknown>, evaluations: SharedEvaluation[]): Pick<SharedLink, 'glodsConfig' | 'glodsF' | 'glodsProblem'> {
+  if (payload.glods_config === undefined && payload.glods_f === undefined) return {};
+  const bad = (why: string) => ({ glodsProblem: `its GLODS state cannot be rebuilt: ${why}` });
+  if (typeof payload.glods_config !== 'string' || isError(parseJson(payload.glods_config, 'GLODS configuration'))) {
+    return bad('the GLODS configuration in it is not JSON text');
+  }
+  if (!Array.isArray(payload.glods_f)) return bad('the GLODS values in it are not a list');
+  const count = evaluations.filter((e) => e.role === 'glods').length;
+  if (payload.glods_f.length !== count) return bad(`it holds ${payload.glods_f.length} GLODS values for ${count} GLODS evaluations`);
+  const values: number[] = [];
+  for (const [i, v] of payload.glods_f.entries()) {
+    const n = v === '-0' ? -0 : readNumber(v);
+    if (n === undefined) return bad(`GLODS value ${i + 1} is not a number`);
+    values.push(n);
+  }
+  return { glodsConfig: payload.glods_config, glodsF: values };
 }
 
 const STATUSES: readonly StudyStatus[] = ['running', 'paused', 'finished', 'cancelled'];
@@ -554,6 +618,7 @@ function decodeShareUnchecked(fragment: string): ShareDecodeResult {
     }
     link.finishMessage = [...payload.finish_message].slice(0, MAX_FINISH_CHARS).join('');
   }
+  Object.assign(link, readGlodsFields(payload, evaluations));
   return { ok: true, link };
 }
 
@@ -619,6 +684,15 @@ function cvTableOf(values: number[] | null, quantities: unknown[]): CvTable | nu
   return { rows, sections: [] };
 }
 
+/** The run's poll batch from its GLODS configuration (min_poll_batch with complete polling, else 0). */
+function pollBatchOf(config: string | undefined): { poll_batch?: number } {
+  if (config === undefined) return {};
+  const parsed = parseJson(config, 'GLODS configuration');
+  if (!isObject(parsed)) return {};
+  const batch = parsed.min_poll_batch;
+  return { poll_batch: typeof batch === 'number' && Number.isSafeInteger(batch) && batch > 0 ? batch : 0 };
+}
+
 /**
  * Whether the evaluations of a link fit the study's design (one x value per design variable);
  * a ShareError naming the first that does not.
@@ -641,7 +715,7 @@ export function checkEvaluations(link: SharedLink, design: StudyDesign): ShareEr
  * the link, else the study's fixed weights, else null; the run's budget and finish message
  * when the link has them.
  */
-export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now()): StudyRecord {
+export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now(), glodsState: string | null = null): StudyRecord {
   const study = studyObject(link.study);
   const parsed = isError(study) ? {} : study;
   const homologation = isObject(parsed.homologation) ? parsed.homologation : {};
@@ -668,7 +742,7 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     study: link.study,
     design,
     weights: link.weights ?? (design.weights ? JSON.stringify(design.weights) : null),
-    glods_state: null,
+    glods_state: glodsState,
     evaluations,
     status: link.status ?? 'finished',
     finish_message: link.finishMessage ?? null,
@@ -676,6 +750,7 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     created: now,
     updated: now,
     ...(link.budget === undefined ? {} : { budget: link.budget }),
+    ...(glodsState === null ? {} : pollBatchOf(link.glodsConfig)),
   };
 }
 

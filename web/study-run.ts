@@ -56,6 +56,7 @@ import type { EvaluateResult, Method, Params, Result, StudyDesign } from '../wor
 import { CancelledError, type SlotState, type TaskOptions } from './pool';
 import { failedRecord, recordOf, type EvaluationRecord, type StudyRecord, type StudyStatus } from './records';
 import { studyKey, type StudyStore } from './store';
+import { runConfig } from './glods-config';
 
 /** One point GLODS asked for. */
 export interface AskedPoint {
@@ -228,15 +229,7 @@ export function toldIds(stateJson: string): number[] {
   return state.evaluations.filter((e) => e.f !== null && e.f !== undefined).map((e) => e.id);
 }
 
-/** The GLODS configuration of a run: the study's, with the run's budget and poll batch. */
-export function runConfig(design: StudyDesign, settings: Pick<RunSettings, 'budget' | 'pollBatch'>): string {
-  const config: Record<string, unknown> = { ...design.glods_config, budget: settings.budget };
-  if (settings.pollBatch > 0) {
-    config.polling = { mode: 'complete' };
-    config.min_poll_batch = settings.pollBatch;
-  }
-  return JSON.stringify(config);
-}
+export { runConfig };
 
 export interface StudyRunDeps {
   glods: GlodsApi;

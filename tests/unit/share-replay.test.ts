@@ -1,0 +1,180 @@
+// A shared run can be resumed (web/share.ts glods_config / glods_f, web/share-replay.ts): a run
+// through the real wasm GLODS, shared, decoded and replayed, gives the original GLODS state JSON
+// exactly, and both ask the same next batch; a link whose f was altered (and re-packed, so its
+// checksum holds) gives no state and a message; an s2 link without the fields opens as before.
+
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { default_study } from '../../worker/pkg/railopt.js';
+import type { StudyDesign } from '../../worker/protocol';
+import { failedRecord, type EvaluationRecord, type StudyRecord } from '../../web/records';
+import { RESULTS_LINK_PREFIX, decodeShare, encodeShare, packLink, sharedRecord, type SharedLink } from '../../web/share';
+import { replaySharedState } from '../../web/share-replay';
+import { loadGlodsApi, runConfig, type GlodsApi } from '../../web/study-run';
+import { minifyJson } from '../../web/json-text';
+import { inflateSync } from 'fflate';
+
+const WASM = path.join(path.resolve(import.meta.dirname, '../..'), 'worker', 'pkg', 'railopt_bg.wasm');
+
+let glods: GlodsApi;
+let study = '';
+let design: StudyDesign;
+
+beforeAll(async () => {
+  if (!existsSync(WASM)) throw new Error(`${WASM} is missing: run "npm run build" first`);
+  glods = await loadGlodsApi(await WebAssembly.compile(readFileSync(WASM)));
+  study = minifyJson(default_study());
+  design = glods.studyDesign(study);
+});
+
+/** A cheap objective over the study's box with full-precision values, a derailment and a failure. */
+function outcome(x: number[], lower: number[], upper: number[]): number | null {
+  const y = x.map((v, i) => (v - lower[i]!) / (upper[i]! - lower[i]!));
+  if (y[3]! > 0.97) return Infinity;
+  if (y[0]! < 0.03 && y[1]! < 0.03) return null;
+  return y.reduce((s, v, i) => s + (v - 0.3 - 0.1 * i) ** 2 + 0.01 * Math.sin(7 * v + i), 0) / 3;
+}
+
+function entry(id: number, x: number[], f: number | null): EvaluationRecord {
+  if (f === null) return failedRecord(x, id, 'glods', 'the worker crashed');
+  return {
+    id, role: 'glods', x: x.slice(), f, dp: Number.isFinite(f) ? f * 1.7 : NaN, nca: 0.65, speed: 33.3, penalty: 0,
+    derailed: f === Infinity, derailment_reason: f === Infinity ? 'Nadal' : null, failed: null, cv_table: null, wall_ms: 12, steps: 100,
+  };
+}
+
+/** Runs GLODS for `budget` evaluations (told in ask order, as the page tells them with one worker). */
+function runRecord(budget: number, stopAfter = budget): { record: StudyRecord; state: string; config: string } {
+  const pollBatch = 2 * design.variables.length;
+  const config = runConfig(design, { budget, pollBatch });
+  const optimizer = glods.create(config);
+  const { lower, upper } = design.glods_config;
+  const evaluations: EvaluationRecord[] = [];
+  while (evaluations.length < stopAfter && !optimizer.is_finished()) {
+    const batch = optimizer.ask();
+    if (batch.points.length === 0) break;
+    for (const p of batch.points) {
+      if (evaluations.length >= stopAfter) break;
+      const f = outcome(p.x, lower, upper);
+      optimizer.tell([{ id: p.id, f }]);
+      evaluations.push(entry(p.id, p.x, f));
+    }
+  }
+  const state = optimizer.state_json();
+  optimizer.free();
+  const record: StudyRecord = {
+    key: 'k', name: 'study', study, design, weights: null, glods_state: state, evaluations,
+    status: evaluations.length >= budget ? 'finished' : 'paused', finish_message: null, workers: 2,
+    created: 1, updated: 2, budget, poll_batch: pollBatch, elapsed_ms: 5,
+  };
+  return { record, state, config };
+}
+
+function decoded(fragment: string): SharedLink {
+  const result = decodeShare(fragment);
+  if (!result.ok) throw new Error(result.error.message);
+  return result.link;
+}
+
+describe('a shared run carries its GLODS state', () => {
+  it('a 40-evaluation run replays to the same state and the same next batch', () => {
+    // Paused with 37 of 40 told, mid-batch: the replay must leave the same pending points.
+    const { record, state } = runRecord(40, 37);
+    const encoding = encodeShare(study, record);
+    expect(encoding.dropped).toBe(false);
+    expect(encoding.evaluations).toBe(37);
+    const link = decoded(encoding.fragment);
+    expect(link.glodsF).toHaveLength(37);
+    expect(link.glodsF!.some((f) => f === Infinity)).toBe(true);
+    expect(link.glodsF!.some((f) => Number.isNaN(f))).toBe(true);
+    const replay = replaySharedState(glods, link);
+    expect(replay.message).toBeNull();
+    expect(replay.state).toBe(state);
+    const shared = sharedRecord(link, design, 3, replay.state);
+    expect(shared.glods_state).toBe(state);
+    expect(shared.poll_batch).toBe(record.poll_batch);
+    const a = glods.restore(state);
+    const b = glods.restore(shared.glods_state!);
+    const next = a.ask();
+    expect(next.points.length).toBeGreaterThan(0);
+    expect(b.ask()).toEqual(next);
+    a.free();
+    b.free();
+  });
+
+  it('a finished run replays to its finished state', () => {
+    const { record, state } = runRecord(40);
+    const link = decoded(encodeShare(study, record).fragment);
+    const replay = replaySharedState(glods, link);
+    expect(replay).toEqual({ state, message: null });
+  });
+
+  it('a link with an altered f gives no state and says why; its evaluations still open', () => {
+    const { record } = runRecord(40);
+    const fragment = encodeShare(study, record).fragment;
+    const payload = JSON.parse(new TextDecoder().decode(inflate(fragment))) as { glods_f: unknown[] };
+    const i = payload.glods_f.findIndex((f) => typeof f === 'number' && f > 0.1);
+    payload.glods_f[i] = (payload.glods_f[i] as number) * 1.5;
+    const link = decoded(packLink(2, JSON.stringify(payload)));
+    expect(link.evaluations).toHaveLength(40);
+    const replay = replaySharedState(glods, link);
+    expect(replay.state).toBeNull();
+    expect(replay.message).toMatch(/GLODS state cannot be rebuilt.*does not match.*damaged or was made by another railopt version/);
+    expect(sharedRecord(link, design, 3, replay.state).glods_state).toBeNull();
+  });
+
+  it('an altered last digit of an f still cannot pass unnoticed by the next ask', () => {
+    const { record } = runRecord(40, 30);
+    const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as { glods_f: unknown[] };
+    // The first value: every later ask depends on it.
+    payload.glods_f[0] = (payload.glods_f[0] as number) * (1 + 1e-12);
+    const replay = replaySharedState(glods, decoded(packLink(2, JSON.stringify(payload))));
+    // Either a later point differs (no state), or GLODS asked the same points: then the state differs only in that value.
+    if (replay.state !== null) expect(replay.state).not.toBe(record.glods_state);
+    else expect(replay.message).toMatch(/cannot be rebuilt/);
+  });
+
+  it('an s2 link without the GLODS fields opens as before, without a state or a message', () => {
+    const { record } = runRecord(40, 12);
+    const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as Record<string, unknown>;
+    delete payload.glods_config;
+    delete payload.glods_f;
+    const link = decoded(packLink(2, JSON.stringify(payload)));
+    expect(link.evaluations).toHaveLength(12);
+    expect(link.glodsConfig).toBeUndefined();
+    expect(replaySharedState(glods, link)).toEqual({ state: null, message: null });
+    expect(sharedRecord(link, design, 3).glods_state).toBeNull();
+  });
+
+  it('damaged GLODS fields leave the link readable, with a message', () => {
+    const { record } = runRecord(40, 12);
+    const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as Record<string, unknown>;
+    payload.glods_f = (payload.glods_f as unknown[]).slice(1);
+    const link = decoded(packLink(2, JSON.stringify(payload)));
+    expect(link.evaluations).toHaveLength(12);
+    const replay = replaySharedState(glods, link);
+    expect(replay.state).toBeNull();
+    expect(replay.message).toMatch(/11 GLODS values for 12 GLODS evaluations/);
+  });
+
+  it('measures the link size cost of the GLODS fields', () => {
+    const { record } = runRecord(40);
+    const withFields = encodeShare(study, record).fragment.length;
+    const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as Record<string, unknown>;
+    delete payload.glods_config;
+    delete payload.glods_f;
+    const without = packLink(2, JSON.stringify(payload)).length;
+    const perEvaluation = (withFields - without) / 40;
+    console.log(`GLODS fields: ${withFields - without} characters for 40 evaluations (${perEvaluation.toFixed(1)} per evaluation; link ${without} → ${withFields})`);
+    expect(perEvaluation).toBeLessThan(40);
+  });
+});
+
+/** The payload bytes of an s2 fragment (base64url → deflate-raw, CRC stripped). */
+function inflate(fragment: string): Uint8Array {
+  expect(fragment.startsWith(RESULTS_LINK_PREFIX)).toBe(true);
+  const text = fragment.slice(RESULTS_LINK_PREFIX.length);
+  const bytes = Uint8Array.from(Buffer.from(text.replace(/-/g, '+').replace(/_/g, '/'), 'base64'));
+  return inflateSync(bytes.subarray(0, bytes.length - 4));
+}
