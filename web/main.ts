@@ -19,6 +19,7 @@ import { drawTrackPlots, plotStep, type Plots } from './plots';
 import { MAX_LINK_CHARS, currentResults as resultsToShare, encodeShare, encodeStudy, lastSharedResults, onSharedResults, provideResults, publishSharedResults, sharedRecord } from './share';
 import { downloadBlob } from './download';
 import { openLinkInWorker } from './link-open';
+import { replaySharedState } from './share-replay';
 import { StudyEditor } from './editor';
 import { registerServiceWorker } from './sw-register';
 import { SolverClient, SolverError } from './solver';
@@ -246,9 +247,19 @@ async function openFragment(fragment: string): Promise<void> {
     return;
   }
   if (link.evaluations) {
-    // The evaluations go to the results view as they are: nothing is recomputed.
-    publishSharedResults(sharedRecord(link, opened.design));
-    ui.status.textContent = `${shown?.name ?? 'study'}: ${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
+    // The evaluations go to the results view as they are: nothing is recomputed. The GLODS state
+    // is rebuilt by replay when the link carries the run's configuration and exact values.
+    const replay = run ? replaySharedState(run.glodsApi, link) : { state: null, message: null };
+    const record = sharedRecord(link, opened.design, Date.now(), replay.state);
+    publishSharedResults(record);
+    const count = `${link.evaluations.length} evaluation${link.evaluations.length === 1 ? '' : 's'} from the link`;
+    ui.status.textContent = `${shown?.name ?? 'study'}: ${count}`;
+    if (replay.message) {
+      showMessage(`The run in this link cannot be resumed: ${replay.message}.`);
+    } else if (replay.state && run) {
+      const adopted = await run.adoptShared(record);
+      ui.status.textContent = `${shown?.name ?? 'study'}: ${count}${adopted ? ' — the run can be resumed' : ' — this browser already holds a run of this study, which is kept'}`;
+    }
   }
 }
 

@@ -171,6 +171,29 @@ export class RunView {
     this.render();
   }
 
+  /** The page's main-thread GLODS (for rebuilding a shared run's state). */
+  get glodsApi(): GlodsApi {
+    return this.glods;
+  }
+
+  /**
+   * Makes the shared run (its GLODS state rebuilt) this study's run when the browser holds none,
+   * so Resume continues it. Returns whether it was adopted.
+   */
+  async adoptShared(record: StudyRecord): Promise<boolean> {
+    if (this.run.active || this.study === null || this.study !== record.study) return false;
+    try {
+      const adopted = await this.run.adopt(record);
+      if (adopted) this.fillSettings(record.study, this.run.current);
+      this.render();
+      return adopted;
+    } catch (error) {
+      this.fail(error);
+      this.render();
+      return false;
+    }
+  }
+
   // ---------------------------------------------------------------------------------------------
 
   private fillSettings(text: string, record: StudyRecord | null): void {

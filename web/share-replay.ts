@@ -30,7 +30,7 @@ export function replaySharedState(api: Pick<GlodsApi, 'create'>, link: SharedLin
   const values = link.glodsF;
   const fail = (why: string): ReplayOutcome => ({
     state: null,
-    message: `its GLODS state cannot be rebuilt (${why}: the link is damaged or was made by another railopt version); the study and its evaluations are shown without it, so the run cannot be resumed`,
+    message: `its GLODS state cannot be rebuilt (${why}: the link is damaged or was made by another railopt version); the study and its evaluations are shown without it`,
   });
   if (values.length !== rows.length) return fail(`${values.length} GLODS values for ${rows.length} evaluations`);
   const order = new Map<number, number>();

@@ -314,6 +314,22 @@ export class StudyRun {
     return stored;
   }
 
+  /**
+   * Takes over the run of a shared link whose GLODS state was rebuilt (web/share-replay.ts): when
+   * this browser holds no run of the study yet, the record is stored as the study's run (a
+   * 'running' one as paused) and opened, so Resume goes on with it. A stored run of the same
+   * study is kept and nothing is adopted. Returns whether the record was adopted.
+   */
+  async adopt(shared: StudyRecord): Promise<boolean> {
+    if (this.active || !shared.glods_state) return false;
+    const key = studyKey(shared.study);
+    if (await this.deps.store.get(key)) return false;
+    const record: StudyRecord = { ...shared, key, status: shared.status === 'running' ? 'paused' : shared.status, updated: this.now() };
+    await this.deps.store.put(record);
+    await this.open(shared.study);
+    return true;
+  }
+
   /** Starts a new run of `study` (replacing a stored run of the same study). */
   async start(study: string, settings: RunSettings): Promise<void> {
     if (this.active) throw new Error('a study is running: pause or cancel it first');

@@ -11,7 +11,8 @@ import type { StudyDesign } from '../../worker/protocol';
 import { failedRecord, type EvaluationRecord, type StudyRecord } from '../../web/records';
 import { RESULTS_LINK_PREFIX, decodeShare, encodeShare, packLink, sharedRecord, type SharedLink } from '../../web/share';
 import { replaySharedState } from '../../web/share-replay';
-import { loadGlodsApi, runConfig, type GlodsApi } from '../../web/study-run';
+import { StudyRun, loadGlodsApi, runConfig, type GlodsApi, type PoolLike } from '../../web/study-run';
+import { MemoryStore, studyKey } from '../../web/store';
 import { minifyJson } from '../../web/json-text';
 import { inflateSync } from 'fflate';
 
@@ -63,8 +64,9 @@ function runRecord(budget: number, stopAfter = budget): { record: StudyRecord; s
   }
   const state = optimizer.state_json();
   optimizer.free();
+  const reference: EvaluationRecord = { ...entry(0, design.original_x, 1), id: null, role: 'reference' };
   const record: StudyRecord = {
-    key: 'k', name: 'study', study, design, weights: null, glods_state: state, evaluations,
+    key: 'k', name: 'study', study, design, weights: '{"stand-in":1}', glods_state: state, evaluations: [reference, ...evaluations],
     status: evaluations.length >= budget ? 'finished' : 'paused', finish_message: null, workers: 2,
     created: 1, updated: 2, budget, poll_batch: pollBatch, elapsed_ms: 5,
   };
@@ -77,13 +79,35 @@ function decoded(fragment: string): SharedLink {
   return result.link;
 }
 
+/** A pool that evaluates a GLODS point with `outcome` at once (rejects a failure, derails +∞). */
+function evaluatingPool(): PoolLike {
+  const { lower, upper } = design.glods_config;
+  return {
+    size: 2,
+    busy: 0,
+    busyIn: () => 0,
+    cancelGroup: () => {},
+    states: () => [],
+    onChange: () => () => {},
+    run: ((_method: string, params: { x: number[] | null }) => {
+      const f = outcome(params.x!, lower, upper);
+      if (f === null) return Promise.reject(new Error('the worker crashed'));
+      const evaluation = {
+        x: params.x!, f: f === Infinity ? 'inf' : f, dp: 0, nca: 0.65, speed: 33.3, penalty: 0, derailed: f === Infinity,
+        derailment_reason: f === Infinity ? 'Nadal' : null, cv_table: null, cost: { steps: 1 },
+      };
+      return Promise.resolve({ evaluation, wall_ms: 1 });
+    }) as unknown as PoolLike['run'],
+  };
+}
+
 describe('a shared run carries its GLODS state', () => {
   it('a 40-evaluation run replays to the same state and the same next batch', () => {
     // Paused with 37 of 40 told, mid-batch: the replay must leave the same pending points.
     const { record, state } = runRecord(40, 37);
     const encoding = encodeShare(study, record);
     expect(encoding.dropped).toBe(false);
-    expect(encoding.evaluations).toBe(37);
+    expect(encoding.evaluations).toBe(38);
     const link = decoded(encoding.fragment);
     expect(link.glodsF).toHaveLength(37);
     expect(link.glodsF!.some((f) => f === Infinity)).toBe(true);
@@ -103,6 +127,28 @@ describe('a shared run carries its GLODS state', () => {
     b.free();
   });
 
+  it('the study run adopts the replayed run when the browser holds none, and resumes it', async () => {
+    const { record, state } = runRecord(40, 37);
+    const link = decoded(encodeShare(study, record).fragment);
+    const shared = sharedRecord(link, design, 3, replaySharedState(glods, link).state);
+    const store = new MemoryStore();
+    const run = new StudyRun({ glods, store, pool: () => evaluatingPool() });
+    expect(await run.adopt({ ...shared, status: 'running' })).toBe(true);
+    expect(run.phase).toBe('paused');
+    const stored = await store.get(studyKey(study));
+    expect(stored?.glods_state).toBe(state);
+    expect(stored?.status).toBe('paused');
+    expect(run.current?.evaluations).toHaveLength(38);
+    // A second link of the same study does not replace the stored run.
+    expect(await new StudyRun({ glods, store, pool: () => ({ size: 1 }) as unknown as PoolLike }).adopt(shared)).toBe(false);
+    // Resume: the 3 untold points of the pending batch are evaluated, and the run ends as the unshared one.
+    run.resume(2);
+    await run.settled();
+    expect(run.current?.status).toBe('finished');
+    expect(run.current?.evaluations.filter((e) => e.role === 'glods')).toHaveLength(40);
+    expect(run.current?.glods_state).toBe(runRecord(40).state);
+  });
+
   it('a finished run replays to its finished state', () => {
     const { record, state } = runRecord(40);
     const link = decoded(encodeShare(study, record).fragment);
@@ -117,7 +163,7 @@ describe('a shared run carries its GLODS state', () => {
     const i = payload.glods_f.findIndex((f) => typeof f === 'number' && f > 0.1);
     payload.glods_f[i] = (payload.glods_f[i] as number) * 1.5;
     const link = decoded(packLink(2, JSON.stringify(payload)));
-    expect(link.evaluations).toHaveLength(40);
+    expect(link.evaluations).toHaveLength(41);
     const replay = replaySharedState(glods, link);
     expect(replay.state).toBeNull();
     expect(replay.message).toMatch(/GLODS state cannot be rebuilt.*does not match.*damaged or was made by another railopt version/);
@@ -141,7 +187,7 @@ describe('a shared run carries its GLODS state', () => {
     delete payload.glods_config;
     delete payload.glods_f;
     const link = decoded(packLink(2, JSON.stringify(payload)));
-    expect(link.evaluations).toHaveLength(12);
+    expect(link.evaluations).toHaveLength(13);
     expect(link.glodsConfig).toBeUndefined();
     expect(replaySharedState(glods, link)).toEqual({ state: null, message: null });
     expect(sharedRecord(link, design, 3).glods_state).toBeNull();
@@ -152,7 +198,7 @@ describe('a shared run carries its GLODS state', () => {
     const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as Record<string, unknown>;
     payload.glods_f = (payload.glods_f as unknown[]).slice(1);
     const link = decoded(packLink(2, JSON.stringify(payload)));
-    expect(link.evaluations).toHaveLength(12);
+    expect(link.evaluations).toHaveLength(13);
     const replay = replaySharedState(glods, link);
     expect(replay.state).toBeNull();
     expect(replay.message).toMatch(/11 GLODS values for 12 GLODS evaluations/);
