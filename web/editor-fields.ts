@@ -195,6 +195,14 @@ export const STATISTIC_KINDS = choices(['max_abs_percentiles', 'max(|P_low|, |P_
 export const WEIGHT_KINDS = choices(['reference_design', 'from the reference design (eq. 11)'], ['fixed', 'fixed (per quantity)']);
 export const SEARCH_KINDS = choices(['2n_centres', '2^n centres (paper)'], 'random', ['latin_hypercube', 'Latin hypercube'], 'halton', 'sobol');
 
+/** `optimiser.stop`: GLODS ends on its budget only (default), or also once every minimiser has converged. */
+export const STOP_RULES = choices(['budget', 'budget (default)'], ['converged', 'converged']);
+
+/** The hint beside optimiser.stop: what the chosen rule means (absent: the default, budget). */
+export function stopHint(value: unknown): string {
+  return value === 'converged' ? 'also when every minimiser has converged' : 'when the budget is spent (default)';
+}
+
 /** A group of single fields. `when` hides the group for documents it does not apply to. */
 export interface FieldGroup {
   id: string;
@@ -292,6 +300,7 @@ export const OPTIMISER: FieldGroup = {
     { path: 'optimiser.budget', label: 'Budget (evaluations)', unit: '', kind: 'integer' },
     { path: 'optimiser.seed', label: 'Seed', unit: '', kind: 'integer' },
     { path: 'optimiser.search', label: 'Search step', unit: '', kind: 'choice', choices: SEARCH_KINDS },
+    { path: 'optimiser.stop', label: 'Stop', unit: '', kind: 'choice', choices: STOP_RULES, hint: stopHint },
     { path: 'optimiser.workers', label: 'Workers (0 = one per core)', unit: '', kind: 'integer' },
   ],
 };

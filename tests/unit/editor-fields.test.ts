@@ -7,6 +7,7 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import {
   BODIES,
+  OPTIMISER,
   QUANTITIES,
   SECTIONS,
   TABLE6,
@@ -25,6 +26,7 @@ import {
   setGroupValue,
   setPath,
   splitPath,
+  stopHint,
   switchVariant,
 } from '../../web/editor-fields';
 import { parseIrregularityCsv, parseProfilePoints } from '../../web/editor-import';
@@ -101,6 +103,25 @@ describe('typed values', () => {
       }),
       { numRuns: 2000 },
     );
+  });
+
+  it('offer optimiser.stop as a choice of budget (the default) or converged, next to the other optimiser fields', () => {
+    const paths = OPTIMISER.fields.map((f) => f.path);
+    expect(paths).toContain('optimiser.stop');
+    expect(paths.indexOf('optimiser.stop')).toBe(paths.indexOf('optimiser.search') + 1);
+    const stop = OPTIMISER.fields.find((f) => f.path === 'optimiser.stop')!;
+    expect(stop.kind).toBe('choice');
+    expect(stop.label).toBe('Stop');
+    expect(stop.choices!.map((c) => c.value)).toEqual(['budget', 'converged']);
+    expect(parseValue('choice', 'converged', stop.choices)).toEqual({ ok: true, value: 'converged' });
+    expect(parseValue('choice', 'never', stop.choices)).toEqual({ ok: false, message: 'must be one of budget, converged' });
+    expect(stop.hint).toBe(stopHint);
+    expect(stopHint('budget')).toBe('when the budget is spent (default)');
+    expect(stopHint(undefined)).toBe('when the budget is spent (default)');
+    expect(stopHint('converged')).toBe('also when every minimiser has converged');
+    const doc = { optimiser: { budget: 431, stop: 'budget' } };
+    setPath(doc, 'optimiser.stop', 'converged');
+    expect(getPath(doc, 'optimiser.stop')).toBe('converged');
   });
 });
 
