@@ -105,7 +105,7 @@ function startResults(pool: WorkerPool): void {
     (method, params) => solver.call(method, params),
     (params, onProgress) => pool.run('simulate_channels', params, { label: 'time histories', group: TIME_HISTORIES_GROUP, onProgress }),
   );
-  const view = new ResultsView(byId('results'), { simulateChannels, timeHistories: byId('time-histories'), onStability: (target) => stability?.open(target) });
+  const view = new ResultsView(byId('results'), { simulateChannels, timeHistories: byId('time-histories'), onStability: (target) => stability?.open(target), glods: () => run?.glodsApi ?? null });
   const asItStands = byId<HTMLButtonElement>('th-study');
   asItStands.addEventListener(
     'click',

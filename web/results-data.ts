@@ -548,3 +548,52 @@ export function parseStudyRecord(text: string): StudyRecord {
     updated: typeof r.updated === 'number' ? r.updated : 0,
   };
 }
+
+// ---------------------------------------------------------------------------------------------
+// local minima: GLODS' active points of the run's state
+
+/** One local minimum GLODS found (an active point of its state), as the results table shows it. */
+export interface LocalMinimum {
+  x: number[];
+  f: number;
+  /** Poll step α (normalised units). */
+  step: number;
+  converged: boolean;
+  /** Evaluated points nearer to this minimum than to any other. */
+  basin_evaluations: number;
+}
+
+/** The part of the wasm GLODS the results need: restoring a state to read its active points. */
+export interface GlodsReader {
+  restore(stateJson: string): { active_points(): unknown[]; free(): void };
+}
+
+/**
+ * The local minima of the record's run, best first (GLODS restored from `glods_state`,
+ * `active_points()`), or null when the record has no state or it cannot be read.
+ */
+export function localMinima(record: StudyRecord, glods: GlodsReader | null): LocalMinimum[] | null {
+  if (!record.glods_state || !glods) return null;
+  let optimizer: ReturnType<GlodsReader['restore']> | null = null;
+  try {
+    optimizer = glods.restore(record.glods_state);
+    const points = optimizer.active_points() as Partial<LocalMinimum & { f: unknown }>[];
+    return points
+      .map((p) => ({
+        x: Array.isArray(p.x) ? p.x.map(Number) : [],
+        f: numberOf(p.f),
+        step: Number(p.step),
+        converged: p.converged === true,
+        basin_evaluations: Number(p.basin_evaluations ?? 0),
+      }))
+      .sort((a, b) => (a.f === b.f ? 0 : Number.isNaN(a.f) ? 1 : Number.isNaN(b.f) ? -1 : a.f - b.f));
+  } catch {
+    return null;
+  } finally {
+    try {
+      optimizer?.free();
+    } catch {
+      // already freed
+    }
+  }
+}

@@ -12,7 +12,7 @@
 
 import type { CvTable, LinearStabilityCheck, StudyDesign } from '../worker/protocol';
 import type { EvaluationRecord } from './records';
-import { classify, evaluationLabel, evaluationNumber, ratioClass, type CvTableRow, type CvZoneCell, type DesignColumn } from './results-data';
+import { classify, evaluationLabel, evaluationNumber, ratioClass, type CvTableRow, type CvZoneCell, type DesignColumn, type LocalMinimum } from './results-data';
 
 const DASH = '—';
 
@@ -233,4 +233,44 @@ export function evaluationFacts(evaluation: EvaluationRecord, design: StudyDesig
   if (evaluation.failed) add('failed', evaluation.failed);
   add('run', evaluation.wall_ms > 0 ? `${(evaluation.wall_ms / 1000).toFixed(1)} s wall time, ${evaluation.steps} steps` : DASH);
   return list;
+}
+
+/** The caption of the local minima table. */
+export const LOCAL_MINIMA_CAPTION = 'Local minima found (GLODS active points)';
+
+/**
+ * The text of the local minima table, best first: rank, f, the design variables (as Table 8
+ * writes x), the poll step, converged (yes/no) and the basin (evaluations nearest to it).
+ */
+export function localMinimaText(points: readonly LocalMinimum[], design: StudyDesign): { head: string[]; rows: string[][] } {
+  const head = ['', 'f', ...design.variables.map((v) => v.label), 'step', 'converged', 'basin (evaluations)'];
+  const rows = points.map((p, r) => [
+    String(r + 1),
+    num(p.f),
+    ...design.variables.map((v, k) => withUnitAt(p.x[k] ?? NaN, v.unit, v.upper)),
+    num(p.step, 3),
+    p.converged ? 'yes' : 'no',
+    String(p.basin_evaluations),
+  ]);
+  return { head, rows };
+}
+
+/** The local minima table (see localMinimaText). */
+export function localMinimaElement(points: readonly LocalMinimum[], design: StudyDesign): HTMLTableElement {
+  const { head, rows } = localMinimaText(points, design);
+  const table = el('table', undefined, 'local-minima');
+  table.id = 'results-minima';
+  table.append(el('caption', LOCAL_MINIMA_CAPTION));
+  const thead = el('thead');
+  const tr = el('tr');
+  head.forEach((text, k) => tr.append(el('th', text, k === 0 || k >= head.length - 2 ? undefined : 'num')));
+  thead.append(tr);
+  const body = el('tbody');
+  for (const row of rows) {
+    const line = el('tr');
+    row.forEach((text, k) => line.append(k === 0 ? el('th', text) : el('td', text, k < row.length - 2 ? 'num' : undefined)));
+    body.append(line);
+  }
+  table.append(thead, body);
+  return table;
 }

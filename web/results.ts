@@ -20,15 +20,18 @@ import {
   cvRows,
   evaluationLabel,
   evaluationsCsv,
+  localMinima,
   normalise,
   parseStudyRecord,
   recordJson,
   scatterData,
   table8,
   weightsOf,
+  type GlodsReader,
+  type LocalMinimum,
 } from './results-data';
 import { PlotSlot, drawCostDistribution, drawDesignVariables, drawScatter, plotPng } from './results-plots';
-import { cvTableElement, evaluationFacts, num, pickerOptions, runningStabilityElement, table8Element } from './results-tables';
+import { cvTableElement, evaluationFacts, localMinimaElement, num, pickerOptions, runningStabilityElement, table8Element } from './results-tables';
 import { Throttle } from './results-throttle';
 import { downloadBlob } from './download';
 import { TimeHistoriesView, fileStem, type SimulateChannels } from './time-histories';
@@ -51,6 +54,8 @@ export interface ResultsOptions {
   onProgress?: (fraction: number, title: string) => void;
   /** Opens the Stability card for a design ("Stability…" beside the selected evaluation); no button when absent. */
   onStability?: (target: { title: string; study: string; x: number[] | null }) => void;
+  /** The page's wasm GLODS, to read a run's local minima from its state; no table when absent. */
+  glods?: () => GlodsReader | null;
 }
 
 function el<K extends keyof HTMLElementTagNameMap>(tag: K, text?: string, className?: string): HTMLElementTagNameMap[K] {
@@ -89,6 +94,9 @@ export class ResultsView {
   private readonly facts = el('div', undefined, 'selected-facts');
   private readonly cvBox = el('div', undefined, 'table-scroll');
   private readonly table8Box = el('div', undefined, 'table-scroll table8-box');
+  private readonly minimaBox = el('div', undefined, 'table-scroll minima-box');
+  /** The local minima of the last state read (GLODS restored once per state). */
+  private minima: { state: string; points: LocalMinimum[] | null } | null = null;
   private readonly historyButton: HTMLButtonElement;
   private readonly stabilityButton: HTMLButtonElement | null = null;
   private readonly costReadout: HTMLElement;
@@ -152,7 +160,7 @@ export class ResultsView {
     }
 
     const selectedHead = el('h3', 'Selected evaluation');
-    this.body.append(cost.figure, scatter.figure, design.figure, selectedHead, selection, this.facts, this.cvBox, this.table8Box);
+    this.body.append(cost.figure, scatter.figure, design.figure, selectedHead, selection, this.facts, this.cvBox, this.table8Box, this.minimaBox);
     this.body.hidden = true;
     const historyBox = options.timeHistories ?? el('div', undefined, 'results-histories');
     this.container.append(tools, this.problem, this.heading, this.body);
@@ -291,6 +299,23 @@ export class ResultsView {
 
     this.drawSelection(record);
     this.table8Box.replaceChildren(table8Element(table8(record), record.design, select));
+    this.drawMinima(record);
+  }
+
+  /** The local minima of a paused, cancelled or finished run with a GLODS state; hidden otherwise. */
+  private drawMinima(record: StudyRecord): void {
+    const state = record.status === 'running' ? null : record.glods_state;
+    if (state && this.minima?.state !== state) this.minima = { state, points: localMinima(record, this.options.glods?.() ?? null) };
+    const points = state ? this.minima!.points : null;
+    this.minimaBox.hidden = !points || points.length === 0;
+    this.minimaBox.replaceChildren();
+    if (!points || points.length === 0) return;
+    const note = el(
+      'p',
+      'Best first. step: the poll step α (normalised units); converged: α below the step tolerance; basin: the evaluated points nearer to this minimum than to any other.',
+      'legend-note',
+    );
+    this.minimaBox.append(localMinimaElement(points, record.design), note);
   }
 
   private drawSelection(record: StudyRecord): void {

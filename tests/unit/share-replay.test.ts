@@ -2,6 +2,7 @@
 // through the real wasm GLODS, shared, decoded and replayed, gives the original GLODS state JSON
 // exactly, and both ask the same next batch; a link whose f was altered (and re-packed, so its
 // checksum holds) gives no state and a message; an s2 link without the fields opens as before.
+// The results' local minima table reads the same state: GLODS' active points, best first.
 
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -14,6 +15,8 @@ import { replaySharedState } from '../../web/share-replay';
 import { StudyRun, loadGlodsApi, runConfig, type GlodsApi, type PoolLike } from '../../web/study-run';
 import { MemoryStore, studyKey } from '../../web/store';
 import { minifyJson } from '../../web/json-text';
+import { localMinima } from '../../web/results-data';
+import { LOCAL_MINIMA_CAPTION, localMinimaText } from '../../web/results-tables';
 import { inflateSync } from 'fflate';
 
 const WASM = path.join(path.resolve(import.meta.dirname, '../..'), 'worker', 'pkg', 'railopt_bg.wasm');
@@ -214,6 +217,30 @@ describe('a shared run carries its GLODS state', () => {
     const perEvaluation = (withFields - without) / 40;
     console.log(`GLODS fields: ${withFields - without} characters for 40 evaluations (${perEvaluation.toFixed(1)} per evaluation; link ${without} → ${withFields})`);
     expect(perEvaluation).toBeLessThan(40);
+  });
+});
+
+describe('the local minima of a run', () => {
+  it('are the active points of its GLODS state, best first, with step, converged and basin', () => {
+    const { record } = runRecord(40);
+    const minima = localMinima(record, glods)!;
+    expect(minima.length).toBeGreaterThan(0);
+    const restored = glods.restore(record.glods_state!);
+    expect(minima.length).toBe(restored.active_points().length);
+    restored.free();
+    for (let k = 1; k < minima.length; k += 1) expect(minima[k]!.f).toBeGreaterThanOrEqual(minima[k - 1]!.f);
+    expect(minima.reduce((n, m) => n + m.basin_evaluations, 0)).toBeGreaterThan(0);
+    const { head, rows } = localMinimaText(minima, design);
+    expect(LOCAL_MINIMA_CAPTION).toBe('Local minima found (GLODS active points)');
+    expect(head).toEqual(['', 'f', ...design.variables.map((v) => v.label), 'step', 'converged', 'basin (evaluations)']);
+    expect(rows).toHaveLength(minima.length);
+    expect(rows[0]![0]).toBe('1');
+    expect(rows[0]!.at(-2)).toMatch(/^(yes|no)$/);
+    expect(rows[0]!.at(-1)).toBe(String(minima[0]!.basin_evaluations));
+    expect(rows[0]![2]).toMatch(/× 10⁶ N\/m$/);
+    // No state (a link without the GLODS fields): no table.
+    expect(localMinima({ ...record, glods_state: null }, glods)).toBeNull();
+    expect(localMinima(record, null)).toBeNull();
   });
 });
 
