@@ -6,7 +6,9 @@
 // (budget 6 there); the run card's worker count sizes the page's one pool (the studies' estimate
 // follows it); a sensitivity study started while the run is in flight runs in the same pool
 // (never more pool workers than the run card's count), the run's Cancel leaves the study's case
-// running, the study's Cancel leaves the run running to completion.
+// running, the study's Cancel leaves the run running to completion. A paused run whose GLODS state
+// carries the newer configuration fields (stop, surrogate, quadratic_model_every) is written back
+// to IndexedDB and read unchanged, shows its local minima, and Resume finishes it.
 // No console or worker errors throughout.
 
 import { readFileSync } from 'node:fs';
@@ -69,6 +71,27 @@ async function stored(page: Page, name: string): Promise<Stored | null> {
               wall: Object.fromEntries(glods.map((e) => [e.id!, e.wall_ms])),
               f: Object.fromEntries(glods.map((e) => [e.id!, Number.isFinite(e.f) ? e.f : null])),
             });
+          };
+        };
+      }),
+    name,
+  );
+}
+
+/** The whole stored record of the study called `name`, as IndexedDB gives it back. */
+async function rawRecord(page: Page, name: string): Promise<Record<string, unknown> | null> {
+  return page.evaluate(
+    (wanted) =>
+      new Promise<Record<string, unknown> | null>((resolve, reject) => {
+        const request = indexedDB.open('railopt');
+        request.onerror = () => reject(request.error);
+        request.onsuccess = () => {
+          const db = request.result;
+          const all = db.transaction('studies', 'readonly').objectStore('studies').getAll();
+          all.onerror = () => reject(all.error);
+          all.onsuccess = () => {
+            db.close();
+            resolve((all.result as Record<string, unknown>[]).find((r) => r.name === wanted) ?? null);
           };
         };
       }),
@@ -176,6 +199,54 @@ describe('the study run', () => {
     expect(Number(resumed.launched) + Number(resumed.opened)).toBe(8);
     expect(first.problems).toEqual([]);
     await first.page.close();
+  });
+
+  it('stores a run whose GLODS state has the new configuration fields, reads it back unchanged, resumes it and shows its local minima', async () => {
+    const name = 'e2e: state fields round trip';
+    const optimiser = { ...(base.optimiser as Record<string, unknown>), stop: 'converged' };
+    const { page, problems } = await open('#' + encodeStudy(JSON.stringify({ ...base, name, optimiser }, null, 2)));
+    await startRun(page, 3, 2);
+    await page.waitForFunction(() => Number(document.getElementById('run')!.dataset.done) >= 1, undefined, { timeout: 30_000 });
+    await page.click('#run-pause');
+    await page.waitForSelector('#run[data-phase="paused"]', { timeout: 30_000 });
+    const record = (await rawRecord(page, name))!;
+    expect(record.status).toBe('paused');
+    const config = (JSON.parse(record.glods_state as string) as { config: Record<string, unknown> }).config;
+    expect(config).toMatchObject({ stop: 'converged', surrogate: 'rbf', quadratic_model_every: 4, budget: 3 });
+    // Written back through IndexedDB as it is and read again: the same record, field for field.
+    await page.evaluate(
+      (value) =>
+        new Promise<void>((resolve, reject) => {
+          const request = indexedDB.open('railopt');
+          request.onerror = () => reject(request.error);
+          request.onsuccess = () => {
+            const db = request.result;
+            const tx = db.transaction('studies', 'readwrite');
+            tx.objectStore('studies').put(value);
+            tx.oncomplete = () => (db.close(), resolve());
+            tx.onerror = () => reject(tx.error);
+          };
+        }),
+      record,
+    );
+    expect(await rawRecord(page, name)).toEqual(record);
+    await page.reload();
+    await page.waitForSelector('body[data-state="ready"]');
+    await page.waitForSelector('#run[data-status="paused"]');
+    // The paused run's local minima, read from its state.
+    await page.waitForSelector('#results-minima caption', { timeout: 10_000 });
+    await page.click('#run-resume');
+    await page.waitForSelector('#run[data-status="finished"]', { timeout: 45_000 });
+    const after = (await rawRecord(page, name))!;
+    expect((after.evaluations as { role: string; id: number }[]).filter((e) => e.role === 'glods').map((e) => e.id).sort()).toEqual(range(3));
+    expect((JSON.parse(after.glods_state as string) as { config: Record<string, unknown> }).config).toMatchObject({ stop: 'converged', surrogate: 'rbf', quadratic_model_every: 4 });
+    expect(await page.textContent('#results-minima caption')).toBe('Local minima found (GLODS active points)');
+    const rows = await page.$$eval('#results-minima tbody tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+    expect(rows.length).toBeGreaterThan(0);
+    expect(rows[0]![0]).toBe('1');
+    expect(rows[0]!.at(-2)).toMatch(/^(yes|no)$/);
+    expect(problems).toEqual([]);
+    await page.close();
   });
 
   it('cancels: the busy workers stop, nothing more arrives, and Resume finishes the run', async () => {
