@@ -8,7 +8,11 @@
 // and design captions, the evaluation list, the selected point's facts, its CV table (16 rows)
 // and Table 8, and the three plots inked. Nothing is computed there: the run card has launched no
 // evaluation, the page's pool has started no worker (only the page's own solver worker exists)
-// and finished no task. No console or worker errors on either page.
+// and finished no task. The link carries the run's GLODS configuration and exact values, so the
+// fresh page rebuilds the GLODS state by replay and takes the run over (finished, stored as the
+// study's run; the same local minima table): raising the budget to 10 and resuming there gives
+// the same two further evaluations (ids, points, values bit for bit) as resuming the original
+// run. No console or worker errors on either page.
 
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -55,8 +59,37 @@ async function printed(page: Page): Promise<Record<string, unknown>> {
       facts: facts.filter(([term]) => term !== 'run'),
       cvRows: [...document.querySelectorAll('#results .cv-table tbody tr')].map((tr) => tr.textContent),
       table8: text('#results .table8'),
+      minima: text('#results-minima'),
     };
   });
+}
+
+/** The stored GLODS evaluations (id, x, f) of the study called `name`, by id. */
+async function glodsEvaluations(page: Page, name: string): Promise<{ id: number; x: number[]; f: number }[]> {
+  return page.evaluate(
+    (wanted) =>
+      new Promise<{ id: number; x: number[]; f: number }[]>((resolve, reject) => {
+        const request = indexedDB.open('railopt');
+        request.onerror = () => reject(request.error);
+        request.onsuccess = () => {
+          const db = request.result;
+          const all = db.transaction('studies', 'readonly').objectStore('studies').getAll();
+          all.onerror = () => reject(all.error);
+          all.onsuccess = () => {
+            db.close();
+            type Entry = { id: number; role: string; x: number[]; f: number };
+            const record = (all.result as { name: string; evaluations: Entry[] }[]).find((r) => r.name === wanted);
+            resolve(
+              (record?.evaluations ?? [])
+                .filter((e) => e.role === 'glods')
+                .map((e) => ({ id: e.id, x: e.x, f: e.f }))
+                .sort((a, b) => a.id - b.id),
+            );
+          };
+        };
+      }),
+    name,
+  );
 }
 
 describe('a shared link of a finished run', () => {
@@ -79,6 +112,7 @@ describe('a shared link of a finished run', () => {
     await page.click('#share');
     await page.waitForFunction(() => document.getElementById('status')!.textContent!.includes('with 9 evaluations'));
     expect(await page.textContent('#status')).toBe('Share link copied to the clipboard with 9 evaluations');
+    expect(ran.minima).toMatch(/^Local minima found \(GLODS active points\)/);
     const copied = await page.evaluate(() => navigator.clipboard.readText());
     expect(copied, 'the link in the box under the button').toBe(await page.inputValue('#share-url'));
     expect(new URL(copied).hash.startsWith('#' + RESULTS_LINK_PREFIX)).toBe(true);
@@ -89,7 +123,7 @@ describe('a shared link of a finished run', () => {
       await other.waitForSelector('#results[data-evaluations="9"]', { timeout: 20_000 });
       await other.waitForTimeout(700);
       expect(await other.getAttribute('body', 'data-state')).toBe('ready');
-      expect(await other.textContent('#status')).toContain('9 evaluations from the link');
+      expect(await other.textContent('#status')).toContain('9 evaluations from the link — the run can be resumed');
       // The same study, byte for byte as exported.
       expect(await exported(other)).toBe(original);
       // The same results, as printed.
@@ -126,8 +160,8 @@ describe('a shared link of a finished run', () => {
       }
       // Nothing was computed: no evaluation launched, no pool worker started, no task run.
       expect(await other.evaluate(() => ({ ...document.getElementById('run')!.dataset }))).toMatchObject({
-        phase: 'idle',
-        status: 'none',
+        phase: 'finished',
+        status: 'finished',
         launched: '0',
         busy: '0',
         poolBusy: '0',
@@ -139,6 +173,16 @@ describe('a shared link of a finished run', () => {
       expect(pool.states.map((s) => [s.done, s.generation])).toEqual(pool.states.map(() => [0, 1]));
       expect(other.workers().map((w) => w.url()), 'only the page\'s own solver worker').toHaveLength(1);
       await other.locator('#results').screenshot({ path: path.join(SHOTS, 'results-from-link.png') });
+      // The shared run goes on where the original does: budget 10 on both, Resume.
+      const more = async (p: Page) => {
+        await p.fill('#run-budget', '10');
+        await p.click('#run-resume');
+        await p.waitForSelector('#run[data-status="finished"][data-done="10"]', { timeout: 40_000 });
+        return glodsEvaluations(p, 'e2e: shared run');
+      };
+      const [goneOn, sharedGoneOn] = [await more(page), await more(other)];
+      expect(goneOn.map((e) => e.id)).toEqual([0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+      expect(sharedGoneOn.slice(8)).toEqual(goneOn.slice(8));
       expect([...problems, ...fresh.problems]).toEqual([]);
     } finally {
       await fresh.close();
