@@ -17,7 +17,8 @@
 //                   create from glods_config, ask, tell each asked id its glods_f, checking every
 //                   asked x and id against the rows (to their rounding); so "Resume" goes on with
 //                   the shared run. Links without them, or whose replay does not match, open
-//                   without a state (as before). They cost about 20 characters per evaluation.
+//                   without a state (as before). They cost about 320 characters once (the
+//                   configuration) and 11–13 per evaluation (tests/unit/share-replay.test.ts).
 //
 // "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
@@ -40,8 +41,9 @@
 // tools, e-mail and issue trackers that cut or refuse messages of some tens of thousands of
 // characters, and a 32 000-character link plus a page address stays below 32 768 (2^15), a limit
 // some servers and proxies keep for a request line. At about 240 characters per evaluation
-// (measured on poorly compressible values, tests/unit/share-results.test.ts) this holds about 130
-// evaluations; the paper's 431 do not fit, and such a link carries the study alone.
+// (measured on poorly compressible values, tests/unit/share-results.test.ts), plus the GLODS
+// fields' ~12, this holds about 125 evaluations; the paper's 431 do not fit, and such a link
+// carries the study alone (then without a GLODS state: it cannot be resumed from the link).
 //
 // Older and unknown versions: there is no format version before s1 and no study schema before 1,
 // so nothing is migrated; `#s0.`, `#s3.` … and a study whose `schema` is not 1 are refused with a

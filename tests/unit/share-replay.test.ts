@@ -208,15 +208,27 @@ describe('a shared run carries its GLODS state', () => {
   });
 
   it('measures the link size cost of the GLODS fields', () => {
-    const { record } = runRecord(40);
-    const withFields = encodeShare(study, record).fragment.length;
-    const payload = JSON.parse(new TextDecoder().decode(inflate(encodeShare(study, record).fragment))) as Record<string, unknown>;
-    delete payload.glods_config;
-    delete payload.glods_f;
-    const without = packLink(2, JSON.stringify(payload)).length;
-    const perEvaluation = (withFields - without) / 40;
-    console.log(`GLODS fields: ${withFields - without} characters for 40 evaluations (${perEvaluation.toFixed(1)} per evaluation; link ${without} → ${withFields})`);
-    expect(perEvaluation).toBeLessThan(40);
+    const cost = (n: number) => {
+      const { record } = runRecord(n);
+      const fragment = encodeShare(study, record).fragment;
+      const payload = JSON.parse(new TextDecoder().decode(inflate(fragment))) as Record<string, unknown>;
+      const values = payload.glods_f;
+      delete payload.glods_f;
+      const configOnly = packLink(2, JSON.stringify(payload)).length;
+      delete payload.glods_config;
+      const without = packLink(2, JSON.stringify(payload)).length;
+      payload.glods_f = values;
+      return { total: fragment.length, without, config: configOnly - without, values: fragment.length - configOnly };
+    };
+    const small = cost(40);
+    const large = cost(100);
+    const perEvaluation = large.values / 100;
+    console.log(
+      `GLODS fields, 40 evaluations: link ${small.without} → ${small.total} characters (config ${small.config}, values ${small.values}); ` +
+        `100 evaluations: ${large.without} → ${large.total} (config ${large.config}, values ${large.values}: ${perEvaluation.toFixed(1)} per evaluation)`,
+    );
+    expect(perEvaluation).toBeLessThan(30);
+    expect(large.config).toBeLessThan(400);
   });
 });
 
