@@ -64,6 +64,13 @@ export interface StudyRecord {
   poll_batch?: number;
   /** Time the run has been running, ms, summed over sessions (pauses and closed tabs excluded). */
   elapsed_ms?: number;
+  /** The JSON text the run created its GLODS optimiser from (web/glods-config.ts runConfig). */
+  glods_config?: string;
+  /**
+   * Budget changes made on resuming (`set_budget`), in order: [GLODS values told before the
+   * change, the new budget]. With `glods_config` and the told values they rebuild the state.
+   */
+  budget_changes?: [told: number, budget: number][];
 }
 
 /** A number from the solver's JSON: finite numbers as they are, "inf"/"-inf"/"nan"/null mapped. */

@@ -45,8 +45,22 @@ export function replaySharedState(api: Pick<GlodsApi, 'create'>, link: SharedLin
     return fail(`its GLODS configuration is refused: ${error instanceof Error ? error.message : String(error)}`);
   }
   try {
+    const changes = link.glodsBudgets ?? [];
+    let change = 0;
+    /** Applies the budget changes the run made once `told` values were told. */
+    const changeBudget = (told: number) => {
+      let changed = false;
+      while (change < changes.length && changes[change]![0] === told) {
+        optimizer.set_budget(changes[change]![1]);
+        change += 1;
+        changed = true;
+      }
+      return changed;
+    };
     let told = 0;
-    while (told < rows.length) {
+    asking: while (told < rows.length) {
+      changeBudget(told);
+      if (change < changes.length && changes[change]![0] < told) return fail('its budget changes are out of order');
       if (optimizer.is_finished()) return fail(`GLODS ended after ${told} of the link's ${rows.length} evaluations`);
       const batch = optimizer.ask();
       const asked = new Map(batch.points.map((p) => [p.id, p.x] as const));
@@ -60,10 +74,15 @@ export function replaySharedState(api: Pick<GlodsApi, 'create'>, link: SharedLin
         const f = values[i]!;
         if (!roundsTo(f, row.f) && !(row.failed !== null && Number.isNaN(f))) return fail(`the value of evaluation #${row.id} does not match its row`);
         optimizer.tell([{ id: row.id!, f: Number.isNaN(f) ? null : f }]);
+        told += 1;
+        // A budget changed on a resume mid-batch: change it here too and ask again (GLODS gives
+        // the batch's untold points, as it gave them to the resumed run).
+        if (changes[change]?.[0] === told && told < rows.length) continue asking;
       }
-      told += inBatch.length;
       if (inBatch.length < asked.size && told < rows.length) return fail(`the evaluations after #${inBatch.at(-1)![0].id} do not follow GLODS' batches`);
     }
+    changeBudget(told);
+    if (change < changes.length) return fail('it has budget changes after its last evaluation');
     return { state: optimizer.state_json(), message: null };
   } catch (error) {
     return fail(`GLODS refused the replay: ${error instanceof Error ? error.message : String(error)}`);

@@ -13,7 +13,8 @@
 //                   "glods_f": [the exact f told to GLODS for each GLODS row, in row order: JSON
 //                   numbers in JavaScript's shortest round-trip form (bit for bit), "inf"/"-inf"/
 //                   "nan" for non-finite values (nan: a failed evaluation, told as null), "-0" for
-//                   −0]. With them the page rebuilds the GLODS state by replay (web/share-replay.ts):
+//                   −0], and, when the budget was changed on a resume, "glods_budgets":
+//                   [[GLODS values told before the change, the new budget], …]. With them the page rebuilds the GLODS state by replay (web/share-replay.ts):
 //                   create from glods_config, ask, tell each asked id its glods_f, checking every
 //                   asked x and id against the rows (to their rounding); so "Resume" goes on with
 //                   the shared run. Links without them, or whose replay does not match, open
@@ -352,6 +353,8 @@ export interface SharedLink {
   glodsConfig?: string;
   /** The exact f told to GLODS for each GLODS evaluation, in order (NaN: told as null). */
   glodsF?: number[];
+  /** Budget changes of the run: [GLODS values told before it, the new budget], in order. */
+  glodsBudgets?: [number, number][];
   /** Why the link's GLODS fields were left out (damaged), when they were. */
   glodsProblem?: string;
 }
@@ -388,9 +391,16 @@ export function exactNumber(value: number): number | 'inf' | '-inf' | 'nan' | '-
   return value;
 }
 
-/** The GLODS configuration a record's run created its optimiser from, or undefined when unknown. */
+/**
+ * The GLODS configuration a record's run created its optimiser from, or undefined when unknown:
+ * the one it stored, else (records of an older page) the study's with the run's budget and poll
+ * batch — right unless the budget was changed on a resume, which the replay then detects as far
+ * as the asked points show it.
+ */
 export function recordGlodsConfig(record: StudyRecord): string | undefined {
-  if (!record.glods_state || !Number.isSafeInteger(record.budget) || record.budget! < 1) return undefined;
+  if (!record.glods_state) return undefined;
+  if (typeof record.glods_config === 'string') return record.glods_config;
+  if (!Number.isSafeInteger(record.budget) || record.budget! < 1) return undefined;
   try {
     return runConfig(record.design, { budget: record.budget!, pollBatch: record.poll_batch ?? 0 });
   } catch {
@@ -465,15 +475,19 @@ export function encodeShare(study: string, record?: StudyRecord | null, maxChars
 }
 
 /** The payload's glods_config and glods_f of `record`, when its run's configuration is known. */
-function glodsFields(record: StudyRecord): { glods_config?: string; glods_f?: ReturnType<typeof exactNumber>[] } {
+function glodsFields(record: StudyRecord): { glods_config?: string; glods_f?: ReturnType<typeof exactNumber>[]; glods_budgets?: [number, number][] } {
   const config = recordGlodsConfig(record);
   if (config === undefined) return {};
   const told = record.evaluations.filter((e) => e.role === 'glods').map((e) => exactNumber(e.failed !== null ? NaN : e.f));
-  return { glods_config: config, glods_f: told };
+  const changes = record.budget_changes?.length ? { glods_budgets: record.budget_changes.map(([t, b]) => [t, b] as [number, number]) } : {};
+  return { glods_config: config, glods_f: told, ...changes };
 }
 
 /** The link's glods_config and glods_f read back, or why they are left out. */
-function readGlodsFields(payload: Record<string, unknown>, evaluations: SharedEvaluation[]): Pick<SharedLink, 'glodsConfig' | 'glodsF' | 'glodsProblem'> {
+function readGlodsFields(
+  payload: Record<string, unknown>,
+  evaluations: SharedEvaluation[],
+): Pick<SharedLink, 'glodsConfig' | 'glodsF' | 'glodsBudgets' | 'glodsProblem'> {
   if (payload.glods_config === undefined && payload.glods_f === undefined) return {};
   const bad = (why: string) => ({ glodsProblem: `its GLODS state cannot be rebuilt: ${why}` });
   if (typeof payload.glods_config !== 'string' || isError(parseJson(payload.glods_config, 'GLODS configuration'))) {
@@ -488,7 +502,18 @@ function readGlodsFields(payload: Record<string, unknown>, evaluations: SharedEv
     if (n === undefined) return bad(`GLODS value ${i + 1} is not a number`);
     values.push(n);
   }
-  return { glodsConfig: payload.glods_config, glodsF: values };
+  const budgets: [number, number][] = [];
+  if (payload.glods_budgets !== undefined) {
+    if (!Array.isArray(payload.glods_budgets)) return bad('its budget changes are not a list');
+    for (const [i, change] of payload.glods_budgets.entries()) {
+      const whole = (v: unknown) => typeof v === 'number' && Number.isSafeInteger(v) && v >= 0;
+      if (!Array.isArray(change) || change.length !== 2 || !whole(change[0]) || !whole(change[1]) || change[0] > count) {
+        return bad(`budget change ${i + 1} is not [told ≤ ${count}, budget]`);
+      }
+      budgets.push([change[0], change[1]]);
+    }
+  }
+  return { glodsConfig: payload.glods_config, glodsF: values, ...(budgets.length ? { glodsBudgets: budgets } : {}) };
 }
 
 const STATUSES: readonly StudyStatus[] = ['running', 'paused', 'finished', 'cancelled'];
@@ -753,6 +778,8 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     updated: now,
     ...(link.budget === undefined ? {} : { budget: link.budget }),
     ...(glodsState === null ? {} : pollBatchOf(link.glodsConfig)),
+    ...(glodsState === null || link.glodsConfig === undefined ? {} : { glods_config: link.glodsConfig }),
+    ...(glodsState === null || !link.glodsBudgets ? {} : { budget_changes: link.glodsBudgets.map(([t, b]) => [t, b] as [number, number]) }),
   };
 }
 

@@ -337,7 +337,8 @@ export class StudyRun {
     if (!(budget >= 1)) throw new Error(`budget: ${settings.budget} must be a whole number ≥ 1`);
     const design = this.deps.glods.studyDesign(study);
     this.dropOptimizer();
-    const optimizer = this.deps.glods.create(runConfig(design, { budget, pollBatch: settings.pollBatch }));
+    const config = runConfig(design, { budget, pollBatch: settings.pollBatch });
+    const optimizer = this.deps.glods.create(config);
     const now = this.now();
     this.optimizer = optimizer;
     this.queue = [];
@@ -360,6 +361,7 @@ export class StudyRun {
       budget,
       poll_batch: settings.pollBatch,
       elapsed_ms: 0,
+      glods_config: config,
     };
     this.run(settings.workers);
   }
@@ -388,6 +390,8 @@ export class StudyRun {
     if (raise) {
       this.optimizer.set_budget(Math.floor(budget!));
       record.budget = Math.floor(budget!);
+      const told = record.evaluations.filter((e) => e.role === 'glods').length;
+      record.budget_changes = [...(record.budget_changes ?? []), [told, record.budget]];
       record.glods_state = this.optimizer.state_json();
       if (record.status === 'finished') {
         if (this.optimizer.is_finished()) throw new Error(`GLODS does not go on: ${this.optimizer.finish_message() ?? 'it has ended'}`);

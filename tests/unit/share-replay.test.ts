@@ -71,7 +71,7 @@ function runRecord(budget: number, stopAfter = budget): { record: StudyRecord; s
   const record: StudyRecord = {
     key: 'k', name: 'study', study, design, weights: '{"stand-in":1}', glods_state: state, evaluations: [reference, ...evaluations],
     status: evaluations.length >= budget ? 'finished' : 'paused', finish_message: null, workers: 2,
-    created: 1, updated: 2, budget, poll_batch: pollBatch, elapsed_ms: 5,
+    created: 1, updated: 2, budget, poll_batch: pollBatch, elapsed_ms: 5, glods_config: config,
   };
   return { record, state, config };
 }
@@ -109,6 +109,9 @@ describe('a shared run carries its GLODS state', () => {
     // Paused with 37 of 40 told, mid-batch: the replay must leave the same pending points.
     const { record, state } = runRecord(40, 37);
     const encoding = encodeShare(study, record);
+    // A record of an older page (no stored configuration) gives the same link: the study's
+    // configuration with the run's budget and poll batch.
+    expect(encodeShare(study, { ...record, glods_config: undefined }).fragment).toBe(encoding.fragment);
     expect(encoding.dropped).toBe(false);
     expect(encoding.evaluations).toBe(38);
     const link = decoded(encoding.fragment);
@@ -150,6 +153,58 @@ describe('a shared run carries its GLODS state', () => {
     expect(run.current?.status).toBe('finished');
     expect(run.current?.evaluations.filter((e) => e.role === 'glods')).toHaveLength(40);
     expect(run.current?.glods_state).toBe(runRecord(40).state);
+  });
+
+  it('a run whose budget was raised after it finished replays to the same state', () => {
+    const { lower, upper } = design.glods_config;
+    const { record } = runRecord(20);
+    const optimizer = glods.restore(record.glods_state!);
+    optimizer.set_budget(30);
+    while (!optimizer.is_finished()) {
+      const batch = optimizer.ask();
+      if (batch.points.length === 0) break;
+      for (const p of batch.points) {
+        const f = outcome(p.x, lower, upper);
+        optimizer.tell([{ id: p.id, f }]);
+        record.evaluations.push(entry(p.id, p.x, f));
+      }
+    }
+    record.glods_state = optimizer.state_json();
+    record.budget = 30;
+    record.budget_changes = [[20, 30]];
+    optimizer.free();
+    const link = decoded(encodeShare(study, record).fragment);
+    expect(link.glodsBudgets).toEqual([[20, 30]]);
+    const replay = replaySharedState(glods, link);
+    expect(replay.message).toBeNull();
+    expect(replay.state).toBe(record.glods_state);
+    expect(sharedRecord(link, design, 3, replay.state).budget_changes).toEqual([[20, 30]]);
+    // Without the change the replay does not reach the state: it says so rather than give another.
+    delete link.glodsBudgets;
+    expect(replaySharedState(glods, link).state).toBeNull();
+  });
+
+  it('a budget raised mid-batch on a resume replays to the same state', () => {
+    const { lower, upper } = design.glods_config;
+    const { record } = runRecord(20, 13);
+    const optimizer = glods.restore(record.glods_state!);
+    optimizer.set_budget(26);
+    record.budget_changes = [[13, 26]];
+    while (!optimizer.is_finished()) {
+      const batch = optimizer.ask();
+      if (batch.points.length === 0) break;
+      for (const p of batch.points) {
+        const f = outcome(p.x, lower, upper);
+        optimizer.tell([{ id: p.id, f }]);
+        record.evaluations.push(entry(p.id, p.x, f));
+      }
+    }
+    record.glods_state = optimizer.state_json();
+    record.budget = 26;
+    optimizer.free();
+    expect(record.evaluations.filter((e) => e.role === 'glods')).toHaveLength(26);
+    const replay = replaySharedState(glods, decoded(encodeShare(study, record).fragment));
+    expect(replay).toEqual({ state: record.glods_state, message: null });
   });
 
   it('a finished run replays to its finished state', () => {
