@@ -207,6 +207,16 @@ describe('a shared run carries its GLODS state', () => {
     expect(replay).toEqual({ state: record.glods_state, message: null });
   });
 
+  it('a link too long for its evaluations carries the study alone, and so no state', () => {
+    const { record } = runRecord(40);
+    const encoding = encodeShare(study, record, 2_000);
+    expect(encoding.dropped).toBe(true);
+    const link = decoded(encoding.fragment);
+    expect(link.evaluations).toBeUndefined();
+    expect(link.glodsConfig).toBeUndefined();
+    expect(replaySharedState(glods, link)).toEqual({ state: null, message: null });
+  });
+
   it('a finished run replays to its finished state', () => {
     const { record, state } = runRecord(40);
     const link = decoded(encodeShare(study, record).fragment);
