@@ -8,6 +8,18 @@
 //                   (when known), "evaluations": [compact rows]})
 //                   `budget` and `finish_message` came later within s2: links without them are read
 //                   as before (the results then count against the study's own budget).
+//                   Later still, optional, both or neither: "glods_config": "<the JSON text the run
+//                   created its GLODS optimiser from (web/glods-config.ts runConfig)>" and
+//                   "glods_f": [the exact f told to GLODS for each GLODS row, in row order: JSON
+//                   numbers in JavaScript's shortest round-trip form (bit for bit), "inf"/"-inf"/
+//                   "nan" for non-finite values (nan: a failed evaluation, told as null), "-0" for
+//                   −0], and, when the budget was changed on a resume, "glods_budgets":
+//                   [[GLODS values told before the change, the new budget], …]. With them the page rebuilds the GLODS state by replay (web/share-replay.ts):
+//                   create from glods_config, ask, tell each asked id its glods_f, checking every
+//                   asked x and id against the rows (to their rounding); so "Resume" goes on with
+//                   the shared run. Links without them, or whose replay does not match, open
+//                   without a state (as before). They cost about 320 characters once (the
+//                   configuration) and 11–13 per evaluation (tests/unit/share-replay.test.ts).
 //
 // "s1"/"s2" is the link format version (not the study schema, which the study carries itself).
 // The study text is minified first (whitespace outside strings removed, every token kept as
@@ -30,8 +42,9 @@
 // tools, e-mail and issue trackers that cut or refuse messages of some tens of thousands of
 // characters, and a 32 000-character link plus a page address stays below 32 768 (2^15), a limit
 // some servers and proxies keep for a request line. At about 240 characters per evaluation
-// (measured on poorly compressible values, tests/unit/share-results.test.ts) this holds about 130
-// evaluations; the paper's 431 do not fit, and such a link carries the study alone.
+// (measured on poorly compressible values, tests/unit/share-results.test.ts), plus the GLODS
+// fields' ~12, this holds about 125 evaluations; the paper's 431 do not fit, and such a link
+// carries the study alone (then without a GLODS state: it cannot be resumed from the link).
 //
 // Older and unknown versions: there is no format version before s1 and no study schema before 1,
 // so nothing is migrated; `#s0.`, `#s3.` … and a study whose `schema` is not 1 are refused with a
@@ -41,6 +54,7 @@ import { Inflate, deflateSync } from 'fflate';
 import { minifyJson } from './json-text';
 import { numberOf, type EvaluationRecord, type StudyRecord, type StudyStatus } from './records';
 import type { CvTable, StudyDesign } from '../worker/protocol';
+import { runConfig } from './glods-config';
 
 /** The study-only format (still written when the evaluations do not fit). */
 export const LINK_VERSION = 1;
@@ -335,6 +349,14 @@ export interface SharedLink {
   budget?: number;
   /** GLODS' finish message of the run, when the link has it. */
   finishMessage?: string;
+  /** The JSON text the run created its GLODS optimiser from, when the link has it. */
+  glodsConfig?: string;
+  /** The exact f told to GLODS for each GLODS evaluation, in order (NaN: told as null). */
+  glodsF?: number[];
+  /** Budget changes of the run: [GLODS values told before it, the new budget], in order. */
+  glodsBudgets?: [number, number][];
+  /** Why the link's GLODS fields were left out (damaged), when they were. */
+  glodsProblem?: string;
 }
 
 export type ShareDecodeResult = { ok: true; link: SharedLink } | { ok: false; error: ShareError };
@@ -358,6 +380,32 @@ export function compactNumber(value: number): CompactNumber {
   if (value === -Infinity) return '-inf';
   if (value === 0) return 0;
   return Number(value.toPrecision(SHARE_DIGITS));
+}
+
+/** `value` exactly (shortest round-trip text); non-finite values in the solver's spelling, −0 as "-0". */
+export function exactNumber(value: number): number | 'inf' | '-inf' | 'nan' | '-0' {
+  if (Number.isNaN(value)) return 'nan';
+  if (value === Infinity) return 'inf';
+  if (value === -Infinity) return '-inf';
+  if (Object.is(value, -0)) return '-0';
+  return value;
+}
+
+/**
+ * The GLODS configuration a record's run created its optimiser from, or undefined when unknown:
+ * the one it stored, else (records of an older page) the study's with the run's budget and poll
+ * batch — right unless the budget was changed on a resume, which the replay then detects as far
+ * as the asked points show it.
+ */
+export function recordGlodsConfig(record: StudyRecord): string | undefined {
+  if (!record.glods_state) return undefined;
+  if (typeof record.glods_config === 'string') return record.glods_config;
+  if (!Number.isSafeInteger(record.budget) || record.budget! < 1) return undefined;
+  try {
+    return runConfig(record.design, { budget: record.budget!, pollBatch: record.poll_batch ?? 0 });
+  } catch {
+    return undefined;
+  }
 }
 
 function clip(text: string | null): string | null {
@@ -419,10 +467,53 @@ export function encodeShare(study: string, record?: StudyRecord | null, maxChars
     budget,
     finish_message: finish,
     evaluations: record.evaluations.map(compactRow),
+    ...glodsFields(record),
   });
   const full = packLink(RESULTS_LINK_VERSION, payload);
   if (full.length <= maxChars) return { fragment: full, evaluations: record.evaluations.length, dropped: false, fullLength: null };
   return { fragment: studyOnly, evaluations: 0, dropped: true, fullLength: full.length };
+}
+
+/** The payload's glods_config and glods_f of `record`, when its run's configuration is known. */
+function glodsFields(record: StudyRecord): { glods_config?: string; glods_f?: ReturnType<typeof exactNumber>[]; glods_budgets?: [number, number][] } {
+  const config = recordGlodsConfig(record);
+  if (config === undefined) return {};
+  const told = record.evaluations.filter((e) => e.role === 'glods').map((e) => exactNumber(e.failed !== null ? NaN : e.f));
+  const changes = record.budget_changes?.length ? { glods_budgets: record.budget_changes.map(([t, b]) => [t, b] as [number, number]) } : {};
+  return { glods_config: config, glods_f: told, ...changes };
+}
+
+/** The link's glods_config and glods_f read back, or why they are left out. */
+function readGlodsFields(
+  payload: Record<string, unknown>,
+  evaluations: SharedEvaluation[],
+): Pick<SharedLink, 'glodsConfig' | 'glodsF' | 'glodsBudgets' | 'glodsProblem'> {
+  if (payload.glods_config === undefined && payload.glods_f === undefined) return {};
+  const bad = (why: string) => ({ glodsProblem: `its GLODS state cannot be rebuilt: ${why}` });
+  if (typeof payload.glods_config !== 'string' || isError(parseJson(payload.glods_config, 'GLODS configuration'))) {
+    return bad('the GLODS configuration in it is not JSON text');
+  }
+  if (!Array.isArray(payload.glods_f)) return bad('the GLODS values in it are not a list');
+  const count = evaluations.filter((e) => e.role === 'glods').length;
+  if (payload.glods_f.length !== count) return bad(`it holds ${payload.glods_f.length} GLODS values for ${count} GLODS evaluations`);
+  const values: number[] = [];
+  for (const [i, v] of payload.glods_f.entries()) {
+    const n = v === '-0' ? -0 : readNumber(v);
+    if (n === undefined) return bad(`GLODS value ${i + 1} is not a number`);
+    values.push(n);
+  }
+  const budgets: [number, number][] = [];
+  if (payload.glods_budgets !== undefined) {
+    if (!Array.isArray(payload.glods_budgets)) return bad('its budget changes are not a list');
+    for (const [i, change] of payload.glods_budgets.entries()) {
+      const whole = (v: unknown) => typeof v === 'number' && Number.isSafeInteger(v) && v >= 0;
+      if (!Array.isArray(change) || change.length !== 2 || !whole(change[0]) || !whole(change[1]) || change[0] > count) {
+        return bad(`budget change ${i + 1} is not [told ≤ ${count}, budget]`);
+      }
+      budgets.push([change[0], change[1]]);
+    }
+  }
+  return { glodsConfig: payload.glods_config, glodsF: values, ...(budgets.length ? { glodsBudgets: budgets } : {}) };
 }
 
 const STATUSES: readonly StudyStatus[] = ['running', 'paused', 'finished', 'cancelled'];
@@ -554,6 +645,7 @@ function decodeShareUnchecked(fragment: string): ShareDecodeResult {
     }
     link.finishMessage = [...payload.finish_message].slice(0, MAX_FINISH_CHARS).join('');
   }
+  Object.assign(link, readGlodsFields(payload, evaluations));
   return { ok: true, link };
 }
 
@@ -619,6 +711,15 @@ function cvTableOf(values: number[] | null, quantities: unknown[]): CvTable | nu
   return { rows, sections: [] };
 }
 
+/** The run's poll batch from its GLODS configuration (min_poll_batch with complete polling, else 0). */
+function pollBatchOf(config: string | undefined): { poll_batch?: number } {
+  if (config === undefined) return {};
+  const parsed = parseJson(config, 'GLODS configuration');
+  if (!isObject(parsed)) return {};
+  const batch = parsed.min_poll_batch;
+  return { poll_batch: typeof batch === 'number' && Number.isSafeInteger(batch) && batch > 0 ? batch : 0 };
+}
+
 /**
  * Whether the evaluations of a link fit the study's design (one x value per design variable);
  * a ShareError naming the first that does not.
@@ -641,7 +742,7 @@ export function checkEvaluations(link: SharedLink, design: StudyDesign): ShareEr
  * the link, else the study's fixed weights, else null; the run's budget and finish message
  * when the link has them.
  */
-export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now()): StudyRecord {
+export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.now(), glodsState: string | null = null): StudyRecord {
   const study = studyObject(link.study);
   const parsed = isError(study) ? {} : study;
   const homologation = isObject(parsed.homologation) ? parsed.homologation : {};
@@ -668,7 +769,7 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     study: link.study,
     design,
     weights: link.weights ?? (design.weights ? JSON.stringify(design.weights) : null),
-    glods_state: null,
+    glods_state: glodsState,
     evaluations,
     status: link.status ?? 'finished',
     finish_message: link.finishMessage ?? null,
@@ -676,6 +777,9 @@ export function sharedRecord(link: SharedLink, design: StudyDesign, now = Date.n
     created: now,
     updated: now,
     ...(link.budget === undefined ? {} : { budget: link.budget }),
+    ...(glodsState === null ? {} : pollBatchOf(link.glodsConfig)),
+    ...(glodsState === null || link.glodsConfig === undefined ? {} : { glods_config: link.glodsConfig }),
+    ...(glodsState === null || !link.glodsBudgets ? {} : { budget_changes: link.glodsBudgets.map(([t, b]) => [t, b] as [number, number]) }),
   };
 }
 

@@ -56,6 +56,7 @@ import type { EvaluateResult, Method, Params, Result, StudyDesign } from '../wor
 import { CancelledError, type SlotState, type TaskOptions } from './pool';
 import { failedRecord, recordOf, type EvaluationRecord, type StudyRecord, type StudyStatus } from './records';
 import { studyKey, type StudyStore } from './store';
+import { runConfig } from './glods-config';
 
 /** One point GLODS asked for. */
 export interface AskedPoint {
@@ -228,15 +229,7 @@ export function toldIds(stateJson: string): number[] {
   return state.evaluations.filter((e) => e.f !== null && e.f !== undefined).map((e) => e.id);
 }
 
-/** The GLODS configuration of a run: the study's, with the run's budget and poll batch. */
-export function runConfig(design: StudyDesign, settings: Pick<RunSettings, 'budget' | 'pollBatch'>): string {
-  const config: Record<string, unknown> = { ...design.glods_config, budget: settings.budget };
-  if (settings.pollBatch > 0) {
-    config.polling = { mode: 'complete' };
-    config.min_poll_batch = settings.pollBatch;
-  }
-  return JSON.stringify(config);
-}
+export { runConfig };
 
 export interface StudyRunDeps {
   glods: GlodsApi;
@@ -321,6 +314,22 @@ export class StudyRun {
     return stored;
   }
 
+  /**
+   * Takes over the run of a shared link whose GLODS state was rebuilt (web/share-replay.ts): when
+   * this browser holds no run of the study yet, the record is stored as the study's run (a
+   * 'running' one as paused) and opened, so Resume goes on with it. A stored run of the same
+   * study is kept and nothing is adopted. Returns whether the record was adopted.
+   */
+  async adopt(shared: StudyRecord): Promise<boolean> {
+    if (this.active || !shared.glods_state) return false;
+    const key = studyKey(shared.study);
+    if (await this.deps.store.get(key)) return false;
+    const record: StudyRecord = { ...shared, key, status: shared.status === 'running' ? 'paused' : shared.status, updated: this.now() };
+    await this.deps.store.put(record);
+    await this.open(shared.study);
+    return true;
+  }
+
   /** Starts a new run of `study` (replacing a stored run of the same study). */
   async start(study: string, settings: RunSettings): Promise<void> {
     if (this.active) throw new Error('a study is running: pause or cancel it first');
@@ -328,7 +337,8 @@ export class StudyRun {
     if (!(budget >= 1)) throw new Error(`budget: ${settings.budget} must be a whole number ≥ 1`);
     const design = this.deps.glods.studyDesign(study);
     this.dropOptimizer();
-    const optimizer = this.deps.glods.create(runConfig(design, { budget, pollBatch: settings.pollBatch }));
+    const config = runConfig(design, { budget, pollBatch: settings.pollBatch });
+    const optimizer = this.deps.glods.create(config);
     const now = this.now();
     this.optimizer = optimizer;
     this.queue = [];
@@ -351,6 +361,7 @@ export class StudyRun {
       budget,
       poll_batch: settings.pollBatch,
       elapsed_ms: 0,
+      glods_config: config,
     };
     this.run(settings.workers);
   }
@@ -379,6 +390,8 @@ export class StudyRun {
     if (raise) {
       this.optimizer.set_budget(Math.floor(budget!));
       record.budget = Math.floor(budget!);
+      const told = record.evaluations.filter((e) => e.role === 'glods').length;
+      record.budget_changes = [...(record.budget_changes ?? []), [told, record.budget]];
       record.glods_state = this.optimizer.state_json();
       if (record.status === 'finished') {
         if (this.optimizer.is_finished()) throw new Error(`GLODS does not go on: ${this.optimizer.finish_message() ?? 'it has ended'}`);
