@@ -489,6 +489,8 @@ def plot(solved, solvers, problems, path, caps):
             style = {"linewidth": 3, "color": "black"} if s == "railopt" else \
                 {"linewidth": 2, "color": "grey", "linestyle": "--"} if s == "best peer" else {"linewidth": 1.5}
             label = s if done == total else f"{s} ({done} of {total} run)"
+            if s == "best peer":
+                label = "virtual best peer (per problem)"
             axis.plot([b for b, _ in points], [v for _, v in points], marker="o", label=label, **style)
         axis.set_xscale("log")
         axis.set_xticks(BUDGETS)
