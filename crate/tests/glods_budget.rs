@@ -20,7 +20,14 @@ fn evaluate(config: GlodsConfig, f: fn(&[f64]) -> f64) -> railopt::glods::RunRes
 #[test]
 fn a_default_run_spends_its_whole_budget_and_only_stop_converged_ends_it_early() {
     let cases: [(&str, fn(&[f64]) -> f64, f64, f64, usize, bool); 4] = [
-        ("goldstein_price", problems::goldstein_price, -2.0, 2.0, 2, true),
+        (
+            "goldstein_price",
+            problems::goldstein_price,
+            -2.0,
+            2.0,
+            2,
+            true,
+        ),
         ("levy", problems::levy, -10.0, 10.0, 4, true),
         ("colville", problems::colville, -10.0, 10.0, 4, false),
         ("rastrigin", problems::rastrigin, -5.12, 5.12, 3, true),
@@ -31,7 +38,10 @@ fn a_default_run_spends_its_whole_budget_and_only_stop_converged_ends_it_early()
         let spent = evaluate(config.clone(), f);
         assert_eq!(spent.evaluations, 300, "{name}: evaluations");
         assert!(
-            matches!(spent.finish_reason, FinishReason::Budget { evaluations: 300 }),
+            matches!(
+                spent.finish_reason,
+                FinishReason::Budget { evaluations: 300 }
+            ),
             "{name}: {:?}",
             spent.finish_reason
         );
@@ -47,7 +57,10 @@ fn a_default_run_spends_its_whole_budget_and_only_stop_converged_ends_it_early()
         );
         let best_budget = spent.best.as_ref().expect("finite").1;
         let best_converged = converged.best.as_ref().expect("finite").1;
-        assert!(best_budget <= best_converged, "{name}: the longer run lost its best");
+        assert!(
+            best_budget <= best_converged,
+            "{name}: the longer run lost its best"
+        );
     }
 }
 
@@ -84,15 +97,33 @@ fn after_converging_in_the_worse_basin_the_search_finds_the_second_one() {
         early.evaluations
     );
     let minima = full.glods.active_points();
-    let near = |p: &[f64], c: [f64; 2]| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt() < 0.02;
-    let deep = minima.iter().find(|m| near(&m.x, [0.9, 0.12])).expect("deep minimiser active");
-    let wide = minima.iter().find(|m| near(&m.x, [0.45, 0.55])).expect("wide minimiser active");
+    let near =
+        |p: &[f64], c: [f64; 2]| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt() < 0.02;
+    let deep = minima
+        .iter()
+        .find(|m| near(&m.x, [0.9, 0.12]))
+        .expect("deep minimiser active");
+    let wide = minima
+        .iter()
+        .find(|m| near(&m.x, [0.45, 0.55]))
+        .expect("wide minimiser active");
     assert!(deep.f < wide.f && (wide.f - 1.0).abs() < 1e-4);
-    assert!(wide.converged, "the wide basin was resolved to the tolerance");
+    assert!(
+        wide.converged,
+        "the wide basin was resolved to the tolerance"
+    );
     assert!(deep.basin_evaluations >= 1 && wide.basin_evaluations >= 10);
     let basins: usize = minima.iter().map(|m| m.basin_evaluations).sum();
-    let finite = full.glods.evaluations().iter().filter(|r| r.f.is_some_and(f64::is_finite)).count();
-    assert_eq!(basins, finite, "every finite evaluation belongs to exactly one basin");
+    let finite = full
+        .glods
+        .evaluations()
+        .iter()
+        .filter(|r| r.f.is_some_and(f64::is_finite))
+        .count();
+    assert_eq!(
+        basins, finite,
+        "every finite evaluation belongs to exactly one basin"
+    );
 }
 
 /// A state stored before the budget rule and the surrogate existed (no `stop`, `surrogate`,
@@ -107,7 +138,10 @@ fn a_state_stored_without_the_new_settings_continues_with_the_old_algorithm() {
     let results: Vec<_> = batch
         .points
         .iter()
-        .map(|p| railopt::glods::EvaluationResult { id: p.id, f: problems::branin(&p.x) })
+        .map(|p| railopt::glods::EvaluationResult {
+            id: p.id,
+            f: problems::branin(&p.x),
+        })
         .collect();
     glods.tell(&results).expect("tell");
     let mut state: serde_json::Value = serde_json::from_str(&glods.state_json()).expect("json");

@@ -18,7 +18,10 @@ fn objective(fault: &str) -> String {
 
 /// A fresh path for a run's `--out` log.
 fn log_path(name: &str) -> std::path::PathBuf {
-    let path = std::env::temp_dir().join(format!("railopt-glods-cli-{name}-{}.jsonl", std::process::id()));
+    let path = std::env::temp_dir().join(format!(
+        "railopt-glods-cli-{name}-{}.jsonl",
+        std::process::id()
+    ));
     let _ = std::fs::remove_file(&path);
     path
 }
@@ -145,7 +148,9 @@ fn command_that_dies_is_restarted() {
 /// the two vertices of level 0), read from the evaluation log the run wrote with `--out`.
 fn assert_failed_are_the_face(output: &Output, log_path: &std::path::Path, face: f64) {
     let json = json_of(output);
-    let failed = json["failed_evaluations"].as_u64().expect("failed_evaluations");
+    let failed = json["failed_evaluations"]
+        .as_u64()
+        .expect("failed_evaluations");
     let log = std::fs::read_to_string(log_path).expect("the run wrote its --out log");
     let _ = std::fs::remove_file(log_path);
     let on_face = log
@@ -153,8 +158,14 @@ fn assert_failed_are_the_face(output: &Output, log_path: &std::path::Path, face:
         .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
         .filter(|record| record["x"][0].as_f64() == Some(face))
         .count() as u64;
-    assert!(on_face >= 2, "two vertices have x1 = {face}, {on_face} points logged");
-    assert_eq!(failed, on_face, "failed evaluations = evaluated points with x1 = {face}");
+    assert!(
+        on_face >= 2,
+        "two vertices have x1 = {face}, {on_face} points logged"
+    );
+    assert_eq!(
+        failed, on_face,
+        "failed evaluations = evaluated points with x1 = {face}"
+    );
 }
 
 #[test]
@@ -342,7 +353,11 @@ fn the_budget_is_spent_unless_stop_converged_is_asked_for() {
     assert_found_minimum(&full, 150);
     let json = json_of(&full);
     assert_eq!(json["evaluations"].as_u64(), Some(150), "{json}");
-    assert_eq!(json["message"].as_str(), Some("evaluation budget of 150 spent"), "{json}");
+    assert_eq!(
+        json["message"].as_str(),
+        Some("evaluation budget of 150 spent"),
+        "{json}"
+    );
     let early = optimize(&bowl, &["--budget", "150", "--stop", "converged"]);
     assert_found_minimum(&early, 150);
     let json = json_of(&early);

@@ -41,7 +41,11 @@ struct Quadratic {
 impl Quadratic {
     fn value(&self, s: &[f64], scratch: &mut Vec<f64>) -> f64 {
         features(s, scratch);
-        scratch.iter().zip(&self.coefficients).map(|(a, b)| a * b).sum()
+        scratch
+            .iter()
+            .zip(&self.coefficients)
+            .map(|(a, b)| a * b)
+            .sum()
     }
 }
 
@@ -112,8 +116,14 @@ pub fn quadratic_model_point(
         coefficients: coefficients.iter().copied().collect(),
     };
     // Region: |s| ≤ 1 componentwise and the box [0, 1]^n.
-    let lower: Vec<f64> = centre.iter().map(|c| ((0.0 - c) / radius).max(-1.0)).collect();
-    let upper: Vec<f64> = centre.iter().map(|c| ((1.0 - c) / radius).min(1.0)).collect();
+    let lower: Vec<f64> = centre
+        .iter()
+        .map(|c| ((0.0 - c) / radius).max(-1.0))
+        .collect();
+    let upper: Vec<f64> = centre
+        .iter()
+        .map(|c| ((1.0 - c) / radius).min(1.0))
+        .collect();
     let project = |s: &mut Vec<f64>| {
         for k in 0..n {
             s[k] = s[k].clamp(lower[k], upper[k]);
@@ -200,12 +210,16 @@ mod tests {
         let minimum = [0.3, 0.7, 0.45];
         let bowl = |y: &[f64]| {
             let d: Vec<f64> = y.iter().zip(&minimum).map(|(a, b)| a - b).collect();
-            5.0 + 10.0 * (d[0] + d[1]).powi(2) + (d[0] - d[1]).powi(2) + 3.0 * (d[2] - 0.5 * d[0]).powi(2)
+            5.0 + 10.0 * (d[0] + d[1]).powi(2)
+                + (d[0] - d[1]).powi(2)
+                + 3.0 * (d[2] - 0.5 * d[0]).powi(2)
         };
         let mut points = Vec::new();
         let mut state = 12345u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..20 {
@@ -215,15 +229,25 @@ mod tests {
         let best = (0..values.len())
             .min_by(|&a, &b| values[a].total_cmp(&values[b]))
             .unwrap();
-        let y = quadratic_model_point(&points, &values, best, &points, 1e-6).expect("a model point");
+        let y =
+            quadratic_model_point(&points, &values, best, &points, 1e-6).expect("a model point");
         for (a, b) in y.iter().zip(&minimum) {
-            assert!((a - b).abs() < 1e-6, "model point {y:?}, minimum {minimum:?}");
+            assert!(
+                (a - b).abs() < 1e-6,
+                "model point {y:?}, minimum {minimum:?}"
+            );
         }
     }
 
     #[test]
     fn too_few_points_give_no_model_point() {
-        let points = vec![vec![0.1, 0.2], vec![0.3, 0.1], vec![0.5, 0.5], vec![0.9, 0.2], vec![0.4, 0.8]];
+        let points = vec![
+            vec![0.1, 0.2],
+            vec![0.3, 0.1],
+            vec![0.5, 0.5],
+            vec![0.9, 0.2],
+            vec![0.4, 0.8],
+        ];
         let values = vec![1.0, 2.0, 0.5, 3.0, 2.5];
         assert!(quadratic_model_point(&points, &values, 2, &points, 1e-6).is_none());
     }

@@ -243,12 +243,16 @@ fn best_score(surrogate: &[f64], nearest: &[f64], weight: f64, min_distance: f64
     if eligible.is_empty() {
         return None;
     }
-    let (s_min, s_max) = eligible.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
-        (lo.min(surrogate[i]), hi.max(surrogate[i]))
-    });
-    let (d_min, d_max) = eligible.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
-        (lo.min(nearest[i]), hi.max(nearest[i]))
-    });
+    let (s_min, s_max) = eligible
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+            (lo.min(surrogate[i]), hi.max(surrogate[i]))
+        });
+    let (d_min, d_max) = eligible
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+            (lo.min(nearest[i]), hi.max(nearest[i]))
+        });
     let scaled = |v: f64, lo: f64, hi: f64| if hi > lo { (v - lo) / (hi - lo) } else { 1.0 };
     let mut best: Option<(usize, f64)> = None;
     for &i in &eligible {

@@ -30,7 +30,10 @@ fn the_cubic_model_interpolates_its_data_and_reproduces_a_linear_function() {
     for y in [[0.05, 0.95], [0.5, 0.5], [0.99, 0.01]] {
         assert!((model.value(&y) - linear(&y)).abs() < 1e-8, "at {y:?}");
     }
-    let bumpy: Vec<f64> = points.iter().map(|p| (p[0] - 0.4).powi(2) * 7.0 + p[1].powi(3)).collect();
+    let bumpy: Vec<f64> = points
+        .iter()
+        .map(|p| (p[0] - 0.4).powi(2) * 7.0 + p[1].powi(3))
+        .collect();
     let model = CubicRbf::fit(&points, &bumpy).expect("fits");
     for (p, v) in points.iter().zip(&bumpy) {
         assert!((model.value(p) - v).abs() < 1e-9 * v.abs().max(1.0));
@@ -68,7 +71,10 @@ fn the_model_minimiser_finds_the_bottom_of_a_bowl_and_the_explorer_goes_where_no
     assert_eq!(proposals.len(), 2);
     let minimiser = &proposals[0];
     let error = ((minimiser[0] - 0.62).powi(2) + (minimiser[1] - 0.27).powi(2)).sqrt();
-    assert!(error < 0.02, "minimiser {minimiser:?} is {error} from the bowl's bottom");
+    assert!(
+        error < 0.02,
+        "minimiser {minimiser:?} is {error} from the bowl's bottom"
+    );
     let nearest = |y: &[f64]| {
         points
             .iter()
