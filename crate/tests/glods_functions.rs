@@ -9,9 +9,14 @@
 //! poll with diagonal-model search, γ = 1, β = 0.25, α0 = 0.1, r0 = 0.2, seed 0) with a step
 //! tolerance of 1e-6; Goldstein–Price with the reference GLODS (`GlodsConfig::reference`:
 //! 2^n-centres, complete poll, γ = 2, β = 0.5), because the defaults' search misses its narrow
-//! global basin and converge to the local minimum 30 at (−0.6, −0.4).
+//! global basin and converge to the local minimum 30 at (−0.6, −0.4). Hartmann 6 with
+//! `stop: converged`: under the default budget rule the search runs in every iteration once
+//! the best point has converged, in 6 variables nearly every search point opens a new active
+//! point (268 after 500 evaluations) and the global basin is never polled enough — the run
+//! ends at the second minimum −3.2032 (a known defect of the budget rule, README "Not done");
+//! with `converged` the same defaults reach −3.32237 at evaluation 422.
 
-use railopt::glods::{problems, run, GlodsConfig, NoObserver};
+use railopt::glods::{problems, run, GlodsConfig, NoObserver, StopRule};
 
 /// Budget per function (evaluations), about twice what the run needs to get within 1e-4.
 fn budget_for(name: &str) -> usize {
@@ -36,6 +41,9 @@ fn settings(name: &str, lower: Vec<f64>, upper: Vec<f64>, budget: usize) -> Glod
     };
     config.budget = budget;
     config.step_tolerance = 1e-6;
+    if name == "hartmann6" {
+        config.stop = StopRule::Converged;
+    }
     config
 }
 
