@@ -549,12 +549,17 @@ impl Glods {
 
     /// The best active point's step is below the tolerance.
     fn incumbent_converged(&self) -> bool {
+        self.best_active()
+            .is_some_and(|p| p.step < self.state.config.step_tolerance)
+    }
+
+    /// The active point of least f (the earliest evaluation among equal values).
+    fn best_active(&self) -> Option<&StoredPoint> {
         self.state
             .points
             .iter()
             .filter(|p| p.active)
             .min_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)))
-            .is_some_and(|p| p.step < self.state.config.step_tolerance)
     }
 
     fn search_due(&self, pollable: usize) -> bool {
@@ -644,11 +649,7 @@ impl Glods {
             return Vec::new();
         }
         let local_scale = self
-            .state
-            .points
-            .iter()
-            .filter(|p| p.active)
-            .min_by(|a, b| a.f.total_cmp(&b.f).then(a.evaluation.cmp(&b.evaluation)))
+            .best_active()
             .map_or(self.state.config.initial_step, |p| p.step);
         let all_points: Vec<Vec<f64>> =
             self.state.evaluations.iter().map(|r| r.y.clone()).collect();
@@ -958,17 +959,8 @@ impl Glods {
                 self.state.iteration = 1;
                 self.state.unsuccessful_iterations = 0;
             }
-            BatchKind::Quadratic => {
-                let items: Vec<&BatchItem> = pending.items.iter().collect();
-                let (_, success) = self.merge_items(&items);
-                self.state.unsuccessful_iterations = 0;
-                if success {
-                    self.end_iteration(true);
-                } else {
-                    self.state.poll_after_search = true;
-                }
-            }
-            BatchKind::Search => {
+            // The quadratic-model point is merged like a search point.
+            BatchKind::Search | BatchKind::Quadratic => {
                 let items: Vec<&BatchItem> = pending.items.iter().collect();
                 let (_, success) = self.merge_items(&items);
                 self.state.unsuccessful_iterations = 0;
