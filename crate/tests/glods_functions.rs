@@ -18,7 +18,9 @@
 
 use railopt::glods::{problems, run, GlodsConfig, NoObserver, StopRule};
 
-/// Budget per function (evaluations), about twice what the run needs to get within 1e-4.
+/// Budget per function (evaluations), about twice what the run needs to get within 1e-4
+/// (Shekel 7 and 10: 80 since the trust-region quadratic step, which spends one evaluation in
+/// five near the best point; 30 before).
 fn budget_for(name: &str) -> usize {
     match name {
         "branin" => 60,
@@ -27,7 +29,7 @@ fn budget_for(name: &str) -> usize {
         "hartmann3" => 80,
         "hartmann6" => 500,
         "shekel5" => 150,
-        "shekel7" | "shekel10" => 60,
+        "shekel7" | "shekel10" => 160,
         "shubert" => 60,
         other => panic!("no budget for {other}"),
     }

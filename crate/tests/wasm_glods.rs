@@ -3,7 +3,7 @@
 //!
 //! Both targets drive the same run — Branin (Surjanovic & Bingham) on [-5, 10] × [0, 15],
 //! Latin-hypercube search and rotated poll (both use the seeded ChaCha8 generator and libm),
-//! the RBF surrogate search and the quadratic-model point (nalgebra's LU and Cholesky), the
+//! the RBF surrogate search and the trust-region quadratic step (nalgebra's LU and Cholesky), the
 //! budget rule (searching on after convergence), failed evaluations where x1 > 4, a pause
 //! and resume halfway — and compare the FNV-1a
 //! fingerprint of the evaluation log (ids, points and values bit for bit) with the one
@@ -11,11 +11,12 @@
 //! `wasm-bindgen-test-runner`) must reproduce it through the JavaScript-facing API.
 
 /// Fingerprint of the native run of `CONFIG` (printed by the native test on mismatch).
-const NATIVE_FINGERPRINT: &str = "e4a4d8495c0e4ffc";
+const NATIVE_FINGERPRINT: &str = "a9ed98f87da50df6";
 
 const CONFIG: &str = r#"{"lower": [-5.0, 0.0], "upper": [10.0, 15.0], "budget": 150, "seed": 11,
     "search": "latin_hypercube", "search_points": 6, "poll": "rotated", "polling": {"mode": "complete"},
-    "step_tolerance": 1e-3, "stop": "budget", "surrogate": "rbf", "quadratic_model_every": 4}"#;
+    "step_tolerance": 1e-3, "stop": "budget", "surrogate": "rbf", "quadratic_model_every": 4,
+    "quadratic_trust_region": true}"#;
 
 /// The objective of both runs: Branin, failed (NaN) beyond x1 = 4.
 fn objective(x: &[f64]) -> f64 {

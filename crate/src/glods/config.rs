@@ -164,6 +164,13 @@ pub struct GlodsConfig {
     /// or not the polls succeed; 0: never. Absent in a stored configuration: 0 (as above).
     #[serde(default)]
     pub quadratic_model_every: usize,
+    /// The quadratic point is the step of a trust-region method (`glods::quadratic`): the
+    /// model's minimiser within a radius that doubles after a step that achieves ≥ 3/4 of its
+    /// predicted decrease and halves after one that achieves < 1/4, and a successful step is
+    /// followed at once by the next; false: the minimiser within the ball of the fitted points,
+    /// every `quadratic_model_every` evaluations. Absent in a stored configuration: false.
+    #[serde(default)]
+    pub quadratic_trust_region: bool,
 }
 
 fn stop_of_stored_runs() -> StopRule {
@@ -240,6 +247,7 @@ impl GlodsConfig {
             stop: StopRule::Budget,
             surrogate: SurrogateSearch::Rbf,
             quadratic_model_every: 4,
+            quadratic_trust_region: true,
         }
     }
 
@@ -256,6 +264,7 @@ impl GlodsConfig {
             model_search: false,
             surrogate: SurrogateSearch::None,
             quadratic_model_every: 0,
+            quadratic_trust_region: false,
             ..GlodsConfig::new(lower, upper)
         }
     }

@@ -145,6 +145,13 @@ enum BatchKind {
     Quadratic,
 }
 
+/// A trust-region step of the quadratic model awaiting its value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct QuadraticTrial {
+    base: f64,
+    predicted: f64,
+}
+
 /// What a failed poll leaves for the model search: centre, value, step and directions.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct PollRecord {
@@ -213,7 +220,15 @@ pub struct GlodsState {
     /// Evaluations made when the last quadratic-model point was prepared.
     #[serde(default)]
     quadratic_at: usize,
-
+    /// The trust radius of the quadratic step (normalised, ∞-norm); 0 before the first.
+    #[serde(default)]
+    quadratic_radius: f64,
+    /// The quadratic step in flight: f at its centre and the decrease its model predicts.
+    #[serde(default)]
+    quadratic_trial: Option<QuadraticTrial>,
+    /// Geometry points proposed (cycles their direction).
+    #[serde(default)]
+    quadratic_geometry: u64,
 }
 
 /// The GLODS optimiser. Serialises to its full state (`serde_json::to_string(&glods)`), and
@@ -303,6 +318,9 @@ impl Glods {
             finished: None,
             surrogate_searches: 0,
             quadratic_at: 0,
+            quadratic_radius: 0.0,
+            quadratic_trial: None,
+            quadratic_geometry: 0,
         };
         Ok(Glods {
             state,
@@ -612,8 +630,91 @@ impl Glods {
         let all_points: Vec<Vec<f64>> =
             self.state.evaluations.iter().map(|r| r.y.clone()).collect();
         let tolerance = self.state.config.step_tolerance;
-        quadratic::quadratic_model_point(&points, &values, best, &all_points, tolerance)
-            .map(|y| vec![y])
+        if !self.state.config.quadratic_trust_region {
+            return quadratic::quadratic_model_point(
+                &points,
+                &values,
+                best,
+                &all_points,
+                tolerance,
+            )
+            .map(|y| vec![y]);
+        }
+        if !(self.state.quadratic_radius >= Self::MIN_TRUST_RADIUS) {
+            self.state.quadratic_radius = self.state.config.initial_step;
+        }
+        let radius = self.state.quadratic_radius;
+        // Points closer than this to an evaluated one teach the model nothing new.
+        let separation = 0.01 * tolerance.min(radius);
+        let proposal =
+            quadratic::trust_region_point(&points, &values, best, radius, &all_points, separation);
+        let Some((y, predicted)) = proposal else {
+            return Some(vec![self.geometry_point(&points[best], values[best])]);
+        };
+        self.state.quadratic_trial = Some(QuadraticTrial {
+            base: values[best],
+            predicted,
+        });
+        Some(vec![y])
+    }
+
+    /// When the model predicts no decrease (or only at an evaluated point), a point that
+    /// improves its geometry: the best point moved by the trust radius along the next of the
+    /// 2n signed coordinate directions; the radius halves after each full cycle (the
+    /// model-improvement step of derivative-free trust-region methods, Conn, Scheinberg &
+    /// Vicente §10.3).
+    fn geometry_point(&mut self, centre: &[f64], base: f64) -> Vec<f64> {
+        let n = centre.len();
+        let index = (self.state.quadratic_geometry % (2 * n) as u64) as usize;
+        self.state.quadratic_geometry += 1;
+        let radius = self.state.quadratic_radius;
+        if self.state.quadratic_geometry % (2 * n) as u64 == 0 {
+            self.state.quadratic_radius *= 0.5;
+        }
+        let (axis, sign) = (index / 2, if index % 2 == 0 { 1.0 } else { -1.0 });
+        let mut y = centre.to_vec();
+        let forward = centre[axis] + sign * radius;
+        y[axis] = if (0.0..=1.0).contains(&forward) {
+            forward
+        } else {
+            (centre[axis] - sign * radius).clamp(0.0, 1.0)
+        };
+        self.state.quadratic_trial = Some(QuadraticTrial {
+            base,
+            predicted: f64::NAN,
+        });
+        y
+    }
+
+    /// Below this trust radius the quadratic step starts again from the initial step.
+    const MIN_TRUST_RADIUS: f64 = 1e-7;
+
+    /// Updates the trust radius from the value of the quadratic step (ratio of achieved to
+    /// predicted decrease, thresholds 1/4 and 3/4, Conn, Gould & Toint, *Trust-Region
+    /// Methods*, §6.1); a step that lowers the best value asks for the next one at once.
+    fn update_trust_region(&mut self, items: &[&BatchItem]) {
+        let Some(trial) = self.state.quadratic_trial.take() else {
+            return;
+        };
+        let f = items
+            .first()
+            .map_or(f64::INFINITY, |item| self.value_of(item.evaluation));
+        if trial.predicted.is_nan() {
+            // A geometry point: no model prediction to judge.
+            if f < trial.base {
+                self.state.quadratic_at = 0;
+            }
+            return;
+        }
+        let ratio = (trial.base - f) / trial.predicted;
+        if ratio >= 0.75 {
+            self.state.quadratic_radius = (2.0 * self.state.quadratic_radius).min(0.5);
+        } else if !(ratio >= 0.25) {
+            self.state.quadratic_radius *= 0.5;
+        }
+        if f < trial.base {
+            self.state.quadratic_at = 0;
+        }
     }
 
     /// The evaluated points with a finite value (normalised), their values and the index of
@@ -962,6 +1063,9 @@ impl Glods {
             // The quadratic-model point is merged like a search point.
             BatchKind::Search | BatchKind::Quadratic => {
                 let items: Vec<&BatchItem> = pending.items.iter().collect();
+                if pending.kind == BatchKind::Quadratic {
+                    self.update_trust_region(&items);
+                }
                 let (_, success) = self.merge_items(&items);
                 self.state.unsuccessful_iterations = 0;
                 if success {

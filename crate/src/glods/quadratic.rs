@@ -59,44 +59,193 @@ pub fn quadratic_model_point(
     all_points: &[Vec<f64>],
     min_distance: f64,
 ) -> Option<Vec<f64>> {
-    let centre = points.get(best)?;
-    let n = centre.len();
-    let p = coefficient_count(n);
-    if points.len() < p + 1 {
+    let n = points.get(best)?.len();
+    if points.len() < coefficient_count(n) + 1 {
         return None;
     }
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    let distances: Vec<f64> = points.iter().map(|y| squared_distance(y, centre)).collect();
-    order.sort_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)));
-    order.truncate((2 * p).min(points.len()));
-    let radius = order
-        .iter()
-        .map(|&i| distances[i])
-        .fold(0.0, f64::max)
-        .sqrt();
-    if !(radius > 0.0) {
+    let fit = Fit::new(points, values, best)?;
+    let (y, _) = fit.minimise(fit.radius, all_points, min_distance)?;
+    Some(y)
+}
+
+/// The trust-region step from `points[best]`: the minimiser of the quadratic model within
+/// `|y − y*|∞ ≤ trust_radius` and the box, at least `min_distance` from every evaluated point,
+/// with the decrease of f the model predicts for it. The model is the regression quadratic of
+/// the 2p nearest points once more than p points exist, and with n + 2 … p points the
+/// interpolating quadratic of least Frobenius norm of its Hessian (Conn, Scheinberg & Vicente
+/// §5.3; Powell's NEWUOA / BOBYQA models), so the steps start before a full quadratic can be
+/// determined.
+pub fn trust_region_point(
+    points: &[Vec<f64>],
+    values: &[f64],
+    best: usize,
+    trust_radius: f64,
+    all_points: &[Vec<f64>],
+    min_distance: f64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = points.get(best)?.len();
+    if points.len() < n + 2 {
         return None;
     }
-    // Values relative to the best, scaled by their spread, so the ridge is scale-free.
-    let f_best = values[best];
-    let spread = order
-        .iter()
-        .map(|&i| (values[i] - f_best).abs())
-        .fold(0.0, f64::max);
-    if !(spread > 0.0 && spread.is_finite()) {
-        return None;
+    let fit = Fit::new(points, values, best)?;
+    fit.minimise(trust_radius, all_points, min_distance)
+}
+
+/// A quadratic fitted around the best point, in s = (y − y*)/radius and f' = (f − f*)/spread.
+struct Fit {
+    model: Quadratic,
+    centre: Vec<f64>,
+    radius: f64,
+    spread: f64,
+}
+
+impl Fit {
+    fn new(points: &[Vec<f64>], values: &[f64], best: usize) -> Option<Fit> {
+        let centre = points.get(best)?.clone();
+        let n = centre.len();
+        let p = coefficient_count(n);
+        let mut order: Vec<usize> = (0..points.len()).collect();
+        let distances: Vec<f64> = points
+            .iter()
+            .map(|y| squared_distance(y, &centre))
+            .collect();
+        order.sort_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)));
+        order.truncate((2 * p).min(points.len()));
+        let radius = order
+            .iter()
+            .map(|&i| distances[i])
+            .fold(0.0, f64::max)
+            .sqrt();
+        if !(radius > 0.0) {
+            return None;
+        }
+        // Values relative to the best, scaled by their spread, so the ridge is scale-free.
+        let f_best = values[best];
+        let spread = order
+            .iter()
+            .map(|&i| (values[i] - f_best).abs())
+            .fold(0.0, f64::max);
+        if !(spread > 0.0 && spread.is_finite()) {
+            return None;
+        }
+        let scaled: Vec<Vec<f64>> = order
+            .iter()
+            .map(|&i| {
+                points[i]
+                    .iter()
+                    .zip(&centre)
+                    .map(|(y, c)| (y - c) / radius)
+                    .collect()
+            })
+            .collect();
+        let targets: Vec<f64> = order
+            .iter()
+            .map(|&i| (values[i] - f_best) / spread)
+            .collect();
+        let coefficients = if order.len() > p {
+            regression(&scaled, &targets, p)?
+        } else {
+            least_frobenius_interpolation(&scaled, &targets)?
+        };
+        if coefficients.iter().any(|c| !c.is_finite()) {
+            return None;
+        }
+        Some(Fit {
+            model: Quadratic { coefficients },
+            centre,
+            radius,
+            spread,
+        })
     }
+
+    /// The model's minimiser within `|y − y*|∞ ≤ half_width` and the box; with its predicted
+    /// decrease in units of f. None without a predicted decrease or too close to a point.
+    fn minimise(
+        &self,
+        half_width: f64,
+        all_points: &[Vec<f64>],
+        min_distance: f64,
+    ) -> Option<(Vec<f64>, f64)> {
+        let (centre, radius, n) = (&self.centre, self.radius, self.centre.len());
+        let model = &self.model;
+        let width = half_width / radius;
+        // Region: |s| ≤ width componentwise and the box [0, 1]^n.
+        let lower: Vec<f64> = centre
+            .iter()
+            .map(|c| ((0.0 - c) / radius).max(-width))
+            .collect();
+        let upper: Vec<f64> = centre
+            .iter()
+            .map(|c| ((1.0 - c) / radius).min(width))
+            .collect();
+        let project = |s: &mut Vec<f64>| {
+            for k in 0..n {
+                s[k] = s[k].clamp(lower[k], upper[k]);
+            }
+        };
+        let mut scratch = Vec::with_capacity(model.coefficients.len());
+        let origin = vec![0.0; n];
+        let q_origin = model.value(&origin, &mut scratch);
+        let mut start = origin;
+        if let Some(newton) = newton_point(&model.coefficients, n) {
+            let mut s = newton;
+            project(&mut s);
+            if model.value(&s, &mut scratch) < q_origin {
+                start = s;
+            }
+        }
+        // Compass search on q in the region.
+        let mut s = start;
+        let mut q = model.value(&s, &mut scratch);
+        let mut step = 0.25 * width.min(1.0);
+        let floor = 1e-7 * width.min(1.0);
+        let mut evaluations = 0;
+        while step >= floor && evaluations < 4000 {
+            let mut improved = false;
+            for k in 0..n {
+                for sign in [1.0, -1.0] {
+                    let mut trial = s.clone();
+                    trial[k] = (trial[k] + sign * step).clamp(lower[k], upper[k]);
+                    evaluations += 1;
+                    let value = model.value(&trial, &mut scratch);
+                    if value < q {
+                        s = trial;
+                        q = value;
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        // The regression's value at the centre is not exactly f*: the decrease is measured
+        // from q(0) for the trust region, and below f* for the plain model point.
+        if !(q < 0.0 && q < q_origin) {
+            return None;
+        }
+        let y: Vec<f64> = centre
+            .iter()
+            .zip(&s)
+            .map(|(c, sk)| (c + radius * sk).clamp(0.0, 1.0))
+            .collect();
+        let nearest = all_points
+            .iter()
+            .map(|a| squared_distance(a, &y))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt();
+        (nearest >= min_distance).then_some((y, (q_origin - q) * self.spread))
+    }
+}
+
+/// Least-squares coefficients (p of them) of the features of `scaled` against `targets`, with
+/// a ridge of 1e-10 of the normal matrix's mean diagonal.
+fn regression(scaled: &[Vec<f64>], targets: &[f64], p: usize) -> Option<Vec<f64>> {
     let mut normal = DMatrix::<f64>::zeros(p, p);
     let mut rhs = DVector::<f64>::zeros(p);
     let mut row = Vec::with_capacity(p);
-    for &i in &order {
-        let s: Vec<f64> = points[i]
-            .iter()
-            .zip(centre)
-            .map(|(y, c)| (y - c) / radius)
-            .collect();
-        features(&s, &mut row);
-        let target = (values[i] - f_best) / spread;
+    for (s, &target) in scaled.iter().zip(targets) {
+        features(s, &mut row);
         for a in 0..p {
             rhs[a] += row[a] * target;
             for b in 0..p {
@@ -109,73 +258,44 @@ pub fn quadratic_model_point(
         normal[(a, a)] += ridge;
     }
     let coefficients = normal.cholesky()?.solve(&rhs);
-    if coefficients.iter().any(|c| !c.is_finite()) {
-        return None;
-    }
-    let model = Quadratic {
-        coefficients: coefficients.iter().copied().collect(),
-    };
-    // Region: |s| ≤ 1 componentwise and the box [0, 1]^n.
-    let lower: Vec<f64> = centre
-        .iter()
-        .map(|c| ((0.0 - c) / radius).max(-1.0))
-        .collect();
-    let upper: Vec<f64> = centre
-        .iter()
-        .map(|c| ((1.0 - c) / radius).min(1.0))
-        .collect();
-    let project = |s: &mut Vec<f64>| {
+    Some(coefficients.iter().copied().collect())
+}
+
+/// The quadratic through the m points (n + 2 ≤ m ≤ p) whose Hessian has the least Frobenius
+/// norm: H = Σ λ_i s_i s_iᵀ with [A X; Xᵀ 0] [λ; c; g] = [f; 0; 0], A_ij = ½ (s_iᵀ s_j)²,
+/// X_i = (1, s_i) (Conn, Scheinberg & Vicente, eq. 5.7). Coefficients in `features` order.
+fn least_frobenius_interpolation(scaled: &[Vec<f64>], targets: &[f64]) -> Option<Vec<f64>> {
+    let m = scaled.len();
+    let n = scaled.first()?.len();
+    let size = m + n + 1;
+    let mut system = DMatrix::<f64>::zeros(size, size);
+    let mut rhs = DVector::<f64>::zeros(size);
+    for i in 0..m {
+        for j in 0..m {
+            let dot: f64 = scaled[i].iter().zip(&scaled[j]).map(|(a, b)| a * b).sum();
+            system[(i, j)] = 0.5 * dot * dot;
+        }
+        system[(i, m)] = 1.0;
+        system[(m, i)] = 1.0;
         for k in 0..n {
-            s[k] = s[k].clamp(lower[k], upper[k]);
+            system[(i, m + 1 + k)] = scaled[i][k];
+            system[(m + 1 + k, i)] = scaled[i][k];
         }
-    };
-    let mut scratch = Vec::with_capacity(p);
-    let mut start = vec![0.0; n];
-    if let Some(newton) = newton_point(&model.coefficients, n) {
-        let mut s = newton;
-        project(&mut s);
-        if model.value(&s, &mut scratch) < model.value(&start, &mut scratch) {
-            start = s;
+        rhs[i] = targets[i];
+    }
+    let solution = system.lu().solve(&rhs)?;
+    let mut coefficients = Vec::with_capacity(coefficient_count(n));
+    coefficients.push(solution[m]);
+    coefficients.extend((0..n).map(|k| solution[m + 1 + k]));
+    for k in 0..n {
+        for l in k..n {
+            let h: f64 = (0..m)
+                .map(|i| solution[i] * scaled[i][k] * scaled[i][l])
+                .sum();
+            coefficients.push(h);
         }
     }
-    // Compass search on q in the region.
-    let mut s = start;
-    let mut q = model.value(&s, &mut scratch);
-    let mut step = 0.25;
-    let mut evaluations = 0;
-    while step >= 1e-7 && evaluations < 4000 {
-        let mut improved = false;
-        for k in 0..n {
-            for sign in [1.0, -1.0] {
-                let mut trial = s.clone();
-                trial[k] = (trial[k] + sign * step).clamp(lower[k], upper[k]);
-                evaluations += 1;
-                let value = model.value(&trial, &mut scratch);
-                if value < q {
-                    s = trial;
-                    q = value;
-                    improved = true;
-                }
-            }
-        }
-        if !improved {
-            step *= 0.5;
-        }
-    }
-    if !(q < 0.0) {
-        return None;
-    }
-    let y: Vec<f64> = centre
-        .iter()
-        .zip(&s)
-        .map(|(c, sk)| (c + radius * sk).clamp(0.0, 1.0))
-        .collect();
-    let nearest = all_points
-        .iter()
-        .map(|a| squared_distance(a, &y))
-        .fold(f64::INFINITY, f64::min)
-        .sqrt();
-    (nearest >= min_distance).then_some(y)
+    Some(coefficients)
 }
 
 /// −H⁻¹g when H is positive definite.
@@ -237,6 +357,102 @@ mod tests {
                 "model point {y:?}, minimum {minimum:?}"
             );
         }
+    }
+
+    /// On the 2n + 1 points y* and y* ± h e_k the terms s_k s_l vanish, so the interpolating
+    /// quadratics differ only in their off-diagonal Hessian; the least-Frobenius one sets it to
+    /// 0 and is therefore a separable bowl itself: its trust-region step (radius large
+    /// enough) is the bowl's minimum.
+    #[test]
+    fn the_least_frobenius_model_of_a_separable_bowl_on_the_coordinate_stencil_is_exact() {
+        let minimum = [0.42, 0.55, 0.61];
+        let weights = [1.0, 30.0, 900.0];
+        let bowl = |y: &[f64]| -> f64 {
+            y.iter()
+                .zip(&minimum)
+                .zip(&weights)
+                .map(|((a, b), w)| w * (a - b) * (a - b))
+                .sum::<f64>()
+                + 2.0
+        };
+        let centre = vec![0.5, 0.5, 0.5];
+        let mut points = vec![centre.clone()];
+        for k in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut y = centre.clone();
+                y[k] += sign * 0.05;
+                points.push(y);
+            }
+        }
+        let values: Vec<f64> = points.iter().map(|y| bowl(y)).collect();
+        let best = (0..values.len())
+            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap();
+        let (y, predicted) =
+            trust_region_point(&points, &values, best, 0.5, &points, 1e-9).expect("a step");
+        for (a, b) in y.iter().zip(&minimum) {
+            assert!((a - b).abs() < 1e-9, "step {y:?}, minimum {minimum:?}");
+        }
+        let decrease = values[best] - bowl(&y);
+        assert!(
+            (predicted - decrease).abs() < 1e-9 * decrease,
+            "predicted {predicted}, actual {decrease}"
+        );
+    }
+
+    /// With n + 2 ≤ m ≤ p points the least-Frobenius quadratic interpolates: its value at
+    /// each point is the point's value.
+    #[test]
+    fn the_least_frobenius_model_interpolates_its_points() {
+        let mut state = 99u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 4;
+        for m in [n + 2, 2 * n + 1, coefficient_count(n)] {
+            let points: Vec<Vec<f64>> = (0..m).map(|_| (0..n).map(|_| next()).collect()).collect();
+            let targets: Vec<f64> = (0..m).map(|_| next()).collect();
+            let model = Quadratic {
+                coefficients: least_frobenius_interpolation(&points, &targets).expect("a model"),
+            };
+            let mut scratch = Vec::new();
+            for (s, f) in points.iter().zip(&targets) {
+                let q = model.value(s, &mut scratch);
+                assert!((q - f).abs() < 1e-9, "m = {m}: q = {q}, f = {f}");
+            }
+        }
+    }
+
+    /// The step stays inside the trust region (∞-norm) and the box.
+    #[test]
+    fn the_trust_region_step_stays_within_its_radius() {
+        let minimum = [0.9, 0.1];
+        let bowl = |y: &[f64]| (y[0] - minimum[0]).powi(2) + 4.0 * (y[1] - minimum[1]).powi(2);
+        let points = vec![
+            vec![0.3, 0.5],
+            vec![0.35, 0.5],
+            vec![0.25, 0.5],
+            vec![0.3, 0.55],
+            vec![0.3, 0.45],
+        ];
+        let values: Vec<f64> = points.iter().map(|y| bowl(y)).collect();
+        let best = (0..values.len())
+            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap();
+        let radius = 0.02;
+        let (y, predicted) =
+            trust_region_point(&points, &values, best, radius, &points, 1e-9).expect("a step");
+        for (a, b) in y.iter().zip(&points[best]) {
+            assert!(
+                (a - b).abs() <= radius * (1.0 + 1e-12),
+                "{y:?} from {:?}",
+                points[best]
+            );
+        }
+        assert!(predicted > 0.0 && bowl(&y) < values[best]);
     }
 
     #[test]

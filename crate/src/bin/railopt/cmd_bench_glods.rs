@@ -140,6 +140,7 @@ pub fn preset(name: &str, problem: &TestProblem, budget: usize) -> Option<GlodsC
                     }
                     "tol" => config.step_tolerance = value.parse().ok()?,
                     "quadratic" => config.quadratic_model_every = value.parse().ok()?,
+                    "trust" => config.quadratic_trust_region = value == "1",
                     _ => return None,
                 }
             }
