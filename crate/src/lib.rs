@@ -18,6 +18,7 @@ pub mod homologation;
 pub mod integrate;
 pub mod json_f64;
 pub mod objective;
+pub mod perf;
 pub mod profile;
 pub mod recording;
 pub mod simulate;

@@ -459,6 +459,7 @@ impl ContactModel {
             };
             let frame = self.frame_with_trig(&pose, trig);
             let wheel_cache = &mut cache.wheels[index];
+            let search_timer = crate::perf::time(crate::perf::Section::Search);
             let stale = match &wheel_cache.searched_at {
                 None => true,
                 Some(then) => is_stale(&pose, then, &wheel_cache.limits),
@@ -483,6 +484,7 @@ impl ContactModel {
                 }
             }
             if need_global {
+                let _global_timer = crate::perf::time(crate::perf::Section::GlobalSearch);
                 // competitors inside a region, and regions without a minimum whose lowest
                 // (boundary) gap is near the wheel's contact — where one may be born
                 let mut margin = f64::INFINITY;
@@ -520,6 +522,7 @@ impl ContactModel {
             for k in 0..2 {
                 wheel_cache.candidates[k].minima = minima[k].map(|m| m.map(|m| m.s));
             }
+            drop(search_timer);
             // written in place: a WheelsetContact is about 1.5 kB
             let wheel = if right { &mut result.right } else { &mut result.left };
             for (k, point) in [&mut wheel.tread, &mut wheel.flange].into_iter().enumerate() {
@@ -532,15 +535,20 @@ impl ContactModel {
                 }
                 // the virtual interpenetration of Kik and Piotrowski: ε of the deepest one
                 let threshold = (1.0 - VIRTUAL_PENETRATION) * -deepest.point.gap;
+                let patch_timer = crate::perf::time(crate::perf::Section::Patch);
                 let patch = if seed_count > 0 { self.patch_nodes[k].average(&frame, &self.rail, regions[k], &seeds[..seed_count], threshold) } else { None };
                 match patch {
                     Some(patch) => {
                         // the patch's centre, at the deepest interpenetration (module docs)
                         let mut centre = frame.silhouette(&self.wheel, &self.rail, patch.s);
                         centre.gap = deepest.point.gap;
+                        drop(patch_timer);
                         self.contact_point(point, &Minimum { s: patch.s, point: centre }, Some(&patch), right, rail_state, rail_axes.as_ref(), &kinematics);
                     }
-                    None => self.contact_point(point, &deepest, None, right, rail_state, rail_axes.as_ref(), &kinematics),
+                    None => {
+                        drop(patch_timer);
+                        self.contact_point(point, &deepest, None, right, rail_state, rail_axes.as_ref(), &kinematics)
+                    }
                 }
             }
         }
@@ -561,6 +569,7 @@ impl ContactModel {
     /// found relative to it).
     #[allow(clippy::too_many_arguments)]
     fn contact_point(&self, point: &mut ContactPoint, minimum: &Minimum, patch: Option<&PatchAverage>, right: bool, rail_state: &RailState, axes: Option<&RailAxes>, kinematics: &Kinematics) {
+        let _timer = crate::perf::time(crate::perf::Section::ContactPoint);
         let candidate = point.candidate;
         let p: &SilhouettePoint = &minimum.point;
         let mirror = if right { -1.0 } else { 1.0 };
@@ -636,16 +645,20 @@ impl ContactModel {
         if indentation <= 0.0 {
             return;
         }
+        let hertz_timer = crate::perf::time(crate::perf::Section::Hertz);
         let shape = hertz_shape_tabulated(curvature_longitudinal, curvature_lateral, self.e_star);
         let elastic = shape.stiffness * indentation * indentation.sqrt();
         let normal_force = normal_force(shape.stiffness, indentation, indentation_rate, self.settings.restitution, self.settings.reference_indentation_rate);
         let (a, b) = shape.semi_axes(elastic);
         let coefficients = self.kalker.coefficients(a, b).scaled(self.settings.creep_coefficient_factor);
+        drop(hertz_timer);
+        let polach_timer = crate::perf::time(crate::perf::Section::Polach);
         let input = CreepInput { normal_force, a, b, longitudinal_creepage: creepages.longitudinal, lateral_creepage: creepages.lateral, spin_creepage: creepages.spin, friction: self.settings.friction, shear_modulus: self.shear_modulus };
         let creep = match self.settings.creep_model {
             CreepModel::Polach => polach_forces(&input, &coefficients),
             CreepModel::KalkerLinear => kalker_linear_forces(&input, &coefficients),
         };
+        drop(polach_timer);
         let force = match axes {
             None => [
                 creep.longitudinal + creep.lateral * lateral_axis[0] + normal_force * normal[0],

@@ -263,8 +263,11 @@ impl<E: ExternalForces> MultibodySystem<E> {
                 moment: Vector3::zeros(),
             };
         }
-        self.external
-            .add_loads(time, &self.bodies, &mut self.external_loads)?;
+        {
+            let _timer = crate::perf::time(crate::perf::Section::WheelRail);
+            self.external
+                .add_loads(time, &self.bodies, &mut self.external_loads)?;
+        }
         for (load, external) in self.loads.iter_mut().zip(&self.external_loads) {
             load.force += external.force;
             load.moment += external.moment;
@@ -463,6 +466,7 @@ impl<E: ExternalForces> OdeSystem for MultibodySystem<E> {
         state: &[f64],
         derivative: &mut [f64],
     ) -> Result<(), E::Error> {
+        let _timer = crate::perf::time(crate::perf::Section::Rhs);
         self.compute_loads(time, state)?;
         for b in 0..self.mass.len() {
             let body = &self.bodies[b];

@@ -182,6 +182,8 @@ pub struct Dopri5 {
     last_non_finite: Option<(usize, f64)>,
     initialised: bool,
     finished: bool,
+    #[cfg(not(target_arch = "wasm32"))]
+    error_profile: Option<super::ErrorProfile>,
 }
 
 enum StepOutcome {
@@ -267,6 +269,8 @@ impl Dopri5 {
             last_non_finite: None,
             initialised: false,
             finished: false,
+            #[cfg(not(target_arch = "wasm32"))]
+            error_profile: None,
         })
     }
 
@@ -489,8 +493,16 @@ impl Dopri5 {
                 tol.absolute[i] + tol.relative[i] * self.y[i].abs().max(self.y_new[i].abs());
             let scaled = error / scale;
             sum += scaled * scaled;
+            #[cfg(not(target_arch = "wasm32"))]
+            if let Some(profile) = self.error_profile.as_mut() {
+                profile.set(i, scaled * scaled);
+            }
         }
         let error_norm = (sum / n as f64).sqrt();
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(profile) = self.error_profile.as_mut() {
+            profile.finish(error_norm <= 1.0);
+        }
 
         if !error_norm.is_finite() {
             // A non-finite trial state: shrink hard and retry; reported if the step collapses.
@@ -655,5 +667,15 @@ impl Integrator for Dopri5 {
 
     fn is_finished(&self) -> bool {
         self.finished
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn enable_error_profile(&mut self) {
+        self.error_profile = Some(super::ErrorProfile::new(self.dimension));
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn error_profile(&self) -> Option<&super::ErrorProfile> {
+        self.error_profile.as_ref()
     }
 }

@@ -132,6 +132,58 @@ pub struct Stats {
     pub output_samples: u64,
 }
 
+/// Where the local error estimate comes from (`railopt bench --profile`; native only): per
+/// state component the sum over steps of its scaled squared error `(error_i / scale_i)²`
+/// and how often it was the largest term, for accepted and for rejected steps.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ErrorProfile {
+    pub accepted_sum_sq: Vec<f64>,
+    pub rejected_sum_sq: Vec<f64>,
+    pub accepted_dominant: Vec<u64>,
+    pub rejected_dominant: Vec<u64>,
+    scratch: Vec<f64>,
+}
+
+impl ErrorProfile {
+    pub fn new(dimension: usize) -> Self {
+        Self {
+            accepted_sum_sq: vec![0.0; dimension],
+            rejected_sum_sq: vec![0.0; dimension],
+            accepted_dominant: vec![0; dimension],
+            rejected_dominant: vec![0; dimension],
+            scratch: vec![0.0; dimension],
+        }
+    }
+
+    /// The scaled squared error of component `i` of the step being judged.
+    #[inline]
+    pub(crate) fn set(&mut self, i: usize, scaled_sq: f64) {
+        self.scratch[i] = scaled_sq;
+    }
+
+    /// Adds the step being judged to the accepted or the rejected sums.
+    pub(crate) fn finish(&mut self, accepted: bool) {
+        if !self.scratch.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let (sums, dominant) = if accepted {
+            (&mut self.accepted_sum_sq, &mut self.accepted_dominant)
+        } else {
+            (&mut self.rejected_sum_sq, &mut self.rejected_dominant)
+        };
+        let mut largest = (0, -1.0);
+        for (i, &v) in self.scratch.iter().enumerate() {
+            sums[i] += v;
+            if v > largest.1 {
+                largest = (i, v);
+            }
+        }
+        if let Some(count) = dominant.get_mut(largest.0) {
+            *count += 1;
+        }
+    }
+}
+
 /// Where an [`Integrator::advance`] call left the integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Progress {
@@ -305,6 +357,12 @@ pub trait Integrator {
     fn stats(&self) -> Stats;
     /// Whether the end time has been reached.
     fn is_finished(&self) -> bool;
+    /// Starts collecting the [`ErrorProfile`] (native only; a no-op on wasm32).
+    fn enable_error_profile(&mut self) {}
+    /// The error profile collected so far, if enabled.
+    fn error_profile(&self) -> Option<&ErrorProfile> {
+        None
+    }
 }
 
 /// Index and value of the first non-finite component, if any.

@@ -183,7 +183,7 @@ use crate::dynamics::{
     BODY_STATE_LEN,
 };
 use crate::integrate::{
-    Dopri5, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
+    Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
     SettingsError,
 };
 use crate::recording::{Channel, Recording, RecordingError};
@@ -1340,6 +1340,30 @@ impl Simulation {
         while !self.finished {
             self.advance(chunk.max(1));
         }
+    }
+
+    /// Starts collecting the integrator's [`ErrorProfile`] (native only: `railopt bench
+    /// --profile`; it does not change the steps taken).
+    pub fn enable_error_profile(&mut self) {
+        if let Some(integrator) = self.integrator.as_mut() {
+            integrator.enable_error_profile();
+        }
+    }
+
+    /// The error profile collected since [`Self::enable_error_profile`].
+    pub fn error_profile(&self) -> Option<&ErrorProfile> {
+        self.integrator.as_ref().and_then(|i| i.error_profile())
+    }
+
+    /// The name of state component `index`: `<body>.<quantity>` with the quantities of
+    /// [`crate::dynamics`]'s state layout (position x y z, Euler parameters q0..q3, velocity
+    /// vx vy vz in global axes, angular velocity wx wy wz in body axes).
+    pub fn state_component_name(&self, index: usize) -> String {
+        const QUANTITIES: [&str; BODY_STATE_LEN] =
+            ["x", "y", "z", "q0", "q1", "q2", "q3", "vx", "vy", "vz", "wx", "wy", "wz"];
+        let body = index / BODY_STATE_LEN;
+        let name = self.system.model().bodies.get(body).map_or("?", |b| b.name.as_str());
+        format!("{name}.{}", QUANTITIES[index % BODY_STATE_LEN])
     }
 
     /// Fraction of the run done, [0, 1].

@@ -168,6 +168,7 @@ impl WheelRailForces {
             link.contact = None;
             return None;
         }
+        let track_timer = crate::perf::time(crate::perf::Section::Track);
         let (s, point) = project_onto_centreline(track, body.position.x, body.position.y, link.s);
         let (sin, cos) = (libm::sin(point.heading), libm::cos(point.heading));
         let across = -(body.position.x - point.x) * sin + (body.position.y - point.y) * cos;
@@ -203,8 +204,11 @@ impl WheelRailForces {
                 vertical_slope: deviations.right_vertical_slope,
             },
         };
+        drop(track_timer);
         let result = link.contact.get_or_insert_with(WheelsetContact::empty);
+        let contact_timer = crate::perf::time(crate::perf::Section::Contact);
         contact.evaluate_into(&state, motion.yaw_roll_trig, &mut link.cache, result);
+        drop(contact_timer);
         let (force, moment) = (result.force, result.moment);
         link.s = s;
         link.s_rate = s_rate;

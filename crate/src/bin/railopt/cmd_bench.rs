@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use clap::Args;
 use railopt::simulate::{Scenario, Simulation, SimulationSettings};
-use railopt::study;
+use railopt::{perf, study};
 
 #[derive(Args)]
 pub struct BenchArgs {
@@ -28,6 +28,11 @@ pub struct BenchArgs {
     pub max_step: Option<f64>,
     #[arg(long)]
     pub json: bool,
+    /// After the timed runs, one more run with the right-hand side's timers and the
+    /// integrator's error profile on (native only; `railopt::perf`): per evaluation the step
+    /// counts, per right-hand side where the time goes, and which states limit the step.
+    #[arg(long)]
+    pub profile: bool,
     /// The linear stability benchmark instead (the default study at 1:40:1 m/s; see
     /// `cmd_bench_stability`).
     #[arg(long)]
@@ -76,6 +81,17 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     let Some(summary) = last else {
         return ExitCode::from(1);
     };
+    let profile = if args.profile {
+        match profiled_run(&study, args) {
+            Ok(profile) => Some(profile),
+            Err(error) => {
+                eprintln!("error: {error}");
+                return ExitCode::from(2);
+            }
+        }
+    } else {
+        None
+    };
     let mut sorted = walls.clone();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
@@ -86,6 +102,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             "wall_times_s": walls, "median_wall_s": median, "steps": summary.steps, "rejected_steps": summary.rejected_steps,
             "rhs_evaluations": summary.rhs_evaluations, "simulated_s": summary.simulated_time_s, "simulated_s_per_wall_s": rate,
             "derailed": summary.derailed, "derailment": summary.derailment.as_ref().map(|d| d.message.clone()),
+            "profile": profile.as_ref().map(|p| p.json.clone()),
         });
         println!(
             "{}",
@@ -115,6 +132,164 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             ),
             None => println!("  completed, distance {:.1} m", summary.distance_m),
         }
+        if let Some(profile) = &profile {
+            print!("{}", profile.text);
+        }
     }
     ExitCode::SUCCESS
+}
+
+struct Profile {
+    text: String,
+    json: serde_json::Value,
+}
+
+/// Parent of each `perf::Section` in the timer tree (the right-hand side is the root).
+fn parent(section: usize) -> Option<usize> {
+    use perf::Section as S;
+    let parent = match section {
+        s if s == S::Rhs as usize => return None,
+        s if s == S::WheelRail as usize => S::Rhs,
+        s if s == S::Track as usize || s == S::Contact as usize => S::WheelRail,
+        s if s == S::Search as usize || s == S::Patch as usize || s == S::ContactPoint as usize => {
+            S::Contact
+        }
+        s if s == S::GlobalSearch as usize => S::Search,
+        _ => S::ContactPoint,
+    };
+    Some(parent as usize)
+}
+
+/// One run with `perf` and the error profile on (module docs of `railopt::perf`).
+fn profiled_run(study: &railopt::study::Study, args: &BenchArgs) -> Result<Profile, String> {
+    use std::fmt::Write;
+    let scenario = Scenario::build(study, None, &|name: &str| Err(format!("no file {name}")))
+        .map_err(|e| e.to_string())?;
+    let mut settings = SimulationSettings::default();
+    settings.tolerances = settings.tolerances.scaled(args.tolerance_factor);
+    if let Some(max_step) = args.max_step {
+        settings.max_step = max_step;
+    }
+    let mut simulation = Simulation::new(scenario, &settings).map_err(|e| e.to_string())?;
+    simulation.enable_error_profile();
+    let overhead = perf::timer_overhead_ns();
+    perf::reset();
+    perf::enable(true);
+    let start = Instant::now();
+    simulation.run_to_end(2000);
+    let wall = start.elapsed().as_secs_f64();
+    perf::enable(false);
+    let snapshot = perf::snapshot();
+    let summary = simulation.summary();
+    let n = perf::SECTIONS;
+    // descendants' timed scopes inside each section: their timer cost is in the parent's sum
+    let mut inner = vec![0u64; n];
+    for s in 0..n {
+        let mut p = parent(s);
+        while let Some(q) = p {
+            inner[q] += snapshot.counts[s];
+            p = parent(q);
+        }
+    }
+    let corrected: Vec<f64> = (0..n)
+        .map(|s| (snapshot.nanos[s] as f64 - overhead * inner[s] as f64).max(0.0))
+        .collect();
+    let mut own = corrected.clone();
+    for s in 0..n {
+        if let Some(p) = parent(s) {
+            own[p] -= corrected[s];
+        }
+    }
+    let rhs = snapshot.counts[perf::Section::Rhs as usize].max(1) as f64;
+    let total = corrected[perf::Section::Rhs as usize].max(1.0);
+    let labels = [
+        "multibody (bodies, spring-dampers, equations of motion)",
+        "wheel-rail other (drive, loads to global axes)",
+        "track following (projection, frame, irregularities)",
+        "contact other (wheel frames, assembly)",
+        "contact search, local",
+        "contact search, global (sampled)",
+        "patch walk (patch average, centre point)",
+        "contact point geometry and creepages",
+        "Hertz (table, normal force, semi-axes, Kalker coeff.)",
+        "Polach (creep forces, spin moment)",
+    ];
+    let mut text = String::new();
+    let _ = writeln!(text, "profile (one more run, timers on: {wall:.3} s wall; timer cost {overhead:.1} ns per scope, subtracted):");
+    let _ = writeln!(
+        text,
+        "  per evaluation: {} accepted + {} rejected steps, {} right-hand sides ({} timed after the equilibrium)",
+        summary.steps, summary.rejected_steps, summary.rhs_evaluations, snapshot.counts[0]
+    );
+    let _ = writeln!(
+        text,
+        "  per right-hand side {:.3} µs (timers' cost removed):",
+        total / rhs / 1000.0
+    );
+    let mut sections = Vec::new();
+    for s in 0..n {
+        let per_rhs = own[s] / rhs / 1000.0;
+        let calls = snapshot.counts[s] as f64 / rhs;
+        let _ = writeln!(
+            text,
+            "    {:<56} {:>7.3} µs {:>5.1} %  ({:.2} scopes per rhs)",
+            labels[s],
+            per_rhs,
+            100.0 * own[s] / total,
+            calls
+        );
+        sections.push(serde_json::json!({"section": perf::SECTION_NAMES[s], "label": labels[s], "own_us_per_rhs": per_rhs, "share": own[s] / total, "scopes_per_rhs": calls, "raw_ns": snapshot.nanos[s], "scopes": snapshot.counts[s]}));
+    }
+    let mut json_error = serde_json::Value::Null;
+    if let Some(error) = simulation.error_profile() {
+        let accepted_total: f64 = error.accepted_sum_sq.iter().sum();
+        let rejected_total: f64 = error.rejected_sum_sq.iter().sum();
+        let steps: u64 = error.accepted_dominant.iter().sum();
+        let rejected: u64 = error.rejected_dominant.iter().sum();
+        let mut order: Vec<usize> = (0..error.accepted_sum_sq.len()).collect();
+        order.sort_by(|&a, &b| error.accepted_sum_sq[b].total_cmp(&error.accepted_sum_sq[a]));
+        let _ = writeln!(text, "  error norm (share of Σ (err_i/sc_i)² over accepted steps; largest term per step; rejected steps):");
+        let mut top = Vec::new();
+        for &i in order.iter().take(16) {
+            let name = simulation.state_component_name(i);
+            let share = error.accepted_sum_sq[i] / accepted_total.max(f64::MIN_POSITIVE);
+            let dominant = error.accepted_dominant[i] as f64 / steps.max(1) as f64;
+            let rejected_share = error.rejected_sum_sq[i] / rejected_total.max(f64::MIN_POSITIVE);
+            let rejected_dominant = error.rejected_dominant[i] as f64 / rejected.max(1) as f64;
+            let _ = writeln!(text, "    {name:<24} {:>5.1} %  largest in {:>5.1} % of steps | rejected: {:>5.1} %, largest in {:>5.1} %", 100.0 * share, 100.0 * dominant, 100.0 * rejected_share, 100.0 * rejected_dominant);
+            top.push(serde_json::json!({"component": name, "accepted_share": share, "accepted_largest": dominant, "rejected_share": rejected_share, "rejected_largest": rejected_dominant}));
+        }
+        // grouped by body kind and quantity
+        let mut groups: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
+        for i in 0..error.accepted_sum_sq.len() {
+            let name = simulation.state_component_name(i);
+            let (body, quantity) = name.split_once('.').unwrap_or((&name, ""));
+            let kind: String = body.chars().take_while(|c| !c.is_ascii_digit()).collect();
+            let kind = kind.trim_end_matches(['_', ' ']).to_string();
+            let entry = groups.entry(format!("{kind}.{quantity}")).or_default();
+            entry.0 += error.accepted_sum_sq[i] / accepted_total.max(f64::MIN_POSITIVE);
+            entry.1 += error.accepted_dominant[i] as f64 / steps.max(1) as f64;
+        }
+        let mut groups: Vec<_> = groups.into_iter().collect();
+        groups.sort_by(|a, b| b.1 .0.total_cmp(&a.1 .0));
+        let _ = writeln!(
+            text,
+            "  error norm by body kind and quantity (all bodies of the kind):"
+        );
+        for (name, (share, dominant)) in groups.iter().take(12) {
+            let _ = writeln!(
+                text,
+                "    {name:<24} {:>5.1} %  largest in {:>5.1} % of steps",
+                100.0 * share,
+                100.0 * dominant
+            );
+        }
+        json_error = serde_json::json!({"top_components": top, "groups": groups.iter().map(|(n, (s, d))| serde_json::json!({"group": n, "accepted_share": s, "accepted_largest": d})).collect::<Vec<_>>()});
+    }
+    let json = serde_json::json!({
+        "wall_s_with_timers": wall, "timer_overhead_ns": overhead, "steps": summary.steps, "rejected_steps": summary.rejected_steps,
+        "rhs_evaluations": summary.rhs_evaluations, "timed_rhs": snapshot.counts[0], "us_per_rhs": total / rhs / 1000.0,
+        "sections": sections, "error_norm": json_error,
+    });
+    Ok(Profile { text, json })
 }
