@@ -1,8 +1,10 @@
 //! Time integration of the equations of motion (paper §2: "the solution of the forward
 //! dynamics problem is obtained by using a variable time step ... integrator").
 //!
-//! Two explicit Runge–Kutta methods share one chunked interface ([`Integrator::advance`]):
+//! Three explicit Runge–Kutta methods share one chunked interface ([`Integrator::advance`]):
 //!
+//! - [`Dop853`]: Hairer's `DOP853`, Dormand–Prince 8(5,3) with its 7th-order dense output
+//!   (same tolerances, same determinism; selectable per study as `run.solver`).
 //! - [`Dopri5`]: Dormand–Prince 5(4) with first-same-as-last, a PI step-size controller
 //!   (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 and the `DOPRI5` code), absolute and
 //!   relative tolerances per component and the 4th-order continuous extension (Hairer et al.
@@ -20,9 +22,11 @@
 //! Determinism: the methods use only arithmetic, `sqrt` and `libm::pow`, so a native and a
 //! wasm32 build take the same steps and give the same numbers.
 
+mod dop853;
 mod dopri5;
 mod rk4;
 
+pub use dop853::{Dop853, Dop853Settings};
 pub use dopri5::{Dopri5, Dopri5Settings};
 pub use rk4::Rk4;
 
@@ -376,3 +380,5 @@ pub(crate) fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_dop853;
