@@ -183,7 +183,7 @@ use crate::dynamics::{
     BODY_STATE_LEN,
 };
 use crate::integrate::{
-    Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
+    Dop853, Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
     SettingsError,
 };
 use crate::recording::{Channel, Recording, RecordingError};
@@ -283,6 +283,8 @@ pub struct SimulationSettings {
     pub max_wall_seconds: f64,
     /// Warm-start the contact search between evaluations (see [`WheelRailForces::warm_start`]).
     pub contact_warm_start: bool,
+    /// The time integrator (a study's `run.solver` overrides it).
+    pub solver: study::Solver,
 }
 
 impl Default for SimulationSettings {
@@ -305,6 +307,7 @@ impl Default for SimulationSettings {
             step_budget_base: DEFAULT_STEP_BUDGET_BASE,
             max_wall_seconds: DEFAULT_MAX_WALL_SECONDS,
             contact_warm_start: true,
+            solver: study::Solver::Dopri5,
         }
     }
 }
@@ -331,6 +334,8 @@ pub struct Scenario {
     pub initial_lateral_offset: f64,
     /// The study's `run.budget`, which overrides the settings' budget (None: the settings').
     pub budget: Option<study::RunBudget>,
+    /// The study's `run.solver`, which overrides the settings' solver (None: the settings').
+    pub solver: Option<study::Solver>,
 }
 
 /// Applies design point `x` to a copy of `study` (module docs, Table 6 semantics).
@@ -480,6 +485,7 @@ impl Scenario {
             x,
         )?;
         scenario.budget = applied.run.budget;
+        scenario.solver = applied.run.solver;
         Ok(scenario)
     }
 
@@ -588,6 +594,7 @@ impl Scenario {
             x,
             initial_lateral_offset: 0.0,
             budget: None,
+            solver: None,
         })
     }
 }
@@ -921,13 +928,75 @@ impl Recorder {
     }
 }
 
+/// The integrator of a run, as chosen by [`SimulationSettings::solver`] / `run.solver`.
+#[derive(Debug, Clone)]
+enum RunIntegrator {
+    Dopri5(Dopri5),
+    Dop853(Dop853),
+}
+
+impl Integrator for RunIntegrator {
+    fn advance<S, O>(&mut self, system: &mut S, max_steps: usize, sink: &mut O) -> Result<Progress, IntegrateError<S::Error>>
+    where
+        S: OdeSystem,
+        O: crate::integrate::OutputSink<S>,
+    {
+        match self {
+            RunIntegrator::Dopri5(i) => i.advance(system, max_steps, sink),
+            RunIntegrator::Dop853(i) => i.advance(system, max_steps, sink),
+        }
+    }
+
+    fn time(&self) -> f64 {
+        match self {
+            RunIntegrator::Dopri5(i) => i.time(),
+            RunIntegrator::Dop853(i) => i.time(),
+        }
+    }
+
+    fn state(&self) -> &[f64] {
+        match self {
+            RunIntegrator::Dopri5(i) => i.state(),
+            RunIntegrator::Dop853(i) => i.state(),
+        }
+    }
+
+    fn stats(&self) -> crate::integrate::Stats {
+        match self {
+            RunIntegrator::Dopri5(i) => i.stats(),
+            RunIntegrator::Dop853(i) => i.stats(),
+        }
+    }
+
+    fn is_finished(&self) -> bool {
+        match self {
+            RunIntegrator::Dopri5(i) => i.is_finished(),
+            RunIntegrator::Dop853(i) => i.is_finished(),
+        }
+    }
+
+    fn enable_error_profile(&mut self) {
+        match self {
+            RunIntegrator::Dopri5(i) => i.enable_error_profile(),
+            RunIntegrator::Dop853(i) => i.enable_error_profile(),
+        }
+    }
+
+    fn error_profile(&self) -> Option<&ErrorProfile> {
+        match self {
+            RunIntegrator::Dopri5(i) => i.error_profile(),
+            RunIntegrator::Dop853(i) => i.error_profile(),
+        }
+    }
+}
+
 /// One run in progress (module docs). Advance it with [`Simulation::advance`].
 pub struct Simulation {
     name: String,
     speed: f64,
     nca: f64,
     system: MultibodySystem<WheelRailForces>,
-    integrator: Option<Dopri5>,
+    integrator: Option<RunIntegrator>,
     recorder: Recorder,
     start_time: f64,
     end_time: f64,
@@ -988,6 +1057,7 @@ pub struct StaticStart {
     flange_limit: f64,
     output_rate_hz: f64,
     budget: Option<study::RunBudget>,
+    solver: Option<study::Solver>,
 }
 
 impl StaticStart {
@@ -1003,6 +1073,7 @@ impl StaticStart {
             drive_reaction,
             initial_lateral_offset,
             budget,
+            solver,
             ..
         } = scenario;
         for body in vehicle.bodies.iter_mut() {
@@ -1059,6 +1130,7 @@ impl StaticStart {
             flange_limit,
             output_rate_hz,
             budget,
+            solver,
         };
         let solved = solve_static_equilibrium(
             &mut simulation.system,
@@ -1111,7 +1183,7 @@ impl StaticStart {
     /// The rest of [`Simulation::new`] at `speed` (module docs: the rolling start, the speed
     /// control, the integrator); a start without equilibrium gives a run that ended at once.
     pub fn roll(self, speed: f64, settings: &SimulationSettings) -> Result<Simulation, SimulateError> {
-        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz, budget } = self;
+        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz, budget, solver } = self;
         let finished = derailment.is_some();
         let mut simulation = Simulation {
             name,
@@ -1193,17 +1265,21 @@ impl StaticStart {
                 ),
             });
         }
-        let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
-        dopri.max_step = settings.max_step;
-        dopri.min_step = settings.min_step;
-        let integrator = Dopri5::new(
-            &simulation.system,
-            0.0,
-            &state,
-            end_time,
-            dopri,
-            Some(OutputGrid::with_frequency(0.0, output_rate_hz)),
-        )?;
+        let grid = Some(OutputGrid::with_frequency(0.0, output_rate_hz));
+        let integrator = match solver.unwrap_or(settings.solver) {
+            study::Solver::Dopri5 => {
+                let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
+                dopri.max_step = settings.max_step;
+                dopri.min_step = settings.min_step;
+                RunIntegrator::Dopri5(Dopri5::new(&simulation.system, 0.0, &state, end_time, dopri, grid)?)
+            }
+            study::Solver::Dop853 => {
+                let mut dop = Dop853::default_settings(settings.tolerances.tolerances(n));
+                dop.max_step = settings.max_step;
+                dop.min_step = settings.min_step;
+                RunIntegrator::Dop853(Dop853::new(&simulation.system, 0.0, &state, end_time, dop, grid)?)
+            }
+        };
         simulation.recorder = Recorder::new(
             &simulation.system,
             output_rate_hz,

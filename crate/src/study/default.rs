@@ -353,6 +353,7 @@ pub fn default_study() -> Study {
             nca: 0.5,
             output_rate_hz: 200.0,
             budget: None,
+            solver: None,
             speed_reference: SpeedReference::CurveSection { section: 2 },
         },
         homologation: Homologation {

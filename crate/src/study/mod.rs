@@ -41,7 +41,7 @@
 //!                | {kind: synthetic, spectrum: erri_b176_low|erri_b176_high|fra_1..fra_6, seed,
 //!                   wavelength_min, wavelength_max, blend_length} },
 //!   "run": { nca, output_rate_hz, speed_reference: {kind: curve_section, section},
-//!            budget?: {steps_per_simulated_second?, wall_seconds?} },
+//!            budget?: {steps_per_simulated_second?, wall_seconds?}, solver?: dopri5|dop853 },
 //!   "homologation": { quantities: [{i, name, channel, filter: {kind: low_pass, cutoff_hz, poles}
 //!                       | {kind: band_pass, low_hz, high_hz, poles}, statistic:
 //!                       {kind: max_abs_percentiles, low_percent, high_percent} | {kind: rms}

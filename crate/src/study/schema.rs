@@ -360,6 +360,46 @@ pub struct Run {
     /// `simulate::SimulationSettings` (10 000 steps per simulated second, 1 800 s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub budget: Option<RunBudget>,
+    /// The time integrator of every run of the study (`docs/speed.md`); absent: `dopri5`, the
+    /// default of `simulate::SimulationSettings`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<Solver>,
+}
+
+/// The time integrator of a run (`crate::integrate`): both explicit, error-controlled with
+/// the same tolerances, the same bits natively and as wasm.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Solver {
+    /// Dormand–Prince 5(4) (`integrate::Dopri5`), the default.
+    #[default]
+    Dopri5,
+    /// Hairer's DOP853, 8(5,3) with 7th-order dense output (`integrate::Dop853`).
+    Dop853,
+}
+
+impl Solver {
+    /// Every solver, in the order of the study's documentation.
+    pub const ALL: [Solver; 2] = [Solver::Dopri5, Solver::Dop853];
+
+    /// The study's name of the solver (`run.solver`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Dopri5 => "dopri5",
+            Solver::Dop853 => "dop853",
+        }
+    }
+
+    /// The solver of a name; the error lists the names (and names `field`).
+    pub fn parse(field: &str, name: &str) -> Result<Solver, String> {
+        Solver::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Solver::ALL.iter().map(|s| s.name()).collect();
+                format!("{field}: unknown solver {name:?}, expected one of {}", names.join(", "))
+            })
+    }
 }
 
 /// The step and wall-clock budget of a run (`study::limits` bounds the values). A run beyond

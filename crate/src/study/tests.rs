@@ -370,3 +370,31 @@ fn bad_stability_settings_name_the_field() {
     let errors = validate(&study);
     assert!(has(&errors, "stability.running_stability_criteria", "bogie_frame"), "{errors:?}");
 }
+
+/// The optional `run.solver` (`docs/speed.md`): absent in the default study (whose JSON and
+/// every number stay as they were), `dop853` round-trips, a wrong value names the field.
+#[test]
+fn run_solver_is_optional_round_trips_and_names_the_field() {
+    let text = to_json(&default_study());
+    assert!(!text.contains("solver"), "the default study's JSON names a solver");
+    assert_eq!(default_study().run.solver, None);
+    let mut study = default_study();
+    study.run.solver = Some(Solver::Dop853);
+    let json = to_json(&study);
+    assert!(json.contains("\"solver\": \"dop853\""), "{json}");
+    assert!(validate(&study).is_empty(), "{:?}", validate(&study));
+    assert_eq!(parse_study(&json).unwrap(), study);
+    for (value, fragment) in [
+        (serde_json::json!("rk45"), "unknown variant `rk45`, expected `dopri5` or `dop853`"),
+        (serde_json::json!(853), "invalid type"),
+    ] {
+        let errors = errors_of(|v| v["run"]["solver"] = value);
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert_eq!(errors[0].path, "run.solver", "{errors:?}");
+        assert!(errors[0].message.contains(fragment), "{errors:?}");
+    }
+    assert_eq!(Solver::parse("--solver", "dop853"), Ok(Solver::Dop853));
+    let message = Solver::parse("--solver", "euler").unwrap_err();
+    assert!(message.starts_with("--solver: unknown solver \"euler\""), "{message}");
+    assert!(message.contains("dopri5, dop853"), "{message}");
+}

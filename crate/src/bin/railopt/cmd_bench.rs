@@ -33,6 +33,9 @@ pub struct BenchArgs {
     /// counts, per right-hand side where the time goes, and which states limit the step.
     #[arg(long)]
     pub profile: bool,
+    /// Time integrator: dopri5 (default) or dop853.
+    #[arg(long, value_name = "NAME", default_value = "dopri5")]
+    pub solver: String,
     /// The linear stability benchmark instead (the default study at 1:40:1 m/s; see
     /// `cmd_bench_stability`).
     #[arg(long)]
@@ -43,6 +46,13 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     if args.stability {
         return super::cmd_bench_stability::run(args.runs, args.json);
     }
+    let solver = match study::Solver::parse("--solver", &args.solver) {
+        Ok(solver) => solver,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(2);
+        }
+    };
     let study = match study::scenario_study(&args.scenario) {
         Ok(study) => study,
         Err(error) => {
@@ -67,6 +77,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         if let Some(max_step) = args.max_step {
             settings.max_step = max_step;
         }
+        settings.solver = solver;
         let mut simulation = match Simulation::new(scenario, &settings) {
             Ok(simulation) => simulation,
             Err(error) => {
@@ -98,7 +109,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     let rate = summary.simulated_time_s / median;
     if args.json {
         let value = serde_json::json!({
-            "case": format!("{} x {}, {} m, NCA {}", args.scenario, study.track.repeats, summary.track_length_m, summary.nca_mps2),
+            "solver": solver.name(), "case": format!("{} x {}, {} m, NCA {}", args.scenario, study.track.repeats, summary.track_length_m, summary.nca_mps2),
             "wall_times_s": walls, "median_wall_s": median, "steps": summary.steps, "rejected_steps": summary.rejected_steps,
             "rhs_evaluations": summary.rhs_evaluations, "simulated_s": summary.simulated_time_s, "simulated_s_per_wall_s": rate,
             "derailed": summary.derailed, "derailment": summary.derailment.as_ref().map(|d| d.message.clone()),
@@ -110,12 +121,13 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         );
     } else {
         println!(
-            "bench: {} x {} ({:.0} m) at NCA {} m/s² = {:.2} m/s, native",
+            "bench: {} x {} ({:.0} m) at NCA {} m/s² = {:.2} m/s, native, {}",
             args.scenario,
             study.track.repeats,
             summary.track_length_m,
             summary.nca_mps2,
-            summary.speed_mps
+            summary.speed_mps,
+            solver.name()
         );
         println!(
             "  wall times {:?} s, median {median:.3} s",
@@ -170,6 +182,7 @@ fn profiled_run(study: &railopt::study::Study, args: &BenchArgs) -> Result<Profi
     if let Some(max_step) = args.max_step {
         settings.max_step = max_step;
     }
+    settings.solver = study::Solver::parse("--solver", &args.solver)?;
     let mut simulation = Simulation::new(scenario, &settings).map_err(|e| e.to_string())?;
     simulation.enable_error_profile();
     let overhead = perf::timer_overhead_ns();

@@ -39,6 +39,9 @@ pub struct SimulateArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Time integrator of the run (sets the study's `run.solver`): dopri5 (default) or dop853.
+    #[arg(long, value_name = "NAME")]
+    pub solver: Option<String>,
 }
 
 /// The study of a command line: read, parsed, scenario applied, NCA set.
@@ -129,7 +132,10 @@ fn execute(args: &SimulateArgs) -> Result<(), (u8, String)> {
 
 /// The run; Ok holds the outcome of the channels file (exit code 1 when it was not written).
 fn execute_inner(args: &SimulateArgs) -> Result<Result<(), (u8, String)>, String> {
-    let (study, base) = load_study(&args.study, args.scenario.as_deref(), args.nca)?;
+    let (mut study, base) = load_study(&args.study, args.scenario.as_deref(), args.nca)?;
+    if let Some(name) = &args.solver {
+        study.run.solver = Some(study::Solver::parse("--solver", name)?);
+    }
     let (simulation, wall) = run_simulation(&study, &base, args.x.as_deref())?;
     let summary = simulation.summary();
     let mut channels_note = None;
