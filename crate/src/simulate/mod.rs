@@ -285,6 +285,9 @@ pub struct SimulationSettings {
     pub contact_warm_start: bool,
     /// The time integrator (a study's `run.solver` overrides it).
     pub solver: study::Solver,
+    /// The step-size controller's PI exponent β (None: the method's own default, 0.04 for
+    /// Dopri5 as Hairer's `DOPRI5`, 0 for DOP853 as `DOP853`); for the integrator comparison.
+    pub controller_beta: Option<f64>,
 }
 
 impl Default for SimulationSettings {
@@ -308,6 +311,7 @@ impl Default for SimulationSettings {
             max_wall_seconds: DEFAULT_MAX_WALL_SECONDS,
             contact_warm_start: true,
             solver: study::Solver::Dopri5,
+            controller_beta: None,
         }
     }
 }
@@ -1271,12 +1275,18 @@ impl StaticStart {
                 let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
                 dopri.max_step = settings.max_step;
                 dopri.min_step = settings.min_step;
+                if let Some(beta) = settings.controller_beta {
+                    dopri.beta = beta;
+                }
                 RunIntegrator::Dopri5(Dopri5::new(&simulation.system, 0.0, &state, end_time, dopri, grid)?)
             }
             study::Solver::Dop853 => {
                 let mut dop = Dop853::default_settings(settings.tolerances.tolerances(n));
                 dop.max_step = settings.max_step;
                 dop.min_step = settings.min_step;
+                if let Some(beta) = settings.controller_beta {
+                    dop.beta = beta;
+                }
                 RunIntegrator::Dop853(Dop853::new(&simulation.system, 0.0, &state, end_time, dop, grid)?)
             }
         };

@@ -8,6 +8,8 @@ use std::process::ExitCode;
 
 #[path = "cmd_bench.rs"]
 mod cmd_bench;
+#[path = "cmd_bench_compare.rs"]
+mod cmd_bench_compare;
 #[path = "cmd_bench_contact.rs"]
 mod cmd_bench_contact;
 #[path = "cmd_bench_dynamics.rs"]

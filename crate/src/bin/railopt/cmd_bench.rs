@@ -33,6 +33,25 @@ pub struct BenchArgs {
     /// counts, per right-hand side where the time goes, and which states limit the step.
     #[arg(long)]
     pub profile: bool,
+    /// The integrator comparison instead (`cmd_bench_compare`, docs/speed.md): every solver of
+    /// `--solvers` at every factor of `--factors` on one short run against a reference.
+    #[arg(long)]
+    pub compare: bool,
+    /// --compare: track repeats of the scenario (1: one T1 section, 250 m).
+    #[arg(long, default_value_t = 1)]
+    pub repeats: u32,
+    /// --compare: factors on the default tolerances.
+    #[arg(long, default_value = "2,1,0.5,0.25")]
+    pub factors: String,
+    /// --compare: solvers, each `name` or `name:β` (the PI controller's exponent).
+    #[arg(long, default_value = "dopri5,dop853")]
+    pub solvers: String,
+    /// --compare: the reference run's factor on the default tolerances (Dopri5).
+    #[arg(long, default_value_t = 1.0 / 16.0)]
+    pub reference_factor: f64,
+    /// --compare: design point (default: the study's original design).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub x: Option<Vec<f64>>,
     /// Time integrator: dopri5 (default) or dop853.
     #[arg(long, value_name = "NAME", default_value = "dopri5")]
     pub solver: String,
@@ -45,6 +64,9 @@ pub struct BenchArgs {
 pub fn run(args: &BenchArgs) -> ExitCode {
     if args.stability {
         return super::cmd_bench_stability::run(args.runs, args.json);
+    }
+    if args.compare {
+        return super::cmd_bench_compare::run(args);
     }
     let solver = match study::Solver::parse("--solver", &args.solver) {
         Ok(solver) => solver,
