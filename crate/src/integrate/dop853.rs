@@ -16,6 +16,9 @@
 //! [`super::Dopri5`] it uses only arithmetic, `sqrt` and `libm::pow`, so native and wasm32 give
 //! the same bits.
 
+// The coefficients carry the digits `DOP853` prints.
+#![allow(clippy::excessive_precision)]
+
 use super::{
     first_non_finite, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid,
     OutputSink, Progress, SettingsError, Stats,

@@ -25,10 +25,12 @@
 mod dop853;
 mod dopri5;
 mod rk4;
+mod ros3p;
 
 pub use dop853::{Dop853, Dop853Settings};
 pub use dopri5::{Dopri5, Dopri5Settings};
 pub use rk4::Rk4;
+pub use ros3p::{Ros3p, Ros3pSettings};
 
 use std::ops::ControlFlow;
 
@@ -382,3 +384,5 @@ pub(crate) fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
 mod tests;
 #[cfg(test)]
 mod tests_dop853;
+#[cfg(test)]
+mod tests_ros3p;

@@ -183,7 +183,7 @@ use crate::dynamics::{
     BODY_STATE_LEN,
 };
 use crate::integrate::{
-    Dop853, Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
+    Dop853, Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Ros3p, Integrator, OdeSystem, OutputGrid, Progress,
     SettingsError,
 };
 use crate::recording::{Channel, Recording, RecordingError};
@@ -288,6 +288,9 @@ pub struct SimulationSettings {
     /// The step-size controller's PI exponent β (None: the method's own default, 0.04 for
     /// Dopri5 as Hairer's `DOPRI5`, 0 for DOP853 as `DOP853`); for the integrator comparison.
     pub controller_beta: Option<f64>,
+    /// ROS3P: the finite-difference Jacobian is refreshed at least every this many accepted
+    /// steps (and after a rejected step with an older one).
+    pub jacobian_max_age: u32,
 }
 
 impl Default for SimulationSettings {
@@ -312,6 +315,7 @@ impl Default for SimulationSettings {
             contact_warm_start: true,
             solver: study::Solver::Dopri5,
             controller_beta: None,
+            jacobian_max_age: 20,
         }
     }
 }
@@ -934,9 +938,11 @@ impl Recorder {
 
 /// The integrator of a run, as chosen by [`SimulationSettings::solver`] / `run.solver`.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 enum RunIntegrator {
     Dopri5(Dopri5),
     Dop853(Dop853),
+    Ros3p(Ros3p),
 }
 
 impl Integrator for RunIntegrator {
@@ -948,6 +954,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.advance(system, max_steps, sink),
             RunIntegrator::Dop853(i) => i.advance(system, max_steps, sink),
+            RunIntegrator::Ros3p(i) => i.advance(system, max_steps, sink),
         }
     }
 
@@ -955,6 +962,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.time(),
             RunIntegrator::Dop853(i) => i.time(),
+            RunIntegrator::Ros3p(i) => i.time(),
         }
     }
 
@@ -962,6 +970,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.state(),
             RunIntegrator::Dop853(i) => i.state(),
+            RunIntegrator::Ros3p(i) => i.state(),
         }
     }
 
@@ -969,6 +978,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.stats(),
             RunIntegrator::Dop853(i) => i.stats(),
+            RunIntegrator::Ros3p(i) => i.stats(),
         }
     }
 
@@ -976,6 +986,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.is_finished(),
             RunIntegrator::Dop853(i) => i.is_finished(),
+            RunIntegrator::Ros3p(i) => i.is_finished(),
         }
     }
 
@@ -983,6 +994,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.enable_error_profile(),
             RunIntegrator::Dop853(i) => i.enable_error_profile(),
+            RunIntegrator::Ros3p(i) => i.enable_error_profile(),
         }
     }
 
@@ -990,6 +1002,7 @@ impl Integrator for RunIntegrator {
         match self {
             RunIntegrator::Dopri5(i) => i.error_profile(),
             RunIntegrator::Dop853(i) => i.error_profile(),
+            RunIntegrator::Ros3p(i) => i.error_profile(),
         }
     }
 }
@@ -1289,6 +1302,12 @@ impl StaticStart {
                 }
                 RunIntegrator::Dop853(Dop853::new(&simulation.system, 0.0, &state, end_time, dop, grid)?)
             }
+            study::Solver::Ros3p => {
+                let mut ros = Ros3p::default_settings(settings.tolerances.tolerances(n));
+                ros.max_step = settings.max_step;
+                ros.min_step = settings.min_step;
+                RunIntegrator::Ros3p(Ros3p::new(&simulation.system, 0.0, &state, end_time, ros, grid, settings.jacobian_max_age)?)
+            }
         };
         simulation.recorder = Recorder::new(
             &simulation.system,
@@ -1425,6 +1444,15 @@ impl Simulation {
     pub fn run_to_end(&mut self, chunk: usize) {
         while !self.finished {
             self.advance(chunk.max(1));
+        }
+    }
+
+    /// Jacobians and LU factorisations the integrator formed (ROS3P; (0, 0) for the explicit
+    /// methods).
+    pub fn jacobians_and_factorisations(&self) -> (u64, u64) {
+        match &self.integrator {
+            Some(RunIntegrator::Ros3p(i)) => (i.jacobian_evaluations(), i.factorisations()),
+            _ => (0, 0),
         }
     }
 

@@ -376,17 +376,21 @@ pub enum Solver {
     Dopri5,
     /// Hairer's DOP853, 8(5,3) with 7th-order dense output (`integrate::Dop853`).
     Dop853,
+    /// ROS3P, a linearly implicit Rosenbrock method of order 3 with a finite-difference
+    /// Jacobian reused across steps (`integrate::Ros3p`).
+    Ros3p,
 }
 
 impl Solver {
     /// Every solver, in the order of the study's documentation.
-    pub const ALL: [Solver; 2] = [Solver::Dopri5, Solver::Dop853];
+    pub const ALL: [Solver; 3] = [Solver::Dopri5, Solver::Dop853, Solver::Ros3p];
 
     /// The study's name of the solver (`run.solver`).
     pub fn name(self) -> &'static str {
         match self {
             Solver::Dopri5 => "dopri5",
             Solver::Dop853 => "dop853",
+            Solver::Ros3p => "ros3p",
         }
     }
 

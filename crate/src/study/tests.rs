@@ -385,7 +385,7 @@ fn run_solver_is_optional_round_trips_and_names_the_field() {
     assert!(validate(&study).is_empty(), "{:?}", validate(&study));
     assert_eq!(parse_study(&json).unwrap(), study);
     for (value, fragment) in [
-        (serde_json::json!("rk45"), "unknown variant `rk45`, expected `dopri5` or `dop853`"),
+        (serde_json::json!("rk45"), "unknown variant `rk45`, expected one of `dopri5`, `dop853`, `ros3p`"),
         (serde_json::json!(853), "invalid type"),
     ] {
         let errors = errors_of(|v| v["run"]["solver"] = value);
@@ -396,5 +396,5 @@ fn run_solver_is_optional_round_trips_and_names_the_field() {
     assert_eq!(Solver::parse("--solver", "dop853"), Ok(Solver::Dop853));
     let message = Solver::parse("--solver", "euler").unwrap_err();
     assert!(message.starts_with("--solver: unknown solver \"euler\""), "{message}");
-    assert!(message.contains("dopri5, dop853"), "{message}");
+    assert!(message.contains("dopri5, dop853, ros3p"), "{message}");
 }

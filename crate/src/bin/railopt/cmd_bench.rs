@@ -43,7 +43,8 @@ pub struct BenchArgs {
     /// --compare: factors on the default tolerances.
     #[arg(long, default_value = "2,1,0.5,0.25")]
     pub factors: String,
-    /// --compare: solvers, each `name` or `name:β` (the PI controller's exponent).
+    /// --compare: solvers, each `name` or `name:N` (N: the PI controller's exponent β of
+    /// dopri5 / dop853, the Jacobian's largest age in steps of ros3p).
     #[arg(long, default_value = "dopri5,dop853")]
     pub solvers: String,
     /// --compare: the reference run's factor on the default tolerances (Dopri5).
@@ -52,7 +53,7 @@ pub struct BenchArgs {
     /// --compare: design point (default: the study's original design).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub x: Option<Vec<f64>>,
-    /// Time integrator: dopri5 (default) or dop853.
+    /// Time integrator: dopri5 (default), dop853 or ros3p.
     #[arg(long, value_name = "NAME", default_value = "dopri5")]
     pub solver: String,
     /// The linear stability benchmark instead (the default study at 1:40:1 m/s; see
@@ -195,6 +196,7 @@ fn parent(section: usize) -> Option<usize> {
 }
 
 /// One run with `perf` and the error profile on (module docs of `railopt::perf`).
+#[allow(clippy::needless_range_loop)]
 fn profiled_run(study: &railopt::study::Study, args: &BenchArgs) -> Result<Profile, String> {
     use std::fmt::Write;
     let scenario = Scenario::build(study, None, &|name: &str| Err(format!("no file {name}")))

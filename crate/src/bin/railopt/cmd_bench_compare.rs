@@ -6,6 +6,9 @@
 //! relative error over the recorded channels of their rms (|rms − rms_ref| / rms_ref), of the
 //! time history (rms(v − v_ref) / rms_ref) and of the CVs of the study's homologation section.
 
+// `!(a <= b)` is meant: it also takes NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -22,6 +25,7 @@ struct Run {
     steps: u64,
     rejected: u64,
     rhs: u64,
+    jacobians: (u64, u64),
     wall_s: f64,
     simulation: Simulation,
     cvs: Option<CvTable>,
@@ -49,7 +53,8 @@ fn numbers(text: &str, what: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-/// A solver name with an optional controller exponent: `dop853` or `dop853:0.04`.
+/// A solver name with an optional number: `dop853:0.04` sets the PI controller's exponent β of
+/// an explicit method, `ros3p:5` the Jacobian's largest age in accepted steps.
 fn solver_spec(text: &str) -> Result<(Solver, Option<f64>), String> {
     let (name, beta) = match text.split_once(':') {
         Some((name, beta)) => {
@@ -73,7 +78,14 @@ fn one_run(
     let mut settings = SimulationSettings::default();
     settings.tolerances = settings.tolerances.scaled(factor);
     settings.solver = solver;
-    settings.controller_beta = beta;
+    if solver == Solver::Ros3p {
+        // `ros3p:N`: the Jacobian's largest age in accepted steps
+        if let Some(age) = beta {
+            settings.jacobian_max_age = age.max(1.0) as u32;
+        }
+    } else {
+        settings.controller_beta = beta;
+    }
     let mut simulation = Simulation::new(scenario.clone(), &settings).map_err(|e| e.to_string())?;
     let start = Instant::now();
     simulation.run_to_end(2000);
@@ -92,6 +104,7 @@ fn one_run(
         steps: summary.steps,
         rejected: summary.rejected_steps,
         rhs: summary.rhs_evaluations,
+        jacobians: simulation.jacobians_and_factorisations(),
         wall_s,
         simulation,
         cvs,
@@ -211,12 +224,13 @@ fn execute(args: &BenchArgs) -> Result<(), String> {
             .map_or(String::new(), |d| format!(", ended: {}", d.message))
     );
     println!(
-        "  {:<12} {:>7} {:>7} {:>7} {:>9} {:>8} {:>9}  {:<22} {:>9}  {:<22} {:>9}  {:<24}",
+        "  {:<12} {:>7} {:>7} {:>7} {:>9} {:>11} {:>8} {:>9}  {:<22} {:>9}  {:<22} {:>9}  {:<24}",
         "solver",
         "factor",
         "steps",
         "reject",
         "rhs",
+        "jac/LU",
         "wall s",
         "rms err",
         "(channel)",
@@ -239,11 +253,12 @@ fn execute(args: &BenchArgs) -> Result<(), String> {
                 .derailment()
                 .map_or(String::new(), |d| format!("  ended: {}", d.message));
             println!(
-                "  {label:<12} {:>7} {:>7} {:>7} {:>9} {:>8.3} {:>8.3}%  {rms_c:<22} {:>8.3}%  {hist_c:<22} {:>8.3}%  {cv_c:<24}{ended}",
+                "  {label:<12} {:>7} {:>7} {:>7} {:>9} {:>11} {:>8.3} {:>8.3}%  {rms_c:<22} {:>8.3}%  {hist_c:<22} {:>8.3}%  {cv_c:<24}{ended}",
                 run.factor,
                 run.steps,
                 run.rejected,
                 run.rhs,
+                format!("{}/{}", run.jacobians.0, run.jacobians.1),
                 run.wall_s,
                 100.0 * rms_e,
                 100.0 * hist_e,
@@ -252,6 +267,7 @@ fn execute(args: &BenchArgs) -> Result<(), String> {
             rows.push(serde_json::json!({
                 "solver": run.solver.name(), "beta": run.beta, "factor": run.factor, "steps": run.steps,
                 "rejected_steps": run.rejected, "rhs_evaluations": run.rhs, "wall_s": run.wall_s,
+                "jacobians": run.jacobians.0, "factorisations": run.jacobians.1,
                 "max_rms_error": rms_e, "max_rms_error_channel": rms_c,
                 "max_history_error": hist_e, "max_history_error_channel": hist_c,
                 "max_cv_error": cv_e, "max_cv_error_quantity": cv_c,

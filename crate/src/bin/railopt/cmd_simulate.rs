@@ -39,7 +39,7 @@ pub struct SimulateArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Time integrator of the run (sets the study's `run.solver`): dopri5 (default) or dop853.
+    /// Time integrator of the run (sets the study's `run.solver`): dopri5 (default), dop853 or ros3p.
     #[arg(long, value_name = "NAME")]
     pub solver: Option<String>,
 }
