@@ -1,10 +1,19 @@
 //! Time integration of the equations of motion (paper §2: "the solution of the forward
 //! dynamics problem is obtained by using a variable time step ... integrator").
 //!
-//! Three explicit Runge–Kutta methods share one chunked interface ([`Integrator::advance`]):
+//! The integrators share one chunked interface ([`Integrator::advance`]):
 //!
 //! - [`Dop853`]: Hairer's `DOP853`, Dormand–Prince 8(5,3) with its 7th-order dense output
 //!   (same tolerances, same determinism; selectable per study as `run.solver`).
+//! - [`Ros3p`]: the linearly implicit Rosenbrock method ROS3P (order 3, A-stable) with a
+//!   finite-difference Jacobian reused across steps and a dense LU (`run.solver: ros3p`).
+//!
+//! The comparison on the vehicle (`railopt bench --compare`, `docs/speed.md`; one T1 section,
+//! a non-hunting design, against Dopri5 at 1/16 of the tolerances, right-hand sides / largest
+//! channel rms error): Dopri5 at today's tolerances 38 035 / 0.91 %, DOP853 58 579 / 0.29 %
+//! (one attempt in five rejected: the contact's right-hand side is only piecewise smooth), ROS3P
+//! with a Jacobian per step 6 341 869 / 0.99 % (11 × the steps of Dopri5; with the Jacobian kept
+//! two steps the step collapses). Dopri5 stays the default.
 //! - [`Dopri5`]: Dormand–Prince 5(4) with first-same-as-last, a PI step-size controller
 //!   (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 and the `DOPRI5` code), absolute and
 //!   relative tolerances per component and the 4th-order continuous extension (Hairer et al.
