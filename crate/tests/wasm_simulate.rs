@@ -17,6 +17,22 @@ fn short_run_gives_the_native_fingerprint() {
     assert_eq!(simulate_fingerprint::fingerprint(), GOLDEN.trim());
 }
 
+/// DOP853 and ROS3P give the native fingerprints too (`simulate_golden.rs`).
+#[wasm_bindgen_test]
+fn other_solvers_give_the_native_fingerprints() {
+    use railopt::study::Solver;
+    let dop853 = include_str!("golden/simulate_short_dop853.txt");
+    let ros3p = include_str!("golden/simulate_short_ros3p.txt");
+    assert_eq!(
+        simulate_fingerprint::fingerprint_with(Some(Solver::Dop853), 200),
+        dop853.trim()
+    );
+    assert_eq!(
+        simulate_fingerprint::fingerprint_with(Some(Solver::Ros3p), 150),
+        ros3p.trim()
+    );
+}
+
 /// The page's facade: built from study JSON and a design point, advanced in chunks with
 /// progress, the channels CSV in the CONTRACTS.md format; a wrong design point is refused.
 #[wasm_bindgen_test]

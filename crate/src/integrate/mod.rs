@@ -172,11 +172,13 @@ impl ErrorProfile {
 
     /// The scaled squared error of component `i` of the step being judged.
     #[inline]
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     pub(crate) fn set(&mut self, i: usize, scaled_sq: f64) {
         self.scratch[i] = scaled_sq;
     }
 
     /// Adds the step being judged to the accepted or the rejected sums.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     pub(crate) fn finish(&mut self, accepted: bool) {
         if !self.scratch.iter().all(|v| v.is_finite()) {
             return;

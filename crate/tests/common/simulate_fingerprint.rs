@@ -2,14 +2,21 @@
 //! the paper's vehicle on a 50 m track (tangent 20 m, transition 25 m, curve R = 1000 m,
 //! cant 5°) with synthetic ERRI B176 low irregularities, the first 400 integrator steps from
 //! static equilibrium; its fingerprint is the step and evaluation counts and an FNV-1a hash of
-//! the bit patterns of every recorded sample (s, t and every channel).
+//! the bit patterns of every recorded sample (s, t and every channel). [`fingerprint_with`]
+//! makes the same run with another `run.solver` (DOP853, ROS3P: their own goldens).
 
 use railopt::simulate::{Scenario, Simulation, SimulationSettings};
 use railopt::study::{
-    default_study, CurveDirection, Irregularities, Spectrum, SpeedReference, TrackSection,
+    default_study, CurveDirection, Irregularities, Solver, Spectrum, SpeedReference, TrackSection,
 };
 
+#[allow(dead_code)]
 pub fn fingerprint() -> String {
+    fingerprint_with(None, 400)
+}
+
+/// The run with `run.solver` set (None: absent) for `steps` integrator steps.
+pub fn fingerprint_with(solver: Option<Solver>, steps: usize) -> String {
     let cant = 5.0 * std::f64::consts::PI / 180.0;
     let mut study = default_study();
     study.track.repeats = 1;
@@ -35,11 +42,12 @@ pub fn fingerprint() -> String {
         wavelength_max: 25.0,
         blend_length: 5.0,
     };
+    study.run.solver = solver;
     let scenario = Scenario::build(&study, None, &|name: &str| Err(format!("no file {name}")))
         .expect("scenario");
     let mut simulation =
         Simulation::new(scenario, &SimulationSettings::default()).expect("simulation");
-    simulation.advance(400);
+    simulation.advance(steps);
     let summary = simulation.summary();
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     let mut eat = |values: &[f64]| {
