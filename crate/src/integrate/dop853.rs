@@ -16,8 +16,13 @@
 //! [`super::Dopri5`] it uses only arithmetic, `sqrt` and `libm::pow`, so native and wasm32 give
 //! the same bits.
 
-// The coefficients carry the digits `DOP853` prints.
-#![allow(clippy::excessive_precision)]
+// The coefficients carry the digits `DOP853` prints; `!(a > b)` also catches NaN; the stage
+// loops index the tableau.
+#![allow(
+    clippy::excessive_precision,
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::needless_range_loop
+)]
 
 use super::{
     first_non_finite, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid,
