@@ -401,7 +401,10 @@ impl Solver {
             .find(|s| s.name() == name)
             .ok_or_else(|| {
                 let names: Vec<&str> = Solver::ALL.iter().map(|s| s.name()).collect();
-                format!("{field}: unknown solver {name:?}, expected one of {}", names.join(", "))
+                format!(
+                    "{field}: unknown solver {name:?}, expected one of {}",
+                    names.join(", ")
+                )
             })
     }
 }
