@@ -1,8 +1,19 @@
 //! Time integration of the equations of motion (paper §2: "the solution of the forward
 //! dynamics problem is obtained by using a variable time step ... integrator").
 //!
-//! Two explicit Runge–Kutta methods share one chunked interface ([`Integrator::advance`]):
+//! The integrators share one chunked interface ([`Integrator::advance`]):
 //!
+//! - [`Dop853`]: Hairer's `DOP853`, Dormand–Prince 8(5,3) with its 7th-order dense output
+//!   (same tolerances, same determinism; selectable per study as `run.solver`).
+//! - [`Ros3p`]: the linearly implicit Rosenbrock method ROS3P (order 3, A-stable) with a
+//!   finite-difference Jacobian reused across steps and a dense LU (`run.solver: ros3p`).
+//!
+//! The comparison on the vehicle (`railopt bench --compare`, `docs/speed.md`; one T1 section,
+//! a non-hunting design, against Dopri5 at 1/16 of the tolerances, right-hand sides / largest
+//! channel rms error): Dopri5 at today's tolerances 38 035 / 0.91 %, DOP853 58 579 / 0.29 %
+//! (one attempt in five rejected: the contact's right-hand side is only piecewise smooth), ROS3P
+//! with a Jacobian per step 6 341 869 / 0.99 % (11 × the steps of Dopri5; with the Jacobian kept
+//! two steps the step collapses). Dopri5 stays the default.
 //! - [`Dopri5`]: Dormand–Prince 5(4) with first-same-as-last, a PI step-size controller
 //!   (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 and the `DOPRI5` code), absolute and
 //!   relative tolerances per component and the 4th-order continuous extension (Hairer et al.
@@ -20,11 +31,15 @@
 //! Determinism: the methods use only arithmetic, `sqrt` and `libm::pow`, so a native and a
 //! wasm32 build take the same steps and give the same numbers.
 
+mod dop853;
 mod dopri5;
 mod rk4;
+mod ros3p;
 
+pub use dop853::{Dop853, Dop853Settings};
 pub use dopri5::{Dopri5, Dopri5Settings};
 pub use rk4::Rk4;
+pub use ros3p::{Ros3p, Ros3pSettings};
 
 use std::ops::ControlFlow;
 
@@ -130,6 +145,60 @@ pub struct Stats {
     pub rhs_evaluations: u64,
     /// Output samples delivered to the sink.
     pub output_samples: u64,
+}
+
+/// Where the local error estimate comes from (`railopt bench --profile`; native only): per
+/// state component the sum over steps of its scaled squared error `(error_i / scale_i)²`
+/// and how often it was the largest term, for accepted and for rejected steps.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ErrorProfile {
+    pub accepted_sum_sq: Vec<f64>,
+    pub rejected_sum_sq: Vec<f64>,
+    pub accepted_dominant: Vec<u64>,
+    pub rejected_dominant: Vec<u64>,
+    scratch: Vec<f64>,
+}
+
+impl ErrorProfile {
+    pub fn new(dimension: usize) -> Self {
+        Self {
+            accepted_sum_sq: vec![0.0; dimension],
+            rejected_sum_sq: vec![0.0; dimension],
+            accepted_dominant: vec![0; dimension],
+            rejected_dominant: vec![0; dimension],
+            scratch: vec![0.0; dimension],
+        }
+    }
+
+    /// The scaled squared error of component `i` of the step being judged.
+    #[inline]
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    pub(crate) fn set(&mut self, i: usize, scaled_sq: f64) {
+        self.scratch[i] = scaled_sq;
+    }
+
+    /// Adds the step being judged to the accepted or the rejected sums.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    pub(crate) fn finish(&mut self, accepted: bool) {
+        if !self.scratch.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let (sums, dominant) = if accepted {
+            (&mut self.accepted_sum_sq, &mut self.accepted_dominant)
+        } else {
+            (&mut self.rejected_sum_sq, &mut self.rejected_dominant)
+        };
+        let mut largest = (0, -1.0);
+        for (i, &v) in self.scratch.iter().enumerate() {
+            sums[i] += v;
+            if v > largest.1 {
+                largest = (i, v);
+            }
+        }
+        if let Some(count) = dominant.get_mut(largest.0) {
+            *count += 1;
+        }
+    }
 }
 
 /// Where an [`Integrator::advance`] call left the integration.
@@ -305,6 +374,12 @@ pub trait Integrator {
     fn stats(&self) -> Stats;
     /// Whether the end time has been reached.
     fn is_finished(&self) -> bool;
+    /// Starts collecting the [`ErrorProfile`] (native only; a no-op on wasm32).
+    fn enable_error_profile(&mut self) {}
+    /// The error profile collected so far, if enabled.
+    fn error_profile(&self) -> Option<&ErrorProfile> {
+        None
+    }
 }
 
 /// Index and value of the first non-finite component, if any.
@@ -318,3 +393,7 @@ pub(crate) fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_dop853;
+#[cfg(test)]
+mod tests_ros3p;

@@ -183,7 +183,7 @@ use crate::dynamics::{
     BODY_STATE_LEN,
 };
 use crate::integrate::{
-    Dopri5, Dopri5Settings, IntegrateError, Integrator, OdeSystem, OutputGrid, Progress,
+    Dop853, Dopri5, Dopri5Settings, ErrorProfile, IntegrateError, Ros3p, Integrator, OdeSystem, OutputGrid, Progress,
     SettingsError,
 };
 use crate::recording::{Channel, Recording, RecordingError};
@@ -283,6 +283,14 @@ pub struct SimulationSettings {
     pub max_wall_seconds: f64,
     /// Warm-start the contact search between evaluations (see [`WheelRailForces::warm_start`]).
     pub contact_warm_start: bool,
+    /// The time integrator (a study's `run.solver` overrides it).
+    pub solver: study::Solver,
+    /// The step-size controller's PI exponent β (None: the method's own default, 0.04 for
+    /// Dopri5 as Hairer's `DOPRI5`, 0 for DOP853 as `DOP853`); for the integrator comparison.
+    pub controller_beta: Option<f64>,
+    /// ROS3P: the finite-difference Jacobian is refreshed at least every this many accepted
+    /// steps (and after a rejected step with an older one).
+    pub jacobian_max_age: u32,
 }
 
 impl Default for SimulationSettings {
@@ -305,6 +313,9 @@ impl Default for SimulationSettings {
             step_budget_base: DEFAULT_STEP_BUDGET_BASE,
             max_wall_seconds: DEFAULT_MAX_WALL_SECONDS,
             contact_warm_start: true,
+            solver: study::Solver::Dopri5,
+            controller_beta: None,
+            jacobian_max_age: 20,
         }
     }
 }
@@ -331,6 +342,8 @@ pub struct Scenario {
     pub initial_lateral_offset: f64,
     /// The study's `run.budget`, which overrides the settings' budget (None: the settings').
     pub budget: Option<study::RunBudget>,
+    /// The study's `run.solver`, which overrides the settings' solver (None: the settings').
+    pub solver: Option<study::Solver>,
 }
 
 /// Applies design point `x` to a copy of `study` (module docs, Table 6 semantics).
@@ -480,6 +493,7 @@ impl Scenario {
             x,
         )?;
         scenario.budget = applied.run.budget;
+        scenario.solver = applied.run.solver;
         Ok(scenario)
     }
 
@@ -588,6 +602,7 @@ impl Scenario {
             x,
             initial_lateral_offset: 0.0,
             budget: None,
+            solver: None,
         })
     }
 }
@@ -921,13 +936,84 @@ impl Recorder {
     }
 }
 
+/// The integrator of a run, as chosen by [`SimulationSettings::solver`] / `run.solver`.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
+enum RunIntegrator {
+    Dopri5(Dopri5),
+    Dop853(Dop853),
+    Ros3p(Ros3p),
+}
+
+impl Integrator for RunIntegrator {
+    fn advance<S, O>(&mut self, system: &mut S, max_steps: usize, sink: &mut O) -> Result<Progress, IntegrateError<S::Error>>
+    where
+        S: OdeSystem,
+        O: crate::integrate::OutputSink<S>,
+    {
+        match self {
+            RunIntegrator::Dopri5(i) => i.advance(system, max_steps, sink),
+            RunIntegrator::Dop853(i) => i.advance(system, max_steps, sink),
+            RunIntegrator::Ros3p(i) => i.advance(system, max_steps, sink),
+        }
+    }
+
+    fn time(&self) -> f64 {
+        match self {
+            RunIntegrator::Dopri5(i) => i.time(),
+            RunIntegrator::Dop853(i) => i.time(),
+            RunIntegrator::Ros3p(i) => i.time(),
+        }
+    }
+
+    fn state(&self) -> &[f64] {
+        match self {
+            RunIntegrator::Dopri5(i) => i.state(),
+            RunIntegrator::Dop853(i) => i.state(),
+            RunIntegrator::Ros3p(i) => i.state(),
+        }
+    }
+
+    fn stats(&self) -> crate::integrate::Stats {
+        match self {
+            RunIntegrator::Dopri5(i) => i.stats(),
+            RunIntegrator::Dop853(i) => i.stats(),
+            RunIntegrator::Ros3p(i) => i.stats(),
+        }
+    }
+
+    fn is_finished(&self) -> bool {
+        match self {
+            RunIntegrator::Dopri5(i) => i.is_finished(),
+            RunIntegrator::Dop853(i) => i.is_finished(),
+            RunIntegrator::Ros3p(i) => i.is_finished(),
+        }
+    }
+
+    fn enable_error_profile(&mut self) {
+        match self {
+            RunIntegrator::Dopri5(i) => i.enable_error_profile(),
+            RunIntegrator::Dop853(i) => i.enable_error_profile(),
+            RunIntegrator::Ros3p(i) => i.enable_error_profile(),
+        }
+    }
+
+    fn error_profile(&self) -> Option<&ErrorProfile> {
+        match self {
+            RunIntegrator::Dopri5(i) => i.error_profile(),
+            RunIntegrator::Dop853(i) => i.error_profile(),
+            RunIntegrator::Ros3p(i) => i.error_profile(),
+        }
+    }
+}
+
 /// One run in progress (module docs). Advance it with [`Simulation::advance`].
 pub struct Simulation {
     name: String,
     speed: f64,
     nca: f64,
     system: MultibodySystem<WheelRailForces>,
-    integrator: Option<Dopri5>,
+    integrator: Option<RunIntegrator>,
     recorder: Recorder,
     start_time: f64,
     end_time: f64,
@@ -988,6 +1074,7 @@ pub struct StaticStart {
     flange_limit: f64,
     output_rate_hz: f64,
     budget: Option<study::RunBudget>,
+    solver: Option<study::Solver>,
 }
 
 impl StaticStart {
@@ -1003,6 +1090,7 @@ impl StaticStart {
             drive_reaction,
             initial_lateral_offset,
             budget,
+            solver,
             ..
         } = scenario;
         for body in vehicle.bodies.iter_mut() {
@@ -1059,6 +1147,7 @@ impl StaticStart {
             flange_limit,
             output_rate_hz,
             budget,
+            solver,
         };
         let solved = solve_static_equilibrium(
             &mut simulation.system,
@@ -1111,7 +1200,7 @@ impl StaticStart {
     /// The rest of [`Simulation::new`] at `speed` (module docs: the rolling start, the speed
     /// control, the integrator); a start without equilibrium gives a run that ended at once.
     pub fn roll(self, speed: f64, settings: &SimulationSettings) -> Result<Simulation, SimulateError> {
-        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz, budget } = self;
+        let StaticStart { name, nca, system, recorder, mut state, mut derivative, derailment, equilibrium, extra_rhs, track_length, flange_limit, output_rate_hz, budget, solver } = self;
         let finished = derailment.is_some();
         let mut simulation = Simulation {
             name,
@@ -1193,17 +1282,33 @@ impl StaticStart {
                 ),
             });
         }
-        let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
-        dopri.max_step = settings.max_step;
-        dopri.min_step = settings.min_step;
-        let integrator = Dopri5::new(
-            &simulation.system,
-            0.0,
-            &state,
-            end_time,
-            dopri,
-            Some(OutputGrid::with_frequency(0.0, output_rate_hz)),
-        )?;
+        let grid = Some(OutputGrid::with_frequency(0.0, output_rate_hz));
+        let integrator = match solver.unwrap_or(settings.solver) {
+            study::Solver::Dopri5 => {
+                let mut dopri = Dopri5Settings::new(settings.tolerances.tolerances(n));
+                dopri.max_step = settings.max_step;
+                dopri.min_step = settings.min_step;
+                if let Some(beta) = settings.controller_beta {
+                    dopri.beta = beta;
+                }
+                RunIntegrator::Dopri5(Dopri5::new(&simulation.system, 0.0, &state, end_time, dopri, grid)?)
+            }
+            study::Solver::Dop853 => {
+                let mut dop = Dop853::default_settings(settings.tolerances.tolerances(n));
+                dop.max_step = settings.max_step;
+                dop.min_step = settings.min_step;
+                if let Some(beta) = settings.controller_beta {
+                    dop.beta = beta;
+                }
+                RunIntegrator::Dop853(Dop853::new(&simulation.system, 0.0, &state, end_time, dop, grid)?)
+            }
+            study::Solver::Ros3p => {
+                let mut ros = Ros3p::default_settings(settings.tolerances.tolerances(n));
+                ros.max_step = settings.max_step;
+                ros.min_step = settings.min_step;
+                RunIntegrator::Ros3p(Ros3p::new(&simulation.system, 0.0, &state, end_time, ros, grid, settings.jacobian_max_age)?)
+            }
+        };
         simulation.recorder = Recorder::new(
             &simulation.system,
             output_rate_hz,
@@ -1340,6 +1445,39 @@ impl Simulation {
         while !self.finished {
             self.advance(chunk.max(1));
         }
+    }
+
+    /// Jacobians and LU factorisations the integrator formed (ROS3P; (0, 0) for the explicit
+    /// methods).
+    pub fn jacobians_and_factorisations(&self) -> (u64, u64) {
+        match &self.integrator {
+            Some(RunIntegrator::Ros3p(i)) => (i.jacobian_evaluations(), i.factorisations()),
+            _ => (0, 0),
+        }
+    }
+
+    /// Starts collecting the integrator's [`ErrorProfile`] (native only: `railopt bench
+    /// --profile`; it does not change the steps taken).
+    pub fn enable_error_profile(&mut self) {
+        if let Some(integrator) = self.integrator.as_mut() {
+            integrator.enable_error_profile();
+        }
+    }
+
+    /// The error profile collected since [`Self::enable_error_profile`].
+    pub fn error_profile(&self) -> Option<&ErrorProfile> {
+        self.integrator.as_ref().and_then(|i| i.error_profile())
+    }
+
+    /// The name of state component `index`: `<body>.<quantity>` with the quantities of
+    /// [`crate::dynamics`]'s state layout (position x y z, Euler parameters q0..q3, velocity
+    /// vx vy vz in global axes, angular velocity wx wy wz in body axes).
+    pub fn state_component_name(&self, index: usize) -> String {
+        const QUANTITIES: [&str; BODY_STATE_LEN] =
+            ["x", "y", "z", "q0", "q1", "q2", "q3", "vx", "vy", "vz", "wx", "wy", "wz"];
+        let body = index / BODY_STATE_LEN;
+        let name = self.system.model().bodies.get(body).map_or("?", |b| b.name.as_str());
+        format!("{name}.{}", QUANTITIES[index % BODY_STATE_LEN])
     }
 
     /// Fraction of the run done, [0, 1].
