@@ -10,8 +10,10 @@
 //! the configuration only, never on how many evaluators run or in which order their results
 //! arrive, so a seed fixes the sequence of evaluations.
 //!
-//! Between iterations, every `quadratic_model_every` evaluations, the regression quadratic's
-//! minimiser is evaluated (`BatchKind::Quadratic`, merged like a search point); the search
+//! Between iterations, every `quadratic_model_every` evaluations, the quadratic model's
+//! minimiser is evaluated (`BatchKind::Quadratic`, merged like a search point): by default a
+//! trust-region step whose radius follows the achieved/predicted decrease, or a geometry
+//! point when the model predicts none (`quadratic_due`, `update_trust_region`); the search
 //! step puts the RBF surrogate's proposals first (`search_step_points`). With the budget rule
 //! the run does not end when every active point has converged: the search step runs instead.
 //!

@@ -6,10 +6,15 @@
 //! the ball of the fitted points and the box. It captures the coupling between variables that
 //! the diagonal model of the poll set cannot (a rotated valley, a non-separable quadratic).
 //!
-//! Decisions: the 2p nearest points (p = (n+1)(n+2)/2 coefficients; at least p + 1) with a
-//! ridge of 1e-8 of the normal matrix's mean diagonal; the minimiser is the Newton point when
-//! H is positive definite, projected into the region, refined by compass search on q; only
-//! +, ×, / and √, so native and wasm propose the same bits.
+//! The trust-region form (`trust_region_point`) takes the minimiser within a given ∞-norm
+//! radius instead, and with n + 2 … p points interpolates with the least-Frobenius-norm
+//! Hessian (Conn, Scheinberg & Vicente §5.3, the models of Powell's NEWUOA and BOBYQA), so it
+//! acts before a full quadratic is determined; the optimiser adapts the radius.
+//!
+//! Decisions: the 2p nearest points (p = (n+1)(n+2)/2 coefficients) with a ridge of 1e-10 of
+//! the normal matrix's mean diagonal; the minimiser is the Newton point when H is positive
+//! definite, projected into the region, refined by compass search on q; only +, ×, / and √
+//! (and an LU solve), so native and wasm propose the same bits.
 
 use nalgebra::{DMatrix, DVector};
 
