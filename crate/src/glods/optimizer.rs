@@ -147,11 +147,12 @@ enum BatchKind {
     Quadratic,
 }
 
-/// A trust-region step of the quadratic model awaiting its value.
+/// A trust-region step of the quadratic model awaiting its value: f at its centre and the
+/// decrease the model predicts (None for a geometry point, which has no prediction).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct QuadraticTrial {
     base: f64,
-    predicted: f64,
+    predicted: Option<f64>,
 }
 
 /// What a failed poll leaves for the model search: centre, value, step and directions.
@@ -655,7 +656,7 @@ impl Glods {
         };
         self.state.quadratic_trial = Some(QuadraticTrial {
             base: values[best],
-            predicted,
+            predicted: Some(predicted),
         });
         Some(vec![y])
     }
@@ -683,7 +684,7 @@ impl Glods {
         };
         self.state.quadratic_trial = Some(QuadraticTrial {
             base,
-            predicted: f64::NAN,
+            predicted: None,
         });
         y
     }
@@ -701,14 +702,14 @@ impl Glods {
         let f = items
             .first()
             .map_or(f64::INFINITY, |item| self.value_of(item.evaluation));
-        if trial.predicted.is_nan() {
+        let Some(predicted) = trial.predicted else {
             // A geometry point: no model prediction to judge.
             if f < trial.base {
                 self.state.quadratic_at = 0;
             }
             return;
-        }
-        let ratio = (trial.base - f) / trial.predicted;
+        };
+        let ratio = (trial.base - f) / predicted;
         if ratio >= 0.75 {
             self.state.quadratic_radius = (2.0 * self.state.quadratic_radius).min(0.5);
         } else if !(ratio >= 0.25) {
