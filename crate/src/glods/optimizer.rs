@@ -702,11 +702,12 @@ impl Glods {
         let f = items
             .first()
             .map_or(f64::INFINITY, |item| self.value_of(item.evaluation));
+        if f < trial.base {
+            // Due again at once (`quadratic_due` counts evaluations from `quadratic_at`).
+            self.state.quadratic_at = 0;
+        }
+        // A geometry point has no model prediction to judge.
         let Some(predicted) = trial.predicted else {
-            // A geometry point: no model prediction to judge.
-            if f < trial.base {
-                self.state.quadratic_at = 0;
-            }
             return;
         };
         let ratio = (trial.base - f) / predicted;
@@ -714,9 +715,6 @@ impl Glods {
             self.state.quadratic_radius = (2.0 * self.state.quadratic_radius).min(0.5);
         } else if !(ratio >= 0.25) {
             self.state.quadratic_radius *= 0.5;
-        }
-        if f < trial.base {
-            self.state.quadratic_at = 0;
         }
     }
 
