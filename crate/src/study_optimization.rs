@@ -245,6 +245,161 @@ impl StudyObjective {
     }
 }
 
+/// The weights every objective of a study uses: the study's own and, for a multi-scenario
+/// study, each scenario's in the study's order. Taken from one [`StudyObjective`] (after its
+/// reference runs) and handed to [`StudyObjective::with_weights`], it lets another process —
+/// a Python task on a cluster node — evaluate with the same weights without the reference runs.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ObjectiveWeights {
+    pub weights: Weights,
+    /// One entry per scenario (`scenarios`), empty for a single-scenario study.
+    #[serde(default)]
+    pub scenarios: Vec<Weights>,
+}
+
+impl StudyObjective {
+    /// The weights of this objective and of its scenarios (see [`ObjectiveWeights`]).
+    pub fn objective_weights(&self) -> ObjectiveWeights {
+        ObjectiveWeights {
+            weights: self.weights.clone(),
+            scenarios: self.scenarios.iter().map(|s| s.objective.weights.clone()).collect(),
+        }
+    }
+
+    /// The study's objective with the given weights: no reference run is made, and every
+    /// evaluation equals that of the objective the weights came from, bit for bit.
+    pub fn with_weights(
+        study: &Study,
+        weights: &ObjectiveWeights,
+    ) -> Result<StudyObjective, StudyOptimizationError> {
+        let homologation = homologation_settings(study).map_err(bad_study)?;
+        let objective = objective_settings(study).map_err(bad_study)?;
+        let cases = study.scenario_cases().map_err(|error| StudyOptimizationError::BadStudy {
+            path: "scenarios".into(),
+            message: error.to_string(),
+        })?;
+        let cases = cases.unwrap_or_default();
+        if cases.len() != weights.scenarios.len() {
+            return Err(StudyOptimizationError::BadStudy {
+                path: "weights.scenarios".into(),
+                message: format!(
+                    "has {} entries, but the study has {} scenarios",
+                    weights.scenarios.len(),
+                    cases.len()
+                ),
+            });
+        }
+        let mut scenarios = Vec::with_capacity(cases.len());
+        for (case, scenario_weights) in cases.into_iter().zip(&weights.scenarios) {
+            let single = ObjectiveWeights {
+                weights: scenario_weights.clone(),
+                scenarios: Vec::new(),
+            };
+            scenarios.push(ScenarioObjective {
+                objective: StudyObjective::with_weights(&case.study, &single)?,
+                name: case.name,
+                weight: case.weight,
+            });
+        }
+        Ok(StudyObjective {
+            study: study.clone(),
+            homologation,
+            objective,
+            weights: weights.weights.clone(),
+            reference: None,
+            scenarios,
+            scenario_workers: 1,
+        })
+    }
+}
+
+/// One line of an optimisation's evaluation log (`railopt optimize --out`, the Python
+/// package's cluster runs): the [`Evaluation`] with its GLODS `id`, or for an evaluation that
+/// could not be made `{id, x, f: "nan", error}`.
+pub fn evaluation_log_line(id: u64, x: &[f64], outcome: Result<&Evaluation, &str>) -> serde_json::Value {
+    match outcome {
+        Ok(evaluation) => {
+            let mut value = serde_json::to_value(evaluation).unwrap_or_default();
+            if let Some(object) = value.as_object_mut() {
+                object.insert("id".into(), serde_json::json!(id));
+            }
+            value
+        }
+        Err(message) => serde_json::json!({ "id": id, "x": x, "f": "nan", "error": message }),
+    }
+}
+
+/// One design variable as a user sees it (the page's design table, a results file).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DesignVariableView {
+    /// `NCA` or Table 7's symbol, e.g. `k_PS,long`.
+    pub label: String,
+    /// SI unit of the value (`m/s²`, `N/m`, `N·s/m`).
+    pub unit: &'static str,
+    pub lower: f64,
+    pub upper: f64,
+    /// The value in the study as it stands (the original design).
+    pub original: f64,
+}
+
+/// What an optimisation of a study works on: its design variables, the original design x⁰
+/// (the reference run of eq. 11 when the weights are not fixed), the GLODS configuration and
+/// the fixed weights when the study carries them. The `design` of the page's results record.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StudyDesign {
+    pub variables: Vec<DesignVariableView>,
+    pub original_x: Vec<f64>,
+    /// The index of the NCA variable in x, if the study optimises the speed.
+    pub nca_index: Option<usize>,
+    pub glods_config: GlodsConfig,
+    /// The study's fixed weights (`objective.weights`), or None when they come from the
+    /// reference run.
+    pub weights: Option<Weights>,
+}
+
+impl StudyDesign {
+    pub fn of(study: &Study) -> Result<StudyDesign, StudyOptimizationError> {
+        let config = glods_config(study)?;
+        let original_x = crate::simulate::current_design_point(study);
+        let variables = study
+            .design_variables
+            .iter()
+            .zip(config.lower.iter().zip(&config.upper))
+            .zip(&original_x)
+            .map(|((variable, (&lower, &upper)), &original)| {
+                let (label, unit) = variable_label(variable);
+                DesignVariableView { label, unit, lower, upper, original }
+            })
+            .collect();
+        let nca_index = study
+            .design_variables
+            .iter()
+            .position(|v| v.kind == study::DesignVariableKind::Nca);
+        let weights = study_weights(study).map_err(bad_study)?;
+        Ok(StudyDesign { variables, original_x, nca_index, glods_config: config, weights })
+    }
+}
+
+/// Table 7's symbol and the SI unit of a design variable: group "ps_long" → "k_PS,long".
+fn variable_label(variable: &study::DesignVariable) -> (String, &'static str) {
+    match variable.kind {
+        study::DesignVariableKind::Nca => ("NCA".to_string(), "m/s²"),
+        study::DesignVariableKind::Suspension => {
+            let group = variable.group.map(|g| g.as_str()).unwrap_or("?");
+            let (level, direction) = group.split_once('_').unwrap_or((group, ""));
+            let symbol = if direction.is_empty() {
+                level.to_uppercase()
+            } else {
+                format!("{},{direction}", level.to_uppercase())
+            };
+            match variable.property {
+                Some(study::SuspensionProperty::C) => (format!("c_{symbol}"), "N·s/m"),
+                _ => (format!("k_{symbol}"), "N/m"),
+            }
+        }
+    }
+}
+
 impl StudyObjective {
     /// A multi-scenario evaluation: x on every scenario (on up to `scenario_workers`
     /// threads), combined by [`objective::scenarios::combine`] in the study's order. The

@@ -38,6 +38,7 @@
 //! A case that derails is a result (eq. 18: DP = f = +∞), not an error; a case the runner
 //! cannot run at all (invalid scenario, no simulator) is an error that names the case.
 
+pub mod plan_cases;
 pub mod screening;
 pub mod sensitivity;
 pub mod settings;

@@ -33,10 +33,9 @@ use wasm_bindgen::prelude::*;
 use super::simulate::SimulationRun;
 use crate::homologation::comfort::ComfortSettings;
 use crate::objective::{ComfortFigures, RunCost, Weights};
-use crate::simulate::current_design_point;
 use crate::studies::{self, CaseCv, CaseOutcome};
-use crate::study::{self, DesignVariableKind};
-use crate::study_optimization::glods_config;
+use crate::study;
+use crate::study_optimization::StudyDesign;
 
 fn js_error(error: impl std::fmt::Display) -> JsError {
     JsError::new(&error.to_string())
@@ -48,87 +47,12 @@ fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
     js_sys::JSON::parse(&json).map_err(|_| JsError::new("JSON.parse of the solver's output failed"))
 }
 
-/// One design variable as the page shows it.
-#[derive(serde::Serialize)]
-struct DesignVariableView {
-    /// `NCA` or Table 7's symbol, e.g. `k_PS,long`.
-    label: String,
-    /// SI unit of the value (`m/s²`, `N/m`, `N·s/m`).
-    unit: &'static str,
-    lower: f64,
-    upper: f64,
-    /// The value in the study as it stands (the original design).
-    original: f64,
-}
-
-#[derive(serde::Serialize)]
-struct StudyDesign {
-    variables: Vec<DesignVariableView>,
-    /// x⁰: the original design (the reference run of eq. 11 when the weights are not fixed).
-    original_x: Vec<f64>,
-    /// The index of the NCA variable in x, if the study optimises the speed.
-    nca_index: Option<usize>,
-    /// `GlodsOptimizer`'s configuration (bounds, budget, seed, search of the study).
-    glods_config: crate::glods::GlodsConfig,
-    /// The study's fixed weights (`objective.weights`), or null when they come from the
-    /// reference run.
-    weights: Option<Weights>,
-}
-
-/// The study's design variables, original design, GLODS configuration and fixed weights.
+/// The study's design variables, original design, GLODS configuration and fixed weights
+/// ([`StudyDesign`]).
 #[wasm_bindgen]
 pub fn study_design(study_json: &str) -> Result<JsValue, JsError> {
     let study = study::parse_study(study_json).map_err(js_error)?;
-    let config = glods_config(&study).map_err(js_error)?;
-    let original_x = current_design_point(&study);
-    let variables = study
-        .design_variables
-        .iter()
-        .zip(config.lower.iter().zip(&config.upper))
-        .zip(&original_x)
-        .map(|((variable, (&lower, &upper)), &original)| {
-            let (label, unit) = match variable.kind {
-                DesignVariableKind::Nca => ("NCA".to_string(), "m/s²"),
-                DesignVariableKind::Suspension => {
-                    // Table 7's symbols: group "ps_long" → "k_PS,long".
-                    let group = variable.group.map(|g| g.as_str()).unwrap_or("?");
-                    let (level, direction) = group.split_once('_').unwrap_or((group, ""));
-                    let symbol = format!(
-                        "{}{}",
-                        level.to_uppercase(),
-                        if direction.is_empty() {
-                            String::new()
-                        } else {
-                            format!(",{direction}")
-                        }
-                    );
-                    match variable.property {
-                        Some(study::SuspensionProperty::C) => (format!("c_{symbol}"), "N·s/m"),
-                        _ => (format!("k_{symbol}"), "N/m"),
-                    }
-                }
-            };
-            DesignVariableView {
-                label,
-                unit,
-                lower,
-                upper,
-                original,
-            }
-        })
-        .collect();
-    let nca_index = study
-        .design_variables
-        .iter()
-        .position(|v| v.kind == DesignVariableKind::Nca);
-    let weights = studies::study_weights(&study).map_err(js_error)?;
-    to_js(&StudyDesign {
-        variables,
-        original_x,
-        nca_index,
-        glods_config: config,
-        weights,
-    })
+    to_js(&StudyDesign::of(&study).map_err(js_error)?)
 }
 
 /// V(NCA) of eq. (6) on the study's speed reference curve, m/s.

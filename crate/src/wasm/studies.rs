@@ -17,10 +17,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::objective::RunCost;
+use crate::studies::plan_cases::{self, CaseRunView};
 use crate::studies::{
-    self, sensitivity::SensitivityPlan, track_length::section_length, CaseCv, CaseRun,
-    StudiesError, StudyCase, SENSITIVITY_VALUES,
+    self, sensitivity::SensitivityPlan, CaseRun, StudiesError, StudyCase, SENSITIVITY_VALUES,
 };
 use crate::study::{self, Study};
 
@@ -50,82 +49,17 @@ fn parse(study_json: &str) -> Result<Study, JsError> {
     study::parse_study(study_json).map_err(js_error)
 }
 
-/// One case of a plan as the page runs it.
-#[derive(serde::Serialize)]
-struct CaseView {
-    name: String,
-    /// The study document of the case (JSON text), to run as it stands.
-    study: String,
-    /// Track length: the section list's length × `track.repeats`, m.
-    length_m: f64,
-    /// V(NCA) of the case (eq. 6), m/s.
-    speed_mps: f64,
-    /// length_m / speed_mps, s.
-    simulated_s: f64,
-}
-
 fn case_views(cases: &[StudyCase]) -> Result<JsValue, JsError> {
-    let mut views = Vec::with_capacity(cases.len());
-    for case in cases {
-        let study = serde_json::to_string(&case.study).map_err(js_error)?;
-        let length_m = section_length(&case.study) * f64::from(case.study.track.repeats);
-        let speed_mps = case
-            .study
-            .speed_for_nca(case.study.run.nca)
-            .map_err(|e| JsError::new(&format!("case {}: {e}", case.name)))?;
-        views.push(CaseView {
-            name: case.name.clone(),
-            study,
-            length_m,
-            speed_mps,
-            simulated_s: length_m / speed_mps,
-        });
-    }
-    to_js(&views)
+    to_js(&plan_cases::case_views(cases).map_err(js_error)?)
 }
 
-/// One finished case as the page hands it back.
-#[derive(serde::Deserialize)]
-struct CaseRunView {
-    name: String,
-    case_cv: CaseCv,
-    #[serde(default)]
-    cost: RunCost,
-}
-
-/// The runs in plan order, matched by name; a missing, unknown or repeated name is an error.
+/// The runs in plan order, matched by name (`plan_cases::runs_in_plan_order`).
 fn runs_in_plan_order(
     cases: &[StudyCase],
     runs: &JsValue,
 ) -> Result<Vec<Result<CaseRun, StudiesError>>, JsError> {
     let given: Vec<CaseRunView> = from_js(runs, "cases")?;
-    let mut slots: Vec<Option<CaseRun>> = vec![None; cases.len()];
-    for (index, run) in given.into_iter().enumerate() {
-        let Some(slot) = cases.iter().position(|c| c.name == run.name) else {
-            return Err(JsError::new(&format!(
-                "cases[{index}].name: \"{}\" is not a case of this plan",
-                run.name
-            )));
-        };
-        if slots.get(slot).is_some_and(Option::is_some) {
-            return Err(JsError::new(&format!(
-                "cases[{index}].name: \"{}\" is given twice",
-                run.name
-            )));
-        }
-        if let Some(entry) = slots.get_mut(slot) {
-            *entry = Some((run.case_cv, run.cost));
-        }
-    }
-    cases
-        .iter()
-        .zip(slots)
-        .map(|(case, slot)| {
-            slot.map(Ok).ok_or_else(|| {
-                JsError::new(&format!("cases: no result for case \"{}\"", case.name))
-            })
-        })
-        .collect()
+    plan_cases::runs_in_plan_order(cases, given).map_err(|message| JsError::new(&message))
 }
 
 /// The screening's cases (§4.1): `scenarios` an array of names (T1..T6) or undefined/null for

@@ -43,7 +43,7 @@ use railopt::objective::{Evaluation, LinearStabilityCheck};
 use railopt::simulate::current_design_point;
 use railopt::study::Study;
 use railopt::study_optimization::{
-    domain_centre, glods_config, DesignRow, StudyObjective, StudyOptimizationError, Table8,
+    domain_centre, evaluation_log_line, glods_config, DesignRow, StudyObjective, StudyOptimizationError, Table8,
 };
 
 use super::durable_run::EvaluationLog;
@@ -106,15 +106,9 @@ impl Observer for StudyReport<'_> {
                 if let Some(check) = &evaluation.linear_stability {
                     self.stability_checks.insert(id, check.clone());
                 }
-                let mut value = serde_json::to_value(&evaluation).unwrap_or_default();
-                if let Some(object) = value.as_object_mut() {
-                    object.insert("id".into(), serde_json::json!(id));
-                }
-                value
+                evaluation_log_line(id, x, Ok(&evaluation))
             }
-            Some(Err(message)) => {
-                serde_json::json!({ "id": id, "x": x, "f": "nan", "error": message })
-            }
+            Some(Err(message)) => evaluation_log_line(id, x, Err(&message)),
             None => {
                 serde_json::json!({ "id": id, "x": x, "f": if f.is_finite() { serde_json::json!(f) } else { serde_json::json!("nan") } })
             }
