@@ -146,6 +146,30 @@ def test_glods_ask_tell_gives_the_evaluations_of_railopt_optimize(cli, study_fil
     assert best is not None and best[2] == min(l["f"] for l in read_lines(out) if isinstance(l["f"], float))
 
 
+def test_any_arrival_order_gives_the_same_evaluations(study_file):
+    # 64 workers finish a batch in any order; GLODS merges it in generation order.
+    import random
+
+    objective = railopt.Objective(study_file)
+    values = {}
+    reference = railopt.Glods(study_file, budget=10)
+    drive(reference, objective)
+    for seed in range(3):
+        rng = random.Random(seed)
+        opt = railopt.Glods(study_file, budget=10)
+        while True:
+            batch = opt.ask()
+            if not batch:
+                break
+            rng.shuffle(batch)
+            for i, x in batch:
+                key = tuple(x)
+                if key not in values:
+                    values[key] = objective.evaluate(x).f
+                opt.tell(i, values[key])
+        assert opt.fingerprint() == reference.fingerprint()
+
+
 def test_the_cli_state_resumes_in_python_and_the_python_state_in_the_cli(cli, study_file, tmp_path):
     # The CLI stops at 4 evaluations; Python takes its state to 8. And the other way round.
     state = tmp_path / "state.json"

@@ -65,6 +65,13 @@ def test_a_ray_study_gives_the_evaluations_of_railopt_optimize(connected, study_
     assert railopt.Glods.restore(checkpoint["state"]).fingerprint() == run.fingerprint
 
 
+def test_one_task_in_flight_gives_the_same_evaluations(connected, study_file, cli_run):
+    # 2 CPUs per task on the 2-CPU cluster: one evaluation at a time, the same sequence.
+    run = rray.run_study(study_file, BUDGET, cpus_per_task=2)
+    assert run.workers == 1
+    assert sequence(run.evaluations) == sequence(cli_run)
+
+
 def test_the_same_command_after_a_kill_9_of_the_driver_completes_the_run(ray_cluster, study_file, tmp_path, cli_run):
     out = tmp_path / "evals.jsonl"
     command = [sys.executable, "-m", "railopt.ray", str(study_file), "--budget", str(BUDGET),
@@ -141,3 +148,17 @@ def test_the_results_json_opens_in_the_page(connected, study_file, tmp_path):
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert "1 passed" in done.stdout
+
+
+def test_the_command_refuses_an_invalid_study_naming_the_field(tmp_path):
+    study = json.loads(json.dumps(__import__("conftest").short_study()))
+    study["design_variables"][0]["upper"] = -1.0
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(study))
+    done = subprocess.run([sys.executable, "-m", "railopt.ray", str(path), "--budget", "4", "--no-progress"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2
+    assert "design_variables[0]" in done.stderr
+    bad_budget = subprocess.run([sys.executable, "-m", "railopt.ray", str(path), "--budget", "0"],
+                                capture_output=True, text=True, timeout=120)
+    assert bad_budget.returncode == 2 and "--budget" in bad_budget.stderr

@@ -189,6 +189,9 @@ class StudyRun:
     elapsed_s: float
     #: Evaluations made by this call (the others came from the log of an earlier run).
     evaluated_here: int
+    #: Wall time of the evaluations (from the first task to the last value told), s: elapsed_s
+    #: without joining or starting the cluster and without the reference run.
+    evaluating_s: float = 0.0
     #: The GLODS fingerprint of the log (ids, points, values), as the CLI's and the page's.
     fingerprint: str = ""
     results: Optional[Dict[str, Any]] = field(default=None, repr=False)
@@ -206,6 +209,7 @@ def run_study(
     results: Optional[Union[str, os.PathLike]] = None,
     progress: bool = False,
     fresh: bool = False,
+    cpus_per_task: float = 1,
 ) -> StudyRun:
     """Optimises ``study`` with GLODS, each design point a Ray task.
 
@@ -214,6 +218,8 @@ def run_study(
     (default none: nothing survives the driver); ``checkpoint``: the GLODS state file (default
     ``OUT.state.json``). When the checkpoint exists the run resumes from it (``fresh``: start
     over). ``results``: write the page's results JSON there at the end. ``progress``: a tqdm bar.
+    ``cpus_per_task``: the CPUs Ray reserves for each evaluation (more than 1 leaves fewer tasks
+    in flight; the evaluations do not change).
     """
     source = study_source(study)
     errors = railopt.validate(source)
@@ -221,6 +227,8 @@ def run_study(
         raise StudyError(errors)
     if poll_batch < 0:
         raise StudyError([("poll_batch", f"{poll_batch}: must be >= 0")])
+    if not cpus_per_task > 0:
+        raise StudyError([("cpus_per_task", f"{cpus_per_task}: must be > 0")])
     started = time.monotonic()
     config = railopt._railopt.Glods.study_config(source.text, budget, poll_batch, None, None, 1e-3)
     out_path = None if out is None else Path(out)
@@ -229,7 +237,8 @@ def run_study(
     )
     study_key = fnv1a64(source.text)
     connect(address, num_cpus)
-    workers = _cluster_cpus()
+    workers = max(1, int(_cluster_cpus() // cpus_per_task))
+    evaluate_task = _evaluate_task.options(num_cpus=cpus_per_task)
 
     saved = None
     if checkpoint_path is not None and checkpoint_path.exists() and not fresh:
@@ -270,6 +279,7 @@ def run_study(
 
         bar = tqdm(total=glods.budget, initial=len(by_id), unit="eval", desc="railopt")
     evaluated_here = 0
+    loop_started = time.monotonic()
     try:
         while True:
             batch = glods.ask()
@@ -277,7 +287,7 @@ def run_study(
                 break
             store()
             points = dict(batch)
-            tasks = {_evaluate_task.remote(source, weights, i, x): i for i, x in batch}
+            tasks = {evaluate_task.remote(source, weights, i, x): i for i, x in batch}
             while tasks:
                 done, _ = ray.wait(list(tasks), num_returns=1)
                 for ref in done:
@@ -305,6 +315,7 @@ def run_study(
             log.close()
 
     elapsed = time.monotonic() - started
+    evaluating = time.monotonic() - loop_started
     evaluations = [by_id[i] for i in sorted(by_id)]
     run = StudyRun(
         evaluations=evaluations,
@@ -316,6 +327,7 @@ def run_study(
         workers=workers,
         elapsed_s=elapsed,
         evaluated_here=evaluated_here,
+        evaluating_s=evaluating,
         fingerprint=glods.fingerprint(),
     )
     if results is not None:

@@ -22,6 +22,7 @@ def main(argv=None) -> int:
     parser.add_argument("--num-cpus", type=int, help="CPUs of the local cluster (default: all)")
     parser.add_argument("--out", help="evaluation log, one JSON line per evaluation (railopt optimize --out)")
     parser.add_argument("--checkpoint", help="GLODS state file (default: OUT.state.json)")
+    parser.add_argument("--cpus-per-task", type=float, default=1, help="CPUs reserved per evaluation (default 1)")
     parser.add_argument("--poll-batch", type=int, default=0, help="as railopt optimize --min-poll-batch")
     parser.add_argument("--results", help="write the page's results JSON here at the end")
     parser.add_argument("--fresh", action="store_true", help="ignore an existing checkpoint and start over")
@@ -48,6 +49,7 @@ def main(argv=None) -> int:
             results=args.results,
             progress=not args.no_progress and not args.json,
             fresh=args.fresh,
+            cpus_per_task=args.cpus_per_task,
         )
     except StudyError as error:
         print(f"error: {error}", file=sys.stderr)
@@ -65,6 +67,7 @@ def main(argv=None) -> int:
             "message": run.finish_message,
             "workers": run.workers,
             "elapsed_s": run.elapsed_s,
+            "evaluating_s": run.evaluating_s,
             "fingerprint": run.fingerprint,
         }, indent=2))
     else:
