@@ -122,6 +122,20 @@ fn bad_study(error: StudiesError) -> StudyOptimizationError {
     }
 }
 
+/// What every objective of a study reads: its post-processing and objective settings, and its
+/// scenarios' single-track studies (None for a study of one track).
+fn objective_parts(
+    study: &Study,
+) -> Result<(Settings, ObjectiveSettings, Option<Vec<study::scenarios::ScenarioCase>>), StudyOptimizationError> {
+    let homologation = homologation_settings(study).map_err(bad_study)?;
+    let objective = objective_settings(study).map_err(bad_study)?;
+    let cases = study.scenario_cases().map_err(|error| StudyOptimizationError::BadStudy {
+        path: "scenarios".into(),
+        message: error.to_string(),
+    })?;
+    Ok((homologation, objective, cases))
+}
+
 /// f(x) of a study: the settings of the post-processing and of the objective, and the weights.
 #[derive(Debug, Clone)]
 pub struct StudyObjective {
@@ -158,12 +172,7 @@ impl StudyObjective {
         study: &Study,
         runner: &dyn RunCase,
     ) -> Result<StudyObjective, StudyOptimizationError> {
-        let homologation = homologation_settings(study).map_err(bad_study)?;
-        let objective = objective_settings(study).map_err(bad_study)?;
-        let cases = study.scenario_cases().map_err(|error| StudyOptimizationError::BadStudy {
-            path: "scenarios".into(),
-            message: error.to_string(),
-        })?;
+        let (homologation, objective, cases) = objective_parts(study)?;
         if let Some(cases) = cases {
             // Each scenario its own objective: its weights (fixed, or eq. 11 from the original
             // design's run on that scenario's track).
@@ -272,12 +281,7 @@ impl StudyObjective {
         study: &Study,
         weights: &ObjectiveWeights,
     ) -> Result<StudyObjective, StudyOptimizationError> {
-        let homologation = homologation_settings(study).map_err(bad_study)?;
-        let objective = objective_settings(study).map_err(bad_study)?;
-        let cases = study.scenario_cases().map_err(|error| StudyOptimizationError::BadStudy {
-            path: "scenarios".into(),
-            message: error.to_string(),
-        })?;
+        let (homologation, objective, cases) = objective_parts(study)?;
         let cases = cases.unwrap_or_default();
         if cases.len() != weights.scenarios.len() {
             return Err(StudyOptimizationError::BadStudy {

@@ -235,3 +235,30 @@ fn an_inline_track_naming_a_file_is_refused_where_no_file_can_be_read() {
     assert_eq!(errors[0].path, "scenarios[1].track.irregularities.file");
     assert!(errors[0].message.contains("lisbon.csv"), "{errors:?}");
 }
+
+#[test]
+fn weights_handed_to_another_objective_give_the_same_evaluation_without_reference_runs() {
+    // What a cluster task does (python/railopt/ray): the driver's objective made the reference
+    // runs; a task builds its objective from those weights alone (StudyObjective::with_weights)
+    // and must score every design point bit for bit as the driver's would.
+    let x = [1.2e6, 0.8e6, 1.1e6, 0.3];
+    let mut study = short_study();
+    study.objective.weights = study::Weights::ReferenceDesign;
+    study.scenarios = Some(vec![spec("T1", 1.0), spec("T3", 3.0)]);
+    let runner = SimulatedRun::new(&no_files);
+    let driver = StudyObjective::new(&study, &runner).expect("objective");
+    assert!(driver.scenarios.iter().all(|s| s.objective.reference.is_some()), "reference runs made");
+    let weights = driver.objective_weights();
+    assert_eq!(weights.scenarios.len(), 2);
+    let json = serde_json::to_string(&weights).expect("weights as JSON");
+    let task = StudyObjective::with_weights(&study, &serde_json::from_str(&json).expect("weights from JSON"))
+        .expect("objective from weights");
+    assert!(task.scenarios.iter().all(|s| s.objective.reference.is_none()), "no reference run");
+    assert_eq!(task.evaluate(&x, &runner).expect("task"), driver.evaluate(&x, &runner).expect("driver"));
+
+    // weights for another number of scenarios are refused, naming the field
+    let mut wrong = weights.clone();
+    wrong.scenarios.pop();
+    let error = StudyObjective::with_weights(&study, &wrong).expect_err("one scenario short");
+    assert!(error.to_string().starts_with("weights.scenarios"), "{error}");
+}
