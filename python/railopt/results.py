@@ -88,19 +88,22 @@ def study_record(
     glods_state: Optional[str],
     glods_config: str,
     lines: Sequence[Dict[str, Any]],
-    finished: bool,
-    finish_message: Optional[str],
-    workers: int,
-    budget: int,
-    poll_batch: int,
-    elapsed_ms: float,
+    reference: Optional[Dict[str, Any]] = None,
+    finished: bool = True,
+    finish_message: Optional[str] = None,
+    workers: int = 1,
+    budget: int = 0,
+    poll_batch: int = 0,
+    elapsed_ms: float = 0.0,
     created_ms: Optional[float] = None,
 ) -> Dict[str, Any]:
-    """The page's ``StudyRecord`` of a run: its study, design, weights, GLODS state and
-    evaluations in id order."""
+    """The page's ``StudyRecord`` of a run: its study, design, weights, GLODS state, the original
+    design's evaluation (``reference``, role "reference", as the page's run keeps it first) and
+    the evaluations in id order."""
     study = json.loads(study_text)
     now = time.time() * 1000.0
-    evaluations: List[Dict[str, Any]] = [evaluation_record(line) for line in sorted(lines, key=lambda l: l["id"])]
+    evaluations: List[Dict[str, Any]] = [] if reference is None else [evaluation_record(reference, "reference")]
+    evaluations += [evaluation_record(line) for line in sorted(lines, key=lambda l: l["id"])]
     return {
         "key": fnv1a64(json.dumps(study, separators=(",", ":"), ensure_ascii=False)),
         "name": str(study.get("name", "study")),

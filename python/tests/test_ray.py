@@ -136,7 +136,10 @@ def test_the_results_json_opens_in_the_page(connected, study_file, tmp_path):
     results = tmp_path / "results.json"
     run = rray.run_study(study_file, 4, out=tmp_path / "e.jsonl", results=results)
     record = json.loads(results.read_text())
-    assert record["status"] == "finished" and len(record["evaluations"]) == 4
+    assert record["status"] == "finished" and len(record["evaluations"]) == 1 + 4
+    reference = railopt.evaluate(study_file)  # the original design, as the page's reference run
+    assert record["evaluations"][0]["role"] == "reference"
+    assert record["evaluations"][0]["f"] == reference.f and run.original_design["f"] == reference.f
     assert record["glods_state"] == run.state
     vitest = REPO / "node_modules" / ".bin" / "vitest"
     if not vitest.exists():

@@ -16,13 +16,18 @@ describe('a results JSON from a Ray run', () => {
     const raw = JSON.parse(text);
     expect(record.evaluations.length).toBe(raw.evaluations.length);
     expect(record.evaluations.length).toBeGreaterThan(0);
-    record.evaluations.forEach((evaluation, k) => {
+    // the original design's evaluation first (role reference, outside the budget), as the page keeps it
+    const [reference, ...glods] = record.evaluations;
+    expect(reference?.role).toBe('reference');
+    expect(reference?.id).toBeNull();
+    expect(reference?.x).toEqual(record.design.original_x);
+    glods.forEach((evaluation, k) => {
       expect(evaluation.role).toBe('glods');
       expect(evaluation.id).toBe(k);
       expect(Number.isFinite(evaluation.f) || evaluation.derailed || evaluation.failed !== null).toBe(true);
       expect(evaluation.cv_table?.rows.length ?? 0).toBeGreaterThan(0);
     });
-    expect(record.design.variables.length).toBe(record.evaluations[0].x.length);
+    expect(record.design.variables.length).toBe(record.design.original_x.length);
     expect(record.glods_state).toBe(raw.glods_state);
     expect(record.status).toBe('finished');
     expect(JSON.parse(recordJson(parseStudyRecord(recordJson(record))))).toEqual(JSON.parse(recordJson(record)));

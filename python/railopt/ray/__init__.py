@@ -100,6 +100,12 @@ def _reference_task(source: StudySource) -> Tuple[str, float]:
 
 
 @ray.remote(max_retries=3)
+def _original_design_task(source: StudySource, weights: str, x: List[float]) -> Dict[str, Any]:
+    """The original design's evaluation (the page's reference record), outside the budget."""
+    return _objective(source, weights).evaluate(x).raw
+
+
+@ray.remote(max_retries=3)
 def _case_task(name: str, case_study: str, base_dir: str) -> Dict[str, Any]:
     _maybe_kill_self()
     return _studies.run_case(name, case_study, base_dir)
@@ -192,6 +198,8 @@ class StudyRun:
     #: Wall time of the evaluations (from the first task to the last value told), s: elapsed_s
     #: without joining or starting the cluster and without the reference run.
     evaluating_s: float = 0.0
+    #: The original design's evaluation (with ``results``; outside the budget), or None.
+    original_design: Optional[Dict[str, Any]] = None
     #: The GLODS fingerprint of the log (ids, points, values), as the CLI's and the page's.
     fingerprint: str = ""
     results: Optional[Dict[str, Any]] = field(default=None, repr=False)
@@ -249,10 +257,17 @@ def run_study(
             glods.set_budget(budget)
         weights = saved["weights"]
         created_ms = saved.get("created_ms")
+        original = saved.get("original_design")
     else:
         glods = Glods(config=config)
         weights, _ = ray.get(_reference_task.remote(source))
         created_ms = time.time() * 1000.0
+        original = None
+    # The original design's evaluation for the results record, beside the first batch.
+    original_x = railopt.design(source)["original_x"]
+    original_task = None
+    if results is not None and original is None:
+        original_task = _original_design_task.remote(source, weights, original_x)
     lines = _read_log(out_path) if (out_path is not None and saved is not None) else []
     log = None if out_path is None else _Log(out_path, fresh=saved is None)
 
@@ -261,7 +276,7 @@ def run_study(
             _write_atomic(
                 checkpoint_path,
                 json.dumps({"format": CHECKPOINT_FORMAT, "study_key": study_key, "weights": weights,
-                            "created_ms": created_ms, "state": glods.state()}),
+                            "created_ms": created_ms, "original_design": original, "state": glods.state()}),
             )
 
     # A resumed run: logged values the state does not have yet are told from the log.
@@ -314,8 +329,14 @@ def run_study(
         if log is not None:
             log.close()
 
-    elapsed = time.monotonic() - started
     evaluating = time.monotonic() - loop_started
+    if original_task is not None:
+        try:
+            original = ray.get(original_task)
+            store()
+        except Exception as error:  # the record is then without it; the run is complete
+            original = {"error": f"the original design could not be evaluated: {error}", "x": original_x, "f": "nan"}
+    elapsed = time.monotonic() - started
     evaluations = [by_id[i] for i in sorted(by_id)]
     run = StudyRun(
         evaluations=evaluations,
@@ -328,6 +349,7 @@ def run_study(
         elapsed_s=elapsed,
         evaluated_here=evaluated_here,
         evaluating_s=evaluating,
+        original_design=original,
         fingerprint=glods.fingerprint(),
     )
     if results is not None:
@@ -339,6 +361,7 @@ def run_study(
             glods_state=run.state,
             glods_config=config,
             lines=evaluations,
+            reference=original,
             finished=run.finished,
             finish_message=run.finish_message,
             workers=workers,
