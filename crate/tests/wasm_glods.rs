@@ -11,7 +11,7 @@
 //! `wasm-bindgen-test-runner`) must reproduce it through the JavaScript-facing API.
 
 /// Fingerprint of the native run of `CONFIG` (printed by the native test on mismatch).
-const NATIVE_FINGERPRINT: &str = "a9ed98f87da50df6";
+const NATIVE_FINGERPRINT: &str = "ace1bbfed0b1b554";
 
 const CONFIG: &str = r#"{"lower": [-5.0, 0.0], "upper": [10.0, 15.0], "budget": 150, "seed": 11,
     "search": "latin_hypercube", "search_points": 6, "poll": "rotated", "polling": {"mode": "complete"},

@@ -633,7 +633,12 @@ impl Glods {
         let all_points: Vec<Vec<f64>> =
             self.state.evaluations.iter().map(|r| r.y.clone()).collect();
         let tolerance = self.state.config.step_tolerance;
-        if !self.state.config.quadratic_trust_region {
+        // In one or two variables every other model step is the model's own minimiser (the
+        // plain model point): on rugged low-dimensional functions its long jumps find the basin
+        // sooner than trust-region steps held near the best point, which then refine it
+        // (docs/glods-benchmark.md: 2-variable problems solved by 100 and 300 evaluations).
+        let minimiser_turn = self.state.config.dimension() <= 2 && (used / every) % 2 == 0;
+        if !self.state.config.quadratic_trust_region || minimiser_turn {
             return quadratic::quadratic_model_point(
                 &points,
                 &values,
