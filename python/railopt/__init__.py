@@ -294,7 +294,7 @@ class Glods:
         config: Optional[Union[str, Mapping[str, Any]]] = None,
     ):
         if (study is None) == (config is None):
-            raise StudyError([("study", "give a study or a GLODS config, not both")])
+            raise StudyError([("study", "give either a study or a GLODS config")])
         if config is None:
             text = study_source(study).text
             config = _railopt.Glods.study_config(text, budget, poll_batch, poll_chunk, stop, tolerance)
