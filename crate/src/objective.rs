@@ -429,6 +429,39 @@ pub struct Evaluation {
     pub scenarios: Option<Vec<scenarios::ScenarioEvaluation>>,
 }
 
+impl Evaluation {
+    /// A derailed run's evaluation (eq. 18): f = DP = P = +∞, no CV table or performance index;
+    /// `penalty_weight` C and the speed as for a completed run.
+    pub fn derailed(
+        x: Vec<f64>,
+        nca: f64,
+        speed: f64,
+        penalty_weight: f64,
+        reason: String,
+        cost: RunCost,
+        linear_stability: Option<LinearStabilityCheck>,
+    ) -> Evaluation {
+        Evaluation {
+            x,
+            f: f64::INFINITY,
+            dp: f64::INFINITY,
+            nca,
+            speed,
+            penalty: f64::INFINITY,
+            penalty_weight,
+            performance: None,
+            cv_table: None,
+            derailed: true,
+            derailment_reason: Some(reason),
+            cost,
+            linear_stability,
+            comfort: None,
+            comfort_term: None,
+            scenarios: None,
+        }
+    }
+}
+
 /// One axis of one measurement point: EN 12299's a_P95 and Sperling's Wz.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AxisComfortFigures {
@@ -585,24 +618,9 @@ pub fn score_with_stability(
     }
     let c = penalty_weight(max_speed, speed);
     match outcome {
-        RunOutcome::Derailed { reason } => Ok(Evaluation {
-            x,
-            f: f64::INFINITY,
-            dp: f64::INFINITY,
-            nca,
-            speed,
-            penalty: f64::INFINITY,
-            penalty_weight: c,
-            performance: None,
-            cv_table: None,
-            derailed: true,
-            derailment_reason: Some(reason),
-            cost,
-            linear_stability,
-            comfort: None,
-            comfort_term: None,
-            scenarios: None,
-        }),
+        RunOutcome::Derailed { reason } => {
+            Ok(Evaluation::derailed(x, nca, speed, c, reason, cost, linear_stability))
+        }
         RunOutcome::Completed(table) => {
             for row in &table.rows {
                 for (j, cell) in [(1, &row.tangent), (2, &row.curve)] {

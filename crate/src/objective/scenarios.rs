@@ -99,24 +99,10 @@ pub fn combine(parts: Vec<ScenarioEvaluation>, settings: &ObjectiveSettings) -> 
             derailed.name,
             derailed.evaluation.derailment_reason.as_deref().unwrap_or("derailed")
         );
-        return Some(Evaluation {
-            x,
-            f: f64::INFINITY,
-            dp: f64::INFINITY,
-            nca,
-            speed,
-            penalty: f64::INFINITY,
-            penalty_weight: c,
-            performance: None,
-            cv_table: None,
-            derailed: true,
-            derailment_reason: Some(reason),
-            cost,
-            linear_stability,
-            comfort,
-            comfort_term: None,
-            scenarios: Some(parts),
-        });
+        let mut evaluation = Evaluation::derailed(x, nca, speed, c, reason, cost, linear_stability);
+        evaluation.comfort = comfort;
+        evaluation.scenarios = Some(parts);
+        return Some(evaluation);
     }
     let dp = weighted_mean(&parts, |e| e.dp);
     let performance = if parts.iter().all(|p| p.evaluation.performance.is_some()) {
