@@ -70,16 +70,7 @@ pub fn weights_from_case_cv(case_cv: JsValue) -> Result<String, JsError> {
     let cv: CaseCv =
         serde_json::from_str(&json).map_err(|e| JsError::new(&format!("case_cv: {e}")))?;
     let name = "reference design";
-    let table = match cv {
-        CaseCv::Completed { table } => table,
-        CaseCv::Derailed { derailment } => {
-            return Err(js_error(studies::StudiesError::ReferenceDerailed {
-                case: name.into(),
-                reason: derailment.reason,
-                distance_m: derailment.distance_m,
-            }))
-        }
-    };
+    let table = studies::weights::reference_table(cv, name).map_err(js_error)?;
     let weights = studies::weights::weights_of_table(&table, name).map_err(js_error)?;
     serde_json::to_string(&weights).map_err(js_error)
 }
@@ -117,16 +108,7 @@ impl SimulationRun {
     pub fn reference_weights(&self) -> Result<String, JsError> {
         let (cv, _, comfort) = self.cv()?;
         let name = "reference design";
-        let table = match cv {
-            CaseCv::Completed { table } => table,
-            CaseCv::Derailed { derailment } => {
-                return Err(js_error(studies::StudiesError::ReferenceDerailed {
-                    case: name.into(),
-                    reason: derailment.reason,
-                    distance_m: derailment.distance_m,
-                }))
-            }
-        };
+        let table = studies::weights::reference_table(cv, name).map_err(js_error)?;
         let mut weights = studies::weights::weights_of_table(&table, name).map_err(js_error)?;
         if studies::comfort_weight(&self.case) > 0.0 {
             let n_mv = comfort.map(|c| c.max_n_mv).ok_or_else(|| {
