@@ -21,7 +21,7 @@ use pyo3::types::PyBytes;
 use railopt::glods::{EvaluationResult, Glods, GlodsConfig, Polling, StopRule};
 use railopt::homologation::comfort::ComfortSettings;
 use railopt::simulate::{Scenario, Simulation, SimulationSettings};
-use railopt::studies::{CaseError, CaseOutcome, RunCase, SimulatedRun};
+use railopt::studies::simulated::TimedFileRun;
 use railopt::study::{self, FieldError, Study};
 use railopt::study_optimization::{
     evaluation_log_line, glods_config, ObjectiveWeights, StudyDesign, StudyObjective,
@@ -77,21 +77,8 @@ fn to_json<T: serde::Serialize>(py: Python<'_>, value: &T) -> PyResult<String> {
     serde_json::to_string(value).map_err(|e| simulation_error(py, format!("cannot write JSON: {e}")))
 }
 
-/// The vehicle simulation of the studies with measured-irregularity files read relative to
-/// `base` (the study file's directory), each run timed as `railopt` times it.
-struct Runner {
-    base: PathBuf,
-}
-
-impl RunCase for Runner {
-    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
-        let read_file = |name: &str| study::files::read_relative_to(&self.base, name);
-        let start = Instant::now();
-        let mut outcome = SimulatedRun::new(&read_file).run(study)?;
-        outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
-        Ok(outcome)
-    }
-}
+/// The runner of every study run: files relative to the study's directory, each run timed.
+type Runner = TimedFileRun;
 
 /// The paper's default study (JSON text).
 #[pyfunction]
@@ -191,7 +178,7 @@ impl Objective {
     #[pyo3(signature = (study_json, base_dir=String::new(), weights_json=None))]
     fn new(py: Python<'_>, study_json: &str, base_dir: String, weights_json: Option<&str>) -> PyResult<Objective> {
         let study = parse_study(py, study_json)?;
-        let runner = Runner { base: PathBuf::from(base_dir) };
+        let runner = Runner::in_dir(PathBuf::from(base_dir));
         let inner = match weights_json {
             Some(text) => {
                 let weights: ObjectiveWeights = serde_json::from_str(text).map_err(|e| field_error(py, "weights", e))?;

@@ -55,7 +55,7 @@ fn runs_of(
 #[pyo3(signature = (name, case_study_json, base_dir=String::new()))]
 fn run_case(py: Python<'_>, name: &str, case_study_json: &str, base_dir: String) -> PyResult<String> {
     let study = parse_study(py, case_study_json)?;
-    let runner = Runner { base: PathBuf::from(base_dir) };
+    let runner = Runner::in_dir(PathBuf::from(base_dir));
     let outcome = py
         .detach(|| -> Result<_, studies::StudiesError> {
             let outcome = runner

@@ -48,6 +48,39 @@ impl RunCase for SimulatedRun<'_> {
     }
 }
 
+/// The vehicle simulation of a study file: measured-irregularity files read relative to the
+/// study's directory ([`crate::study::files::read_relative_to`]) and each run's wall time
+/// measured — the runner of the `railopt` command line and of the Python package (native only:
+/// the page's workers time their runs themselves).
+#[cfg(not(target_arch = "wasm32"))]
+pub struct TimedFileRun {
+    base: std::path::PathBuf,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl TimedFileRun {
+    /// Files beside the study file at `study_path`.
+    pub fn for_study(study_path: &std::path::Path) -> TimedFileRun {
+        TimedFileRun::in_dir(study_path.parent().map(std::path::Path::to_path_buf).unwrap_or_default())
+    }
+
+    /// Files relative to the directory `base` (empty: the working directory).
+    pub fn in_dir(base: std::path::PathBuf) -> TimedFileRun {
+        TimedFileRun { base }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl RunCase for TimedFileRun {
+    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
+        let read_file = |name: &str| crate::study::files::read_relative_to(&self.base, name);
+        let start = std::time::Instant::now();
+        let mut outcome = SimulatedRun::new(&read_file).run(study)?;
+        outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
+        Ok(outcome)
+    }
+}
+
 /// A finished simulation as a case outcome: its recording, or the derailment it reported, and
 /// the integrator's cost (no wall time), and for a completed run its ride comfort at the
 /// `comfort` settings' points (None when it cannot be assessed, e.g. a run shorter than one

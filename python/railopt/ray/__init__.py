@@ -264,10 +264,11 @@ def run_study(
         created_ms = time.time() * 1000.0
         original = None
     # The original design's evaluation for the results record, beside the first batch.
-    original_x = railopt.design(source)["original_x"]
+    # The study's design (variables, original design) for the results record, read once.
+    study_design = railopt.design(source) if results is not None else None
     original_task = None
-    if results is not None and original is None:
-        original_task = _original_design_task.remote(source, weights, original_x)
+    if study_design is not None and original is None:
+        original_task = _original_design_task.remote(source, weights, study_design["original_x"])
     lines = _read_log(out_path) if (out_path is not None and saved is not None) else []
     log = None if out_path is None else _Log(out_path, fresh=saved is None)
 
@@ -335,7 +336,7 @@ def run_study(
             original = ray.get(original_task)
             store()
         except Exception as error:  # the record is then without it; the run is complete
-            original = {"error": f"the original design could not be evaluated: {error}", "x": original_x, "f": "nan"}
+            original = {"error": f"the original design could not be evaluated: {error}", "x": study_design["original_x"], "f": "nan"}
     elapsed = time.monotonic() - started
     evaluations = [by_id[i] for i in sorted(by_id)]
     run = StudyRun(
@@ -356,7 +357,7 @@ def run_study(
         objective_weights = json.loads(weights)
         run.results = study_record(
             study_text=source.text,
-            design=railopt.design(source),
+            design=study_design,
             weights=objective_weights.get("weights"),
             glods_state=run.state,
             glods_config=config,

@@ -1,13 +1,11 @@
 //! What the study commands (`screening`, `track-length`, `sensitivity`, `weights`) share:
 //! reading the study, parsing number lists, printing JSON, and the runner of the vehicle
-//! simulation behind `railopt::studies::RunCase` (with the wall time of each run measured here,
-//! since the library has no clock).
+//! simulation behind `railopt::studies::RunCase` (the library's `TimedFileRun`: files beside
+//! the study, each run timed).
 
-use railopt::studies::{CaseError, CaseOutcome, RunCase, SimulatedRun};
 use railopt::study::{self, Study};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
-use std::time::Instant;
 
 /// A command's failure: exit code (2 invalid input, 1 other) and message.
 pub type Failure = (u8, String);
@@ -57,28 +55,5 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
 }
 
 /// The vehicle simulation with the study's directory for measured-irregularity files, each run
-/// timed.
-pub struct CliRunner {
-    base: PathBuf,
-}
-
-impl CliRunner {
-    pub fn for_study(study_path: &Path) -> CliRunner {
-        CliRunner {
-            base: study_path
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default(),
-        }
-    }
-}
-
-impl RunCase for CliRunner {
-    fn run(&self, study: &Study) -> Result<CaseOutcome, CaseError> {
-        let read_file = |name: &str| railopt::study::files::read_relative_to(&self.base, name);
-        let start = Instant::now();
-        let mut outcome = SimulatedRun::new(&read_file).run(study)?;
-        outcome.cost.wall_time_s = Some(start.elapsed().as_secs_f64());
-        Ok(outcome)
-    }
-}
+/// timed (the library's runner, shared with the Python package).
+pub use railopt::studies::simulated::TimedFileRun as CliRunner;
