@@ -102,7 +102,12 @@ fn same_seed_same_evaluations_for_one_two_and_eight_workers() {
 
 /// Drives a run by hand: asks, tells results in reverse order, and every `pause_every` batches
 /// stores the state as JSON and restores it (once in the middle of a half-told batch).
-fn drive(config: GlodsConfig, pause_every: Option<u64>) -> Vec<(u64, u64, Vec<u64>, u64)> {
+fn drive(
+    config: GlodsConfig,
+    objective: fn(&[f64]) -> f64,
+    pause_every: Option<u64>,
+) -> (Vec<(u64, u64, Vec<u64>, u64)>, Vec<String>) {
+    let mut stored_states = Vec::new();
     let mut glods = Glods::new(config).expect("config");
     let mut batches = 0;
     loop {
@@ -115,7 +120,7 @@ fn drive(config: GlodsConfig, pause_every: Option<u64>) -> Vec<(u64, u64, Vec<u6
             .iter()
             .map(|p| EvaluationResult {
                 id: p.id,
-                f: problems::branin(&p.x),
+                f: objective(&p.x),
             })
             .collect();
         results.reverse();
@@ -126,6 +131,7 @@ fn drive(config: GlodsConfig, pause_every: Option<u64>) -> Vec<(u64, u64, Vec<u6
                 glods.tell(first).expect("tell first");
                 let stored = serde_json::to_string(&glods).expect("serialise");
                 glods = serde_json::from_str(&stored).expect("restore");
+                stored_states.push(stored);
                 // Asking again gives exactly the points still waiting.
                 let again = glods.ask();
                 assert_eq!(again.points.len(), rest.len(), "re-ask after restore");
@@ -135,12 +141,13 @@ fn drive(config: GlodsConfig, pause_every: Option<u64>) -> Vec<(u64, u64, Vec<u6
         }
         if let Some(every) = pause_every {
             if batches % every == 1 {
-                glods =
-                    Glods::from_state_json(&glods.state_json()).expect("restore from state_json");
+                let stored = glods.state_json();
+                glods = Glods::from_state_json(&stored).expect("restore from state_json");
+                stored_states.push(stored);
             }
         }
     }
-    log_of(glods.evaluations())
+    (log_of(glods.evaluations()), stored_states)
 }
 
 #[test]
@@ -151,8 +158,8 @@ fn paused_stored_and_resumed_run_continues_identically() {
     config.search = SearchStrategy::Halton;
     config.poll = PollDirections::Rotated;
     config.step_tolerance = 1e-7;
-    let straight = drive(config.clone(), None);
-    let resumed = drive(config, Some(3));
+    let (straight, _) = drive(config.clone(), problems::branin, None);
+    let (resumed, _) = drive(config, problems::branin, Some(3));
     assert_eq!(straight.len(), 200);
     for (k, (a, b)) in straight.iter().zip(&resumed).enumerate() {
         assert_eq!(
@@ -161,6 +168,25 @@ fn paused_stored_and_resumed_run_continues_identically() {
         );
     }
     assert_eq!(straight.len(), resumed.len());
+}
+
+/// In five or more variables the trust-region step keeps the least-change model's Hessian in
+/// the state (`quadratic_hessian`); a run stored and restored while it is in use continues as
+/// the uninterrupted run (Rosenbrock in 5 variables: 21 points determine a full quadratic, so
+/// the least-change model acts over the first 21 evaluations).
+#[test]
+fn paused_run_in_five_variables_keeps_the_least_change_model() {
+    let mut config = GlodsConfig::new(vec![-2.0; 5], vec![2.0; 5]);
+    config.budget = 120;
+    config.seed = 3;
+    let (straight, _) = drive(config.clone(), problems::rosenbrock, None);
+    let (resumed, states) = drive(config, problems::rosenbrock, Some(2));
+    assert!(
+        states.iter().any(|s| s.contains("\"quadratic_hessian\"")),
+        "no stored state held the model's Hessian"
+    );
+    assert_eq!(straight.len(), 120);
+    assert_eq!(straight, resumed);
 }
 
 #[test]

@@ -13,7 +13,9 @@
 //! Between iterations, every `quadratic_model_every` evaluations, the quadratic model's
 //! minimiser is evaluated (`BatchKind::Quadratic`, merged like a search point): by default a
 //! trust-region step whose radius follows the achieved/predicted decrease, or a geometry
-//! point when the model predicts none (`quadratic_due`, `update_trust_region`); the search
+//! point when the model predicts none (`quadratic_due`, `update_trust_region`); in five or more
+//! variables its model keeps the previous one's curvature (the least-change model,
+//! `trust_region_step`) until the points determine a full quadratic; the search
 //! step puts the RBF surrogate's proposals first (`search_step_points`). With the budget rule
 //! the run does not end when every active point has converged: the search step runs instead.
 //!
@@ -232,6 +234,10 @@ pub struct GlodsState {
     /// Geometry points proposed (cycles their direction).
     #[serde(default)]
     quadratic_geometry: u64,
+    /// The Hessian of the last least-change model (normalised coordinates, units of f; n × n,
+    /// row major; empty before the first or in fewer than five variables).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    quadratic_hessian: Vec<f64>,
 }
 
 /// The GLODS optimiser. Serialises to its full state (`serde_json::to_string(&glods)`), and
@@ -323,6 +329,7 @@ impl Glods {
             quadratic_at: 0,
             quadratic_radius: 0.0,
             quadratic_trial: None,
+            quadratic_hessian: Vec::new(),
             quadratic_geometry: 0,
         };
         Ok(Glods {
@@ -652,10 +659,7 @@ impl Glods {
             self.state.quadratic_radius = self.state.config.initial_step;
         }
         let radius = self.state.quadratic_radius;
-        // Points closer than this to an evaluated one teach the model nothing new.
-        let separation = 0.01 * tolerance.min(radius);
-        let proposal =
-            quadratic::trust_region_point(&points, &values, best, radius, &all_points, separation);
+        let proposal = self.trust_region_step(&points, &values, best, radius, &all_points);
         let Some((y, predicted)) = proposal else {
             return Some(vec![self.geometry_point(&points[best], values[best])]);
         };
@@ -665,6 +669,54 @@ impl Glods {
         });
         Some(vec![y])
     }
+
+    /// The trust-region step of radius `radius` from the best point with its predicted
+    /// decrease. In five or more variables, while the points do not yet determine a full
+    /// quadratic, the model is the least-change one through the 3n + 1 nearest points (its
+    /// Hessian kept for the next step, as NEWUOA/BOBYQA keep theirs); otherwise the regression
+    /// or least-Frobenius model of `quadratic::trust_region_point`. Measured on the peer
+    /// benchmark (docs/glods-benchmark.md): problems solved by 300 evaluations 83.3 → 85.3.
+    fn trust_region_step(
+        &mut self,
+        points: &[Vec<f64>],
+        values: &[f64],
+        best: usize,
+        radius: f64,
+        all_points: &[Vec<f64>],
+    ) -> Option<(Vec<f64>, f64)> {
+        let n = self.state.config.dimension();
+        // Points closer than this to an evaluated one teach the model nothing new.
+        let separation = 0.01 * self.state.config.step_tolerance.min(radius);
+        if n < Self::LEAST_CHANGE_MIN_DIMENSION || points.len() > quadratic::coefficient_count(n)
+        {
+            return quadratic::trust_region_point(
+                points,
+                values,
+                best,
+                radius,
+                all_points,
+                separation,
+            );
+        }
+        let (y, predicted, hessian) = quadratic::least_change_point(
+            points,
+            values,
+            best,
+            3 * n + 1,
+            &self.state.quadratic_hessian,
+            radius,
+            all_points,
+            separation,
+        )?;
+        // The state is JSON: a Hessian that overflowed is dropped rather than stored.
+        if hessian.iter().all(|h| h.is_finite()) {
+            self.state.quadratic_hessian = hessian;
+        }
+        Some((y, predicted))
+    }
+
+    /// The least-change model is used from this many variables on (`trust_region_step`).
+    const LEAST_CHANGE_MIN_DIMENSION: usize = 5;
 
     /// When the model predicts no decrease (or only at an evaluated point), a point that
     /// improves its geometry: the best point moved by the trust radius along the next of the

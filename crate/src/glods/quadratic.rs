@@ -11,6 +11,12 @@
 //! Hessian (Conn, Scheinberg & Vicente §5.3, the models of Powell's NEWUOA and BOBYQA), so it
 //! acts before a full quadratic is determined; the optimiser adapts the radius.
 //!
+//! The least-change form (`least_change_point`) is the model of Powell's NEWUOA and BOBYQA
+//! proper: it interpolates the m nearest points with the Hessian that differs least from the
+//! previous model's, so curvature learnt from earlier points is kept while too few points
+//! exist for a full quadratic (Powell, *Math. Program.* 100 (2004) 183–215; the optimiser uses
+//! it in five or more variables, m = 3n + 1).
+//!
 //! Decisions: the 2p nearest points (p = (n+1)(n+2)/2 coefficients) with a ridge of 1e-10 of
 //! the normal matrix's mean diagonal; the minimiser is the Newton point when H is positive
 //! definite, projected into the region, refined by compass search on q; only +, ×, / and √
@@ -93,6 +99,33 @@ pub fn trust_region_point(
     fit.minimise(trust_radius, all_points, min_distance)
 }
 
+/// The trust-region step of the least-change model from `points[best]`: the quadratic through
+/// the `count` points nearest the best (at least n + 2, at most p) whose Hessian differs least
+/// in Frobenius norm from `prior` (n × n, row major, normalised coordinates and units of f;
+/// empty for none), minimised within `|y − y*|∞ ≤ trust_radius` and the box as
+/// [`trust_region_point`] does. Returns the step, the decrease the model predicts and the
+/// model's Hessian (the next prior); None as [`trust_region_point`].
+pub fn least_change_point(
+    points: &[Vec<f64>],
+    values: &[f64],
+    best: usize,
+    count: usize,
+    prior: &[f64],
+    trust_radius: f64,
+    all_points: &[Vec<f64>],
+    min_distance: f64,
+) -> Option<(Vec<f64>, f64, Vec<f64>)> {
+    let n = points.get(best)?.len();
+    if points.len() < n + 2 {
+        return None;
+    }
+    let count = count.clamp(n + 2, coefficient_count(n));
+    let fit = Fit::least_change(points, values, best, count, prior)?;
+    let hessian = fit.hessian();
+    let (y, predicted) = fit.minimise(trust_radius, all_points, min_distance)?;
+    Some((y, predicted, hessian))
+}
+
 /// A quadratic fitted around the best point, in s = (y − y*)/radius and f' = (f − f*)/spread.
 struct Fit {
     model: Quadratic,
@@ -103,61 +136,69 @@ struct Fit {
 
 impl Fit {
     fn new(points: &[Vec<f64>], values: &[f64], best: usize) -> Option<Fit> {
-        let centre = points.get(best)?.clone();
-        let n = centre.len();
-        let p = coefficient_count(n);
-        let mut order: Vec<usize> = (0..points.len()).collect();
-        let distances: Vec<f64> = points
-            .iter()
-            .map(|y| squared_distance(y, &centre))
-            .collect();
-        order.sort_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)));
-        order.truncate((2 * p).min(points.len()));
-        let radius = order
-            .iter()
-            .map(|&i| distances[i])
-            .fold(0.0, f64::max)
-            .sqrt();
-        if !(radius > 0.0) {
-            return None;
-        }
-        // Values relative to the best, scaled by their spread, so the ridge is scale-free.
-        let f_best = values[best];
-        let spread = order
-            .iter()
-            .map(|&i| (values[i] - f_best).abs())
-            .fold(0.0, f64::max);
-        if !(spread > 0.0 && spread.is_finite()) {
-            return None;
-        }
-        let scaled: Vec<Vec<f64>> = order
-            .iter()
-            .map(|&i| {
-                points[i]
-                    .iter()
-                    .zip(&centre)
-                    .map(|(y, c)| (y - c) / radius)
-                    .collect()
-            })
-            .collect();
-        let targets: Vec<f64> = order
-            .iter()
-            .map(|&i| (values[i] - f_best) / spread)
-            .collect();
-        let coefficients = if order.len() > p {
-            regression(&scaled, &targets, p)?
+        let p = coefficient_count(points.get(best)?.len());
+        let near = Neighbourhood::new(points, values, best, 2 * p)?;
+        let coefficients = if near.scaled.len() > p {
+            regression(&near.scaled, &near.targets, p)?
         } else {
-            least_frobenius_interpolation(&scaled, &targets)?
+            least_frobenius_interpolation(&near.scaled, &near.targets)?
         };
-        if coefficients.iter().any(|c| !c.is_finite()) {
-            return None;
+        near.into_fit(coefficients)
+    }
+
+    /// The least-change model through the `count` nearest points (n + 2 ≤ count ≤ p): the
+    /// least-Frobenius interpolation of what the prior quadratic ½ sᵀ H₀ s leaves, plus H₀.
+    fn least_change(
+        points: &[Vec<f64>],
+        values: &[f64],
+        best: usize,
+        count: usize,
+        prior: &[f64],
+    ) -> Option<Fit> {
+        let n = points.get(best)?.len();
+        let mut near = Neighbourhood::new(points, values, best, count)?;
+        // The prior in the model's coordinates: s = (y − y*)/radius, f' = (f − f*)/spread.
+        let scale = near.radius * near.radius / near.spread;
+        let prior: Vec<f64> = if prior.len() == n * n {
+            prior.iter().map(|h| h * scale).collect()
+        } else {
+            vec![0.0; n * n]
+        };
+        for (s, target) in near.scaled.iter().zip(near.targets.iter_mut()) {
+            let mut curvature = 0.0;
+            for k in 0..n {
+                for l in 0..n {
+                    curvature += s[k] * prior[k * n + l] * s[l];
+                }
+            }
+            *target -= 0.5 * curvature;
         }
-        Some(Fit {
-            model: Quadratic { coefficients },
-            centre,
-            radius,
-            spread,
-        })
+        let mut coefficients = least_frobenius_interpolation(&near.scaled, &near.targets)?;
+        let mut index = n + 1;
+        for k in 0..n {
+            for l in k..n {
+                coefficients[index] += prior[k * n + l];
+                index += 1;
+            }
+        }
+        near.into_fit(coefficients)
+    }
+
+    /// The model's Hessian in normalised coordinates and units of f (n × n, row major).
+    fn hessian(&self) -> Vec<f64> {
+        let n = self.centre.len();
+        let scale = self.spread / (self.radius * self.radius);
+        let mut hessian = vec![0.0; n * n];
+        let mut index = n + 1;
+        for k in 0..n {
+            for l in k..n {
+                let h = self.model.coefficients[index] * scale;
+                hessian[k * n + l] = h;
+                hessian[l * n + k] = h;
+                index += 1;
+            }
+        }
+        hessian
     }
 
     /// The model's minimiser within `|y − y*|∞ ≤ half_width` and the box; with its predicted
@@ -237,6 +278,79 @@ impl Fit {
             .fold(f64::INFINITY, f64::min)
             .sqrt();
         (nearest >= min_distance).then_some((y, (q_origin - q) * self.spread))
+    }
+}
+
+/// The points nearest the best, scaled for fitting: s = (y − y*)/radius with radius the
+/// distance of the farthest, f' = (f − f*)/spread (values relative to the best, scaled by their
+/// spread, so the ridge is scale-free).
+struct Neighbourhood {
+    centre: Vec<f64>,
+    radius: f64,
+    spread: f64,
+    scaled: Vec<Vec<f64>>,
+    targets: Vec<f64>,
+}
+
+impl Neighbourhood {
+    fn new(points: &[Vec<f64>], values: &[f64], best: usize, count: usize) -> Option<Self> {
+        let centre = points.get(best)?.clone();
+        let mut order: Vec<usize> = (0..points.len()).collect();
+        let distances: Vec<f64> = points
+            .iter()
+            .map(|y| squared_distance(y, &centre))
+            .collect();
+        order.sort_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)));
+        order.truncate(count.min(points.len()));
+        let radius = order
+            .iter()
+            .map(|&i| distances[i])
+            .fold(0.0, f64::max)
+            .sqrt();
+        if !(radius > 0.0) {
+            return None;
+        }
+        let f_best = values[best];
+        let spread = order
+            .iter()
+            .map(|&i| (values[i] - f_best).abs())
+            .fold(0.0, f64::max);
+        if !(spread > 0.0 && spread.is_finite()) {
+            return None;
+        }
+        let scaled = order
+            .iter()
+            .map(|&i| {
+                points[i]
+                    .iter()
+                    .zip(&centre)
+                    .map(|(y, c)| (y - c) / radius)
+                    .collect()
+            })
+            .collect();
+        let targets = order
+            .iter()
+            .map(|&i| (values[i] - f_best) / spread)
+            .collect();
+        Some(Neighbourhood {
+            centre,
+            radius,
+            spread,
+            scaled,
+            targets,
+        })
+    }
+
+    fn into_fit(self, coefficients: Vec<f64>) -> Option<Fit> {
+        if coefficients.iter().any(|c| !c.is_finite()) {
+            return None;
+        }
+        Some(Fit {
+            model: Quadratic { coefficients },
+            centre: self.centre,
+            radius: self.radius,
+            spread: self.spread,
+        })
     }
 }
 
@@ -426,6 +540,123 @@ mod tests {
                 assert!((q - f).abs() < 1e-9, "m = {m}: q = {q}, f = {f}");
             }
         }
+    }
+
+    /// A rotated, ill-conditioned bowl in five variables, f = 7 + ½ (y − m)ᵀ H (y − m), with
+    /// H = Σ_k w_k v_k v_kᵀ for orthonormal v_k (a Householder reflection of the axes).
+    fn rotated_bowl_5d() -> (Vec<f64>, Vec<f64>) {
+        let n = 5;
+        let minimum = vec![0.31, 0.62, 0.47, 0.55, 0.38];
+        let weights = [1.0, 4.0, 20.0, 90.0, 400.0];
+        let u: Vec<f64> = {
+            let raw = [1.0, -2.0, 0.5, 1.5, -1.0];
+            let norm = raw.iter().map(|v| v * v).sum::<f64>().sqrt();
+            raw.iter().map(|v| v / norm).collect()
+        };
+        let mut hessian = vec![0.0; n * n];
+        for k in 0..n {
+            // v_k = e_k − 2 u_k u (column k of the reflection I − 2 u uᵀ).
+            let v: Vec<f64> = (0..n)
+                .map(|i| f64::from(u8::from(i == k)) - 2.0 * u[k] * u[i])
+                .collect();
+            for i in 0..n {
+                for j in 0..n {
+                    hessian[i * n + j] += weights[k] * v[i] * v[j];
+                }
+            }
+        }
+        (minimum, hessian)
+    }
+
+    fn bowl_value(y: &[f64], minimum: &[f64], hessian: &[f64]) -> f64 {
+        let n = y.len();
+        let d: Vec<f64> = y.iter().zip(minimum).map(|(a, b)| a - b).collect();
+        let mut q = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                q += d[i] * hessian[i * n + j] * d[j];
+            }
+        }
+        7.0 + 0.5 * q
+    }
+
+    /// A quadratic with Hessian H₀ is interpolated by c + gᵀs + ½ sᵀH₀s, so with H₀ as the
+    /// prior the least change is none: from only n + 2 points the model is the function
+    /// itself, its step (radius large enough) the minimum, its predicted decrease the actual
+    /// one and its Hessian H₀ (Powell 2004, the least-change property). The least-Frobenius
+    /// model of the same points, with no prior, misses the minimum.
+    #[test]
+    fn the_least_change_model_with_the_true_hessian_as_prior_is_exact_from_n_plus_2_points() {
+        let (minimum, hessian) = rotated_bowl_5d();
+        let mut state = 2024u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<Vec<f64>> = (0..7)
+            .map(|_| (0..5).map(|_| 0.2 + 0.6 * next()).collect())
+            .collect();
+        let values: Vec<f64> = points
+            .iter()
+            .map(|y| bowl_value(y, &minimum, &hessian))
+            .collect();
+        let best = (0..values.len())
+            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap();
+        let (y, predicted, model_hessian) =
+            least_change_point(&points, &values, best, 7, &hessian, 1.0, &points, 1e-9)
+                .expect("a step");
+        for (a, b) in y.iter().zip(&minimum) {
+            assert!((a - b).abs() < 1e-8, "step {y:?}, minimum {minimum:?}");
+        }
+        let decrease = values[best] - bowl_value(&y, &minimum, &hessian);
+        assert!(
+            (predicted - decrease).abs() < 1e-8 * decrease,
+            "predicted {predicted}, actual {decrease}"
+        );
+        for (a, b) in model_hessian.iter().zip(&hessian) {
+            assert!((a - b).abs() < 1e-7 * 400.0, "Hessian {model_hessian:?}");
+        }
+        let (plain, _) =
+            trust_region_point(&points, &values, best, 1.0, &points, 1e-9).expect("a step");
+        let miss = plain
+            .iter()
+            .zip(&minimum)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(miss > 1e-2, "least-Frobenius step {plain:?}");
+    }
+
+    /// With no prior the least-change model is the least-Frobenius one: through the same
+    /// points both give the same step, bit for bit.
+    #[test]
+    fn without_a_prior_the_least_change_step_is_the_least_frobenius_step() {
+        let (minimum, hessian) = rotated_bowl_5d();
+        let mut state = 77u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<Vec<f64>> = (0..12)
+            .map(|_| (0..5).map(|_| 0.4 + 0.2 * next()).collect())
+            .collect();
+        let values: Vec<f64> = points
+            .iter()
+            .map(|y| bowl_value(y, &minimum, &hessian))
+            .collect();
+        let best = (0..values.len())
+            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap();
+        let (a, pa, _) = least_change_point(&points, &values, best, 12, &[], 0.05, &points, 1e-9)
+            .expect("a step");
+        let (b, pb) =
+            trust_region_point(&points, &values, best, 0.05, &points, 1e-9).expect("a step");
+        assert_eq!(a, b);
+        assert_eq!(pa.to_bits(), pb.to_bits());
     }
 
     /// The step stays inside the trust region (∞-norm) and the box.
