@@ -9,8 +9,8 @@
 //!   solvers (scripts/bench_glods.py) evaluate exactly the same functions;
 //! - `--parallel`: evaluations and rounds (wall time in evaluations) that W workers spend to
 //!   reach the same result when batches poll several centres (`min_poll_batch` = W);
-//! - `--model-timing`: the time one surrogate search step (RBF fit and proposals) and one
-//!   quadratic-model point take with 100, 300 and 1 000 evaluated points in 4 and 10
+//! - `--model-timing`: the time one surrogate search step (RBF fit and proposals), one
+//!   quadratic-model point and one least-change trust-region step (3n + 1 points) take with 100, 300 and 1 000 evaluated points in 4 and 10
 //!   variables (median of 7).
 //!
 //! The solved criterion f ≤ f_L + τ (f_0 − f_L), τ = 1e-5, is applied by the script, since f_L
@@ -340,8 +340,8 @@ fn model_timing() -> ExitCode {
     use rand_core::{RngCore, SeedableRng};
     use railopt::glods::{quadratic, surrogate};
     use std::time::Instant;
-    println!("| variables | evaluated points | RBF search step (ms) | quadratic model point (ms) |");
-    println!("|---:|---:|---:|---:|");
+    println!("| variables | evaluated points | RBF search step (ms) | quadratic model point (ms) | least-change step (ms) |");
+    println!("|---:|---:|---:|---:|---:|");
     for n in [4usize, 10] {
         for count in [100usize, 300, 1000] {
             let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -357,6 +357,7 @@ fn model_timing() -> ExitCode {
                 .unwrap_or(0);
             let mut rbf = Vec::new();
             let mut quad = Vec::new();
+            let mut least_change = Vec::new();
             for repeat in 0..7u64 {
                 let input = surrogate::SurrogateInput {
                     points: &points,
@@ -374,13 +375,23 @@ fn model_timing() -> ExitCode {
                 let start = Instant::now();
                 let point = quadratic::quadratic_model_point(&points, &values, best, &points, 1e-3);
                 quad.push(start.elapsed().as_secs_f64() * 1e3);
-                std::hint::black_box((proposals, point));
+                let start = Instant::now();
+                let step = quadratic::least_change_point(
+                    &points, &values, best, 3 * n + 1, &[], 0.05, &points, 1e-3,
+                );
+                least_change.push(start.elapsed().as_secs_f64() * 1e3);
+                std::hint::black_box((proposals, point, step));
             }
             let median = |v: &mut Vec<f64>| {
                 v.sort_by(f64::total_cmp);
                 v[v.len() / 2]
             };
-            println!("| {n} | {count} | {:.1} | {:.1} |", median(&mut rbf), median(&mut quad));
+            println!(
+                "| {n} | {count} | {:.1} | {:.1} | {:.2} |",
+                median(&mut rbf),
+                median(&mut quad),
+                median(&mut least_change)
+            );
         }
     }
     ExitCode::SUCCESS
