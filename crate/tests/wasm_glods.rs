@@ -7,7 +7,9 @@
 //! budget rule (searching on after convergence), failed evaluations where x1 > 4, a pause
 //! and resume halfway — and compare the FNV-1a
 //! fingerprint of the evaluation log (ids, points and values bit for bit) with the one
-//! below. The native test pins the fingerprint of the native run; the wasm test (Node,
+//! below. A second run, Rosenbrock in 5 variables with the default settings, exercises the
+//! least-change model of the trust-region step (its Hessian carried in the state across the
+//! pause). The native test pins the fingerprint of each native run; the wasm test (Node,
 //! `wasm-bindgen-test-runner`) must reproduce it through the JavaScript-facing API.
 
 /// Fingerprint of the native run of `CONFIG` (printed by the native test on mismatch).
@@ -25,6 +27,64 @@ fn objective(x: &[f64]) -> f64 {
     } else {
         railopt::glods::problems::branin(x)
     }
+}
+
+/// Fingerprint of the native 5-variable run of `CONFIG_5D`.
+const NATIVE_FINGERPRINT_5D: &str = "2f1433d163d893a2";
+
+/// The defaults of `GlodsConfig::new` (a stored configuration must name the budget rule and the
+/// model steps), budget 120, seed 3: 21 points determine a full quadratic in 5 variables, so
+/// the least-change model acts over the first 21 evaluations.
+const CONFIG_5D: &str = r#"{"lower": [-2.0, -2.0, -2.0, -2.0, -2.0], "upper": [2.0, 2.0, 2.0, 2.0, 2.0],
+    "budget": 120, "seed": 3, "stop": "budget", "surrogate": "rbf", "quadratic_model_every": 4,
+    "quadratic_trust_region": true}"#;
+
+fn objective_5d(x: &[f64]) -> f64 {
+    railopt::glods::problems::rosenbrock(x)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn native_run_in_five_variables_matches_the_pinned_fingerprint() {
+    use railopt::glods::{EvaluationResult, Glods, GlodsConfig};
+    let config: GlodsConfig = serde_json::from_str(CONFIG_5D).expect("config");
+    let mut defaults = GlodsConfig::new(vec![-2.0; 5], vec![2.0; 5]);
+    defaults.budget = 120;
+    defaults.seed = 3;
+    assert_eq!(config, defaults, "CONFIG_5D must be the default settings");
+    let mut glods = Glods::new(config).expect("valid");
+    let mut paused = false;
+    loop {
+        let batch = glods.ask();
+        if batch.points.is_empty() {
+            break;
+        }
+        let results: Vec<EvaluationResult> = batch
+            .points
+            .iter()
+            .map(|p| EvaluationResult {
+                id: p.id,
+                f: objective_5d(&p.x),
+            })
+            .collect();
+        glods.tell(&results).expect("tell");
+        // Pause once, as soon as the state carries the least-change model.
+        let state = glods.state_json();
+        if !paused && state.contains("\"quadratic_hessian\"") {
+            paused = true;
+            glods = Glods::from_state_json(&state).expect("resume");
+        }
+    }
+    assert!(paused, "the run must pause while the least-change model is in use");
+    assert_eq!(glods.evaluations_used(), 120);
+    let fingerprint = format!(
+        "{:016x}",
+        railopt::glods::optimizer::fingerprint(glods.evaluations())
+    );
+    assert_eq!(
+        fingerprint, NATIVE_FINGERPRINT_5D,
+        "native fingerprint {fingerprint}, pinned {NATIVE_FINGERPRINT_5D}"
+    );
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -142,6 +202,49 @@ mod wasm {
         assert_eq!(
             fingerprint, NATIVE_FINGERPRINT,
             "wasm fingerprint {fingerprint}, native {NATIVE_FINGERPRINT}"
+        );
+    }
+
+    #[wasm_bindgen_test]
+    fn facade_reproduces_the_native_evaluations_in_five_variables() {
+        let mut optimizer = GlodsOptimizer::new(CONFIG_5D)
+            .map_err(JsValue::from)
+            .expect("config");
+        let mut paused = false;
+        loop {
+            let asked: AskedBatch = serde_wasm_bindgen::from_value(
+                optimizer.ask().map_err(JsValue::from).expect("ask"),
+            )
+            .expect("batch shape");
+            if asked.points.is_empty() {
+                break;
+            }
+            let told: Vec<Told> = asked
+                .points
+                .iter()
+                .map(|p| Told {
+                    id: p.id,
+                    f: Some(objective_5d(&p.x)),
+                })
+                .collect();
+            optimizer
+                .tell(serde_wasm_bindgen::to_value(&told).expect("values"))
+                .map_err(JsValue::from)
+                .expect("tell");
+            let state = optimizer.state_json();
+            if !paused && state.contains("\"quadratic_hessian\"") {
+                paused = true;
+                optimizer = GlodsOptimizer::from_state_json(&state)
+                    .map_err(JsValue::from)
+                    .expect("resume");
+            }
+        }
+        assert!(paused, "the run must pause while the least-change model is in use");
+        assert_eq!(optimizer.evaluations_used(), 120);
+        let fingerprint = optimizer.fingerprint();
+        assert_eq!(
+            fingerprint, NATIVE_FINGERPRINT_5D,
+            "wasm fingerprint {fingerprint}, native {NATIVE_FINGERPRINT_5D}"
         );
     }
 
