@@ -438,6 +438,27 @@ fn newton_point(coefficients: &[f64], n: usize) -> Option<Vec<f64>> {
 mod tests {
     use super::*;
 
+    /// `count` points in n variables, uniform in [low, low + width)^n (a seeded LCG).
+    fn scattered_points(seed: u64, count: usize, n: usize, low: f64, width: f64) -> Vec<Vec<f64>> {
+        let mut state = seed;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..count)
+            .map(|_| (0..n).map(|_| low + width * next()).collect())
+            .collect()
+    }
+
+    /// The index of the least value (the first of equal ones).
+    fn least(values: &[f64]) -> usize {
+        (0..values.len())
+            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .expect("values")
+    }
+
     /// On a non-separable quadratic (a rotated, ill-conditioned bowl with its minimum at
     /// (0.3, 0.7, 0.45)), sampled at 2p scattered points, the model is exact and its
     /// minimiser is the bowl's minimum to rounding.
@@ -450,21 +471,9 @@ mod tests {
                 + (d[0] - d[1]).powi(2)
                 + 3.0 * (d[2] - 0.5 * d[0]).powi(2)
         };
-        let mut points = Vec::new();
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for _ in 0..20 {
-            points.push(vec![next(), next(), next()]);
-        }
+        let points = scattered_points(12345, 20, 3, 0.0, 1.0);
         let values: Vec<f64> = points.iter().map(|y| bowl(y)).collect();
-        let best = (0..values.len())
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap();
+        let best = least(&values);
         let y =
             quadratic_model_point(&points, &values, best, &points, 1e-6).expect("a model point");
         for (a, b) in y.iter().zip(&minimum) {
@@ -501,9 +510,7 @@ mod tests {
             }
         }
         let values: Vec<f64> = points.iter().map(|y| bowl(y)).collect();
-        let best = (0..values.len())
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap();
+        let best = least(&values);
         let (y, predicted) =
             trust_region_point(&points, &values, best, 0.5, &points, 1e-9).expect("a step");
         for (a, b) in y.iter().zip(&minimum) {
@@ -588,23 +595,12 @@ mod tests {
     #[test]
     fn the_least_change_model_with_the_true_hessian_as_prior_is_exact_from_n_plus_2_points() {
         let (minimum, hessian) = rotated_bowl_5d();
-        let mut state = 2024u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let points: Vec<Vec<f64>> = (0..7)
-            .map(|_| (0..5).map(|_| 0.2 + 0.6 * next()).collect())
-            .collect();
+        let points = scattered_points(2024, 7, 5, 0.2, 0.6);
         let values: Vec<f64> = points
             .iter()
             .map(|y| bowl_value(y, &minimum, &hessian))
             .collect();
-        let best = (0..values.len())
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap();
+        let best = least(&values);
         let (y, predicted, model_hessian) =
             least_change_point(&points, &values, best, 7, &hessian, 1.0, &points, 1e-9)
                 .expect("a step");
@@ -634,23 +630,12 @@ mod tests {
     #[test]
     fn without_a_prior_the_least_change_step_is_the_least_frobenius_step() {
         let (minimum, hessian) = rotated_bowl_5d();
-        let mut state = 77u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let points: Vec<Vec<f64>> = (0..12)
-            .map(|_| (0..5).map(|_| 0.4 + 0.2 * next()).collect())
-            .collect();
+        let points = scattered_points(77, 12, 5, 0.4, 0.2);
         let values: Vec<f64> = points
             .iter()
             .map(|y| bowl_value(y, &minimum, &hessian))
             .collect();
-        let best = (0..values.len())
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap();
+        let best = least(&values);
         let (a, pa, _) = least_change_point(&points, &values, best, 12, &[], 0.05, &points, 1e-9)
             .expect("a step");
         let (b, pb) =
@@ -672,9 +657,7 @@ mod tests {
             vec![0.3, 0.45],
         ];
         let values: Vec<f64> = points.iter().map(|y| bowl(y)).collect();
-        let best = (0..values.len())
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap();
+        let best = least(&values);
         let radius = 0.02;
         let (y, predicted) =
             trust_region_point(&points, &values, best, radius, &points, 1e-9).expect("a step");
