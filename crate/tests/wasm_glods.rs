@@ -43,57 +43,28 @@ fn objective_5d(x: &[f64]) -> f64 {
     railopt::glods::problems::rosenbrock(x)
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-#[test]
-fn native_run_in_five_variables_matches_the_pinned_fingerprint() {
-    use railopt::glods::{EvaluationResult, Glods, GlodsConfig};
-    let config: GlodsConfig = serde_json::from_str(CONFIG_5D).expect("config");
-    let mut defaults = GlodsConfig::new(vec![-2.0; 5], vec![2.0; 5]);
-    defaults.budget = 120;
-    defaults.seed = 3;
-    assert_eq!(config, defaults, "CONFIG_5D must be the default settings");
-    let mut glods = Glods::new(config).expect("valid");
-    let mut paused = false;
-    loop {
-        let batch = glods.ask();
-        if batch.points.is_empty() {
-            break;
-        }
-        let results: Vec<EvaluationResult> = batch
-            .points
-            .iter()
-            .map(|p| EvaluationResult {
-                id: p.id,
-                f: objective_5d(&p.x),
-            })
-            .collect();
-        glods.tell(&results).expect("tell");
-        // Pause once, as soon as the state carries the least-change model.
-        let state = glods.state_json();
-        if !paused && state.contains("\"quadratic_hessian\"") {
-            paused = true;
-            glods = Glods::from_state_json(&state).expect("resume");
-        }
-    }
-    assert!(paused, "the run must pause while the least-change model is in use");
-    assert_eq!(glods.evaluations_used(), 120);
-    let fingerprint = format!(
-        "{:016x}",
-        railopt::glods::optimizer::fingerprint(glods.evaluations())
-    );
-    assert_eq!(
-        fingerprint, NATIVE_FINGERPRINT_5D,
-        "native fingerprint {fingerprint}, pinned {NATIVE_FINGERPRINT_5D}"
-    );
+/// When a run pauses (stores its state as JSON and restores it), once: the Branin run after
+/// its 10th batch, the 5-variable run as soon as the state carries the least-change model.
+fn pause_after_ten_batches(batches: usize, _state: &str) -> bool {
+    batches == 10
 }
 
+fn pause_with_the_least_change_model(_batches: usize, state: &str) -> bool {
+    state.contains("\"quadratic_hessian\"")
+}
+
+/// Drives the native optimiser to its end, pausing once where `pause` says; the optimiser and
+/// whether it paused.
 #[cfg(not(target_arch = "wasm32"))]
-#[test]
-fn native_run_matches_the_pinned_fingerprint() {
+fn native_run(
+    config: &str,
+    objective: fn(&[f64]) -> f64,
+    pause: fn(usize, &str) -> bool,
+) -> (railopt::glods::Glods, bool) {
     use railopt::glods::{EvaluationResult, Glods, GlodsConfig};
-    let config: GlodsConfig = serde_json::from_str(CONFIG).expect("config");
+    let config: GlodsConfig = serde_json::from_str(config).expect("config");
     let mut glods = Glods::new(config).expect("valid");
-    let mut batches = 0;
+    let (mut batches, mut paused) = (0, false);
     loop {
         let batch = glods.ask();
         if batch.points.is_empty() {
@@ -109,14 +80,48 @@ fn native_run_matches_the_pinned_fingerprint() {
             .collect();
         glods.tell(&results).expect("tell");
         batches += 1;
-        if batches == 10 {
-            glods = Glods::from_state_json(&glods.state_json()).expect("resume");
+        let state = glods.state_json();
+        if !paused && pause(batches, &state) {
+            paused = true;
+            glods = Glods::from_state_json(&state).expect("resume");
         }
     }
-    let fingerprint = format!(
+    (glods, paused)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn native_fingerprint(glods: &railopt::glods::Glods) -> String {
+    format!(
         "{:016x}",
         railopt::glods::optimizer::fingerprint(glods.evaluations())
+    )
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn native_run_in_five_variables_matches_the_pinned_fingerprint() {
+    use railopt::glods::GlodsConfig;
+    let config: GlodsConfig = serde_json::from_str(CONFIG_5D).expect("config");
+    let mut defaults = GlodsConfig::new(vec![-2.0; 5], vec![2.0; 5]);
+    defaults.budget = 120;
+    defaults.seed = 3;
+    assert_eq!(config, defaults, "CONFIG_5D must be the default settings");
+    let (glods, paused) = native_run(CONFIG_5D, objective_5d, pause_with_the_least_change_model);
+    assert!(paused, "the run must pause while the least-change model is in use");
+    assert_eq!(glods.evaluations_used(), 120);
+    let fingerprint = native_fingerprint(&glods);
+    assert_eq!(
+        fingerprint, NATIVE_FINGERPRINT_5D,
+        "native fingerprint {fingerprint}, pinned {NATIVE_FINGERPRINT_5D}"
     );
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn native_run_matches_the_pinned_fingerprint() {
+    let (glods, paused) = native_run(CONFIG, objective, pause_after_ten_batches);
+    assert!(paused);
+    let fingerprint = native_fingerprint(&glods);
     assert_eq!(glods.evaluations_used(), 150);
     let failed = glods
         .evaluations()
@@ -155,12 +160,17 @@ mod wasm {
         f: Option<f64>,
     }
 
-    #[wasm_bindgen_test]
-    fn facade_reproduces_the_native_evaluations() {
-        let mut optimizer = GlodsOptimizer::new(CONFIG)
+    /// Drives the facade as the page does (failed evaluations as null, each batch told in
+    /// reverse order), pausing once where `pause` says; the optimiser and whether it paused.
+    fn facade_run(
+        config: &str,
+        objective: fn(&[f64]) -> f64,
+        pause: fn(usize, &str) -> bool,
+    ) -> (GlodsOptimizer, bool) {
+        let mut optimizer = GlodsOptimizer::new(config)
             .map_err(JsValue::from)
             .expect("config");
-        let mut batches = 0;
+        let (mut batches, mut paused) = (0, false);
         loop {
             let asked: AskedBatch = serde_wasm_bindgen::from_value(
                 optimizer.ask().map_err(JsValue::from).expect("ask"),
@@ -169,7 +179,6 @@ mod wasm {
             if asked.points.is_empty() {
                 break;
             }
-            // Failed evaluations travel as null, as the page sends them; tell in reverse order.
             let mut told: Vec<Told> = asked
                 .points
                 .iter()
@@ -187,12 +196,21 @@ mod wasm {
                 .map_err(JsValue::from)
                 .expect("tell");
             batches += 1;
-            if batches == 10 {
-                optimizer = GlodsOptimizer::from_state_json(&optimizer.state_json())
+            let state = optimizer.state_json();
+            if !paused && pause(batches, &state) {
+                paused = true;
+                optimizer = GlodsOptimizer::from_state_json(&state)
                     .map_err(JsValue::from)
                     .expect("resume");
             }
         }
+        (optimizer, paused)
+    }
+
+    #[wasm_bindgen_test]
+    fn facade_reproduces_the_native_evaluations() {
+        let (optimizer, paused) = facade_run(CONFIG, objective, pause_after_ten_batches);
+        assert!(paused);
         assert!(optimizer.is_finished());
         assert_eq!(optimizer.evaluations_used(), 150);
         assert!(optimizer
@@ -207,38 +225,8 @@ mod wasm {
 
     #[wasm_bindgen_test]
     fn facade_reproduces_the_native_evaluations_in_five_variables() {
-        let mut optimizer = GlodsOptimizer::new(CONFIG_5D)
-            .map_err(JsValue::from)
-            .expect("config");
-        let mut paused = false;
-        loop {
-            let asked: AskedBatch = serde_wasm_bindgen::from_value(
-                optimizer.ask().map_err(JsValue::from).expect("ask"),
-            )
-            .expect("batch shape");
-            if asked.points.is_empty() {
-                break;
-            }
-            let told: Vec<Told> = asked
-                .points
-                .iter()
-                .map(|p| Told {
-                    id: p.id,
-                    f: Some(objective_5d(&p.x)),
-                })
-                .collect();
-            optimizer
-                .tell(serde_wasm_bindgen::to_value(&told).expect("values"))
-                .map_err(JsValue::from)
-                .expect("tell");
-            let state = optimizer.state_json();
-            if !paused && state.contains("\"quadratic_hessian\"") {
-                paused = true;
-                optimizer = GlodsOptimizer::from_state_json(&state)
-                    .map_err(JsValue::from)
-                    .expect("resume");
-            }
-        }
+        let (optimizer, paused) =
+            facade_run(CONFIG_5D, objective_5d, pause_with_the_least_change_model);
         assert!(paused, "the run must pause while the least-change model is in use");
         assert_eq!(optimizer.evaluations_used(), 120);
         let fingerprint = optimizer.fingerprint();
